@@ -1,0 +1,54 @@
+# mien — evolved facial-expression variety for games and conversational agents.
+# Top level: the runtime (always), the offline tools, sample, tests and benchmarks.
+cmake_minimum_required(VERSION 3.25)
+project(mien VERSION 0.1.0 DESCRIPTION "Evolved facial-expression variants" LANGUAGES CXX)
+
+option(MIEN_BUILD_TOOLS "Build the evolver, rig toolkit and the ECA sample" ON)
+option(MIEN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MIEN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings for mien's own targets (not for third-party headers: those are SYSTEM).
+add_library(mien_warnings INTERFACE)
+target_compile_options(mien_warnings INTERFACE -Wall -Wextra -Wpedantic)
+add_library(mien::warnings ALIAS mien_warnings)
+
+# The runtime needs only FlatBuffers and GLM; it is usable on its own through
+# add_subdirectory(runtime) or find_package(mien).
+add_subdirectory(runtime)
+
+# The bank writer (tools side, FlatBuffers only): used by every tool and by the
+# runtime's tests and benchmarks to make banks, so it builds whenever they do.
+if(MIEN_BUILD_TOOLS OR MIEN_BUILD_TESTS OR MIEN_BUILD_BENCH)
+  add_subdirectory(tools/bank)
+endif()
+
+if(MIEN_BUILD_TOOLS)
+  find_package(TinyGLTF REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(FANN REQUIRED IMPORTED_TARGET fann)
+  pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+  add_subdirectory(tools)
+  if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/samples/eca_demo/CMakeLists.txt")
+    add_subdirectory(samples/eca_demo)
+  endif()
+endif()
+
+if(MIEN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(MIEN_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

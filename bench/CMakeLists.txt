@@ -1,0 +1,15 @@
+# Google Benchmark programs. Figures (as ratios to a baseline measured in the same run)
+# go in docs/BENCHMARKS.md with the command that produced them.
+function(mien_add_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark mien::warnings)
+  target_compile_definitions(${name} PRIVATE MIEN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+endfunction()
+
+mien_add_bench(mien_bench_runtime SOURCES runtime_bench.cpp LIBS mien::runtime mien::bank_writer)
+foreach(_b rig evolver)
+  if(MIEN_BUILD_TOOLS AND EXISTS "${CMAKE_CURRENT_LIST_DIR}/${_b}_bench.cmake")
+    include("${CMAKE_CURRENT_LIST_DIR}/${_b}_bench.cmake")
+  endif()
+endforeach()

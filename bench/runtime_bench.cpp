@@ -1,0 +1,128 @@
+// bench/runtime_bench.cpp — the runtime's per-frame cost: one agent's update (39
+// controls, mid-transition), a 10,000-agent crowd frame, and in the same program the
+// memory floor for that frame: a loop that reads and writes the bytes the crowd
+// update touches (each agent's hot state and its 39 output weights), so the crowd
+// figure can be stated as a ratio to it.
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+
+#include "mien/mien.hpp"
+#include "mien/bank/prototypes.hpp"
+#include "mien/bank/writer.hpp"
+
+namespace {
+
+struct Setup {
+  std::vector<std::uint64_t> words;
+  mien::Bank bank;
+  Setup() {
+    mien::bank::PrototypeOptions o;
+    o.seed = 3;
+    o.variants_per_emotion = 8;
+    const auto bytes = mien::bank::write_bank(mien::bank::prototype_bank(o));
+    words.resize(bytes.size() / 8 + 1);
+    std::memcpy(words.data(), bytes.data(), bytes.size());
+    bank = mien::Bank::open(words.data(), bytes.size()).value();
+  }
+};
+
+const Setup& setup() {
+  static const Setup s;
+  return s;
+}
+
+std::vector<mien::Expresser> make_crowd(std::size_t n) {
+  std::vector<mien::Expresser> agents;
+  agents.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    agents.push_back(
+        mien::Expresser::create(setup().bank, {.seed = i, .after_play = mien::AfterPlay::Loop}).value());
+    agents.back().express(mien::kBasicEmotions[i % 6], 0.5f + 0.05f * static_cast<float>(i % 10));
+    // Spread the agents over the whole animation so phases and keys differ.
+    agents.back().update(0.013f * static_cast<float>(i % 97));
+  }
+  return agents;
+}
+
+// One agent, kept in the first transition (attack) by re-expressing every 10 frames.
+void BM_AgentUpdate(benchmark::State& state) {
+  auto agents = make_crowd(1);
+  mien::Expresser& x = agents[0];
+  int frame = 0;
+  for (auto _ : state) {
+    if (++frame == 10) {
+      frame = 0;
+      x.express(mien::Emotion::Anger, 0.8f);
+    }
+    x.update(1.0f / 60.0f);
+    benchmark::DoNotOptimize(x.weights().data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AgentUpdate);
+
+// One agent playing key to key (Loop mode), the common steady state.
+void BM_AgentUpdatePlaying(benchmark::State& state) {
+  auto agents = make_crowd(1);
+  for (auto _ : state) {
+    agents[0].update(1.0f / 60.0f);
+    benchmark::DoNotOptimize(agents[0].weights().data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AgentUpdatePlaying);
+
+constexpr std::size_t kCrowd = 10000;
+
+void BM_CrowdFrame(benchmark::State& state) {
+  auto agents = make_crowd(kCrowd);
+  for (auto _ : state) {
+    mien::update_all(agents, 1.0f / 60.0f);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(kCrowd));
+  state.SetBytesProcessed(state.iterations() * static_cast<long>(kCrowd * sizeof(mien::Expresser)));
+}
+BENCHMARK(BM_CrowdFrame)->Unit(benchmark::kMicrosecond);
+
+// The floor: same agents, same memory; per agent read+write its first cache line of
+// hot state (the time accumulator) and read+write its 39 output weights.
+void BM_CrowdMemoryFloor(benchmark::State& state) {
+  auto agents = make_crowd(kCrowd);
+  const std::size_t controls = setup().bank.control_count();
+  static_assert(sizeof(mien::Expresser) % alignof(float) == 0);
+  for (auto _ : state) {
+    for (auto& a : agents) {
+      auto* hot = reinterpret_cast<float*>(&a);
+      // The state word update() advances (t_ sits after the keys pointer).
+      hot[2] += 1.0f / 60.0f;
+      auto* w = const_cast<float*>(a.weights().data());
+      for (std::size_t c = 0; c < controls; ++c) w[c] = w[c] * 0.999f + 0.0001f;
+    }
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(kCrowd));
+  state.SetBytesProcessed(state.iterations() * static_cast<long>(kCrowd * sizeof(mien::Expresser)));
+}
+BENCHMARK(BM_CrowdMemoryFloor)->Unit(benchmark::kMicrosecond);
+
+void BM_RigMapApply(benchmark::State& state) {
+  const std::vector<std::string_view> rig = {
+      "browInnerUp", "browDown_L", "browDown_R", "browOuterUp_L", "browOuterUp_R", "eyeBlink_L", "eyeBlink_R",
+      "eyeSquint_L", "eyeSquint_R", "eyeWide_L", "eyeWide_R", "cheekSquint_L", "cheekSquint_R", "noseSneer_L",
+      "noseSneer_R", "jawOpen", "mouthFunnel", "mouthPucker", "mouthSmile_L", "mouthSmile_R", "mouthFrown_L",
+      "mouthFrown_R", "mouthPress_L", "mouthPress_R", "mouthStretch_L", "mouthStretch_R"};
+  const auto map = mien::RigMap::build(setup().bank, rig).value();
+  auto agents = make_crowd(1);
+  std::vector<float> out(rig.size());
+  for (auto _ : state) {
+    map.apply(agents[0].weights(), out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_RigMapApply);
+
+}  // namespace
+
+BENCHMARK_MAIN();

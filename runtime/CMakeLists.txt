@@ -1,0 +1,72 @@
+# mien::runtime — the embedded library: Bank, Expresser, RigMap, crowd update.
+# Builds on its own (add_subdirectory(runtime) from a game, or find_package(mien)
+# after install) and needs only FlatBuffers and GLM.
+cmake_minimum_required(VERSION 3.25)
+if(NOT DEFINED PROJECT_NAME)
+  project(mien_runtime VERSION 0.1.0 LANGUAGES CXX)
+endif()
+
+find_package(FlatBuffers REQUIRED GLOBAL)
+find_package(glm REQUIRED GLOBAL)
+
+# --- schema: flatc turns schemas/bank.fbs into a header at build time ---------------
+set(MIEN_SCHEMA_DIR "${CMAKE_CURRENT_LIST_DIR}/../schemas" CACHE PATH "Directory of bank.fbs")
+set(MIEN_BANK_FBS "${MIEN_SCHEMA_DIR}/bank.fbs")
+set(_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/generated")
+set(_gen_hdr "${_gen_dir}/mien/schema/bank_generated.h")
+add_custom_command(
+  OUTPUT "${_gen_hdr}"
+  COMMAND "${CMAKE_COMMAND}" -E make_directory "${_gen_dir}/mien/schema"
+  COMMAND flatbuffers::flatc --cpp --gen-mutable --scoped-enums --reflect-names
+          -o "${_gen_dir}/mien/schema" "${MIEN_BANK_FBS}"
+  DEPENDS "${MIEN_BANK_FBS}" flatbuffers::flatc
+  COMMENT "flatc: generating bank_generated.h from bank.fbs"
+  VERBATIM)
+add_custom_target(mien_schema_gen DEPENDS "${_gen_hdr}")
+
+add_library(mien_schema INTERFACE)
+add_dependencies(mien_schema mien_schema_gen)
+target_include_directories(mien_schema INTERFACE
+  "$<BUILD_INTERFACE:${_gen_dir}>" "$<INSTALL_INTERFACE:include>")
+target_link_libraries(mien_schema INTERFACE flatbuffers::flatbuffers)
+add_library(mien::schema ALIAS mien_schema)
+
+# --- the library ---------------------------------------------------------------------
+file(GLOB _runtime_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/src/*.cpp")
+add_library(mien_runtime STATIC ${_runtime_sources})
+add_library(mien::runtime ALIAS mien_runtime)
+set_target_properties(mien_runtime PROPERTIES OUTPUT_NAME mien_runtime
+  POSITION_INDEPENDENT_CODE ON)
+target_compile_features(mien_runtime PUBLIC cxx_std_20)
+target_include_directories(mien_runtime PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_LIST_DIR}/include>" "$<INSTALL_INTERFACE:include>")
+# The generated header is private: the public API never exposes FlatBuffers types.
+target_include_directories(mien_runtime PRIVATE "${_gen_dir}")
+add_dependencies(mien_runtime mien_schema_gen)
+target_link_libraries(mien_runtime PUBLIC glm::glm PRIVATE flatbuffers::flatbuffers)
+# The runtime never throws and never uses RTTI.
+target_compile_options(mien_runtime PRIVATE -fno-exceptions -fno-rtti)
+if(TARGET mien::warnings)
+  target_link_libraries(mien_runtime PRIVATE $<BUILD_INTERFACE:mien::warnings>)
+else()
+  target_compile_options(mien_runtime PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+# --- install + package config: find_package(mien) ---------------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS mien_runtime mien_schema EXPORT mienTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY "${CMAKE_CURRENT_LIST_DIR}/include/mien" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES "${_gen_hdr}" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mien/schema)
+install(FILES "${MIEN_BANK_FBS}" DESTINATION ${CMAKE_INSTALL_DATADIR}/mien)
+install(EXPORT mienTargets NAMESPACE mien:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mien)
+configure_package_config_file("${CMAKE_CURRENT_LIST_DIR}/cmake/mienConfig.cmake.in"
+  "${CMAKE_CURRENT_BINARY_DIR}/mienConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mien)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/mienConfigVersion.cmake"
+  VERSION 0.1.0 COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/mienConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/mienConfigVersion.cmake"
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mien)

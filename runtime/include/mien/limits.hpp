@@ -1,0 +1,25 @@
+// mien/limits.hpp — the runtime's fixed capacities. Per-agent state is sized by these
+// at compile time, so an Expresser never allocates; banks and rigs beyond them are
+// refused at set-up with Errc::CapacityExceeded.
+#pragma once
+
+#include <cstddef>
+
+namespace mien {
+
+// Controls a bank may have (the default head has 39; ARKit-only banks have 52).
+inline constexpr std::size_t kMaxControls = 64;
+
+// Keyframes a variant may have (the dissertation's default is 5).
+inline constexpr std::size_t kMaxKeys = 64;
+
+// Variants remembered per emotion for the "spread over the bank" rule.
+inline constexpr std::size_t kRecentPicks = 3;
+
+// (control -> target, weight) pairs a RigMap can hold.
+inline constexpr std::size_t kMaxRigMapEntries = 1024;
+
+// Morph targets a RigMap can address.
+inline constexpr std::size_t kMaxRigTargets = 1024;
+
+}  // namespace mien

@@ -1,0 +1,267 @@
+// rig_map.cpp — building a RigMap from names. The built-in AU -> ARKit table is data
+// (kArkit below); matching works on normalised names so "browDownLeft",
+// "browDown_L" and "blendShape1.browDown_L" are the same target.
+#include "mien/rig_map.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "mien/facs.hpp"
+
+namespace mien {
+namespace {
+
+constexpr std::size_t kNameBuf = 96;
+
+char lower(char c) noexcept { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
+
+struct Norm {
+  std::array<char, kNameBuf> buf{};
+  std::size_t len = 0;
+  explicit Norm(std::string_view s) noexcept { len = normalize_target_name(s, buf); }
+  std::string_view view() const noexcept { return {buf.data(), len}; }
+};
+
+// One row of the built-in table: AU -> ARKit base name at a weight. A base name
+// without a side matches the unsided target if the rig has it, else both sides.
+struct ArkitRow {
+  int au;
+  std::string_view target;
+  float weight;
+};
+
+// Usual AU -> ARKit correspondences (DESIGN.md), with approximations where ARKit has
+// no single shape: AU13 (sharp lip puller) as a partial smile, AU23 (lip tightener)
+// as a partial press, AU25 (lips part) as lower lip down + a little jaw, AU26 (jaw
+// drop) as most of jawOpen, AU27 (mouth stretch) as a full jawOpen, AU41 (lid droop)
+// as a partial blink. AU11, AU38, AU51 and AU52 have no ARKit shape (head turns are
+// bone rotations) and are reported unmapped.
+constexpr ArkitRow kArkit[] = {
+    {1, "browInnerUp", 1.0f},     {2, "browOuterUp", 1.0f},      {4, "browDown", 1.0f},
+    {5, "eyeWide", 1.0f},         {6, "cheekSquint", 1.0f},      {7, "eyeSquint", 1.0f},
+    {9, "noseSneer", 1.0f},       {10, "mouthUpperUp", 1.0f},    {12, "mouthSmile", 1.0f},
+    {13, "mouthSmile", 0.6f},     {14, "mouthDimple", 1.0f},     {15, "mouthFrown", 1.0f},
+    {16, "mouthLowerDown", 1.0f}, {17, "mouthShrugLower", 1.0f}, {18, "mouthPucker", 1.0f},
+    {20, "mouthStretch", 1.0f},   {22, "mouthFunnel", 1.0f},     {23, "mouthPress", 0.6f},
+    {24, "mouthPress", 1.0f},     {25, "mouthLowerDown", 0.35f}, {25, "jawOpen", 0.1f},
+    {26, "jawOpen", 0.7f},        {27, "jawOpen", 1.0f},         {27, "mouthStretch", 0.3f},
+    {28, "mouthRollLower", 1.0f}, {28, "mouthRollUpper", 1.0f},  {41, "eyeBlink", 0.4f},
+    {43, "eyeBlink", 1.0f},       {61, "eyeLookOutLeft", 1.0f},  {61, "eyeLookInRight", 1.0f},
+    {62, "eyeLookInLeft", 1.0f},  {62, "eyeLookOutRight", 1.0f}, {63, "eyeLookUp", 1.0f},
+    {64, "eyeLookDown", 1.0f},
+};
+
+class Builder {
+ public:
+  Builder(std::span<const std::string_view> targets, std::span<const MappingRow> user, RigMap::Entries& entries,
+          std::uint16_t& count) noexcept
+      : targets_(targets), user_(user), entries_(entries), count_(count) {}
+
+  // Adds the user rows naming `name`; returns whether any row names it at all (then
+  // the built-in rules do not apply to it). `found` counts the targets added.
+  bool add_user(std::uint16_t control, std::string_view name, float weight, int& found) noexcept {
+    bool named = false;
+    const Norm want(name);
+    for (const MappingRow& row : user_) {
+      if (Norm(row.from).view() != want.view()) continue;
+      named = true;
+      found += add_by_name(control, row.to, weight * row.weight);
+    }
+    return named;
+  }
+
+  bool overflow() const noexcept { return overflow_; }
+
+  // Adds control -> every target matching `name` (normalised, with the side rule).
+  // Returns how many targets it found.
+  int add_by_name(std::uint16_t control, std::string_view name, float weight) noexcept {
+    const Norm want(name);
+    int found = 0;
+    for (std::size_t t = 0; t < targets_.size(); ++t)
+      if (Norm(targets_[t]).view() == want.view()) found += push(control, t, weight);
+    if (found) return found;
+    std::array<char, kNameBuf + 8> sided{};
+    for (std::string_view side : {std::string_view("left"), std::string_view("right")}) {
+      if (want.len + side.size() >= sided.size()) break;
+      std::copy_n(want.buf.data(), want.len, sided.data());
+      std::copy(side.begin(), side.end(), sided.data() + want.len);
+      const std::string_view s{sided.data(), want.len + side.size()};
+      for (std::size_t t = 0; t < targets_.size(); ++t)
+        if (Norm(targets_[t]).view() == s) found += push(control, t, weight);
+    }
+    return found;
+  }
+
+  // AU -> targets: its exact FACS name, else (optionally) the ARKit rows.
+  int add_au(std::uint16_t control, int au, float weight, bool arkit, MatchKind& kind) noexcept {
+    char code[16];
+    const int n = au_code(au, code);
+    const std::string_view name{code, static_cast<std::size_t>(n)};
+    int by_user = 0;
+    if (add_user(control, name, weight, by_user)) {
+      if (by_user && kind == MatchKind::None) kind = MatchKind::User;
+      return by_user;
+    }
+    if (int f = add_by_name(control, name, weight)) {
+      if (kind == MatchKind::None) kind = MatchKind::Exact;
+      return f;
+    }
+    if (!arkit) return 0;
+    int found = 0;
+    for (const auto& row : kArkit)
+      if (row.au == au) found += add_by_name(control, row.target, weight * row.weight);
+    if (found && kind == MatchKind::None) kind = MatchKind::Arkit;
+    return found;
+  }
+
+ private:
+  static int au_code(int au, char* out) noexcept {
+    out[0] = 'A';
+    out[1] = 'U';
+    char digits[8];
+    int d = 0;
+    do {
+      digits[d++] = static_cast<char>('0' + au % 10);
+      au /= 10;
+    } while (au > 0 && d < 7);
+    for (int i = 0; i < d; ++i) out[2 + i] = digits[d - 1 - i];
+    return 2 + d;
+  }
+
+  int push(std::uint16_t control, std::size_t target, float weight) noexcept {
+    // Merge duplicates (a composite listing an AU twice, two rows to one shape).
+    for (std::uint16_t i = 0; i < count_; ++i)
+      if (entries_[i].control == control && entries_[i].target == target) {
+        entries_[i].weight += weight;
+        return 1;
+      }
+    if (count_ >= entries_.size()) {
+      overflow_ = true;
+      return 0;
+    }
+    entries_[count_++] = RigMapEntry{control, static_cast<std::uint16_t>(target), weight};
+    return 1;
+  }
+
+  std::span<const std::string_view> targets_;
+  std::span<const MappingRow> user_;
+  RigMap::Entries& entries_;
+  std::uint16_t& count_;
+  bool overflow_ = false;
+};
+
+}  // namespace
+
+std::size_t normalize_target_name(std::string_view name, std::span<char> out) noexcept {
+  if (out.empty()) return 0;
+  if (const auto dot = name.rfind('.'); dot != std::string_view::npos && dot + 1 < name.size()) {
+    const std::string_view tail = name.substr(dot + 1);
+    // ".L"/".R" is a side suffix (Blender), anything longer is a "prefix." to drop.
+    if (!(tail.size() == 1 && (lower(tail[0]) == 'l' || lower(tail[0]) == 'r'))) name = tail;
+  }
+  std::size_t n = 0;
+  const std::size_t cap = out.size() - 1;
+  auto put = [&](std::string_view s) {
+    for (char c : s)
+      if (n < cap) out[n++] = lower(c);
+  };
+  // A trailing single-letter side after a separator: "_L", "-R", ".L", " l".
+  std::string_view side;
+  if (name.size() >= 2) {
+    const char sep = name[name.size() - 2];
+    const char s = lower(name.back());
+    if ((sep == '_' || sep == '-' || sep == '.' || sep == ' ') && (s == 'l' || s == 'r')) {
+      side = s == 'l' ? "left" : "right";
+      name.remove_suffix(2);
+    }
+  }
+  for (char c : name)
+    if (c != '_' && c != '-' && c != '.' && c != ' ' && n < cap) out[n++] = lower(c);
+  put(side);
+  out[n] = '\0';
+  return n;
+}
+
+Result<RigMap> RigMap::build(std::span<const std::string_view> controls, std::span<const std::string_view> targets,
+                             const RigMapOptions& options) noexcept {
+  if (controls.size() > kMaxControls)
+    return make_error(Errc::CapacityExceeded, "%zu controls; a RigMap holds at most %zu", controls.size(),
+                      kMaxControls);
+  if (targets.size() > kMaxRigTargets)
+    return make_error(Errc::CapacityExceeded, "rig has %zu targets; a RigMap addresses at most %zu",
+                      targets.size(), kMaxRigTargets);
+  RigMap map;
+  map.control_count_ = static_cast<std::uint16_t>(controls.size());
+  map.target_count_ = static_cast<std::uint16_t>(targets.size());
+  Builder b(targets, options.user, map.entries_, map.entry_count_);
+
+  // User rows first: a row naming a target the rig lacks is a data error worth failing on.
+  for (const MappingRow& row : options.user) {
+    bool target_exists = false;
+    const Norm want(row.to);
+    for (auto t : targets)
+      if (Norm(t).view() == want.view()) target_exists = true;
+    if (!target_exists) {
+      return make_error(Errc::Invalid, "mapping row %.*s -> %.*s: the rig has no target '%.*s'",
+                        static_cast<int>(row.from.size()), row.from.data(), static_cast<int>(row.to.size()),
+                        row.to.data(), static_cast<int>(row.to.size()), row.to.data());
+    }
+  }
+
+  for (std::size_t ci = 0; ci < controls.size(); ++ci) {
+    const auto c = static_cast<std::uint16_t>(ci);
+    const std::string_view name = controls[ci];
+    MatchKind kind = MatchKind::None;
+    int by_user = 0;
+    if (b.add_user(c, name, 1.0f, by_user)) {
+      if (by_user) kind = MatchKind::User;
+    } else {
+      if (const auto au = facs::parse_au(name)) {
+        b.add_au(c, *au, 1.0f, options.arkit, kind);
+      } else if (b.add_by_name(c, name, 1.0f)) {
+        kind = MatchKind::Exact;
+      } else if (const auto comp = facs::parse_composite(name); comp && options.expand_composites) {
+        int found = 0;
+        MatchKind sub = MatchKind::None;
+        for (int au : facs::composite_aus(*comp)) found += b.add_au(c, au, 1.0f, options.arkit, sub);
+        if (found) kind = MatchKind::Composite;
+      }
+    }
+    if (b.overflow())
+      return make_error(Errc::CapacityExceeded, "more than %zu control->target pairs", kMaxRigMapEntries);
+    map.match_[ci] = kind;
+    if (kind == MatchKind::None) map.unmapped_[map.unmapped_count_++] = c;
+  }
+
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    bool driven = false;
+    for (std::uint16_t i = 0; i < map.entry_count_ && !driven; ++i) driven = map.entries_[i].target == t;
+    if (!driven) map.undriven_[map.undriven_count_++] = static_cast<std::uint16_t>(t);
+  }
+  // Sort by target so apply() writes each target's sum in one run.
+  std::sort(map.entries_.begin(), map.entries_.begin() + map.entry_count_,
+            [](const RigMapEntry& x, const RigMapEntry& y) {
+              return x.target != y.target ? x.target < y.target : x.control < y.control;
+            });
+  return map;
+}
+
+Result<RigMap> RigMap::build(const Bank& bank, std::span<const std::string_view> targets,
+                             const RigMapOptions& options) noexcept {
+  std::array<std::string_view, kMaxControls> names{};
+  const std::size_t n = std::min(bank.control_count(), kMaxControls);
+  for (std::size_t i = 0; i < n; ++i) names[i] = bank.control(i);
+  return build(std::span<const std::string_view>(names.data(), n), targets, options);
+}
+
+void RigMap::apply(std::span<const float> control_weights, std::span<float> target_weights) const noexcept {
+  if (control_weights.size() < control_count_ || target_weights.size() < target_count_) return;
+  std::fill_n(target_weights.begin(), target_count_, 0.0f);
+  for (std::uint16_t i = 0; i < entry_count_; ++i) {
+    const RigMapEntry& e = entries_[i];
+    target_weights[e.target] += e.weight * control_weights[e.control];
+  }
+  for (std::uint16_t t = 0; t < target_count_; ++t) target_weights[t] = std::clamp(target_weights[t], 0.0f, 1.0f);
+}
+
+}  // namespace mien

@@ -1,0 +1,25 @@
+# GoogleTest suites, one folder per part of the tree (tests/runtime mirrors runtime/, ...).
+include(GoogleTest)
+
+# Where tests find ../shared/assets (real rigs made by others); tests skip when absent.
+get_filename_component(MIEN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+# mien_add_test(NAME SOURCES... LIBS...): one gtest executable registered with ctest.
+function(mien_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main mien::warnings)
+  target_compile_definitions(${name} PRIVATE
+    MIEN_SHARED_DIR="${MIEN_SHARED_DIR}"
+    MIEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MIEN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(_part runtime bank rig evolver eca_demo)
+  if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/${_part}/CMakeLists.txt")
+    if(_part STREQUAL "runtime" OR _part STREQUAL "bank" OR MIEN_BUILD_TOOLS)
+      add_subdirectory(${_part})
+    endif()
+  endif()
+endforeach()

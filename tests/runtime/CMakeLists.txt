@@ -1,0 +1,12 @@
+# tests/runtime — the runtime's behaviour: banks, expressers, rig maps, crowds,
+# allocation-freedom. Banks are made with the bank writer (tools/bank).
+mien_add_test(mien_runtime_tests
+  SOURCES bank_test.cpp expresser_test.cpp rig_map_test.cpp crowd_test.cpp emotion_test.cpp
+  LIBS mien::runtime mien::bank_writer mien::schema)
+target_include_directories(mien_runtime_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}")
+find_package(Threads REQUIRED)
+target_link_libraries(mien_runtime_tests PRIVATE Threads::Threads)
+
+# Its own executable: it replaces the global operator new to count allocations.
+mien_add_test(mien_runtime_alloc_tests SOURCES alloc_test.cpp LIBS mien::runtime mien::bank_writer)
+target_include_directories(mien_runtime_alloc_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}")

@@ -1,0 +1,86 @@
+// tests/runtime/alloc_test.cpp — the runtime's promise to games: after set-up, no
+// heap allocation. This executable replaces the global operator new/delete with
+// counting versions and asserts zero allocations over thousands of express/update
+// calls, RigMap::apply, crowd updates and even failed Bank::open calls.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "mien/mien.hpp"
+#include "test_banks.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace mien {
+namespace {
+
+TEST(Allocation, CounterSeesAllocations) {
+  const long before = g_allocations.load();
+  auto* v = new std::vector<int>(100);
+  delete v;
+  EXPECT_GE(g_allocations.load() - before, 2) << "the counting operator new must be in use";
+}
+
+TEST(Allocation, NoneAfterSetUp) {
+  // --- set-up: may allocate ---------------------------------------------------------
+  const test::Blob blob = test::prototype_blob(5, 6);
+  const Bank bank = blob.open().value();
+  const std::vector<std::string_view> rig = {"browDown_L", "browDown_R", "browInnerUp", "mouthSmile_L",
+                                             "mouthSmile_R", "jawOpen", "eyeBlink_L", "eyeBlink_R"};
+  std::vector<Expresser> crowd;
+  for (std::uint64_t i = 0; i < 64; ++i)
+    crowd.push_back(Expresser::create(bank, {.seed = i, .after_play = AfterPlay::Loop}).value());
+  std::vector<float> targets(rig.size());
+  const test::Blob broken = [&] {
+    test::Blob b = blob;
+    b.data()[b.size() / 2] ^= std::byte{0x10};
+    return b;
+  }();
+
+  // --- the game loop: must not allocate ---------------------------------------------
+  const long before = g_allocations.load();
+  auto map = RigMap::build(bank, rig);  // RigMap building is allocation-free too
+  ASSERT_TRUE(map.ok());
+  Expresser face = Expresser::create(bank, {.seed = 9}).value();
+  long calls = 0;
+  for (int frame = 0; frame < 5000; ++frame) {
+    if (frame % 7 == 0) {
+      face.express(kAllEmotions[frame % kEmotionCount], static_cast<float>(frame % 10) / 10.0f);
+      ++calls;
+    }
+    face.update(1.0f / 60.0f);
+    map->apply(face.weights(), targets);
+    if (frame % 50 == 0)
+      for (std::size_t i = 0; i < crowd.size(); ++i) crowd[i].express(kBasicEmotions[(i + frame) % 6], 0.8f);
+    update_all(crowd, 1.0f / 60.0f);
+    calls += 2;
+  }
+  EXPECT_FALSE(broken.open().ok());  // failing verification allocates nothing either
+  EXPECT_FALSE(Bank::open(nullptr, 0).ok());
+  const long during = g_allocations.load() - before;
+  EXPECT_EQ(during, 0) << "allocations over " << calls << " express/update/apply calls";
+  EXPECT_GT(calls, 10000);
+}
+
+}  // namespace
+}  // namespace mien

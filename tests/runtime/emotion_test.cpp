@@ -1,0 +1,66 @@
+// tests/runtime/emotion_test.cpp — emotion names and parsing, FACS control facts.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "mien/emotion.hpp"
+#include "mien/facs.hpp"
+
+namespace mien {
+namespace {
+
+TEST(Emotion, NamesRoundTripAndAliasesParse) {
+  for (Emotion e : kAllEmotions) EXPECT_EQ(parse_emotion(name_of(e)), e);
+  EXPECT_EQ(parse_emotion("ANGRY"), Emotion::Anger);
+  EXPECT_EQ(parse_emotion("Happiness"), Emotion::Happiness);
+  EXPECT_EQ(parse_emotion("scared"), Emotion::Fear);
+  EXPECT_EQ(parse_emotion("disgusted"), Emotion::Disgust);
+  EXPECT_FALSE(parse_emotion("contempt").has_value());
+  EXPECT_FALSE(parse_emotion("").has_value());
+  EXPECT_FALSE(parse_emotion("angryy").has_value());
+}
+
+TEST(Facs, DefaultControlsAreTheThirtyNineOfTheDesign) {
+  std::set<std::string_view> codes;
+  int aus = 0, composites = 0;
+  for (const auto& c : facs::kDefaultControls) {
+    codes.insert(c.code);
+    if (c.au) {
+      ++aus;
+      EXPECT_EQ(facs::parse_au(c.code), c.au);
+    } else {
+      ++composites;
+      EXPECT_EQ(facs::parse_composite(c.code), c.composite);
+    }
+  }
+  EXPECT_EQ(codes.size(), 39u);
+  EXPECT_EQ(aus, 33);
+  EXPECT_EQ(composites, 6);
+  EXPECT_EQ(facs::default_control_index("au12"), 9);
+  EXPECT_EQ(facs::default_control_index("AU3"), -1);
+}
+
+TEST(Facs, CompositeAndTargetAusAreDefaultControls) {
+  for (Emotion e : kBasicEmotions) {
+    EXPECT_FALSE(facs::composite_aus(e).empty());
+    for (int au : facs::composite_aus(e))
+      EXPECT_GE(facs::default_control_index("AU" + std::to_string(au)), 0) << au;
+    for (int au : facs::target_aus(e))
+      EXPECT_GE(facs::default_control_index("AU" + std::to_string(au)), 0) << au;
+  }
+  EXPECT_TRUE(facs::composite_aus(Emotion::Neutral).empty());
+  const auto h = facs::composite_aus(Emotion::Happiness);
+  EXPECT_EQ(std::vector<int>(h.begin(), h.end()), (std::vector<int>{6, 12}));
+}
+
+TEST(Facs, ParseAuRejectsNonCodes) {
+  EXPECT_EQ(facs::parse_au("AU1"), 1);
+  EXPECT_EQ(facs::parse_au("au64"), 64);
+  EXPECT_FALSE(facs::parse_au("AU"));
+  EXPECT_FALSE(facs::parse_au("AU012"));
+  EXPECT_FALSE(facs::parse_au("AU12L"));
+  EXPECT_FALSE(facs::parse_au("jawOpen"));
+}
+
+}  // namespace
+}  // namespace mien

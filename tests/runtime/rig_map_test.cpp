@@ -1,0 +1,209 @@
+// tests/runtime/rig_map_test.cpp — RigMap on a FACS-named rig, on ARKit rigs in both
+// spellings (target lists as in the Face Cap and ICT-FaceKit heads), composites,
+// user tables, and the unmapped / undriven reports.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "mien/facs.hpp"
+#include "mien/rig_map.hpp"
+
+namespace mien {
+namespace {
+
+std::vector<std::string_view> default_controls() {
+  std::vector<std::string_view> v;
+  for (const auto& c : facs::kDefaultControls) v.push_back(c.code);
+  return v;
+}
+
+// Face Cap's 52 targets ("_L"/"_R" spelling).
+const std::vector<std::string_view> kFaceCap = {
+    "browInnerUp", "browDown_L", "browDown_R", "browOuterUp_L", "browOuterUp_R", "eyeLookUp_L", "eyeLookUp_R",
+    "eyeLookDown_L", "eyeLookDown_R", "eyeLookIn_L", "eyeLookIn_R", "eyeLookOut_L", "eyeLookOut_R", "eyeBlink_L",
+    "eyeBlink_R", "eyeSquint_L", "eyeSquint_R", "eyeWide_L", "eyeWide_R", "cheekPuff", "cheekSquint_L",
+    "cheekSquint_R", "noseSneer_L", "noseSneer_R", "jawOpen", "jawForward", "jawLeft", "jawRight", "mouthFunnel",
+    "mouthPucker", "mouthLeft", "mouthRight", "mouthRollUpper", "mouthRollLower", "mouthShrugUpper",
+    "mouthShrugLower", "mouthClose", "mouthSmile_L", "mouthSmile_R", "mouthFrown_L", "mouthFrown_R",
+    "mouthDimple_L", "mouthDimple_R", "mouthUpperUp_L", "mouthUpperUp_R", "mouthLowerDown_L", "mouthLowerDown_R",
+    "mouthPress_L", "mouthPress_R", "mouthStretch_L", "mouthStretch_R", "tongueOut"};
+
+// Apple's own spelling ("Left"/"Right").
+const std::vector<std::string_view> kArkitApple = {
+    "browDownLeft", "browDownRight", "browInnerUp", "browOuterUpLeft", "browOuterUpRight", "cheekSquintLeft",
+    "cheekSquintRight", "eyeBlinkLeft", "eyeBlinkRight", "eyeLookDownLeft", "eyeLookDownRight", "eyeLookInLeft",
+    "eyeLookInRight", "eyeLookOutLeft", "eyeLookOutRight", "eyeLookUpLeft", "eyeLookUpRight", "eyeSquintLeft",
+    "eyeSquintRight", "eyeWideLeft", "eyeWideRight", "jawOpen", "mouthSmileLeft", "mouthSmileRight",
+    "mouthFrownLeft", "mouthFrownRight", "noseSneerLeft", "noseSneerRight", "mouthPressLeft", "mouthPressRight"};
+
+int index(const std::vector<std::string_view>& v, std::string_view name) {
+  return static_cast<int>(std::find(v.begin(), v.end(), name) - v.begin());
+}
+
+std::vector<float> drive(const RigMap& m, std::size_t controls, std::string_view control, float w) {
+  std::vector<float> cw(controls, 0.0f);
+  const auto names = default_controls();
+  cw[static_cast<std::size_t>(index(names, control))] = w;
+  std::vector<float> tw(m.target_count(), -1.0f);
+  m.apply(cw, tw);
+  return tw;
+}
+
+TEST(RigMap, FacsNamedRigMatchesExactly) {
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, controls);
+  ASSERT_TRUE(r.ok()) << r.error().what();
+  EXPECT_TRUE(r->unmapped_controls().empty());
+  EXPECT_TRUE(r->undriven_targets().empty());
+  for (std::size_t c = 0; c < controls.size(); ++c) EXPECT_EQ(r->match(c), MatchKind::Exact) << controls[c];
+  const auto tw = drive(r.value(), controls.size(), "AU12", 0.7f);
+  for (std::size_t t = 0; t < tw.size(); ++t) EXPECT_FLOAT_EQ(tw[t], controls[t] == "AU12" ? 0.7f : 0.0f);
+}
+
+TEST(RigMap, ArkitUnderscoreSpelling) {
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, kFaceCap);
+  ASSERT_TRUE(r.ok()) << r.error().what();
+  auto tw = drive(r.value(), controls.size(), "AU4", 1.0f);
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "browDown_L")], 1.0f);
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "browDown_R")], 1.0f);
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "browInnerUp")], 0.0f);
+  tw = drive(r.value(), controls.size(), "AU61", 1.0f);  // eyes turn left
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "eyeLookOut_L")], 1.0f);
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "eyeLookIn_R")], 1.0f);
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "eyeLookIn_L")], 0.0f);
+  EXPECT_EQ(r->match(static_cast<std::size_t>(index(controls, "AU12"))), MatchKind::Arkit);
+  // Head turns are bones, nostril dilation and the nasolabial deepener have no shape.
+  std::vector<std::string_view> unmapped;
+  for (auto c : r->unmapped_controls()) unmapped.push_back(controls[c]);
+  EXPECT_EQ(unmapped, (std::vector<std::string_view>{"AU11", "AU38", "AU51", "AU52"}));
+  // ARKit shapes no FACS control drives are reported too.
+  std::vector<std::string_view> undriven;
+  for (auto t : r->undriven_targets()) undriven.push_back(kFaceCap[t]);
+  EXPECT_NE(std::find(undriven.begin(), undriven.end(), "tongueOut"), undriven.end());
+  EXPECT_NE(std::find(undriven.begin(), undriven.end(), "jawLeft"), undriven.end());
+  EXPECT_EQ(std::find(undriven.begin(), undriven.end(), "jawOpen"), undriven.end());
+}
+
+TEST(RigMap, ArkitAppleSpellingGivesTheSameMapping) {
+  const auto controls = default_controls();
+  const auto apple = RigMap::build(controls, kArkitApple);
+  const auto facecap = RigMap::build(controls, kFaceCap);
+  ASSERT_TRUE(apple.ok() && facecap.ok());
+  for (std::string_view c : {"AU4", "AU12", "AU43", "AU61", "AU1", "Happiness"}) {
+    const auto a = drive(apple.value(), controls.size(), c, 0.8f);
+    const auto f = drive(facecap.value(), controls.size(), c, 0.8f);
+    for (std::size_t t = 0; t < kArkitApple.size(); ++t) {
+      // Rewrite Apple's "browDownLeft" as Face Cap's "browDown_L" and compare.
+      std::string n(kArkitApple[t]);
+      for (auto [from, to] : {std::pair{"Left", "_L"}, std::pair{"Right", "_R"}})
+        if (n.size() > std::string(from).size() && n.ends_with(from)) n = n.substr(0, n.size() - std::string(from).size()) + to;
+      const int ft = index(kFaceCap, n);
+      ASSERT_LT(ft, static_cast<int>(kFaceCap.size())) << n;
+      EXPECT_FLOAT_EQ(a[t], f[ft]) << c << " -> " << kArkitApple[t];
+    }
+  }
+}
+
+TEST(RigMap, SidedTargetsCoverAnUnsidedArkitName) {
+  // ICT-FaceKit splits browInnerUp into _L and _R; AU1 must drive both.
+  const std::vector<std::string_view> ict = {"browInnerUp_L", "browInnerUp_R", "jawOpen"};
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, ict);
+  ASSERT_TRUE(r.ok());
+  const auto tw = drive(r.value(), controls.size(), "AU1", 0.5f);
+  EXPECT_FLOAT_EQ(tw[0], 0.5f);
+  EXPECT_FLOAT_EQ(tw[1], 0.5f);
+}
+
+TEST(RigMap, CompositesExpandOnlyWhereTheRigHasNoCompositeShape) {
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, kFaceCap);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->match(static_cast<std::size_t>(index(controls, "Happiness"))), MatchKind::Composite);
+  const auto tw = drive(r.value(), controls.size(), "Happiness", 0.6f);  // AU6 + AU12
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "cheekSquint_L")], 0.6f);
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "mouthSmile_R")], 0.6f);
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "browDown_L")], 0.0f);
+
+  std::vector<std::string_view> with_shape = kFaceCap;
+  with_shape.push_back("Happiness");
+  const auto s = RigMap::build(controls, with_shape);
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->match(static_cast<std::size_t>(index(controls, "Happiness"))), MatchKind::Exact);
+  const auto sw = drive(s.value(), controls.size(), "Happiness", 0.6f);
+  EXPECT_FLOAT_EQ(sw.back(), 0.6f);
+  EXPECT_FLOAT_EQ(sw[index(kFaceCap, "mouthSmile_R")], 0.0f);
+
+  const auto off = RigMap::build(controls, kFaceCap, {.expand_composites = false});
+  ASSERT_TRUE(off.ok());
+  EXPECT_EQ(off->match(static_cast<std::size_t>(index(controls, "Happiness"))), MatchKind::None);
+}
+
+TEST(RigMap, SumsAreClampedToOne) {
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, kFaceCap);
+  ASSERT_TRUE(r.ok());
+  std::vector<float> cw(controls.size(), 0.0f);
+  cw[index(controls, "AU4")] = 0.8f;
+  cw[index(controls, "Anger")] = 0.8f;  // anger drives AU4 too
+  std::vector<float> tw(kFaceCap.size());
+  r->apply(cw, tw);
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "browDown_L")], 1.0f);
+}
+
+TEST(RigMap, UserTableReplacesTheBuiltInRulesForItsControls) {
+  const std::vector<std::string_view> rig = {"Smile", "BrowsDown_Left", "BrowsDown_Right", "JawOpen"};
+  const MappingRow rows[] = {{"AU12", "Smile", 1.0f},
+                             {"AU4", "BrowsDown_Left", 0.9f},
+                             {"AU4", "BrowsDown_Right", 0.9f},
+                             {"AU26", "JawOpen", 0.5f}};
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, rig, {.arkit = false, .user = rows});
+  ASSERT_TRUE(r.ok()) << r.error().what();
+  EXPECT_EQ(r->match(static_cast<std::size_t>(index(controls, "AU4"))), MatchKind::User);
+  auto tw = drive(r.value(), controls.size(), "AU4", 1.0f);
+  EXPECT_FLOAT_EQ(tw[1], 0.9f);
+  EXPECT_FLOAT_EQ(tw[2], 0.9f);
+  tw = drive(r.value(), controls.size(), "AU26", 1.0f);
+  EXPECT_FLOAT_EQ(tw[3], 0.5f);
+  // Composites reach the rig through the user rows of their AUs: happiness (AU12),
+  // sadness, anger (AU4), fear (AU4, AU26), surprise (AU26); disgust (9+15+16) cannot.
+  tw = drive(r.value(), controls.size(), "Happiness", 1.0f);
+  EXPECT_FLOAT_EQ(tw[0], 1.0f);
+  EXPECT_EQ(r->unmapped_controls().size(), controls.size() - 3 - 5);
+  EXPECT_EQ(r->match(static_cast<std::size_t>(index(controls, "Disgust"))), MatchKind::None);
+}
+
+TEST(RigMap, UserRowNamingAMissingTargetIsAnError) {
+  const std::vector<std::string_view> rig = {"Smile"};
+  const MappingRow rows[] = {{"AU12", "Smiel", 1.0f}};
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, rig, {.user = rows});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, Errc::Invalid);
+  EXPECT_NE(r.error().what().find("Smiel"), std::string_view::npos) << r.error().what();
+}
+
+TEST(RigMap, ShortSpansWriteNothing) {
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, kFaceCap);
+  ASSERT_TRUE(r.ok());
+  std::vector<float> cw(10, 1.0f), tw(kFaceCap.size(), -1.0f);
+  r->apply(cw, tw);
+  EXPECT_EQ(tw[0], -1.0f);
+}
+
+TEST(RigMap, NormalisesNames) {
+  char buf[64];
+  auto norm = [&](std::string_view s) { return std::string(buf, normalize_target_name(s, buf)); };
+  EXPECT_EQ(norm("browDown_L"), "browdownleft");
+  EXPECT_EQ(norm("browDownLeft"), "browdownleft");
+  EXPECT_EQ(norm("blendShape1.browDown_L"), "browdownleft");
+  EXPECT_EQ(norm("brow_down.R"), "browdownright");
+  EXPECT_EQ(norm("jawOpen"), "jawopen");
+  EXPECT_EQ(norm("AU12"), "au12");
+}
+
+}  // namespace
+}  // namespace mien

@@ -1,0 +1,148 @@
+// cli/cmd_bank.cpp — `mien-evolver bank`: inspect, verify, to-json and prototypes.
+#include <cstdio>
+#include <iostream>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "mien/bank.hpp"
+#include "mien/bank/json.hpp"
+#include "mien/bank/prototypes.hpp"
+#include "mien/bank/writer.hpp"
+
+namespace mien::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: mien-evolver bank inspect FILE      controls, emotions, variant counts, ratings\n"
+    "       mien-evolver bank verify FILE...    check each file; exit 1 if any is bad\n"
+    "       mien-evolver bank to-json FILE      the bank as JSON (same as flatc --json)\n"
+    "       mien-evolver bank prototypes -o FILE [--seed N] [--variants N] [--keys N]\n"
+    "                                           a bank of FACS-prototype variants\n";
+
+// Opens a bank file through the runtime's verifier; Failure names the file and fault.
+struct OpenedBank {
+  std::vector<std::uint8_t> bytes;
+  mien::Bank bank;
+};
+
+OpenedBank open_bank(const std::string& path) {
+  OpenedBank ob;
+  try {
+    ob.bytes = bank::read_file(path);
+  } catch (const bank::BankError& e) {
+    throw Failure(e.what());
+  }
+  auto r = mien::Bank::open(ob.bytes.data(), ob.bytes.size());
+  if (!r) throw Failure(path + ": " + std::string(r.error().what()));
+  ob.bank = r.value();
+  return ob;
+}
+
+int inspect(const std::string& path) {
+  const OpenedBank ob = open_bank(path);
+  const mien::Bank& b = ob.bank;
+  std::printf("%s: mien bank, format %u, %zu bytes\n", path.c_str(), b.format_version(), ob.bytes.size());
+  if (!b.name().empty()) std::printf("name: %.*s\n", static_cast<int>(b.name().size()), b.name().data());
+  std::printf("timing: %g fps, %u frames per key, hold %u frames\n", double(b.timing().fps),
+              b.timing().frames_per_key, b.timing().hold_frames);
+  std::printf("controls (%zu):", b.control_count());
+  for (std::size_t i = 0; i < b.control_count(); ++i)
+    std::printf(" %.*s", static_cast<int>(b.control(i).size()), b.control(i).data());
+  std::printf("\n%-10s %8s %10s %10s %10s  %s\n", "emotion", "variants", "rated", "mean", "best", "strategies");
+  for (Emotion e : kBasicEmotions) {
+    const std::size_t n = b.variant_count(e);
+    if (n == 0) continue;
+    double sum = 0, best = 0;
+    std::size_t rated = 0;
+    std::string strategies;
+    for (std::size_t i = 0; i < n; ++i) {
+      const VariantView v = b.variant(e, i);
+      if (v.rating > 0) {
+        ++rated;
+        sum += v.rating;
+        best = std::max(best, double(v.rating));
+      }
+      const std::string s(v.provenance.strategy.empty() ? "?" : v.provenance.strategy);
+      if (strategies.find(s) == std::string::npos) strategies += (strategies.empty() ? "" : ",") + s;
+    }
+    char mean[16] = "-", top[16] = "-";
+    if (rated) {
+      std::snprintf(mean, sizeof mean, "%.2f", sum / double(rated));
+      std::snprintf(top, sizeof top, "%.0f", best);
+    }
+    std::printf("%-10s %8zu %10zu %10s %10s  %s\n", std::string(name_of(e)).c_str(), n, rated, mean, top,
+                strategies.c_str());
+  }
+  return 0;
+}
+
+int verify(const std::vector<std::string>& paths) {
+  int bad = 0;
+  for (const auto& p : paths) {
+    try {
+      const OpenedBank ob = open_bank(p);
+      std::printf("%s: ok (%zu controls, %zu variants)\n", p.c_str(), ob.bank.control_count(),
+                  ob.bank.total_variants());
+    } catch (const Failure& e) {
+      std::fprintf(stderr, "mien-evolver bank verify: %s\n", e.what());
+      ++bad;
+    }
+  }
+  return bad ? 1 : 0;
+}
+
+int to_json(const std::string& path) {
+  const OpenedBank ob = open_bank(path);
+  try {
+    std::cout << bank::to_json(ob.bytes, path);
+  } catch (const bank::BankError& e) {
+    throw Failure(e.what());
+  }
+  return 0;
+}
+
+int prototypes(const Args& a) {
+  a.allow_only({"o", "seed", "variants", "keys"});
+  const auto out = a.get("o");
+  if (!out) throw UsageError("prototypes needs -o FILE (--o FILE)");
+  bank::PrototypeOptions o;
+  if (auto s = a.integer("seed")) o.seed = static_cast<std::uint64_t>(*s);
+  if (auto v = a.integer("variants")) o.variants_per_emotion = static_cast<int>(*v);
+  if (auto k = a.integer("keys")) o.keys = static_cast<int>(*k);
+  try {
+    bank::save_bank(*out, bank::prototype_bank(o));
+  } catch (const bank::BankError& e) {
+    throw Failure(e.what());
+  }
+  std::printf("wrote %s: %d variants for each of 6 emotions (seed %llu)\n", out->c_str(), o.variants_per_emotion,
+              static_cast<unsigned long long>(o.seed));
+  return 0;
+}
+
+}  // namespace
+
+int cmd_bank(std::vector<std::string> words) {
+  if (words.empty() || words[0] == "--help" || words[0] == "-h") {
+    std::fputs(kUsage, words.empty() ? stderr : stdout);
+    return words.empty() ? 2 : 0;
+  }
+  const std::string sub = words[0];
+  words.erase(words.begin());
+  for (auto& w : words)
+    if (w == "-o") w = "--o";
+  const Args a(words);
+  if (sub == "prototypes") return prototypes(a);
+  a.allow_only({});
+  const auto& files = a.positional();
+  if (sub == "verify") {
+    if (files.empty()) throw UsageError("verify needs at least one FILE");
+    return verify(files);
+  }
+  if (sub == "inspect" || sub == "to-json") {
+    if (files.size() != 1) throw UsageError(sub + " needs exactly one FILE");
+    return sub == "inspect" ? inspect(files[0]) : to_json(files[0]);
+  }
+  throw UsageError("unknown bank command '" + sub + "' (inspect, verify, to-json, prototypes)");
+}
+
+}  // namespace mien::cli

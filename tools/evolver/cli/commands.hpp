@@ -1,0 +1,25 @@
+// cli/commands.hpp — the table of mien-evolver subcommands. Each subcommand lives in
+// its own cmd_<name>.cpp and is listed once in main.cpp.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mien::cli {
+
+// A subcommand gets the words after its name; returns the process exit code and
+// reports problems by throwing UsageError (exit 2) or Failure / std::exception (exit 1).
+using CommandFn = int (*)(std::vector<std::string> args);
+
+struct Command {
+  std::string_view name;
+  std::string_view summary;
+  CommandFn run;
+};
+
+int cmd_bank(std::vector<std::string> args);
+int cmd_play(std::vector<std::string> args);
+int cmd_demo(std::vector<std::string> args);
+
+}  // namespace mien::cli

@@ -1,0 +1,58 @@
+// cli/main.cpp — mien-evolver: dispatches to the subcommands and turns every error
+// into one line on stderr and a non-zero exit code.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "commands.hpp"
+
+namespace {
+
+using mien::cli::Command;
+
+constexpr Command kCommands[] = {
+    {"demo", "write a bank of FACS-prototype variants and play a few emotions (the quick start)",
+     mien::cli::cmd_demo},
+    {"bank", "inspect | verify | to-json | prototypes: work with variant bank files",
+     mien::cli::cmd_bank},
+    {"play", "play a bank's emotions through the runtime and print the weights",
+     mien::cli::cmd_play},
+};
+
+void usage(std::FILE* out) {
+  std::fprintf(out, "usage: mien-evolver <command> [options]   (mien-evolver <command> --help)\n\ncommands:\n");
+  for (const auto& c : kCommands)
+    std::fprintf(out, "  %-12.*s %.*s\n", static_cast<int>(c.name.size()), c.name.data(),
+                 static_cast<int>(c.summary.size()), c.summary.data());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    usage(stdout);
+    return 0;
+  }
+  for (const auto& c : kCommands) {
+    if (c.name != name) continue;
+    try {
+      return c.run(std::vector<std::string>(argv + 2, argv + argc));
+    } catch (const mien::cli::UsageError& e) {
+      std::fprintf(stderr, "mien-evolver %s: %s\n", name.c_str(), e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "mien-evolver %s: %s\n", name.c_str(), e.what());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "mien-evolver: unknown command '%s'\n", name.c_str());
+  usage(stderr);
+  return 2;
+}
