@@ -45,33 +45,30 @@ std::vector<mien::Expresser> make_crowd(std::size_t n) {
   return agents;
 }
 
-// One agent, kept in the first transition (attack) by re-expressing every 10 frames.
-void BM_AgentUpdate(benchmark::State& state) {
-  auto agents = make_crowd(1);
-  mien::Expresser& x = agents[0];
-  int frame = 0;
+// One agent's update at a fixed point of its animation, so every iteration does the
+// same work: dt = 0 keeps the time still (update() still recomputes every weight in
+// these phases; only the time accumulation is skipped).
+void agent_at(benchmark::State& state, float transition, float at) {
+  auto x = mien::Expresser::create(setup().bank, {.seed = 1, .transition_seconds = transition}).value();
+  x.express(mien::Emotion::Happiness, 1.0f);
+  x.update(1.0f);
+  x.express(mien::Emotion::Anger, 0.8f);  // from a happy face into anger
+  x.update(at);
   for (auto _ : state) {
-    if (++frame == 10) {
-      frame = 0;
-      x.express(mien::Emotion::Anger, 0.8f);
-    }
-    x.update(1.0f / 60.0f);
+    x.update(0.0f);
     benchmark::DoNotOptimize(x.weights().data());
+    benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+// Mid-transition: 0.1 s into the 0.25 s blend from the previous pose to key 0.
+void BM_AgentUpdate(benchmark::State& state) { agent_at(state, 0.25f, 0.1f); }
 BENCHMARK(BM_AgentUpdate);
 
-// One agent playing key to key (Loop mode), the common steady state.
-void BM_AgentUpdatePlaying(benchmark::State& state) {
-  auto agents = make_crowd(1);
-  for (auto _ : state) {
-    agents[0].update(1.0f / 60.0f);
-    benchmark::DoNotOptimize(agents[0].weights().data());
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(BM_AgentUpdatePlaying);
+// Key to key: 0.5 s in, between keys 1 and 2.
+void BM_AgentUpdateBetweenKeys(benchmark::State& state) { agent_at(state, 0.25f, 0.5f); }
+BENCHMARK(BM_AgentUpdateBetweenKeys);
 
 constexpr std::size_t kCrowd = 10000;
 

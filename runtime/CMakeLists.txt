@@ -30,12 +30,13 @@ target_include_directories(mien_schema INTERFACE
   "$<BUILD_INTERFACE:${_gen_dir}>" "$<INSTALL_INTERFACE:include>")
 target_link_libraries(mien_schema INTERFACE flatbuffers::flatbuffers)
 add_library(mien::schema ALIAS mien_schema)
+set_target_properties(mien_schema PROPERTIES EXPORT_NAME schema)
 
 # --- the library ---------------------------------------------------------------------
 file(GLOB _runtime_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/src/*.cpp")
 add_library(mien_runtime STATIC ${_runtime_sources})
 add_library(mien::runtime ALIAS mien_runtime)
-set_target_properties(mien_runtime PROPERTIES OUTPUT_NAME mien_runtime
+set_target_properties(mien_runtime PROPERTIES OUTPUT_NAME mien_runtime EXPORT_NAME runtime
   POSITION_INDEPENDENT_CODE ON)
 target_compile_features(mien_runtime PUBLIC cxx_std_20)
 target_include_directories(mien_runtime PUBLIC

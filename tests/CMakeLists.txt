@@ -23,3 +23,18 @@ foreach(_part runtime bank rig evolver eca_demo)
     endif()
   endif()
 endforeach()
+
+# A game embedding the runtime alone: add_subdirectory(runtime) and find_package(mien)
+# in a separate CMake project (needs only FlatBuffers and GLM).
+add_executable(mien_consumer_make_bank consumer/make_bank.cpp)
+target_link_libraries(mien_consumer_make_bank PRIVATE mien::bank_writer)
+set(_cbank "${CMAKE_CURRENT_BINARY_DIR}/consumer/anger.mienbank")
+add_test(NAME consumer.make_bank COMMAND mien_consumer_make_bank "${_cbank}")
+set_tests_properties(consumer.make_bank PROPERTIES FIXTURES_SETUP consumer_bank)
+foreach(_mode subdirectory package)
+  add_test(NAME consumer.${_mode} COMMAND "${CMAKE_COMMAND}" -DMODE=${_mode} "-DSRC=${PROJECT_SOURCE_DIR}"
+    "-DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer/${_mode}" "-DBANK=${_cbank}"
+    "-DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/prefix" "-DMIEN_BUILD=${PROJECT_BINARY_DIR}"
+    -P "${CMAKE_CURRENT_LIST_DIR}/consumer/consume.cmake")
+  set_tests_properties(consumer.${_mode} PROPERTIES FIXTURES_REQUIRED consumer_bank TIMEOUT 600)
+endforeach()

@@ -9,6 +9,8 @@
 // change is at most (pi/2) * gain * dt / (shortest segment).
 #include "mien/expresser.hpp"
 
+#include "playback_kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -61,6 +63,7 @@ Result<Expresser> Expresser::create(const Bank& bank, const ExpresserOptions& o)
   x.options_ = o;
   x.control_count_ = static_cast<std::uint16_t>(bank.control_count());
   x.key_s_ = bank.timing().key_seconds();
+  x.inv_key_s_ = 1.0f / x.key_s_;
   x.hold_s_ = bank.timing().hold_seconds();
   x.after_play_ = o.after_play;
   x.rng_ = o.seed ^ 0x6D69656E2D657870ull;  // "mien-exp": seed 0 still gives a good stream
@@ -118,6 +121,7 @@ void Expresser::start_relax(float seconds, bool then_loop) noexcept {
 void Expresser::restart_play(float attack_seconds) noexcept {
   phase_ = Phase::Play;
   attack_ = attack_seconds > 0.0f ? attack_seconds : key_s_;
+  inv_attack_ = 1.0f / attack_;
   dirty_ = true;
 }
 
@@ -160,9 +164,10 @@ ExpressResult Expresser::express(Emotion emotion, float intensity) noexcept {
 }
 
 void Expresser::update(float dt) noexcept {
-  if (!bank_) return;
-  if (dt > 0.0f) t_ += dt;  // ignores negative and NaN dt
+  using namespace kernels;
   const std::size_t C = control_count_;
+  if (C == 0) return;       // unbound
+  if (dt > 0.0f) t_ += dt;  // ignores negative and NaN dt
   float* out = out_.data();
   for (;;) {
     switch (phase_) {
@@ -179,32 +184,20 @@ void Expresser::update(float dt) noexcept {
           continue;
         }
         if (t_ < attack_) {
-          const float e = cosine_ease(t_ / attack_);
-          const float* from = from_.data();
-          for (std::size_t c = 0; c < C; ++c) {
-            const float b = std::min(1.0f, static_cast<float>(keys_[c]) * scale_);
-            out[c] = from[c] + (b - from[c]) * e;
-          }
+          blend_from(out, from_.data(), keys_, C, scale_, cosine_ease(t_ * inv_attack_));
           return;
         }
-        const float u = (t_ - attack_) / key_s_;
+        const float u = (t_ - attack_) * inv_key_s_;
         std::size_t j = static_cast<std::size_t>(u);
         if (j > static_cast<std::size_t>(key_count_) - 2) j = key_count_ - 2;
-        const float e = cosine_ease(u - static_cast<float>(j));
         const std::uint16_t* k0 = keys_ + j * C;
-        const std::uint16_t* k1 = k0 + C;
-        for (std::size_t c = 0; c < C; ++c) {
-          const float a = static_cast<float>(k0[c]);
-          const float b = static_cast<float>(k1[c]);
-          out[c] = std::min(1.0f, (a + (b - a) * e) * scale_);
-        }
+        blend_keys(out, k0, k0 + C, C, scale_, cosine_ease(u - static_cast<float>(j)));
         return;
       }
       case Phase::Hold: {
         const bool leaving = after_play_ != AfterPlay::Hold && t_ >= hold_s_;
         if (dirty_ || leaving) {
-          const std::uint16_t* last = keys_ + static_cast<std::size_t>(key_count_ - 1) * C;
-          for (std::size_t c = 0; c < C; ++c) out[c] = std::min(1.0f, static_cast<float>(last[c]) * scale_);
+          scale_key(out, keys_ + static_cast<std::size_t>(key_count_ - 1) * C, C, scale_);
           dirty_ = false;
         }
         if (!leaving) return;
@@ -236,9 +229,7 @@ void Expresser::update(float dt) noexcept {
           }
           continue;
         }
-        const float keep = 1.0f - cosine_ease(t_ / relax_s_);
-        const float* from = from_.data();
-        for (std::size_t c = 0; c < C; ++c) out[c] = from[c] * keep;
+        fade(out, from_.data(), C, 1.0f - cosine_ease(t_ / relax_s_));
         return;
       }
     }

@@ -7,6 +7,7 @@ target_include_directories(mien_bank_writer PUBLIC "${CMAKE_CURRENT_LIST_DIR}/in
 target_link_libraries(mien_bank_writer PUBLIC mien::runtime PRIVATE mien::schema flatbuffers::flatbuffers
   mien::warnings)
 # The schema text is compiled in, so to-json works without flatc or the source tree.
+set(MIEN_BANK_FBS "${MIEN_SCHEMA_DIR}/bank.fbs")
 file(READ "${MIEN_BANK_FBS}" MIEN_BANK_FBS_TEXT)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${MIEN_BANK_FBS}")
 configure_file(src/schema_text.inc.in "${CMAKE_CURRENT_BINARY_DIR}/generated/schema_text.inc" @ONLY)

@@ -84,7 +84,9 @@ class Expresser {
   const std::uint16_t* keys_ = nullptr;  // current variant's keyframes (in the blob)
   float t_ = 0.0f;                       // seconds into the current phase
   float attack_ = 0.25f;                 // duration of the transition into key 0
+  float inv_attack_ = 4.0f;
   float key_s_ = 1.0f / 6.0f;            // seconds per key interval
+  float inv_key_s_ = 6.0f;
   float hold_s_ = 1.0f / 3.0f;
   float relax_s_ = 0.6f;                 // duration of the current Relax phase
   float scale_ = 1.0f / 65535.0f;        // gain / 65535: quantised key -> weight

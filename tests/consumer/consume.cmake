@@ -1,0 +1,31 @@
+# tests/consumer/consume.cmake — ctest driver: configure, build and run the consumer.
+# -DMODE=subdirectory|package -DSRC=<mien source> -DBIN=<scratch dir> -DBANK=<file>
+# [-DPREFIX=<install prefix>] [-DMIEN_BUILD=<mien build tree to install from>]
+file(REMOVE_RECURSE "${BIN}")
+set(extra)
+if(MODE STREQUAL "package")
+  execute_process(COMMAND "${CMAKE_COMMAND}" --install "${MIEN_BUILD}" --prefix "${PREFIX}"
+                  RESULT_VARIABLE rc OUTPUT_QUIET)
+  if(rc)
+    message(FATAL_ERROR "cmake --install failed: ${rc}")
+  endif()
+  set(extra "-DCMAKE_PREFIX_PATH=${PREFIX}")
+endif()
+execute_process(COMMAND "${CMAKE_COMMAND}" -S "${SRC}/tests/consumer" -B "${BIN}" -G Ninja
+                -DMIEN_CONSUME=${MODE} "-DMIEN_RUNTIME_DIR=${SRC}/runtime" ${extra}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "configure failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND "${CMAKE_COMMAND}" --build "${BIN}" -j2 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "build failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND "${BIN}/game" "${BANK}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "game failed (${rc}): ${err}")
+endif()
+message(STATUS "${out}")
+if(NOT out MATCHES "anger: strongest AU(4|5|7|23)=")
+  message(FATAL_ERROR "unexpected output: ${out}")
+endif()
