@@ -83,19 +83,32 @@ void BM_CrowdFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_CrowdFrame)->Unit(benchmark::kMicrosecond);
 
-// The floor: same agents, same memory; per agent read+write its first cache line of
-// hot state (the time accumulator) and read+write its 39 output weights.
+// The floor: same agents, same memory, almost no arithmetic. Per agent it reads and
+// writes the time accumulator in the agent's hot state, reads the two keyframe rows
+// an update between keys reads from the shared bank (the agent's `keys_` pointer is
+// the first member), and reads and writes its 39 output weights.
 void BM_CrowdMemoryFloor(benchmark::State& state) {
   auto agents = make_crowd(kCrowd);
   const std::size_t controls = setup().bank.control_count();
-  static_assert(sizeof(mien::Expresser) % alignof(float) == 0);
   for (auto _ : state) {
     for (auto& a : agents) {
-      auto* hot = reinterpret_cast<float*>(&a);
-      // The state word update() advances (t_ sits after the keys pointer).
-      hot[2] += 1.0f / 60.0f;
+      auto* bytes = reinterpret_cast<unsigned char*>(&a);
+      const std::uint16_t* keys;
+      std::memcpy(&keys, bytes, sizeof keys);
+      float t;
+      std::memcpy(&t, bytes + sizeof keys, sizeof t);
+      t += 1.0f / 60.0f;
+      std::memcpy(bytes + sizeof keys, &t, sizeof t);
+      std::uint64_t acc = 0;  // read the rows 8 bytes at a time
+      const auto* rows = reinterpret_cast<const unsigned char*>(keys);
+      for (std::size_t b = 0; b + 8 <= 2 * controls * sizeof(std::uint16_t); b += 8) {
+        std::uint64_t word;
+        std::memcpy(&word, rows + b, sizeof word);
+        acc ^= word;
+      }
       auto* w = const_cast<float*>(a.weights().data());
-      for (std::size_t c = 0; c < controls; ++c) w[c] = w[c] * 0.999f + 0.0001f;
+      const float bias = static_cast<float>(acc & 1u) * 1e-7f;
+      for (std::size_t c = 0; c < controls; ++c) w[c] = w[c] * 0.999f + bias;
     }
     benchmark::ClobberMemory();
   }
@@ -103,6 +116,27 @@ void BM_CrowdMemoryFloor(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * static_cast<long>(kCrowd * sizeof(mien::Expresser)));
 }
 BENCHMARK(BM_CrowdMemoryFloor)->Unit(benchmark::kMicrosecond);
+
+// A stricter floor that ignores the (cache-resident, shared) keyframe rows: per
+// agent only the time accumulator and the 39 output weights are read and written.
+void BM_CrowdAgentBytesFloor(benchmark::State& state) {
+  auto agents = make_crowd(kCrowd);
+  const std::size_t controls = setup().bank.control_count();
+  for (auto _ : state) {
+    for (auto& a : agents) {
+      auto* bytes = reinterpret_cast<unsigned char*>(&a);
+      float t;
+      std::memcpy(&t, bytes + sizeof(void*), sizeof t);
+      t += 1.0f / 60.0f;
+      std::memcpy(bytes + sizeof(void*), &t, sizeof t);
+      auto* w = const_cast<float*>(a.weights().data());
+      for (std::size_t c = 0; c < controls; ++c) w[c] = w[c] * 0.999f + 0.0001f;
+    }
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(kCrowd));
+}
+BENCHMARK(BM_CrowdAgentBytesFloor)->Unit(benchmark::kMicrosecond);
 
 void BM_RigMapApply(benchmark::State& state) {
   const std::vector<std::string_view> rig = {

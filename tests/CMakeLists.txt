@@ -35,6 +35,7 @@ foreach(_mode subdirectory package)
   add_test(NAME consumer.${_mode} COMMAND "${CMAKE_COMMAND}" -DMODE=${_mode} "-DSRC=${PROJECT_SOURCE_DIR}"
     "-DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer/${_mode}" "-DBANK=${_cbank}"
     "-DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/prefix" "-DMIEN_BUILD=${PROJECT_BINARY_DIR}"
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLD_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P "${CMAKE_CURRENT_LIST_DIR}/consumer/consume.cmake")
   set_tests_properties(consumer.${_mode} PROPERTIES FIXTURES_REQUIRED consumer_bank TIMEOUT 600)
 endforeach()

@@ -1,6 +1,7 @@
 # tests/consumer/consume.cmake — ctest driver: configure, build and run the consumer.
 # -DMODE=subdirectory|package -DSRC=<mien source> -DBIN=<scratch dir> -DBANK=<file>
 # [-DPREFIX=<install prefix>] [-DMIEN_BUILD=<mien build tree to install from>]
+# [-DCXX_FLAGS=...] [-DLD_FLAGS=...] (the parent build's, e.g. sanitizers)
 file(REMOVE_RECURSE "${BIN}")
 set(extra)
 if(MODE STREQUAL "package")
@@ -13,6 +14,7 @@ if(MODE STREQUAL "package")
 endif()
 execute_process(COMMAND "${CMAKE_COMMAND}" -S "${SRC}/tests/consumer" -B "${BIN}" -G Ninja
                 -DMIEN_CONSUME=${MODE} "-DMIEN_RUNTIME_DIR=${SRC}/runtime" ${extra}
+                "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LD_FLAGS}"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc)
   message(FATAL_ERROR "configure failed:\n${out}\n${err}")
