@@ -38,7 +38,8 @@ bool finite_nonneg(float x) noexcept { return std::isfinite(x) && x >= 0.0f; }
 float cosine_ease(float f) noexcept {
   // 0.5 - 0.5 cos(pi f) = 0.5 + 0.5 sin(pi (f - 1/2)); sin by its odd Taylor series
   // to y^11 on [-pi/2, pi/2] (error < 6e-8): no libm call on the per-frame path.
-  f = f < 0.0f ? 0.0f : (f > 1.0f ? 1.0f : f);
+  if (!(f > 0.0f)) return 0.0f;  // exact at both ends (and 0 for NaN)
+  if (f >= 1.0f) return 1.0f;
   const float y = 3.14159265358979f * (f - 0.5f);
   const float y2 = y * y;
   const float s =

@@ -1,7 +1,7 @@
 # tests/runtime — the runtime's behaviour: banks, expressers, rig maps, crowds,
 # allocation-freedom. Banks are made with the bank writer (tools/bank).
 mien_add_test(mien_runtime_tests
-  SOURCES bank_test.cpp expresser_test.cpp rig_map_test.cpp crowd_test.cpp emotion_test.cpp
+  SOURCES bank_test.cpp expresser_test.cpp rig_map_test.cpp crowd_test.cpp emotion_test.cpp preview_test.cpp
   LIBS mien::runtime mien::bank_writer mien::schema)
 target_include_directories(mien_runtime_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}")
 find_package(Threads REQUIRED)

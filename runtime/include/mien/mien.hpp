@@ -6,5 +6,6 @@
 #include "mien/expresser.hpp"
 #include "mien/facs.hpp"
 #include "mien/limits.hpp"
+#include "mien/preview.hpp"
 #include "mien/result.hpp"
 #include "mien/rig_map.hpp"
