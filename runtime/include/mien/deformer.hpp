@@ -1,0 +1,51 @@
+// mien/deformer.hpp — the runtime's optional CPU morph-target deformer: applies
+// control/target weights to a mesh's base positions and normals over sparse,
+// structure-of-arrays deltas (V = B + sum_k w_k * D_k). Spans in, spans out: the caller
+// owns every buffer; no allocation, no exceptions, no I/O, no globals. Needs only GLM.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include <glm/vec3.hpp>
+
+#include "mien/result.hpp"
+
+namespace mien {
+
+// One morph target, sparse: the vertices it moves and, for each of them, the position
+// delta and (optionally) the normal delta. `indices` are vertex indices into the base
+// mesh; `position_deltas.size() == indices.size()`; `normal_deltas` is either empty
+// (the target does not change normals) or the same size as `indices`.
+struct MorphTargetView {
+  std::span<const std::uint32_t> indices;
+  std::span<const glm::vec3> position_deltas;
+  std::span<const glm::vec3> normal_deltas;
+};
+
+// One frame's work. `weights[k]` is the weight of `targets[k]`; a weight of exactly 0
+// costs nothing. Output spans must be `base_positions.size()` long; normals may be
+// left out (both `base_normals` and `out_normals` empty).
+struct DeformJob {
+  std::span<const glm::vec3> base_positions;
+  std::span<const glm::vec3> base_normals;  // empty, or one per vertex
+  std::span<const MorphTargetView> targets;
+  std::span<const float> weights;           // one per target
+  std::span<glm::vec3> out_positions;       // one per vertex
+  std::span<glm::vec3> out_normals;         // empty, or one per vertex
+};
+
+// Set-up check of a target set against a mesh of `vertex_count` vertices: span sizes
+// agree and every index is in range. O(total indices); call once, not per frame.
+// Returns an Error with code Errc::Ok when the targets are usable.
+Error validate_morph_targets(std::span<const MorphTargetView> targets,
+                             std::size_t vertex_count) noexcept;
+
+// The per-frame call: out = base + sum of weights[k] * targets[k] (positions, and
+// normals when given; normals are not renormalised). Checks only span sizes (O(1) per
+// target): indices are trusted, so validate the targets once at set-up. Allocation-free.
+// Returns Errc::InvalidArgument (and leaves the outputs untouched) if sizes disagree.
+Error deform(const DeformJob& job) noexcept;
+
+}  // namespace mien

@@ -1,0 +1,12 @@
+# tests/rig — the rig toolkit (tools/rig) and the runtime's CPU deformer.
+# The deformer test is its own executable: it replaces global operator new to count
+# heap allocations in the per-frame call.
+mien_add_test(mien_rig_tests
+  SOURCES head_test.cpp gltf_test.cpp assets_test.cpp broken_files_test.cpp render_test.cpp validator_test.cpp cli_test.cpp
+  LIBS mien::rig)
+find_package(GIF REQUIRED)
+target_link_libraries(mien_rig_tests PRIVATE GIF::GIF)
+if(TARGET mien-evolver)
+  add_dependencies(mien_rig_tests mien-evolver)  # cli_test runs `mien-evolver render`
+endif()
+mien_add_test(mien_deformer_tests SOURCES deformer_test.cpp LIBS mien::runtime)

@@ -1,0 +1,30 @@
+// mien/rig/gltf.hpp — glTF 2.0 in and out for rigs (through tinygltf): load any
+// .gltf/.glb with morph targets as a Rig (node transforms applied, sparse accessors
+// expanded, names from mesh.extras.targetNames), and write a Rig as a .glb with sparse
+// morph-target accessors. Every fault in a file is a RigError naming the file.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "mien/rig/rig.hpp"
+
+namespace mien::rig {
+
+// Loads every triangle primitive of the default scene (or of all root nodes when the
+// file has no scene) into one Rig in world space. Targets of different meshes are
+// merged by name; unnamed targets are called "target<k>". Files whose
+// extensionsRequired lists an extension mien cannot decode (e.g. EXT_meshopt_compression)
+// are refused with "unsupported required extension". Never crashes on bad input.
+Rig load_gltf(const std::filesystem::path& path);
+
+// The .glb bytes of a rig: one mesh, one primitive with POSITION, NORMAL, COLOR_0 and
+// one sparse morph target (POSITION and, where present, NORMAL deltas) per rig target,
+// names in mesh.extras.targetNames. Deterministic: the same rig gives the same bytes.
+std::vector<std::uint8_t> glb_bytes(const Rig& rig);
+
+// Writes glb_bytes(rig) to `path`; throws RigError when the file cannot be written.
+void write_glb(const Rig& rig, const std::filesystem::path& path);
+
+}  // namespace mien::rig

@@ -1,0 +1,20 @@
+// mien/rig/head.hpp — mien's default FACS head: a procedurally generated human head
+// (skin with brows, lids, nose, lips; eyeballs that turn; teeth and a dark mouth
+// interior; a jaw) carrying the 39 default controls of mien::facs::kDefaultControls as
+// morph targets, in that order. Deterministic: same code, same bytes.
+#pragma once
+
+#include "mien/rig/rig.hpp"
+
+namespace mien::rig {
+
+// Builds the head (about 25,000 vertices). Each AU target moves the regions FACS
+// describes; each composite target is exactly the sum of its AUs' targets
+// (mien::facs::composite_aus). Takes a fraction of a second.
+Rig make_default_head();
+
+// The bundled default rig of every tool: make_default_head(), built once per process
+// on first use (thread-safe) and shared read-only.
+const Rig& default_rig();
+
+}  // namespace mien::rig

@@ -1,0 +1,66 @@
+// mien/rig/rig.hpp — a face rig as the tools see it: one triangle mesh (base positions,
+// normals, per-vertex colours) plus named sparse morph targets, in the order the rig
+// file lists them. Built by the default-head generator or the glTF loader; read by the
+// renderer, the evolver and the runtime deformer (through views()).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "mien/deformer.hpp"
+
+namespace mien::rig {
+
+// Thrown for unreadable, malformed or unsupported rig files; what() is one line that
+// names the file and the fault.
+struct RigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// One morph target, sparse and structure-of-arrays: the vertices it moves, ascending,
+// with their position deltas and normal deltas (normal_deltas empty when the source
+// had none).
+struct MorphTarget {
+  std::string name;
+  std::vector<std::uint32_t> indices;
+  std::vector<glm::vec3> position_deltas;
+  std::vector<glm::vec3> normal_deltas;
+};
+
+struct Rig {
+  std::string name;                       // e.g. "mien default head", or the file name
+  std::vector<glm::vec3> positions;       // base (neutral) positions, metres, world space
+  std::vector<glm::vec3> normals;         // unit base normals, one per vertex
+  std::vector<glm::vec3> colors;          // linear RGB albedo in [0,1], one per vertex
+  std::vector<std::uint32_t> triangles;   // 3 vertex indices per triangle, CCW front faces
+  std::vector<MorphTarget> targets;       // the morph targets, in file order
+
+  std::size_t vertex_count() const { return positions.size(); }
+  // Target names in order (what a RigMap matches bank controls against).
+  std::vector<std::string> target_names() const;
+  // Index of the target with exactly this name, or -1.
+  int target_index(std::string_view name) const;
+  // Views for mien::deform(), valid while the rig is alive and unchanged.
+  std::vector<MorphTargetView> views() const;
+};
+
+// Throws RigError (prefixed by `what`) unless the rig is self-consistent: per-vertex
+// arrays agree in size, triangle indices and target indices are in range, target
+// indices ascend, delta counts match.
+void check_rig(const Rig& rig, const std::string& what);
+
+// Area-weighted smooth vertex normals of a triangle mesh (unit; (0,0,1) for unused vertices).
+std::vector<glm::vec3> smooth_normals(const std::vector<glm::vec3>& positions,
+                                      const std::vector<std::uint32_t>& triangles);
+
+// Weights of a rig's targets from "name=weight" pairs; unknown names throw RigError
+// listing what is there. Names match exactly first, then case-insensitively.
+std::vector<float> weights_from_pairs(const Rig& rig,
+                                      const std::vector<std::pair<std::string, float>>& pairs);
+
+}  // namespace mien::rig

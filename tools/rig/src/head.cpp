@@ -1,0 +1,741 @@
+// head.cpp — the default FACS head generator. The skin is a grid over (azimuth theta,
+// height y) wrapped on a head-shaped profile, with two "slits" (rows whose vertices are
+// doubled over part of their length) for the eyes and the mouth, so that lids and lips
+// can open. Every morph target is the difference between the skin evaluated with one
+// action unit at full strength and the neutral skin: lid AUs change the parametric lid
+// opening (lids then re-drape over the eyeballs), the others are smooth, compactly
+// supported displacement fields placed where FACS says the muscle acts. Eyeballs, teeth
+// and the mouth interior are separate closed parts of the same mesh.
+#include "mien/rig/head.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include <glm/geometric.hpp>
+
+#include "mien/facs.hpp"
+
+namespace mien::rig {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// ---- layout (metres; +y up, +z out of the face, +x the subject's left) --------------
+constexpr double kEyeY = 0.0;      // eye slit row
+constexpr double kEyeX = 0.031;    // eye centre, |x|
+constexpr double kEyeHalfW = 0.0145;
+constexpr double kEyeR = 0.0122;   // eyeball radius
+constexpr double kLidT = 0.0011;   // lid thickness over the eyeball
+constexpr double kMouthY = -0.076; // mouth slit row
+constexpr double kMouthHalfW = 0.0245;
+constexpr double kRowStep = 0.002; // row spacing over the face
+constexpr int kCols = 168;
+
+double clamp01(double v) { return v < 0 ? 0 : (v > 1 ? 1 : v); }
+double smoothstep(double e0, double e1, double x) {
+  const double t = clamp01((x - e0) / (e1 - e0));
+  return t * t * (3 - 2 * t);
+}
+double lerp(double a, double b, double t) { return a + (b - a) * t; }
+double sgnpow(double v, double p) { return v < 0 ? -std::pow(-v, p) : std::pow(v, p); }
+// Compact smooth bump: 1 at the centre, 0 from the ellipse (rx, ry) outwards.
+double bump(double dx, double dy, double rx, double ry) {
+  const double r2 = (dx / rx) * (dx / rx) + (dy / ry) * (dy / ry);
+  if (r2 >= 1) return 0;
+  const double u = 1 - r2;
+  return u * u * u;
+}
+double gauss(double d, double s) { return std::exp(-(d * d) / (2 * s * s)); }
+
+// ---- head profile: horizontal cross-sections -------------------------------------------
+double cap(double y) {
+  const double u = (y - 0.02) / 0.098;
+  return std::sqrt(std::max(0.0, 1 - u * u));
+}
+double prof_rx(double y) {
+  if (y >= 0.02) return 0.076 * cap(y);
+  const double mid = 0.076 - 0.3 * (y - 0.02) * (y - 0.02);
+  if (y >= -0.04) return mid;
+  const double jaw = lerp(0.0749, 0.050, std::pow(smoothstep(-0.035, -0.128, y), 1.3));
+  if (y >= -0.125) return jaw;
+  return lerp(0.050, 0.053, smoothstep(-0.125, -0.15, y));
+}
+double prof_zf(double y) {
+  if (y >= 0.02) return -0.005 + 0.098 * cap(y);
+  double z = 0.093 - 0.005 * smoothstep(-0.09, -0.125, y);
+  if (y < -0.118) z = lerp(z, 0.034, smoothstep(-0.118, -0.160, y));
+  return z;
+}
+double prof_zb(double y) {
+  if (y >= 0.02) return -0.005 - 0.100 * cap(y);
+  return lerp(-0.105, -0.050, smoothstep(0.0, -0.14, y));
+}
+
+// Column azimuths: denser over the face.
+double col_theta(int c) {
+  const double t = -1.0 + 2.0 * c / kCols;
+  return kPi * (0.45 * t + 0.55 * t * t * t);
+}
+
+struct Sec {
+  double x, z;
+};
+Sec section(double th, double y) {
+  const double rx = prof_rx(y), zf = prof_zf(y), zb = prof_zb(y);
+  const double cz = 0.5 * (zf + zb), rz = 0.5 * (zf - zb);
+  return {rx * sgnpow(std::sin(th), 0.85), cz + rz * sgnpow(std::cos(th), 0.85)};
+}
+
+// Face relief added in z on the front (eye sockets, brow ridge, nose, cheeks, lips, chin).
+double relief(double x, double y, double front) {
+  if (front <= 0) return 0;
+  const double ax = std::abs(x);
+  double dz = 0;
+  dz -= 0.0085 * gauss(ax - kEyeX, 0.014) * gauss(y - 0.002, 0.011);                 // sockets
+  dz += 0.0045 * gauss(y - 0.021, 0.007) * smoothstep(0.064, 0.045, ax);             // brow ridge
+  // nose: bridge to tip, then under the tip back to the lip
+  if (y < 0.016 && y > -0.052) {
+    const double tip = -0.036;
+    double h;
+    if (y > tip) h = lerp(0.22, 1.0, std::pow(clamp01((0.016 - y) / (0.016 - tip)), 1.6));
+    else h = 1.0 - smoothstep(tip, -0.050, y);
+    const double w = lerp(0.0062, 0.0105, clamp01((0.016 - y) / (0.016 - tip)));
+    dz += 0.024 * h * gauss(x, w);
+  }
+  dz += 0.0075 * gauss(ax - 0.0125, 0.0055) * gauss(y + 0.040, 0.0055);              // alae
+  dz += 0.0065 * gauss(ax - 0.040, 0.016) * gauss(y + 0.030, 0.014);                 // cheeks
+  dz += 0.0058 * gauss(x, 0.016) * gauss(y - (kMouthY + 0.0045), 0.0045);            // upper lip
+  dz += 0.0068 * gauss(x, 0.015) * gauss(y - (kMouthY - 0.0055), 0.0048);            // lower lip
+  dz -= 0.0030 * gauss(x, 0.018) * gauss(y - (kMouthY - 0.0150), 0.0040);            // labiomental groove
+  dz += 0.0075 * gauss(x, 0.016) * gauss(y + 0.112, 0.012);                          // chin
+  dz -= 0.0012 * gauss(x, 0.0025) * gauss(y - (kMouthY + 0.012), 0.005);             // philtrum
+  return dz * smoothstep(0.0, 0.35, front);
+}
+
+// Lid opening profiles (t = -1 .. 1 across the eye): upper lid above, lower below.
+double lid_up(double t) { return 0.0074 * std::pow(std::max(0.0, 1 - t * t), 0.7); }
+double lid_low(double t) { return 0.0046 * std::pow(std::max(0.0, 1 - t * t), 0.75); }
+
+// Parametric lid state relative to neutral (same for both eyes).
+struct Lids {
+  double A = 0;  // upper lid: opening a*(1+A) + b*B
+  double B = 0;
+  double C = 0;  // lower lid: opening b*(1+C)
+};
+
+enum Slit : int { kSlitNone = 0, kSlitEyeL = 1, kSlitEyeR = 2, kSlitMouth = 3 };
+
+struct SkinVertex {
+  double th, y;
+  int side;  // +1 upper copy of a slit vertex, -1 lower copy, 0 otherwise
+};
+
+struct Eyeball {
+  glm::dvec3 c;
+};
+
+class Head {
+ public:
+  Head() { build(); }
+
+  Rig rig;
+
+ private:
+  std::vector<SkinVertex> skin_;
+  std::array<Eyeball, 2> eyes_{};
+  double rx_eye_row_ = 0;     // rx at the eye row (column x there)
+  double rx_mouth_row_ = 0;
+  std::size_t skin_count_ = 0;
+  // Non-skin parts: [begin, end) vertex ranges.
+  std::size_t eye_begin_[2] = {0, 0}, eye_end_[2] = {0, 0};
+  std::size_t teeth_up_begin_ = 0, teeth_up_end_ = 0, teeth_lo_begin_ = 0, teeth_lo_end_ = 0;
+  std::size_t bag_begin_ = 0, bag_end_ = 0;
+  std::size_t ears_begin_ = 0;
+  std::vector<glm::dvec3> neutral_;
+
+  double col_x_at(double th, double rx_row) const { return rx_row * sgnpow(std::sin(th), 0.85); }
+
+  // Base surface plus relief at (theta, y), before draping.
+  glm::dvec3 surface(double th, double y) const {
+    const Sec s = section(th, y);
+    const double front = std::cos(th);
+    return {s.x, y, s.z + relief(s.x, y, front)};
+  }
+
+  double lid_offset(const SkinVertex& v, const Lids& L) const {
+    if (std::cos(v.th) <= 0.3) return 0;
+    const double xc = col_x_at(v.th, rx_eye_row_);
+    const double t = (std::abs(xc) - kEyeX) / kEyeHalfW;
+    if (std::abs(t) >= 1) return 0;
+    const double d = v.y - kEyeY;
+    const bool upper = d > 0 || (d == 0 && v.side > 0);
+    if (upper) {
+      const double k = std::pow(std::max(0.0, 1 - d / 0.014), 2);
+      return (lid_up(t) * (1 + L.A) + lid_low(t) * L.B) * k;
+    }
+    const double k = std::pow(std::max(0.0, 1 + d / 0.011), 2);
+    return -lid_low(t) * (1 + L.C) * k;
+  }
+
+  static double smax(double a, double b, double k) {
+    const double h = clamp01(0.5 + 0.5 * (b - a) / k);
+    return lerp(a, b, h) + k * h * (1 - h);
+  }
+
+  glm::dvec3 skin_point(const SkinVertex& v, const Lids& L) const {
+    const double y = v.y + lid_offset(v, L);
+    glm::dvec3 p = surface(v.th, y);
+    for (const auto& e : eyes_) {
+      const double dx = p.x - e.c.x, dy = p.y - e.c.y;
+      const double rr = kEyeR + kLidT;
+      const double q = rr * rr - dx * dx - dy * dy;
+      if (q > 0 && std::cos(v.th) > 0.3) p.z = smax(p.z, e.c.z + std::sqrt(q), 0.0015);
+    }
+    // lips roll in at the mouth line so the closed mouth shows a crease
+    const double xm = col_x_at(v.th, rx_mouth_row_);
+    if (std::cos(v.th) > 0.5 && std::abs(xm) < kMouthHalfW * 1.25) {
+      const double roll = 0.0028 * gauss(v.y - kMouthY, 0.0017) * smoothstep(kMouthHalfW * 1.25, kMouthHalfW * 0.7, std::abs(xm));
+      p.z -= roll;
+    }
+    return p;
+  }
+
+  // Weight of "moves with the upper (+1) / lower (-1) lip" for a skin vertex, continuous
+  // around the mouth corners and discontinuous only across the open slit.
+  double mouth_side(const SkinVertex& v, int want, double y0) const {
+    const double outside = smoothstep(kMouthY - 0.004, kMouthY + 0.004, y0);  // 1 above
+    const double s_out = want > 0 ? outside : 1 - outside;
+    const double xm = std::abs(col_x_at(v.th, rx_mouth_row_));
+    if (xm >= kMouthHalfW || std::cos(v.th) < 0.3) return s_out;
+    const bool upper = y0 > kMouthY || (y0 == kMouthY && v.side > 0);
+    const double inside = (upper == (want > 0)) ? 1.0 : 0.0;
+    const double corner = smoothstep(0.55 * kMouthHalfW, kMouthHalfW, xm);
+    return lerp(inside, s_out, corner);
+  }
+
+  // --- the AUs -----------------------------------------------------------------------
+  struct AuEffect {
+    Lids lids;
+    double jaw_deg = 0;
+    double head_yaw_deg = 0;
+    double eye_yaw_deg = 0, eye_pitch_deg = 0;
+  };
+
+  static AuEffect au_effect(int au) {
+    AuEffect e;
+    switch (au) {
+      case 4: e.lids.A = -0.22; break;
+      case 5: e.lids.A = 0.70; break;
+      case 6: e.lids.C = -0.50; break;
+      case 7: e.lids.A = -0.22; e.lids.C = -0.55; break;
+      case 9: e.lids.C = -0.45; e.lids.A = -0.20; break;
+      case 26: e.jaw_deg = 11; break;
+      case 27: e.jaw_deg = 24; break;
+      case 41: e.lids.A = -0.50; break;
+      case 43: e.lids.A = -1.0; e.lids.B = -0.80; e.lids.C = -0.20; break;
+      case 51: e.head_yaw_deg = 22; break;
+      case 52: e.head_yaw_deg = -22; break;
+      case 61: e.eye_yaw_deg = 26; break;
+      case 62: e.eye_yaw_deg = -26; break;
+      case 63: e.eye_pitch_deg = 20; e.lids.A = 0.25; break;
+      case 64: e.eye_pitch_deg = -20; e.lids.A = -0.35; e.lids.C = 0.10; break;
+      default: break;
+    }
+    return e;
+  }
+
+  // Displacement field of an AU on a skin vertex with neutral position p0.
+  glm::dvec3 skin_field(int au, const SkinVertex& v, const glm::dvec3& p0) const {
+    const double x0 = p0.x, y0 = p0.y, ax = std::abs(x0), sx = x0 >= 0 ? 1.0 : -1.0;
+    const double front = smoothstep(0.2, 0.5, std::cos(v.th));
+    if (front <= 0) return {};
+    const double brow_gate = smoothstep(kEyeY + 0.003, kEyeY + 0.013, y0);
+    const double lid_gate = smoothstep(kEyeY + 0.002, kEyeY + 0.010, y0);
+    const double Ym = kMouthY, mw = kMouthHalfW;
+    const double up = mouth_side(v, +1, y0), lo = mouth_side(v, -1, y0);
+    glm::dvec3 d(0);
+    switch (au) {
+      case 1: d = glm::dvec3(-sx * 0.0008, 0.0080, 0.0004) * bump(ax - 0.014, y0 - 0.022, 0.021, 0.030) * brow_gate; break;
+      case 2: d = glm::dvec3(sx * 0.0010, 0.0080, 0.0) * bump(ax - 0.047, y0 - 0.022, 0.022, 0.030) * brow_gate; break;
+      case 4:
+        // drawn together: the pull fades to nothing at the midline so the skin never folds over it
+        d = glm::dvec3(-sx * 0.0055 * smoothstep(0.0, 0.016, ax), -0.0075, 0.0012) *
+            bump(ax - 0.013, y0 - 0.020, 0.038, 0.024) * lid_gate;
+        d += glm::dvec3(0, 0, 0.0016) * bump(x0, y0 - 0.018, 0.011, 0.014);
+        break;
+      case 5: break;  // lids only
+      case 6:
+        d = glm::dvec3(sx * 0.0010, 0.0060, 0.0035) * bump(ax - 0.034, y0 + 0.022, 0.026, 0.022) *
+            (1 - smoothstep(kEyeY - 0.006, kEyeY - 0.001, y0));
+        d += glm::dvec3(0, -0.0016, 0) * bump(ax - 0.049, y0 - 0.012, 0.016, 0.016);
+        break;
+      case 7:
+        if (y0 < kEyeY || (y0 == kEyeY && v.side < 0))
+          d = glm::dvec3(0, 0.0005, 0.0012) * bump(ax - kEyeX, y0 - (kEyeY - 0.006), 0.017, 0.007);
+        break;
+      case 9:
+        d = glm::dvec3(0, 0.0058, 0.0008) * bump(ax - 0.011, y0 + 0.032, 0.016, 0.028);
+        d += glm::dvec3(0, -0.0022, -0.0010) * bump(x0, y0 - 0.006, 0.012, 0.012);
+        d += glm::dvec3(0, 0, -0.0014) * bump(x0, y0 - 0.001, 0.011, 0.0028);  // wrinkles across the root
+        d += glm::dvec3(0, 0, -0.0010) * bump(x0, y0 + 0.007, 0.012, 0.0025);
+        d += glm::dvec3(0, -0.0045, 0) * bump(ax - 0.015, y0 - 0.020, 0.018, 0.016) * brow_gate;
+        d += glm::dvec3(0, 0.0055, 0.0008) * bump(x0, y0 - (Ym + 0.006), 0.028, 0.018) * up;
+        d += glm::dvec3(0, 0.0020, 0.0010) * bump(ax - 0.030, y0 + 0.026, 0.020, 0.020);
+        break;
+      case 10:
+        d = glm::dvec3(0, 0.0058, 0.0012) * bump(x0, y0 - Ym, 0.032, 0.022) * up;
+        d += glm::dvec3(0, 0.0015, 0) * bump(ax - 0.013, y0 + 0.042, 0.010, 0.010);
+        break;
+      case 11: d = glm::dvec3(sx * 0.0010, 0.0022, -0.0016) * bump(ax - 0.027, y0 - (Ym + 0.018), 0.011, 0.017); break;
+      case 12:
+      {
+        // a U-shaped pull: rising towards the corners across the lips, fading over the cheek
+        const double wx = ax <= mw ? std::pow(ax / mw, 1.5) : bump(ax - mw, 0, 0.030, 1);
+        const double wy = bump(0, y0 - Ym, 1, 0.024);
+        d = glm::dvec3(sx * 0.0085, 0.0125, -0.0050) * (wx * wy);
+      }
+        d += glm::dvec3(0, 0.0030, 0.0030) * bump(ax - 0.036, y0 - (Ym + 0.032), 0.022, 0.022);
+        break;
+      case 13: d = glm::dvec3(sx * 0.0018, 0.0072, -0.0010) * bump(ax - mw, y0 - Ym, 0.014, 0.015); break;
+      case 14:
+        d = glm::dvec3(-sx * 0.0020, 0.0010, -0.0050) * bump(ax - mw, y0 - Ym, 0.014, 0.012);
+        d += glm::dvec3(0, 0, -0.0022) * bump(ax - mw - 0.008, y0 - Ym, 0.005, 0.006);
+        break;
+      case 15: d = glm::dvec3(sx * 0.0020, -0.0075, -0.0010) * bump(ax - mw, y0 - Ym, 0.027, 0.023); break;
+      case 16: d = glm::dvec3(0, -0.0058, 0.0018) * bump(x0, y0 - (Ym - 0.004), 0.027, 0.017) * lo; break;
+      case 17:
+        d = glm::dvec3(0, 0.0045, 0.0030) * bump(x0, y0 - (Ym - 0.030), 0.028, 0.022) * lo;
+        d += glm::dvec3(0, 0.0016, 0.0025) * bump(x0, y0 - (Ym - 0.005), 0.024, 0.009) * lo;
+        d += glm::dvec3(0, -0.0020, 0) * bump(ax - mw, y0 - Ym, 0.012, 0.012);
+        break;
+      case 18: d = glm::dvec3(-x0 * 0.35, 0, 0.0080) * bump(x0, y0 - Ym, 0.037, 0.022); break;
+      case 20:
+        d = glm::dvec3(sx * 0.0085, -0.0018, -0.0020) * bump(ax - mw, y0 - Ym, 0.030, 0.022);
+        d += glm::dvec3(0, 0, -0.0014) * bump(x0, y0 - Ym, 0.030, 0.012);
+        break;
+      case 22:
+        d = glm::dvec3(-x0 * 0.18, 0, 0.0065) * bump(x0, y0 - Ym, 0.034, 0.020);
+        d += glm::dvec3(0, 0.0026, 0) * bump(x0, y0 - Ym, 0.021, 0.014) * up;
+        d += glm::dvec3(0, -0.0030, 0) * bump(x0, y0 - Ym, 0.021, 0.014) * lo;
+        break;
+      case 23: d = glm::dvec3(-x0 * 0.10, -(y0 - Ym) * 0.45, 0.0004) * bump(x0, y0 - Ym, 0.032, 0.018); break;
+      case 24:
+        d = glm::dvec3(0, -(y0 - Ym) * 0.42, -0.0016) * bump(x0, y0 - Ym, 0.030, 0.015);
+        d += glm::dvec3(0, 0, 0.0015) * bump(x0, y0 - (Ym + 0.014), 0.022, 0.006);
+        d += glm::dvec3(0, 0, 0.0015) * bump(x0, y0 - (Ym - 0.016), 0.022, 0.006);
+        break;
+      case 25:
+        d = glm::dvec3(0, 0.0032, 0.0) * bump(x0, y0 - Ym, 0.027, 0.016) * up;
+        d += glm::dvec3(0, -0.0044, 0.0005) * bump(x0, y0 - Ym, 0.027, 0.018) * lo;
+        break;
+      case 27: d = glm::dvec3(-x0 * 0.15, 0, 0) * bump(x0, y0 - Ym, 0.036, 0.030); break;
+      case 28: d = glm::dvec3(0, -(y0 - Ym) * 0.5, -0.0050) * bump(x0, y0 - Ym, 0.029, 0.013); break;
+      case 38: d = glm::dvec3(sx * 0.0026, 0.0005, 0.0005) * bump(ax - 0.013, y0 + 0.041, 0.009, 0.009); break;
+      default: break;
+    }
+    return d * front;
+  }
+
+  // Weight of the jaw rotation on a skin vertex.
+  double jaw_weight(const SkinVertex& v, const glm::dvec3& p0) const {
+    const double lateral = smoothstep(kMouthY + 0.010, kMouthY - 0.030, p0.y);
+    double w = lateral;
+    const double xm = std::abs(col_x_at(v.th, rx_mouth_row_));
+    if (xm < kMouthHalfW && std::cos(v.th) > 0.3) {
+      const bool upper = p0.y > kMouthY || (p0.y == kMouthY && v.side > 0);
+      const double corner = smoothstep(0.55 * kMouthHalfW, kMouthHalfW, xm);
+      w = upper ? corner * lateral : lerp(1.0, lateral, corner);
+    }
+    w *= smoothstep(-0.060, -0.010, p0.z);   // nothing behind the ears moves
+    w *= smoothstep(-0.200, -0.140, p0.y);   // the neck stays
+    return w;
+  }
+
+  static glm::dvec3 rot_x(const glm::dvec3& p, const glm::dvec3& c, double deg) {
+    const double a = deg * kPi / 180, ca = std::cos(a), sa = std::sin(a);
+    const glm::dvec3 r = p - c;
+    return c + glm::dvec3(r.x, r.y * ca - r.z * sa, r.y * sa + r.z * ca);
+  }
+  static glm::dvec3 rot_y(const glm::dvec3& p, const glm::dvec3& c, double deg) {
+    const double a = deg * kPi / 180, ca = std::cos(a), sa = std::sin(a);
+    const glm::dvec3 r = p - c;
+    return c + glm::dvec3(r.x * ca + r.z * sa, r.y, -r.x * sa + r.z * ca);
+  }
+
+  static constexpr glm::dvec3 kJawPivot{0.0, -0.018, -0.030};
+  static constexpr glm::dvec3 kNeckPivot{0.0, -0.100, -0.010};
+
+  // All vertex positions with one AU at weight 1 (au == 0: neutral).
+  std::vector<glm::dvec3> pose(int au) const {
+    const AuEffect e = au_effect(au);
+    std::vector<glm::dvec3> out(neutral_.size());
+    for (std::size_t i = 0; i < skin_count_; ++i) {
+      const SkinVertex& v = skin_[i];
+      glm::dvec3 p = skin_point(v, e.lids);
+      if (au != 0) p += skin_field(au, v, neutral_[i]);
+      if (e.jaw_deg != 0) {
+        const double w = jaw_weight(v, neutral_[i]);
+        p += w * (rot_x(neutral_[i], kJawPivot, e.jaw_deg) - neutral_[i]);
+      }
+      out[i] = p;
+    }
+    for (std::size_t i = skin_count_; i < neutral_.size(); ++i) out[i] = neutral_[i];
+    for (int k = 0; k < 2; ++k)
+      for (std::size_t i = eye_begin_[k]; i < eye_end_[k]; ++i) {
+        glm::dvec3 p = neutral_[i];
+        if (e.eye_yaw_deg != 0) p = rot_y(p, eyes_[static_cast<std::size_t>(k)].c, e.eye_yaw_deg);
+        if (e.eye_pitch_deg != 0) p = rot_x(p, eyes_[static_cast<std::size_t>(k)].c, -e.eye_pitch_deg);
+        out[i] = p;
+      }
+    if (e.jaw_deg != 0) {
+      for (std::size_t i = teeth_lo_begin_; i < teeth_lo_end_; ++i)
+        out[i] = rot_x(neutral_[i], kJawPivot, e.jaw_deg);
+      for (std::size_t i = bag_begin_; i < bag_end_; ++i) {
+        const double w = smoothstep(kMouthY + 0.004, kMouthY - 0.008, neutral_[i].y);
+        out[i] = neutral_[i] + w * (rot_x(neutral_[i], kJawPivot, e.jaw_deg) - neutral_[i]);
+      }
+    }
+    if (au == 27)
+      for (std::size_t i = teeth_lo_begin_; i < teeth_lo_end_; ++i) out[i] = rot_x(neutral_[i], kJawPivot, e.jaw_deg);
+    if (e.head_yaw_deg != 0)
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        const double w = smoothstep(-0.20, -0.125, neutral_[i].y);
+        out[i] += w * (rot_y(out[i], kNeckPivot, e.head_yaw_deg) - out[i]);
+      }
+    return out;
+  }
+
+  // ---- construction ---------------------------------------------------------------------
+  void add_tri(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    rig.triangles.insert(rig.triangles.end(), {a, b, c});
+  }
+  // Adds a triangle wound so that its normal points away from `centre`.
+  void add_tri_out(std::uint32_t a, std::uint32_t b, std::uint32_t c, const glm::dvec3& centre) {
+    const glm::dvec3 n = glm::cross(neutral_[b] - neutral_[a], neutral_[c] - neutral_[a]);
+    if (glm::dot(n, (neutral_[a] + neutral_[b] + neutral_[c]) / 3.0 - centre) < 0) std::swap(b, c);
+    add_tri(a, b, c);
+  }
+
+  std::vector<double> rows() const {
+    std::vector<double> ys;
+    for (double y = -0.215; y < -0.139; y += 0.008) ys.push_back(y);
+    for (int k = 0; k <= 100; ++k) ys.push_back(-0.140 + kRowStep * k);  // -0.14 .. 0.06
+    const double psi0 = std::asin((0.060 - 0.02) / 0.098);
+    for (int k = 1; k <= 18; ++k) {
+      const double psi = psi0 + (kPi / 2 - psi0) * k / 19.0;
+      ys.push_back(0.02 + 0.098 * std::sin(psi));
+    }
+    // snap the slit rows exactly
+    for (double& y : ys) {
+      if (std::abs(y - kEyeY) < 1e-6) y = kEyeY;
+      if (std::abs(y - kMouthY) < 1e-6) y = kMouthY;
+    }
+    return ys;
+  }
+
+  static int slit_of(double th, double y, double rx_eye, double rx_mouth) {
+    if (std::cos(th) <= 0.3) return kSlitNone;
+    if (y == kEyeY) {
+      const double x = rx_eye * sgnpow(std::sin(th), 0.85);
+      if (std::abs(std::abs(x) - kEyeX) < kEyeHalfW) return x > 0 ? kSlitEyeL : kSlitEyeR;
+    }
+    if (y == kMouthY) {
+      const double x = rx_mouth * sgnpow(std::sin(th), 0.85);
+      if (std::abs(x) < kMouthHalfW) return kSlitMouth;
+    }
+    return kSlitNone;
+  }
+
+  void build_skin() {
+    const std::vector<double> ys = rows();
+    const int nr = static_cast<int>(ys.size());
+    rx_eye_row_ = prof_rx(kEyeY);
+    rx_mouth_row_ = prof_rx(kMouthY);
+    // eyeballs sit so that their front is a little proud of the socket
+    for (int k = 0; k < 2; ++k) {
+      const double x = k == 0 ? kEyeX : -kEyeX;
+      const double th = std::asin(std::clamp(sgnpow(x / rx_eye_row_, 1 / 0.85), -1.0, 1.0));
+      const glm::dvec3 s = surface(th, kEyeY);
+      eyes_[static_cast<std::size_t>(k)].c = glm::dvec3(x, kEyeY + 0.0004, s.z - kEyeR + 0.0034);
+    }
+    std::vector<std::vector<std::uint32_t>> up(static_cast<std::size_t>(nr)), dn(static_cast<std::size_t>(nr));
+    for (int r = 0; r < nr; ++r) {
+      up[static_cast<std::size_t>(r)].resize(kCols);
+      dn[static_cast<std::size_t>(r)].resize(kCols);
+      for (int c = 0; c < kCols; ++c) {
+        const double th = col_theta(c);
+        const double y = ys[static_cast<std::size_t>(r)];
+        const bool slit = slit_of(th, y, rx_eye_row_, rx_mouth_row_) != kSlitNone;
+        const auto id = static_cast<std::uint32_t>(skin_.size());
+        skin_.push_back({th, y, slit ? +1 : 0});
+        up[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = id;
+        if (slit) {
+          dn[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(skin_.size());
+          skin_.push_back({th, y, -1});
+        } else {
+          dn[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = id;
+        }
+      }
+    }
+    const auto pole = static_cast<std::uint32_t>(skin_.size());
+    skin_.push_back({0.0, 0.02 + 0.098, 0});
+    skin_count_ = skin_.size();
+    neutral_.resize(skin_count_);
+    for (std::size_t i = 0; i < skin_count_; ++i) neutral_[i] = skin_point(skin_[i], Lids{});
+    neutral_[pole] = glm::dvec3(0, 0.118, -0.005);
+    for (int r = 0; r + 1 < nr; ++r)
+      for (int c = 0; c < kCols; ++c) {
+        const int c1 = (c + 1) % kCols;
+        const auto ru = static_cast<std::size_t>(r), rn = static_cast<std::size_t>(r + 1);
+        const std::uint32_t p00 = up[ru][static_cast<std::size_t>(c)], p01 = up[ru][static_cast<std::size_t>(c1)];
+        const std::uint32_t p10 = dn[rn][static_cast<std::size_t>(c)], p11 = dn[rn][static_cast<std::size_t>(c1)];
+        add_tri(p00, p01, p11);
+        add_tri(p00, p11, p10);
+      }
+    const auto top = static_cast<std::size_t>(nr - 1);
+    for (int c = 0; c < kCols; ++c)
+      add_tri(up[top][static_cast<std::size_t>(c)], up[top][static_cast<std::size_t>((c + 1) % kCols)], pole);
+  }
+
+  void build_eye(int k) {
+    const glm::dvec3 c = eyes_[static_cast<std::size_t>(k)].c;
+    const int rings = 30, segs = 32;
+    const auto base = static_cast<std::uint32_t>(neutral_.size());
+    eye_begin_[k] = neutral_.size();
+    neutral_.push_back(c + glm::dvec3(0, 0, kEyeR));
+    for (int j = 1; j < rings; ++j) {
+      const double a = kPi * std::pow(static_cast<double>(j) / rings, 1.35);
+      for (int s = 0; s < segs; ++s) {
+        const double b = 2 * kPi * s / segs;
+        neutral_.push_back(c + kEyeR * glm::dvec3(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a)));
+      }
+    }
+    neutral_.push_back(c + glm::dvec3(0, 0, -kEyeR));
+    const auto back = static_cast<std::uint32_t>(neutral_.size() - 1);
+    eye_end_[k] = neutral_.size();
+    auto ring = [&](int j, int s) { return base + 1 + static_cast<std::uint32_t>((j - 1) * segs + (s % segs)); };
+    for (int s = 0; s < segs; ++s) add_tri_out(base, ring(1, s), ring(1, s + 1), c);
+    for (int j = 1; j + 1 < rings; ++j)
+      for (int s = 0; s < segs; ++s) {
+        add_tri_out(ring(j, s), ring(j + 1, s), ring(j + 1, s + 1), c);
+        add_tri_out(ring(j, s), ring(j + 1, s + 1), ring(j, s + 1), c);
+      }
+    for (int s = 0; s < segs; ++s) add_tri_out(ring(rings - 1, s), back, ring(rings - 1, s + 1), c);
+  }
+
+  // A curved strip of teeth behind a lip: front faces towards +z.
+  void build_teeth(double y_lo, double y_hi, double z_back, std::size_t& b, std::size_t& e) {
+    const int cols = 28, rws = 4;
+    const double half = 0.0195;
+    b = neutral_.size();
+    const auto base = static_cast<std::uint32_t>(b);
+    for (int r = 0; r <= rws; ++r)
+      for (int c = 0; c <= cols; ++c) {
+        const double x = -half + 2 * half * c / cols;
+        const double y = lerp(y_lo, y_hi, static_cast<double>(r) / rws);
+        const double th = std::asin(std::clamp(sgnpow(x / rx_mouth_row_, 1 / 0.85), -1.0, 1.0));
+        const double zs = surface(th, kMouthY).z;
+        neutral_.push_back({x, y, zs - 0.0068 - z_back - 0.0045 * (x / half) * (x / half)});
+      }
+    e = neutral_.size();
+    for (int r = 0; r < rws; ++r)
+      for (int c = 0; c < cols; ++c) {
+        const std::uint32_t p00 = base + static_cast<std::uint32_t>(r * (cols + 1) + c), p01 = p00 + 1;
+        const std::uint32_t p10 = p00 + static_cast<std::uint32_t>(cols + 1), p11 = p10 + 1;
+        add_tri(p00, p01, p11);
+        add_tri(p00, p11, p10);
+      }
+  }
+
+  // Ears: flattened ellipsoids on the sides of the head, their back half sunk in the skull.
+  void build_ears() {
+    for (int side : {+1, -1}) {
+      const glm::dvec3 c(side * 0.0745, -0.010, -0.014);
+      const glm::dvec3 r(0.0085, 0.029, 0.017);
+      const int rings = 12, segs = 20;
+      const auto base = static_cast<std::uint32_t>(neutral_.size());
+      for (int j = 0; j <= rings; ++j) {
+        const double a = kPi * j / rings;
+        for (int s2 = 0; s2 < segs; ++s2) {
+          const double b = 2 * kPi * s2 / segs;
+          glm::dvec3 q(std::cos(a), std::sin(a) * std::cos(b), std::sin(a) * std::sin(b));  // pole along x
+          q = r * q;
+          // tilt the ear back a little and let its rim flare outwards
+          const double tilt = 0.25;
+          const glm::dvec3 t(q.x + 0.25 * std::abs(q.z) * side * 0.0, q.y * std::cos(tilt) - q.z * std::sin(tilt),
+                             q.y * std::sin(tilt) + q.z * std::cos(tilt));
+          neutral_.push_back(c + glm::dvec3(side * std::abs(t.x) * (t.x * side >= 0 ? 1.0 : 0.3), t.y, t.z));
+        }
+      }
+      auto at = [&](int j, int s2) { return base + static_cast<std::uint32_t>(j * segs + (s2 % segs)); };
+      for (int j = 0; j < rings; ++j)
+        for (int s2 = 0; s2 < segs; ++s2) {
+          if (j > 0) add_tri_out(at(j, s2), at(j + 1, s2), at(j + 1, s2 + 1), c);
+          if (j + 1 < rings) add_tri_out(at(j, s2), at(j + 1, s2 + 1), at(j, s2 + 1), c);
+        }
+    }
+  }
+
+  void build_bag() {
+    const double zs = surface(0, kMouthY).z;
+    const glm::dvec3 c(0, kMouthY - 0.002, zs - 0.030);
+    const glm::dvec3 r(0.026, 0.017, 0.022);
+    const int rings = 14, segs = 24;
+    bag_begin_ = neutral_.size();
+    const auto base = static_cast<std::uint32_t>(neutral_.size());
+    for (int j = 0; j <= rings; ++j) {
+      const double a = kPi * j / rings;
+      for (int s = 0; s < segs; ++s) {
+        const double b = 2 * kPi * s / segs;
+        neutral_.push_back(c + r * glm::dvec3(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a)));
+      }
+    }
+    bag_end_ = neutral_.size();
+    auto at = [&](int j, int s) { return base + static_cast<std::uint32_t>(j * segs + (s % segs)); };
+    for (int j = 0; j < rings; ++j)
+      for (int s = 0; s < segs; ++s) {
+        if (j > 0) add_tri_out(at(j, s), at(j + 1, s), at(j + 1, s + 1), c);
+        if (j + 1 < rings) add_tri_out(at(j, s), at(j + 1, s + 1), at(j, s + 1), c);
+      }
+  }
+
+  glm::dvec3 skin_color(const SkinVertex& v, const glm::dvec3& p) const {
+    const glm::dvec3 skin(0.84, 0.63, 0.52), lip(0.66, 0.30, 0.30), brow(0.17, 0.11, 0.075),
+        hair(0.14, 0.09, 0.06), lash(0.10, 0.06, 0.05), nostril(0.30, 0.15, 0.13);
+    const double x = p.x, y = v.y, ax = std::abs(x);
+    const double front = std::cos(v.th);
+    glm::dvec3 col = skin;
+    // cheeks a little warmer
+    col = glm::mix(col, glm::dvec3(0.86, 0.56, 0.48), 0.5 * gauss(ax - 0.040, 0.013) * gauss(y + 0.03, 0.012) * (front > 0));
+    if (front > 0.3) {
+      // lips
+      const double xm = std::abs(col_x_at(v.th, rx_mouth_row_));
+      const double t = xm / (kMouthHalfW * 1.02);
+      if (t < 1) {
+        const double hu = 0.0070 * std::pow(1 - t * t, 0.55) + 0.0010 * gauss(xm - 0.0055, 0.003) - 0.0009 * gauss(xm, 0.0025);
+        const double hl = 0.0088 * std::pow(1 - t * t, 0.6);
+        const double d = y - kMouthY;
+        double m = 0;
+        if (d > 0 || (d == 0 && v.side > 0)) m = smoothstep(hu + 0.0008, hu - 0.0006, d);
+        else m = smoothstep(hl + 0.0008, hl - 0.0006, -d);
+        col = glm::mix(col, lip, m);
+      }
+      // brows
+      if (y > 0.006 && y < 0.04 && ax > 0.004 && ax < 0.062) {
+        const double u = clamp01((ax - 0.008) / 0.050);
+        const double yb = 0.0185 + 0.0055 * std::sin(kPi * (0.25 + 0.75 * u));
+        const double hb = lerp(0.0046, 0.0022, u);
+        const double m = smoothstep(hb, hb * 0.55, std::abs(y - yb)) * smoothstep(0.0065, 0.011, ax) * smoothstep(0.061, 0.054, ax);
+        col = glm::mix(col, brow, m);
+      }
+      // lash line on the upper lid margin, lighter on the lower
+      const double xe = std::abs(col_x_at(v.th, rx_eye_row_));
+      const double te = (xe - kEyeX) / kEyeHalfW;
+      if (std::abs(te) < 1.12) {
+        const double d = y - kEyeY;
+        const bool upper = d > 0 || (d == 0 && v.side > 0);
+        const double edge = smoothstep(1.12, 0.9, std::abs(te));
+        if (upper) col = glm::mix(col, lash, edge * smoothstep(0.0030, 0.0008, d));
+        else col = glm::mix(col, glm::dvec3(0.55, 0.38, 0.33), 0.6 * edge * smoothstep(0.0016, 0.0, -d));
+      }
+      // nostrils
+      col = glm::mix(col, nostril, 0.85 * gauss(ax - 0.0075, 0.0026) * gauss(y + 0.0445, 0.0020));
+    }
+    // hair: hairline high on the forehead, down to the nape at the back
+    const double ath = std::abs(v.th);
+    const double line = ath < 0.55 ? 0.071 + 0.006 * (ath / 0.55) * (ath / 0.55)
+                                   : lerp(0.077, -0.070, smoothstep(0.55, 2.4, ath));
+    const double hm = smoothstep(line - 0.003, line + 0.004, y);
+    col = glm::mix(col, hair, hm);
+    return col;
+  }
+
+  void build() {
+    build_skin();
+    build_eye(0);
+    build_eye(1);
+    build_teeth(kMouthY - 0.0040, kMouthY + 0.0090, 0.0, teeth_up_begin_, teeth_up_end_);
+    build_teeth(kMouthY - 0.0095, kMouthY + 0.0002, 0.0018, teeth_lo_begin_, teeth_lo_end_);
+    build_bag();
+    ears_begin_ = neutral_.size();
+    build_ears();
+
+    const std::size_t n = neutral_.size();
+    rig.name = "mien default head";
+    rig.positions.resize(n);
+    for (std::size_t i = 0; i < n; ++i) rig.positions[i] = glm::vec3(neutral_[i]);
+    rig.normals = smooth_normals(rig.positions, rig.triangles);
+    rig.colors.resize(n);
+    for (std::size_t i = 0; i < skin_count_; ++i) rig.colors[i] = glm::vec3(skin_color(skin_[i], neutral_[i]));
+    for (int k = 0; k < 2; ++k) {
+      const glm::dvec3 c = eyes_[static_cast<std::size_t>(k)].c;
+      for (std::size_t i = eye_begin_[k]; i < eye_end_[k]; ++i) {
+        const double a = std::acos(std::clamp((neutral_[i].z - c.z) / kEyeR, -1.0, 1.0));
+        glm::dvec3 col(0.93, 0.91, 0.88);
+        col = glm::mix(col, glm::dvec3(0.30, 0.19, 0.11), smoothstep(0.52, 0.46, a));
+        col = glm::mix(col, glm::dvec3(0.02, 0.02, 0.02), smoothstep(0.22, 0.17, a));
+        rig.colors[i] = glm::vec3(col);
+      }
+    }
+    for (std::size_t i = teeth_up_begin_; i < teeth_lo_end_; ++i) rig.colors[i] = glm::vec3(0.93, 0.91, 0.84);
+    for (std::size_t i = bag_begin_; i < bag_end_; ++i) rig.colors[i] = glm::vec3(0.16, 0.04, 0.05);
+    for (std::size_t i = ears_begin_; i < n; ++i) rig.colors[i] = glm::vec3(0.84, 0.60, 0.50);
+
+    // targets: the 33 AUs, then the composites as sums of their AUs
+    std::map<int, std::pair<std::vector<glm::vec3>, std::vector<glm::vec3>>> dense;
+    for (const auto& info : facs::kDefaultControls) {
+      if (info.au == 0) continue;
+      const std::vector<glm::dvec3> p = pose(info.au);
+      std::vector<glm::vec3> pf(n);
+      for (std::size_t i = 0; i < n; ++i) pf[i] = glm::vec3(p[i]);
+      const std::vector<glm::vec3> nrm = smooth_normals(pf, rig.triangles);
+      std::vector<glm::vec3> dp(n), dn(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        dp[i] = glm::vec3(p[i] - neutral_[i]);
+        dn[i] = nrm[i] - rig.normals[i];
+        if (glm::length(dp[i]) <= 1e-7f && glm::length(dn[i]) <= 1e-5f) dp[i] = dn[i] = glm::vec3(0);
+      }
+      dense[info.au] = {std::move(dp), std::move(dn)};
+    }
+    for (const auto& info : facs::kDefaultControls) {
+      std::vector<glm::vec3> dp(n, glm::vec3(0)), dn(n, glm::vec3(0));
+      if (info.au != 0) {
+        dp = dense[info.au].first;
+        dn = dense[info.au].second;
+      } else {
+        for (int au : facs::composite_aus(info.composite)) {
+          const auto& d = dense.at(au);
+          for (std::size_t i = 0; i < n; ++i) {
+            dp[i] += d.first[i];
+            dn[i] += d.second[i];
+          }
+        }
+      }
+      MorphTarget t;
+      t.name = std::string(info.code);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (dp[i] == glm::vec3(0) && dn[i] == glm::vec3(0)) continue;
+        t.indices.push_back(static_cast<std::uint32_t>(i));
+        t.position_deltas.push_back(dp[i]);
+        t.normal_deltas.push_back(dn[i]);
+      }
+      rig.targets.push_back(std::move(t));
+    }
+  }
+};
+
+}  // namespace
+
+Rig make_default_head() {
+  Head h;
+  return std::move(h.rig);
+}
+
+const Rig& default_rig() {
+  static const Rig rig = make_default_head();
+  return rig;
+}
+
+}  // namespace mien::rig

@@ -1,0 +1,165 @@
+// render.cpp — software rasteriser: perspective camera, z-buffer, perspective-correct
+// interpolation of normals and colours, Lambert + Blinn shading from a key and a fill
+// light, back faces (the inside of the mouth, of the lids) shaded dark, supersampled.
+#include "mien/rig/render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/mat4x4.hpp>
+
+#include "mien/deformer.hpp"
+
+namespace mien::rig {
+
+Camera frame_face(const Rig& rig, float yaw_deg) {
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const auto& p : rig.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const float w = hi.x - lo.x;
+  float h = hi.y - lo.y;
+  if (h > 1.68f * w) {  // neck or torso below the head: keep the top
+    lo.y = hi.y - 1.68f * w;
+    h = hi.y - lo.y;
+  }
+  const glm::vec3 c = 0.5f * (lo + hi);
+  Camera cam;
+  cam.fov_y_deg = 20.0f;
+  const float extent = std::max(h, w) * 1.08f;
+  const float dist = 0.5f * extent / std::tan(glm::radians(cam.fov_y_deg) * 0.5f) + (hi.z - lo.z) * 0.5f;
+  const float a = glm::radians(yaw_deg);
+  cam.target = c;
+  cam.eye = c + glm::vec3(std::sin(a), 0.0f, std::cos(a)) * dist;
+  cam.up = {0, 1, 0};
+  return cam;
+}
+
+Image render(const Rig& rig, std::span<const float> weights, const RenderOptions& options) {
+  if (!weights.empty() && weights.size() != rig.targets.size())
+    throw RigError(rig.name + ": " + std::to_string(weights.size()) + " weights for " +
+                   std::to_string(rig.targets.size()) + " morph targets");
+  const std::size_t n = rig.vertex_count();
+  std::vector<glm::vec3> pos(n), nrm(n);
+  if (weights.empty()) {
+    pos = rig.positions;
+    nrm = rig.normals;
+  } else {
+    const std::vector<MorphTargetView> views = rig.views();
+    const DeformJob job{rig.positions, rig.normals, views, weights, pos, nrm};
+    const Error e = deform(job);
+    if (e.code != Errc::Ok) throw RigError(rig.name + ": " + std::string(e.what()));
+    bool has_nd = false;
+    for (const auto& t : rig.targets) has_nd = has_nd || !t.normal_deltas.empty();
+    if (!has_nd) nrm = smooth_normals(pos, rig.triangles);
+  }
+  return render_mesh(rig, pos, nrm, options);
+}
+
+Image render_mesh(const Rig& rig, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+                  const RenderOptions& o) {
+  const int ss = std::clamp(o.supersample, 1, 4);
+  const int W = o.width * ss, H = o.height * ss;
+  if (o.width <= 0 || o.height <= 0 || o.width > 8192 || o.height > 8192)
+    throw RigError("render: image size must be 1..8192 pixels a side");
+  if (positions.size() != rig.vertex_count() || normals.size() != rig.vertex_count())
+    throw RigError(rig.name + ": render needs one position and one normal per vertex");
+  const Camera cam = o.camera ? *o.camera : frame_face(rig, o.yaw_deg);
+  const glm::mat4 view = glm::lookAt(cam.eye, cam.target, cam.up);
+  const float zn = std::max(1e-4f, glm::length(cam.eye - cam.target) * 0.05f);
+  const glm::mat4 proj = glm::perspective(glm::radians(cam.fov_y_deg), float(W) / float(H), zn, zn * 400.0f);
+  const glm::mat4 vp = proj * view;
+
+  const std::size_t n = positions.size();
+  std::vector<glm::vec4> clip(n);
+  for (std::size_t i = 0; i < n; ++i) clip[i] = vp * glm::vec4(positions[i], 1.0f);
+
+  std::vector<float> depth(static_cast<std::size_t>(W) * H, std::numeric_limits<float>::max());
+  std::vector<glm::vec3> color(static_cast<std::size_t>(W) * H, o.background);
+
+  // Lights in world space, attached to the camera's frame (key upper left, fill right).
+  const glm::vec3 fwd = glm::normalize(cam.target - cam.eye);
+  const glm::vec3 right = glm::normalize(glm::cross(fwd, cam.up));
+  const glm::vec3 upv = glm::cross(right, fwd);
+  const glm::vec3 key = glm::normalize(-fwd * 1.0f - right * 0.45f + upv * 0.55f);
+  const glm::vec3 fill = glm::normalize(-fwd * 0.8f + right * 0.7f + upv * 0.05f);
+  const glm::vec3 bounce = glm::normalize(-fwd * 0.5f - upv * 1.0f);
+
+  for (std::size_t t = 0; t + 2 < rig.triangles.size(); t += 3) {
+    const std::uint32_t ia = rig.triangles[t], ib = rig.triangles[t + 1], ic = rig.triangles[t + 2];
+    const glm::vec4 ca = clip[ia], cb = clip[ib], cc = clip[ic];
+    if (ca.w <= zn * 0.5f || cb.w <= zn * 0.5f || cc.w <= zn * 0.5f) continue;  // behind the camera
+    auto to_screen = [&](const glm::vec4& c) {
+      return glm::vec3((c.x / c.w * 0.5f + 0.5f) * W, (0.5f - c.y / c.w * 0.5f) * H, c.z / c.w);
+    };
+    const glm::vec3 a = to_screen(ca), b = to_screen(cb), c = to_screen(cc);
+    const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if (std::abs(area) < 1e-12f) continue;
+    const bool back = area > 0;  // screen y points down: CCW front faces have negative area
+    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x, b.x, c.x}))));
+    const int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max({a.x, b.x, c.x}))));
+    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))));
+    const int y1 = std::min(H - 1, static_cast<int>(std::ceil(std::max({a.y, b.y, c.y}))));
+    if (x0 > x1 || y0 > y1) continue;
+    const float iwa = 1.0f / ca.w, iwb = 1.0f / cb.w, iwc = 1.0f / cc.w;
+    const float inv_area = 1.0f / area;
+    for (int y = y0; y <= y1; ++y) {
+      const float py = y + 0.5f;
+      for (int x = x0; x <= x1; ++x) {
+        const float px = x + 0.5f;
+        float w0 = ((b.x - px) * (c.y - py) - (b.y - py) * (c.x - px)) * inv_area;
+        float w1 = ((c.x - px) * (a.y - py) - (c.y - py) * (a.x - px)) * inv_area;
+        float w2 = 1.0f - w0 - w1;
+        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+        const float z = w0 * a.z + w1 * b.z + w2 * c.z;
+        const std::size_t pi = static_cast<std::size_t>(y) * W + x;
+        if (z >= depth[pi] || z < -1.0f) continue;
+        depth[pi] = z;
+        // perspective-correct weights
+        float p0 = w0 * iwa, p1 = w1 * iwb, p2 = w2 * iwc;
+        const float s = 1.0f / (p0 + p1 + p2);
+        p0 *= s;
+        p1 *= s;
+        p2 *= s;
+        const glm::vec3 albedo = p0 * rig.colors[ia] + p1 * rig.colors[ib] + p2 * rig.colors[ic];
+        if (back) {
+          color[pi] = albedo * 0.10f;
+          continue;
+        }
+        glm::vec3 N = p0 * normals[ia] + p1 * normals[ib] + p2 * normals[ic];
+        const float nl = glm::length(N);
+        N = nl > 1e-12f ? N / nl : -fwd;
+        const glm::vec3 P = p0 * positions[ia] + p1 * positions[ib] + p2 * positions[ic];
+        const glm::vec3 V = glm::normalize(cam.eye - P);
+        if (glm::dot(N, V) < 0) N = glm::normalize(N - 1.05f * glm::dot(N, V) * V);
+        const float dk = std::max(0.0f, glm::dot(N, key));
+        const float df = std::max(0.0f, glm::dot(N, fill));
+        const float db = std::max(0.0f, glm::dot(N, bounce));
+        const glm::vec3 Hk = glm::normalize(key + V);
+        const float spec = std::pow(std::max(0.0f, glm::dot(N, Hk)), 28.0f) * 0.10f;
+        const float rim = std::pow(1.0f - std::max(0.0f, glm::dot(N, V)), 3.0f) * 0.10f;
+        color[pi] = albedo * (0.20f + 0.78f * dk + 0.28f * df + 0.22f * db) + glm::vec3(spec + rim);
+      }
+    }
+  }
+
+  Image img(o.width, o.height);
+  const float inv = 1.0f / float(ss * ss);
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) {
+      glm::vec3 acc(0.0f);
+      for (int j = 0; j < ss; ++j)
+        for (int i = 0; i < ss; ++i) acc += color[static_cast<std::size_t>(y * ss + j) * W + (x * ss + i)];
+      acc *= inv;
+      std::uint8_t* p = img.at(x, y);
+      for (int k = 0; k < 3; ++k)
+        p[k] = static_cast<std::uint8_t>(std::clamp(std::lround(std::pow(std::clamp(acc[k], 0.0f, 1.0f), 1.0f) * 255.0f), 0L, 255L));
+    }
+  return img;
+}
+
+}  // namespace mien::rig
