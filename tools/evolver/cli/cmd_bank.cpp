@@ -8,6 +8,7 @@
 #include "mien/bank/json.hpp"
 #include "mien/bank/prototypes.hpp"
 #include "mien/bank/writer.hpp"
+#include "mien/evolver/bank_edit.hpp"
 
 namespace mien::cli {
 namespace {
@@ -17,7 +18,9 @@ constexpr const char* kUsage =
     "       mien-evolver bank verify FILE...    check each file; exit 1 if any is bad\n"
     "       mien-evolver bank to-json FILE      the bank as JSON (same as flatc --json)\n"
     "       mien-evolver bank prototypes -o FILE [--seed N] [--variants N] [--keys N]\n"
-    "                                           a bank of FACS-prototype variants\n";
+    "                                           a bank of FACS-prototype variants\n"
+    "       mien-evolver bank merge -o OUT IN...  one bank from several (controls united by name)\n"
+    "       mien-evolver bank remove FILE ID...   remove variants by id (atomic rewrite)\n";
 
 // Opens a bank file through the runtime's verifier; Failure names the file and fault.
 struct OpenedBank {
@@ -119,6 +122,41 @@ int prototypes(const Args& a) {
   return 0;
 }
 
+// bank merge -o OUT IN... (evolver helper's addition)
+int merge(const Args& a) {
+  a.allow_only({"o"});
+  const auto out = a.get("o");
+  if (!out) throw UsageError("merge needs -o OUT");
+  if (a.positional().empty()) throw UsageError("merge needs at least one input bank");
+  try {
+    std::vector<bank::BankSpec> in;
+    for (const auto& f : a.positional()) in.push_back(bank::load_bank(f));
+    evolver::MergeReport rep;
+    bank::save_bank(*out, evolver::merge_banks(in, a.positional(), &rep));
+    std::printf("wrote %s: %d variants (%d duplicates dropped, %d ids renamed)\n", out->c_str(), rep.variants,
+                rep.duplicates, rep.renamed);
+  } catch (const bank::BankError& e) {
+    throw Failure(e.what());
+  }
+  return 0;
+}
+
+// bank remove FILE ID... (evolver helper's addition)
+int remove(const Args& a) {
+  a.allow_only({});
+  const auto& w = a.positional();
+  if (w.size() < 2) throw UsageError("remove needs FILE and at least one variant ID");
+  try {
+    auto spec = bank::load_bank(w[0]);
+    const int n = evolver::remove_variants(spec, std::vector<std::string>(w.begin() + 1, w.end()), w[0]);
+    bank::save_bank(w[0], spec);
+    std::printf("removed %d variant%s from %s\n", n, n == 1 ? "" : "s", w[0].c_str());
+  } catch (const bank::BankError& e) {
+    throw Failure(e.what());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int cmd_bank(std::vector<std::string> words) {
@@ -132,6 +170,8 @@ int cmd_bank(std::vector<std::string> words) {
     if (w == "-o") w = "--o";
   const Args a(words);
   if (sub == "prototypes") return prototypes(a);
+  if (sub == "merge") return merge(a);
+  if (sub == "remove") return remove(a);
   a.allow_only({});
   const auto& files = a.positional();
   if (sub == "verify") {
@@ -142,7 +182,7 @@ int cmd_bank(std::vector<std::string> words) {
     if (files.size() != 1) throw UsageError(sub + " needs exactly one FILE");
     return sub == "inspect" ? inspect(files[0]) : to_json(files[0]);
   }
-  throw UsageError("unknown bank command '" + sub + "' (inspect, verify, to-json, prototypes)");
+  throw UsageError("unknown bank command '" + sub + "' (inspect, verify, to-json, prototypes, merge, remove)");
 }
 
 }  // namespace mien::cli

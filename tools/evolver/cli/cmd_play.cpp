@@ -7,7 +7,6 @@
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "mien/bank/prototypes.hpp"
 #include "mien/bank/writer.hpp"
 #include "mien/mien.hpp"
 
@@ -122,19 +121,33 @@ int cmd_play(std::vector<std::string> words) {
 
 int cmd_demo(std::vector<std::string> words) {
   const Args a(words);
-  a.allow_only({"out", "seed"});
+  a.allow_only({"out", "project", "seed"});
   const std::string out = a.get_or("out", "mien-demo.mienbank");
-  bank::PrototypeOptions o;
-  o.seed = static_cast<std::uint64_t>(a.integer("seed").value_or(1));
-  try {
-    bank::save_bank(out, bank::prototype_bank(o));
-  } catch (const bank::BankError& e) {
-    throw Failure(e.what());
+  const std::string project = a.get_or("project", "mien-demo.db");
+  const long long seed0 = a.integer("seed").value_or(1);
+  // A fresh demo each time: the project database and the bank are the demo's own.
+  for (const std::string& f : {out, project, project + "-wal", project + "-shm"}) std::remove(f.c_str());
+  std::printf("== evolving variants with the IGA (population 100, surrogate-screened), rated by simulated users\n");
+  for (const char* emotion : {"anger", "happiness", "sadness"}) {
+    std::size_t have = 0;
+    for (long long seed = seed0; have < 3 && seed < seed0 + 20; ++seed) {
+      const std::string s = std::to_string(seed);
+      cmd_run({"--emotion", emotion, "--rater", "sim:seed=" + s + ",threshold=8", "--seed", s, "--lock",
+               "AU51,AU52,AU61,AU62,AU63,AU64", "--project", project, "--bank", out, "--top-k", "3"});
+      std::vector<std::uint8_t> bytes;
+      try {
+        bytes = bank::read_file(out);
+      } catch (const bank::BankError&) {
+        continue;  // nothing converged yet
+      }
+      const auto b = Bank::open(bytes.data(), bytes.size());
+      if (b) have = b.value().variant_count(*parse_emotion(emotion));
+    }
+    if (have < 2) throw Failure(std::string("the simulated users accepted fewer than 2 ") + emotion + " variants");
   }
-  std::printf("wrote %s (FACS-prototype variants, %d per emotion, seed %llu)\n\n", out.c_str(),
-              o.variants_per_emotion, static_cast<unsigned long long>(o.seed));
-  // The same emotion three times: the runtime never repeats a variant back to back.
-  return play(out, parse_steps("happiness,anger,anger,anger,sadness:0.5,neutral", 0.8f), 1.2f, 30.0f, 9, o.seed);
+  std::printf("\n== playing %s through the runtime, as a game would (anger asked three times)\n", out.c_str());
+  return play(out, parse_steps("happiness,anger,anger,anger,sadness:0.5,neutral", 0.8f), 1.2f, 30.0f, 9,
+              static_cast<std::uint64_t>(seed0));
 }
 
 }  // namespace mien::cli

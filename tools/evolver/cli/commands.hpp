@@ -21,5 +21,9 @@ struct Command {
 int cmd_bank(std::vector<std::string> args);
 int cmd_play(std::vector<std::string> args);
 int cmd_demo(std::vector<std::string> args);
+int cmd_render(std::vector<std::string> args);
+int cmd_run(std::vector<std::string> args);
+int cmd_train(std::vector<std::string> args);
+int cmd_experiment(std::vector<std::string> args);
 
 }  // namespace mien::cli

@@ -13,12 +13,20 @@ namespace {
 using mien::cli::Command;
 
 constexpr Command kCommands[] = {
-    {"demo", "write a bank of FACS-prototype variants and play a few emotions (the quick start)",
+    {"demo", "evolve a small bank with simulated users and play it through the runtime (the quick start)",
      mien::cli::cmd_demo},
-    {"bank", "inspect | verify | to-json | prototypes: work with variant bank files",
+    {"bank", "inspect | verify | to-json | merge | remove | prototypes: work with variant bank files",
      mien::cli::cmd_bank},
     {"play", "play a bank's emotions through the runtime and print the weights",
      mien::cli::cmd_play},
+    {"render", "draw a rig posed by FACS controls: PNG, contact sheet of prototypes, or animated GIF",
+     mien::cli::cmd_render},
+    {"run", "evolve variants of one emotion with the IGA and a rater (sim or external command)",
+     mien::cli::cmd_run},
+    {"train", "train the surrogate classifiers and print their TPR/FPR/ROC/AUC report",
+     mien::cli::cmd_train},
+    {"experiment", "replay the dissertation's parameter study (Table 29) with simulated users",
+     mien::cli::cmd_experiment},
 };
 
 void usage(std::FILE* out) {

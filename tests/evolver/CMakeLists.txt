@@ -1,0 +1,12 @@
+# tests/evolver — GoogleTest suites for mien::evolver_core and the mien-evolver CLI.
+mien_add_test(mien_test_evolver_ga SOURCES ga_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_surrogate SOURCES surrogate_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_session SOURCES session_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_store SOURCES store_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_command_rater SOURCES command_rater_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_experiment SOURCES experiment_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_cli SOURCES cli_test.cpp LIBS mien::evolver_core mien::bank_writer)
+target_compile_definitions(mien_test_evolver_cli PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
+add_dependencies(mien_test_evolver_cli mien-evolver)
+mien_add_test(mien_test_evolver_bank_edit SOURCES bank_edit_test.cpp LIBS mien::evolver_core mien::bank_writer)
+mien_add_test(mien_test_evolver_sim_rater SOURCES sim_rater_test.cpp LIBS mien::evolver_core)

@@ -1,0 +1,109 @@
+// cli_test.cpp — mien-evolver run/train/experiment as a user calls them: a sim-rated
+// run converges and writes a bank that the bank writer verifies; bad options and
+// bad files give one-line errors and non-zero exits.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include "mien/bank/writer.hpp"
+#include "test_util.hpp"
+
+using mien::evolver::test::TempDir;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(MIEN_EVOLVER_EXE) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+}  // namespace
+
+TEST(Cli, RunWithSimRaterConvergesAndWritesAVerifiedBank) {
+  TempDir dir;
+  const auto db = (dir / "p.db").string(), bank = (dir / "out.mienbank").string();
+  bool converged = false;
+  for (int user = 1; user <= 10 && !converged; ++user) {
+    const auto r = run("run --emotion happiness --rater sim:seed=" + std::to_string(user) + " --seed " +
+                       std::to_string(user) + " --project " + db + " --bank " + bank + " --top-k 2");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("gen  1  subjective best"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("result: "), std::string::npos) << r.out;
+    converged = r.out.find("result: converged") != std::string::npos;
+    if (converged) {
+      EXPECT_NE(r.out.find("added happiness-r"), std::string::npos) << r.out;
+    }
+  }
+  ASSERT_TRUE(converged) << "no simulated user was satisfied in 10 runs";
+  const auto spec = mien::bank::load_bank(bank);
+  ASSERT_TRUE(spec.emotions.count(mien::Emotion::Happiness));
+  EXPECT_GE(spec.emotions.at(mien::Emotion::Happiness).size(), 1u);
+}
+
+TEST(Cli, TrainPrintsTheTableStyleReport) {
+  const auto r = run("train --emotion sadness --epochs 40");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* s : {"Neural network: sadness", "true positive rate", "false positive rate", "AUC", "testing samples"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+}
+
+TEST(Cli, BadInputGivesOneLineErrors) {
+  TempDir dir;
+  auto r = run("run --emotion boredom --rater sim --project " + (dir / "p.db").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("unknown emotion 'boredom'"), std::string::npos) << r.out;
+  r = run("run --emotion anger --project " + (dir / "p.db").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--rater"), std::string::npos) << r.out;
+  r = run("run --emotion anger --rater sim:seed=x --project " + (dir / "p.db").string());
+  EXPECT_EQ(r.code, 2);
+  { std::FILE* f = std::fopen((dir / "junk.db").c_str(), "w"); std::fputs("not a database, just some text here....................................", f); std::fclose(f); }
+  r = run("run --emotion anger --rater sim --project " + (dir / "junk.db").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("junk.db"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  r = run("run --emotion anger --rater-cmd 'exit 4' --project " + (dir / "p.db").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("exited with status 4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--resume r1"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BankMergeAndRemove) {
+  TempDir dir;
+  const auto a = (dir / "a.mienbank").string(), b = (dir / "b.mienbank").string(), m = (dir / "m.mienbank").string();
+  ASSERT_EQ(run("bank prototypes -o " + a + " --seed 1 --variants 2").code, 0);
+  ASSERT_EQ(run("bank prototypes -o " + b + " --seed 2 --variants 2").code, 0);
+  auto r = run("bank merge -o " + m + " " + a + " " + b + " " + a);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto spec = mien::bank::load_bank(m);
+  std::size_t n = 0;
+  for (const auto& [e, v] : spec.emotions) n += v.size();
+  EXPECT_EQ(n, 24u) << "2 x 6 from each of two distinct banks; the repeated one adds nothing";
+  const std::string id = spec.emotions.begin()->second.front().id;
+  r = run("bank remove " + m + " " + id);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::size_t after = 0;
+  for (const auto& [e, v] : mien::bank::load_bank(m).emotions) after += v.size();
+  EXPECT_EQ(after, 23u);
+  r = run("bank remove " + m + " no-such-variant");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("no variant 'no-such-variant'"), std::string::npos) << r.out;
+  r = run("bank merge " + a);
+  EXPECT_EQ(r.code, 2) << r.out;
+}

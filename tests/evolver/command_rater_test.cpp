@@ -1,0 +1,184 @@
+// command_rater_test.cpp — the external-command rater protocol: the request line has
+// the documented fields, a well-behaved program drives a run to the end and receives
+// the "done" line, and every kind of bad reply (not JSON, wrong count, rating out of
+// range, bad decision, unknown candidate, the program dying, silence past the
+// timeout) is a clear error after which the run so far stays saved.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "mien/evolver/command_rater.hpp"
+#include "mien/evolver/session.hpp"
+#include "mien/evolver/store.hpp"
+#include "test_util.hpp"
+
+using namespace mien;
+using namespace mien::evolver;
+using mien::evolver::test::small_settings;
+using mien::evolver::test::TempDir;
+
+namespace {
+
+RateRequest two_candidates() {
+  RateRequest r;
+  r.emotion = Emotion::Anger;
+  r.generation = 3;
+  r.controls = {"AU1", "AU4"};
+  r.candidates = {{"c1", {{0.1f, 0.2f}, {0.3f, 0.4f}}}, {"c2", {{0.5f, 0.6f}, {0.7f, 0.8f}}}};
+  return r;
+}
+
+std::string error_of(const std::string& reply) {
+  try {
+    CommandRater::parse_reply(reply, two_candidates());
+  } catch (const RaterError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Writes a /bin/sh rater script and returns the command that runs it.
+std::string script(const TempDir& dir, const std::string& name, const std::string& body) {
+  const auto path = dir / name;
+  std::ofstream(path) << "#!/bin/sh\n" << body;
+  return "/bin/sh " + path.string();
+}
+
+struct Fixture {
+  TempDir dir;
+  Store store{dir / "p.db"};
+  RunSettings settings = small_settings(Emotion::Anger, 8, 20);
+  Surrogate net = Surrogate::train(Emotion::Anger, starter_samples(Emotion::Anger, default_controls()), 39,
+                                   [] { TrainOptions t; t.max_epochs = 20; return t; }(), nullptr);
+};
+
+// Replies with eight ratings ("ok" lines) for `good` generations, then with `bad`.
+std::string rater_body(int good, const std::string& bad, const std::string& done_file = "/dev/null") {
+  return "n=0\n"
+         "while read -r line; do\n"
+         "  case \"$line\" in *'\"type\":\"done\"'*) echo \"$line\" > " + done_file + "; exit 0;; esac\n"
+         "  n=$((n+1))\n"
+         "  if [ $n -le " + std::to_string(good) + " ]; then\n"
+         "    echo '{\"ratings\":[5,6,5,5,4,5,5,5],\"decision\":\"continue\",\"add_positive\":[],\"extra\":1}'\n"
+         "  else\n" + bad + "\n  fi\n"
+         "done\n";
+}
+
+}  // namespace
+
+TEST(CommandRater, RequestLineHasTheDocumentedFields) {
+  const auto j = nlohmann::json::parse(CommandRater::request_line(two_candidates()));
+  EXPECT_EQ(j["type"], "rate");
+  EXPECT_EQ(j["emotion"], "anger");
+  EXPECT_EQ(j["generation"], 3);
+  EXPECT_EQ(j["controls"], (std::vector<std::string>{"AU1", "AU4"}));
+  EXPECT_EQ(j["fps"], 24.0);
+  EXPECT_EQ(j["frames_per_key"], 4);
+  EXPECT_EQ(j["hold_frames"], 8);
+  ASSERT_EQ(j["candidates"].size(), 2u);
+  EXPECT_EQ(j["candidates"][1]["id"], "c2");
+  EXPECT_FLOAT_EQ(j["candidates"][1]["keyframes"][1][0].get<float>(), 0.7f);
+}
+
+TEST(CommandRater, ParsesGoodRepliesAndNamesEveryFault) {
+  const auto ok = CommandRater::parse_reply(
+      R"({"ratings":[7,3],"decision":"satisfied","add_positive":[{"id":"c2","key":1}],"add_negative":[],"retrain":true,"note":"extra fields are fine"})",
+      two_candidates());
+  EXPECT_EQ(ok.ratings, (std::vector<int>{7, 3}));
+  EXPECT_EQ(ok.decision, Decision::Satisfied);
+  ASSERT_EQ(ok.add_positive.size(), 1u);
+  EXPECT_EQ(ok.add_positive[0].id, "c2");
+  EXPECT_TRUE(ok.retrain);
+
+  EXPECT_NE(error_of("ratings: 7, 3").find("not JSON"), std::string::npos);
+  EXPECT_NE(error_of("[7,3]").find("not a JSON object"), std::string::npos);
+  EXPECT_NE(error_of(R"({"decision":"continue"})").find("no \"ratings\""), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7],"decision":"continue"})").find("expected 2 ratings, got 1"), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,11],"decision":"continue"})").find("not in 1..10"), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,0],"decision":"continue"})").find("not in 1..10"), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,2.5],"decision":"continue"})").find("not a whole number"), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,"x"],"decision":"continue"})").find("not a number"), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,3]})").find("no \"decision\""), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,3],"decision":"maybe"})").find("\"maybe\""), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,3],"decision":"continue","add_positive":[{"id":"c9","key":0}]})").find("unknown candidate 'c9'"), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,3],"decision":"continue","add_negative":[{"id":"c1","key":2}]})").find("key 2"), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,3],"decision":"continue","retrain":"yes"})").find("retrain"), std::string::npos);
+  EXPECT_NE(error_of("{}").find("generation 3"), std::string::npos) << "errors name the generation";
+}
+
+TEST(CommandRater, DrivesARunToTheEndAndGetsTheDoneLine) {
+  Fixture f;
+  const auto done = f.dir / "done.json";
+  CommandRater rater(script(f.dir, "r.sh", rater_body(2,
+      "    echo '{\"ratings\":[9,5,5,5,5,5,5,5],\"decision\":\"satisfied\"}'", done.string())));
+  Session session(f.settings, rater, &f.store, std::move(f.net), 0);
+  const auto out = session.run();
+  EXPECT_EQ(out.status, "converged");
+  EXPECT_EQ(out.generations, 3);
+  EXPECT_EQ(out.satisfaction, 9);
+  EXPECT_EQ(f.store.rating_count(out.run_id), 24);
+  std::ifstream in(done);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line)) << "the rater got no done line";
+  const auto j = nlohmann::json::parse(line);
+  EXPECT_EQ(j["type"], "done");
+  EXPECT_EQ(j["status"], "converged");
+  EXPECT_EQ(j["best"]["rating"], 9);
+}
+
+namespace {
+// Runs one generation well, then lets the rater misbehave; returns the error text and
+// checks that generation 1 stayed saved and the run is resumable.
+std::string fails_after_one(const std::string& bad, double timeout = 0) {
+  Fixture f;
+  CommandRater rater(script(f.dir, "r.sh", rater_body(1, bad)), timeout);
+  Session session(f.settings, rater, &f.store, std::move(f.net), 0);
+  std::string what;
+  try {
+    session.run();
+  } catch (const RaterError& e) {
+    what = e.what();
+  }
+  EXPECT_FALSE(what.empty()) << "the bad reply was accepted";
+  EXPECT_EQ(f.store.rating_count(session.run_id()), 8) << "generation 1 was lost";
+  EXPECT_EQ(f.store.run(session.run_id())->status, "running");
+  EXPECT_TRUE(f.store.last_generation(session.run_id()));
+  return what;
+}
+}  // namespace
+
+TEST(CommandRater, MalformedReplyIsAnErrorAndTheRunStaysSaved) {
+  EXPECT_NE(fails_after_one("    echo 'I like the third one'").find("not JSON"), std::string::npos);
+}
+
+TEST(CommandRater, WrongCountIsAnError) {
+  EXPECT_NE(fails_after_one("    echo '{\"ratings\":[5,5],\"decision\":\"continue\"}'").find("expected 8 ratings, got 2"),
+            std::string::npos);
+}
+
+TEST(CommandRater, RatingOutOfRangeIsAnError) {
+  EXPECT_NE(fails_after_one("    echo '{\"ratings\":[5,5,5,5,5,5,5,12],\"decision\":\"continue\"}'").find("12 is not in 1..10"),
+            std::string::npos);
+}
+
+TEST(CommandRater, DyingRaterIsAnError) {
+  const auto what = fails_after_one("    exit 3");
+  EXPECT_NE(what.find("exited with status 3"), std::string::npos) << what;
+  EXPECT_NE(what.find("generation 2"), std::string::npos) << what;
+}
+
+TEST(CommandRater, SilentRaterTimesOut) {
+  EXPECT_NE(fails_after_one("    sleep 5", 0.3).find("did not reply to generation 2"), std::string::npos);
+}
+
+TEST(CommandRater, ProgramThatCannotStartIsAnError) {
+  Fixture f;
+  CommandRater rater("/nonexistent/rater-program");
+  Session session(f.settings, rater, &f.store, std::move(f.net), 0);
+  try {
+    session.run();
+    FAIL() << "ran without a rater";
+  } catch (const RaterError& e) {
+    EXPECT_NE(std::string(e.what()).find("exited with status 127"), std::string::npos) << e.what();
+  }
+}

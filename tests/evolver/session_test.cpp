@@ -1,0 +1,215 @@
+// session_test.cpp — whole IGA runs: a simulated user converges and the result lands
+// in a bank that verifies; runs are reproducible from their seeds; every reply is
+// stored as it is given; a run interrupted by a failing rater resumes and ends
+// exactly as the uninterrupted run did.
+#include <gtest/gtest.h>
+
+#include "mien/bank/writer.hpp"
+#include "mien/evolver/bank_export.hpp"
+#include "mien/evolver/session.hpp"
+#include "mien/evolver/sim_rater.hpp"
+#include "mien/evolver/store.hpp"
+#include "test_util.hpp"
+
+using namespace mien;
+using namespace mien::evolver;
+using mien::evolver::test::small_settings;
+using mien::evolver::test::TempDir;
+
+namespace {
+
+Surrogate starter_net(Emotion e) {
+  return Surrogate::train(e, starter_samples(e, default_controls()), 39, {}, nullptr);
+}
+
+// Passes replies through from another rater, failing once `fail_at` generation comes.
+class FailingRater : public Rater {
+ public:
+  FailingRater(Rater& inner, int fail_at) : inner_(inner), fail_at_(fail_at) {}
+  RateReply rate(const RateRequest& r) override {
+    if (r.generation >= fail_at_) throw RaterError("the test rater gave up");
+    return inner_.rate(r);
+  }
+  std::string name() const override { return inner_.name(); }
+ private:
+  Rater& inner_;
+  int fail_at_;
+};
+
+}  // namespace
+
+TEST(Session, SimulatedUsersConvergeAndTheBestGoesIntoAVerifiedBank) {
+  TempDir dir;
+  Store store(dir / "project.db");
+  const Emotion e = Emotion::Happiness;
+  store.ensure_starter(e, default_controls());
+  int converged = 0;
+  for (std::uint64_t user = 1; user <= 10 && converged == 0; ++user) {
+    auto s = small_settings(e, user * 31, 100);
+    SimUserOptions o;
+    o.seed = user;
+    SimRater rater(e, s.controls, o);
+    Session session(s, rater, &store, starter_net(e), 0);
+    const auto out = session.run();
+    ASSERT_FALSE(out.run_id.empty());
+    const auto rec = store.run(out.run_id);
+    ASSERT_TRUE(rec);
+    EXPECT_EQ(rec->status, out.status);
+    EXPECT_EQ(store.rating_count(out.run_id), out.generations * s.ga.shown);
+    if (out.status != "converged") continue;
+    ++converged;
+    ASSERT_TRUE(out.best);
+    EXPECT_GE(out.best->rating, rater.threshold());
+
+    const auto bank = dir / "out.mienbank";
+    ExportOptions eo;
+    eo.top_k = 3;
+    const auto ids = export_to_bank(bank, s, out, rater.name(), eo);
+    ASSERT_GE(ids.size(), 1u);
+    const auto spec = bank::load_bank(bank);  // verified on load
+    ASSERT_TRUE(spec.emotions.count(e));
+    const auto& v = spec.emotions.at(e).front();
+    EXPECT_EQ(v.id, ids.front());
+    EXPECT_EQ(v.rating, static_cast<float>(out.best->rating));
+    EXPECT_EQ(v.provenance.strategy, "seed");
+    EXPECT_FALSE(v.provenance.manual);
+    EXPECT_EQ(v.provenance.run_id, out.run_id);
+    EXPECT_EQ(v.provenance.seed, s.ga.seed);
+    EXPECT_EQ(v.provenance.rater, rater.name());
+    EXPECT_EQ(v.provenance.generation, static_cast<std::uint32_t>(out.best->generation));
+    ASSERT_EQ(v.keyframes.size(), out.best->keyframes.size());
+    for (std::size_t k = 0; k < v.keyframes.size(); ++k)
+      for (std::size_t c = 0; c < v.keyframes[k].size(); ++c)
+        EXPECT_NEAR(v.keyframes[k][c], out.best->keyframes[k][c], 1e-5);
+    // A second export appends with fresh ids instead of overwriting.
+    const auto again = export_to_bank(bank, s, out, rater.name());
+    EXPECT_EQ(bank::load_bank(bank).emotions.at(e).size(), ids.size() + again.size());
+    EXPECT_NE(again.front(), ids.front());
+  }
+  EXPECT_GT(converged, 0) << "none of 10 simulated users was satisfied";
+}
+
+TEST(Session, ReproducibleFromItsSeeds) {
+  auto once = [](std::uint64_t seed) {
+    auto s = small_settings(Emotion::Sadness, seed);
+    SimUserOptions o;
+    o.seed = 4;
+    SimRater rater(Emotion::Sadness, s.controls, o);
+    Session session(s, rater, nullptr, starter_net(Emotion::Sadness), 0);
+    return session.run();
+  };
+  const auto a = once(5), b = once(5), c = once(6);
+  EXPECT_EQ(a.to_json(), b.to_json());
+  ASSERT_EQ(a.rated.size(), b.rated.size());
+  for (std::size_t i = 0; i < a.rated.size(); ++i) EXPECT_EQ(a.rated[i].keyframes, b.rated[i].keyframes);
+  EXPECT_NE(a.rated.front().keyframes, c.rated.front().keyframes);
+}
+
+TEST(Session, WithoutSurrogateNoneIsNeeded) {
+  auto s = small_settings(Emotion::Anger, 3);
+  s.ga.use_surrogate = false;
+  SimUserOptions o;
+  o.seed = 2;
+  SimRater rater(Emotion::Anger, s.controls, o);
+  Session session(s, rater, nullptr, Surrogate{}, 0);
+  const auto out = session.run();
+  for (const auto& g : out.history) EXPECT_EQ(g.best_surrogate, 0.0);
+  auto s2 = small_settings(Emotion::Anger, 3);
+  EXPECT_THROW(Session(s2, rater, nullptr, Surrogate{}, 0), std::invalid_argument);
+}
+
+TEST(Session, FailedRaterLeavesTheRunResumableAndResumeEndsAsUninterrupted) {
+  TempDir dir;
+  const Emotion e = Emotion::Surprise;
+  auto s = small_settings(e, 77);
+  s.ga.max_generations = 8;
+  SimUserOptions o;
+  o.seed = 9;
+  o.threshold = 10;
+  o.patience = 100;  // runs to the generation limit
+
+  // Uninterrupted reference, in its own project.
+  RunOutcome reference;
+  {
+    Store ref(dir / "ref.db");
+    SimRater rater(e, s.controls, o);
+    Session session(s, rater, &ref, starter_net(e), 0);
+    reference = session.run();
+  }
+
+  Store store(dir / "p.db");
+  std::string run_id;
+  {
+    SimRater rater(e, s.controls, o);
+    FailingRater failing(rater, 4);
+    Session session(s, failing, &store, starter_net(e), store.save_surrogate(e, starter_net(e), {}));
+    run_id = session.run_id();
+    EXPECT_THROW(session.run(), RaterError);
+  }
+  EXPECT_EQ(store.run(run_id)->status, "running");
+  EXPECT_EQ(store.rating_count(run_id), 3 * s.ga.shown) << "generations 1-3 were acknowledged";
+  for (int g = 1; g <= 3; ++g) ASSERT_TRUE(store.reply(run_id, g)) << g;
+  EXPECT_FALSE(store.reply(run_id, 4));
+
+  SimRater rater(e, s.controls, o);
+  auto resumed = Session::resume(store, run_id, rater);
+  const auto out = resumed.run();
+  EXPECT_EQ(out.status, reference.status);
+  EXPECT_EQ(out.generations, reference.generations);
+  EXPECT_EQ(out.ratings, reference.ratings);
+  ASSERT_TRUE(out.best && reference.best);
+  EXPECT_EQ(out.best->keyframes, reference.best->keyframes);
+  EXPECT_EQ(out.best->rating, reference.best->rating);
+  ASSERT_EQ(out.history.size() + 3, reference.history.size());
+  EXPECT_THROW(Session::resume(store, run_id, rater), StoreError) << "a finished run is not resumed";
+  EXPECT_THROW(Session::resume(store, "r999", rater), StoreError);
+}
+
+TEST(Session, SampleAdditionsAreStoredWithTheirSourceAndRetrainReplacesTheSurrogate) {
+  TempDir dir;
+  Store store(dir / "p.db");
+  const Emotion e = Emotion::Happiness;
+  store.ensure_starter(e, default_controls());
+  const auto before = store.samples(e).size();
+  auto s = small_settings(e, 12);
+  s.ga.max_generations = 3;
+  s.train.max_epochs = 30;
+  mien::evolver::test::ScriptedRater rater(5, 3);
+  const auto id0 = store.save_surrogate(e, starter_net(e), {});
+  Session session(s, rater, &store, starter_net(e), id0);
+  const auto out = session.run();
+  const auto after = store.samples(e);
+  ASSERT_EQ(after.size(), before + 2 * 3) << "one positive and one negative per generation";
+  EXPECT_EQ(out.status, "converged");
+  EXPECT_TRUE(after[before].positive);
+  EXPECT_FALSE(after[before + 1].positive);
+  EXPECT_EQ(after[before].w, out.rated.front().keyframes[0]) << "the added face is the candidate's key";
+  for (std::size_t i = before; i < after.size(); ++i)
+    EXPECT_EQ(after[i].source.rfind("run:" + out.run_id + "/g", 0), 0u) << after[i].source;
+  bool retrained = false;
+  for (const auto& g : out.history) retrained |= g.retrained;
+  EXPECT_TRUE(retrained);
+  EXPECT_GT(store.run(out.run_id)->surrogate_id, id0);
+}
+
+TEST(BankExport, RefusesABankWithOtherTimingAndLeavesItUntouched) {
+  TempDir dir;
+  const auto path = dir / "other.mienbank";
+  bank::BankSpec other;
+  other.name = "other";
+  other.controls = default_controls();
+  other.timing.frames_per_key = 6;
+  bank::VariantSpec v;
+  v.id = "keep-me";
+  v.keyframes = {std::vector<float>(39, 0.1f)};
+  other.emotions[Emotion::Happiness].push_back(v);
+  bank::save_bank(path, other);
+  const auto before = bank::read_file(path);
+
+  RunOutcome out;
+  out.status = "converged";
+  out.best = RatedCandidate{1, "c1", 8, 4.0f, std::vector<std::vector<float>>(5, std::vector<float>(39, 0.2f))};
+  out.rated = {*out.best};
+  EXPECT_THROW(export_to_bank(path, small_settings(Emotion::Happiness, 1), out, "sim"), bank::BankError);
+  EXPECT_EQ(bank::read_file(path), before);
+}

@@ -1,0 +1,115 @@
+// surrogate_test.cpp — the synthetic starter data and the FANN surrogate: the data is
+// deterministic and mostly negative, a trained classifier separates held-out faces
+// (TPR/FPR floors like the dissertation's Tables 15-21), training is reproducible
+// from its seed despite FANN reseeding rand(), and stored weights restore the net.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "mien/evolver/controls.hpp"
+#include "mien/evolver/samples.hpp"
+#include "mien/evolver/surrogate.hpp"
+
+using namespace mien;
+using namespace mien::evolver;
+
+TEST(StarterData, DeterministicMinorityOfPositivesAllInRange) {
+  const auto& ctl = default_controls();
+  for (Emotion e : kBasicEmotions) {
+    const auto a = starter_samples(e, ctl);
+    const auto b = starter_samples(e, ctl);
+    ASSERT_EQ(a.size(), 1000u);
+    int pos = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].w, b[i].w);
+      ASSERT_EQ(a[i].w.size(), ctl.size());
+      for (float v : a[i].w) ASSERT_TRUE(v >= 0.0f && v <= 1.0f);
+      pos += a[i].positive;
+      EXPECT_EQ(a[i].source.rfind("starter:", 0), 0u);
+    }
+    EXPECT_GT(pos, 50);
+    EXPECT_LT(pos, 400);
+  }
+  StarterOptions other;
+  other.seed = 7;
+  EXPECT_NE(starter_samples(Emotion::Anger, ctl, other)[0].w, starter_samples(Emotion::Anger, ctl)[0].w);
+}
+
+TEST(StarterData, PositivesCarryThePrototype) {
+  const auto& ctl = default_controls();
+  const int au12 = control_index(ctl, "AU12"), comp = composite_index(ctl, Emotion::Happiness);
+  for (const auto& s : starter_samples(Emotion::Happiness, ctl)) {
+    if (!s.positive) continue;
+    const auto eff = effective_face(ctl, s.w.data());
+    EXPECT_GT(eff[static_cast<std::size_t>(au12)], 0.2f) << "every happy positive smiles";
+    (void)comp;
+  }
+}
+
+TEST(Surrogate, SeparatesHeldOutStarterFacesForEveryEmotion) {
+  const auto& ctl = default_controls();
+  for (Emotion e : kBasicEmotions) {
+    SurrogateReport r;
+    TrainOptions opt;
+    opt.seed = 3;
+    Surrogate s = Surrogate::train(e, starter_samples(e, ctl), static_cast<int>(ctl.size()), opt, &r);
+    ASSERT_TRUE(s.valid());
+    EXPECT_EQ(r.train_samples + r.test_samples, 1000);
+    EXPECT_EQ(r.test_samples, 200);
+    const auto& c = r.test.confusion;
+    EXPECT_EQ(c.tp + c.fp + c.tn + c.fn, r.test_samples);
+    EXPECT_EQ(c.tp + c.fn, r.test_positives);
+    // Floors near the dissertation's weakest classifiers (TPR 0.778; FPR 0.164).
+    EXPECT_GE(c.tpr(), 0.70) << name_of(e);
+    EXPECT_LE(c.fpr(), 0.10) << name_of(e);
+    EXPECT_GE(r.test.auc, 0.90) << name_of(e);
+    // ROC runs from (0,0)-ish at threshold 1 to (1,1) at threshold 0, monotone.
+    ASSERT_EQ(r.test.roc.size(), 21u);
+    EXPECT_EQ(r.test.roc.back().tpr, 1.0);
+    EXPECT_EQ(r.test.roc.back().fpr, 1.0);
+    for (std::size_t k = 1; k < r.test.roc.size(); ++k) {
+      EXPECT_GE(r.test.roc[k].tpr, r.test.roc[k - 1].tpr);
+      EXPECT_GE(r.test.roc[k].fpr, r.test.roc[k - 1].fpr);
+    }
+  }
+}
+
+TEST(Surrogate, TrainingIsReproducibleFromItsSeed) {
+  const auto& ctl = default_controls();
+  const auto data = starter_samples(Emotion::Sadness, ctl);
+  TrainOptions opt;
+  opt.max_epochs = 50;
+  opt.seed = 9;
+  Surrogate a = Surrogate::train(Emotion::Sadness, data, 39, opt, nullptr);
+  Surrogate b = Surrogate::train(Emotion::Sadness, data, 39, opt, nullptr);
+  EXPECT_EQ(a.weights(), b.weights());
+  opt.seed = 10;
+  Surrogate c = Surrogate::train(Emotion::Sadness, data, 39, opt, nullptr);
+  EXPECT_NE(a.weights(), c.weights());
+}
+
+TEST(Surrogate, StoredWeightsAndClonesScoreTheSame) {
+  const auto& ctl = default_controls();
+  const auto data = starter_samples(Emotion::Fear, ctl);
+  TrainOptions opt;
+  opt.max_epochs = 40;
+  Surrogate a = Surrogate::train(Emotion::Fear, data, 39, opt, nullptr);
+  Surrogate b = Surrogate::from_weights(39, 30, a.weights());
+  Surrogate c = a.clone();
+  for (std::size_t i = 0; i < 50; ++i) {
+    EXPECT_EQ(a.score(data[i].w), b.score(data[i].w));
+    EXPECT_EQ(a.score(data[i].w), c.score(data[i].w));
+  }
+  EXPECT_THROW(Surrogate::from_weights(39, 20, a.weights()), std::invalid_argument);
+}
+
+TEST(Surrogate, RejectsUnusableTrainingSets) {
+  const auto& ctl = default_controls();
+  auto data = starter_samples(Emotion::Anger, ctl);
+  std::vector<FaceSample> negatives;
+  for (const auto& s : data)
+    if (!s.positive) negatives.push_back(s);
+  EXPECT_THROW(Surrogate::train(Emotion::Anger, negatives, 39, {}, nullptr), std::invalid_argument);
+  data[3].w.pop_back();
+  EXPECT_THROW(Surrogate::train(Emotion::Anger, data, 39, {}, nullptr), std::invalid_argument);
+}

@@ -1,0 +1,199 @@
+// cli/cmd_run.cpp — `mien-evolver run`: one interactive-GA run (the `seed` strategy)
+// against a rater (a simulated user or an external command), recorded in the project
+// store as it goes, with one progress line per generation and, when it converges,
+// its best variant(s) added to a bank. `--resume RUN` continues an interrupted run.
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "mien/bank/writer.hpp"
+#include "mien/evolver/bank_export.hpp"
+#include "mien/evolver/command_rater.hpp"
+#include "mien/evolver/controls.hpp"
+#include "mien/evolver/session.hpp"
+#include "mien/evolver/sim_rater.hpp"
+#include "mien/evolver/store.hpp"
+
+namespace mien::cli {
+
+namespace {
+
+constexpr const char* kHelp = R"(usage: mien-evolver run --emotion E (--rater sim[:seed=N,...] | --rater-cmd 'PROGRAM')
+                        --project P [--bank OUT.mienbank] [parameters]
+       mien-evolver run --resume RUN --project P (--rater ... | --rater-cmd ...) [--bank ...]
+
+Evolves variants of one emotion with the dissertation's IGA: the surrogate scores the
+whole population, the rater rates the n_s best each generation, and the run ends when
+the rater is satisfied, aborts, or the generation limit is reached. Everything is
+recorded in the project database P as it happens.
+
+rater:
+  --rater sim[:k=v,...]  built-in simulated user; keys: seed, threshold (own: 6..8), patience (5),
+                         noise, tolerance (1.0), samples (0/1), retrain (0/1)
+  --rater-cmd 'PROGRAM'  external program speaking JSON lines on stdin/stdout
+  --rater-timeout S      seconds to wait for each reply of a command rater (default: no limit)
+parameters (defaults are the dissertation's):
+  --population N (100)  --genes N (5)  --random-controls N (5)  --shown N (8)
+  --tournament N (8)  --p-crossover X (0.8)  --p-mutation X (0.001)  --elites N (2)
+  --generations N (20)  --seed N (1)  --evolve AU1,AU2,...  --lock AU51,AU52,...
+  --no-surrogate  --fitness-scale raw|normalized|rated-first (raw)
+  --surrogate-score sum|count (sum)  --mutation-same-value  --no-clone-ratings
+output:
+  --bank FILE      add the converged run's best variant to this bank (atomic write)
+  --top-k N        add up to N mutually distinct rated variants (default 1)
+  --json FILE      write the run's result as JSON
+)";
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+int int_opt(const Args& a, const char* name, int fallback) {
+  auto v = a.integer(name);
+  return v ? static_cast<int>(*v) : fallback;
+}
+
+}  // namespace
+
+int cmd_run(std::vector<std::string> words) {
+  Args a(std::move(words), {"help", "no-surrogate", "mutation-same-value", "no-clone-ratings"});
+  if (a.has("help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  a.allow_only({"help", "no-surrogate", "mutation-same-value", "no-clone-ratings", "emotion", "rater",
+                "rater-cmd", "rater-timeout", "project", "bank", "top-k", "json", "resume", "population",
+                "genes", "random-controls", "shown", "tournament", "p-crossover", "p-mutation", "elites",
+                "generations", "seed", "evolve", "lock", "fitness-scale", "surrogate-score"});
+  const auto project = a.get("project");
+  if (!project) throw UsageError("--project is required (the project database, created if missing)");
+  if (a.has("rater") == a.has("rater-cmd")) throw UsageError("give exactly one of --rater and --rater-cmd");
+
+  evolver::Store store(*project);
+  evolver::RunSettings settings;
+  std::unique_ptr<evolver::Session> session;
+  std::unique_ptr<evolver::Rater> rater;
+  const int top_k = int_opt(a, "top-k", 1);
+  if (top_k < 1) throw UsageError("--top-k must be >= 1");
+
+  auto make_rater = [&](Emotion e, const std::vector<std::string>& controls) -> std::unique_ptr<evolver::Rater> {
+    if (auto spec = a.get("rater")) {
+      try {
+        return std::make_unique<evolver::SimRater>(e, controls, evolver::parse_sim_spec(*spec));
+      } catch (const std::invalid_argument& ex) {
+        throw UsageError(std::string("--rater: ") + ex.what());
+      }
+    }
+    return std::make_unique<evolver::CommandRater>(*a.get("rater-cmd"), a.number("rater-timeout").value_or(0));
+  };
+
+  if (auto resume = a.get("resume")) {
+    auto rec = store.run(*resume);
+    if (!rec) throw Failure(*project + ": no run '" + *resume + "'");
+    settings = evolver::RunSettings::from_json(rec->params);
+    rater = make_rater(settings.ga.emotion, settings.controls);
+    session = std::make_unique<evolver::Session>(evolver::Session::resume(store, *resume, *rater));
+    std::printf("resuming run %s (%s) in %s\n", resume->c_str(), std::string(name_of(settings.ga.emotion)).c_str(),
+                project->c_str());
+  } else {
+    auto& g = settings.ga;
+    const std::string em = a.get_or("emotion", "");
+    if (em.empty()) throw UsageError("--emotion is required");
+    if (!evolver::parse_emotion_name(em, g.emotion) || g.emotion == Emotion::Neutral)
+      throw UsageError("unknown emotion '" + em + "'");
+    g.population = int_opt(a, "population", g.population);
+    g.genes = int_opt(a, "genes", g.genes);
+    g.random_controls = int_opt(a, "random-controls", g.random_controls);
+    g.shown = int_opt(a, "shown", g.shown);
+    g.tournament = int_opt(a, "tournament", g.tournament);
+    g.elites = int_opt(a, "elites", g.elites);
+    g.max_generations = int_opt(a, "generations", g.max_generations);
+    if (auto v = a.number("p-crossover")) g.p_crossover = *v;
+    if (auto v = a.number("p-mutation")) g.p_mutation = *v;
+    if (auto v = a.integer("seed")) g.seed = static_cast<std::uint64_t>(*v);
+    if (auto v = a.get("evolve")) g.evolve = split_list(*v);
+    if (auto v = a.get("lock")) g.lock = split_list(*v);
+    g.use_surrogate = !a.has("no-surrogate");
+    g.mutation_same_value = a.has("mutation-same-value");
+    g.clones_keep_rating = !a.has("no-clone-ratings");
+    if (auto v = a.get("fitness-scale"); v && !evolver::parse_fitness_scale(*v, g.scale))
+      throw UsageError("--fitness-scale is raw, normalized or rated-first");
+    if (auto v = a.get("surrogate-score"); v && !evolver::parse_surrogate_score(*v, g.surrogate_score))
+      throw UsageError("--surrogate-score is sum or count");
+    try {
+      g.validate();
+      (void)evolver::choose_evolving_set(g, evolver::default_controls());
+    } catch (const std::invalid_argument& ex) {
+      throw UsageError(ex.what());
+    }
+    settings.controls = evolver::default_controls();
+
+    evolver::Surrogate net;
+    std::int64_t net_id = 0;
+    if (g.use_surrogate) {
+      store.ensure_starter(g.emotion, settings.controls);
+      auto stored = store.latest_surrogate(g.emotion);
+      if (stored && stored->net.inputs() == static_cast<int>(settings.controls.size())) {
+        net = std::move(stored->net);
+        net_id = stored->id;
+      } else {
+        evolver::SurrogateReport rep;
+        net = evolver::Surrogate::train(g.emotion, store.samples(g.emotion),
+                                        static_cast<int>(settings.controls.size()), settings.train, &rep);
+        net_id = store.save_surrogate(g.emotion, net, rep.to_json());
+        std::printf("trained the %s surrogate: TPR %.3f FPR %.3f AUC %.3f (held-out %d)\n",
+                    em.c_str(), rep.test.confusion.tpr(), rep.test.confusion.fpr(), rep.test.auc, rep.test_samples);
+      }
+    }
+    rater = make_rater(g.emotion, settings.controls);
+    session = std::make_unique<evolver::Session>(settings, *rater, &store, std::move(net), net_id);
+    std::printf("run %s: %s, population %d, genes %d, n_r %d, tournament %d, rater %s\n",
+                session->run_id().c_str(), em.c_str(), g.population, g.genes, g.random_controls,
+                g.tournament, rater->name().c_str());
+  }
+  std::fflush(stdout);
+
+  evolver::RunOutcome out;
+  try {
+    out = session->run([](const evolver::GenerationReport& r) {
+      std::printf("gen %2d  subjective best %2d mean %5.2f  |  surrogate best %5.2f mean %5.2f  %s%s\n",
+                  r.generation, r.best_subjective, r.mean_subjective, r.best_surrogate, r.mean_surrogate,
+                  evolver::to_string(r.decision), r.retrained ? " (retrained)" : "");
+      std::fflush(stdout);
+    });
+  } catch (const evolver::RaterError& ex) {
+    throw Failure(std::string(ex.what()) + "; run " + session->run_id() + " is saved in " + *project +
+                  " (continue it with --resume " + session->run_id() + ")");
+  }
+
+  std::printf("result: %s after %d generation%s, %d ratings, satisfaction %d", out.status.c_str(),
+              out.generations, out.generations == 1 ? "" : "s", out.ratings, out.satisfaction);
+  if (out.best) std::printf(", best %s (generation %d, rated %d)", out.best->id.c_str(), out.best->generation, out.best->rating);
+  std::printf("\n");
+
+  if (auto bank = a.get("bank")) {
+    if (out.status == "converged") {
+      evolver::ExportOptions eo;
+      eo.top_k = top_k;
+      const auto ids = evolver::export_to_bank(*bank, settings, out, rater->name(), eo);
+      for (const auto& id : ids) std::printf("added %s to %s\n", id.c_str(), bank->c_str());
+    } else {
+      std::printf("not converged: nothing added to %s\n", bank->c_str());
+    }
+  }
+  if (auto path = a.get("json")) {
+    std::ofstream f(*path);
+    if (!(f << out.to_json().dump(2) << '\n')) throw Failure(*path + ": cannot write the result");
+  }
+  return 0;
+}
+
+}  // namespace mien::cli

@@ -1,0 +1,47 @@
+// mien/evolver/command_rater.hpp — a rater that is an external program, spoken to in
+// JSON lines over its stdin/stdout (protocol: docs/evolver.md, "Command rater").
+// Each generation one {"type":"rate",...} line goes out and one reply line comes
+// back; at the end a {"type":"done",...} line is written and the pipe is closed.
+// A malformed reply, a wrong count, a rating outside 1..10, an unknown candidate or
+// key, a timeout, or the program dying raise RaterError naming the problem.
+#pragma once
+
+#include <string>
+#include <sys/types.h>
+
+#include "mien/evolver/rater.hpp"
+
+namespace mien::evolver {
+
+class CommandRater final : public Rater {
+ public:
+  // Starts `command` with /bin/sh -c. timeout_seconds <= 0: wait for ever.
+  explicit CommandRater(std::string command, double timeout_seconds = 0);
+  ~CommandRater() override;
+  CommandRater(const CommandRater&) = delete;
+  CommandRater& operator=(const CommandRater&) = delete;
+
+  RateReply rate(const RateRequest& request) override;
+  void done(const nlohmann::json& result) override;
+  std::string name() const override { return "cmd:" + command_; }
+
+  // The request line the evolver writes (no newline); public for tests and docs.
+  static std::string request_line(const RateRequest& request);
+  // Parses one reply line against its request; throws RaterError.
+  static RateReply parse_reply(const std::string& line, const RateRequest& request);
+
+ private:
+  void write_line(const std::string& line);
+  std::string read_line(int generation);
+  std::string exit_description();
+  void close_and_reap();
+
+  std::string command_;
+  double timeout_;
+  pid_t pid_ = -1;
+  int to_child_ = -1;
+  int from_child_ = -1;
+  std::string buffer_;
+};
+
+}  // namespace mien::evolver

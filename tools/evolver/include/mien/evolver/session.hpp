@@ -1,0 +1,93 @@
+// mien/evolver/session.hpp — one IGA run end to end (the dissertation's Table 3):
+// score the population with the surrogate, show the n_s best to the rater, record the
+// reply, add face samples and retrain when asked, stop on satisfied / abort / the
+// generation limit, otherwise breed the next generation. With a project store every
+// generation and every reply is committed as it happens, and an interrupted run is
+// resumed from the store (continuing exactly as it would have).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mien/evolver/params.hpp"
+#include "mien/evolver/population.hpp"
+#include "mien/evolver/rater.hpp"
+#include "mien/evolver/samples.hpp"
+#include "mien/evolver/store.hpp"
+#include "mien/evolver/surrogate.hpp"
+
+namespace mien::evolver {
+
+struct RunSettings {
+  GaParams ga;
+  std::vector<std::string> controls;   // empty: the default 39
+  TrainOptions train;                  // for retraining mid-run
+  float fps = 24.0f;
+  int frames_per_key = 4;
+  int hold_frames = 8;
+  nlohmann::json to_json() const;      // ga params + controls + train + timing
+  static RunSettings from_json(const nlohmann::json& j);
+};
+
+struct GenerationReport {
+  int generation = 0;
+  int best_subjective = 0;      // over this generation's ratings
+  double mean_subjective = 0;
+  double best_surrogate = 0;    // over the whole population
+  double mean_surrogate = 0;
+  Decision decision = Decision::Continue;
+  bool retrained = false;
+};
+
+struct RunOutcome {
+  std::string run_id;                  // "" without a store
+  std::string status;                  // converged | aborted | limit
+  int generations = 0;                 // generations shown
+  int ratings = 0;                     // ratings given
+  int satisfaction = 0;                // best rating of the last generation shown
+  std::optional<RatedCandidate> best;  // best rated of the last generation
+  std::vector<RatedCandidate> rated;   // every rated candidate of the run, in order
+  std::vector<GenerationReport> history;
+  nlohmann::json to_json() const;      // the summary (no keyframes but the best's)
+};
+
+using ProgressFn = std::function<void(const GenerationReport&)>;
+
+class Session {
+ public:
+  // A new run. `surrogate` may be invalid when settings.ga.use_surrogate is false.
+  // `samples` are the emotion's face samples (for retraining); with a store they are
+  // read from it instead when empty.
+  Session(RunSettings settings, Rater& rater, Store* store, Surrogate surrogate,
+          std::int64_t surrogate_id, std::vector<FaceSample> samples = {});
+  // Continues run `run_id` from the store (its last saved generation and reply).
+  // Throws StoreError when the run is unknown or already finished.
+  static Session resume(Store& store, const std::string& run_id, Rater& rater);
+
+  // Runs to the end. A RaterError (or any other failure) propagates after the run so
+  // far is saved (the run stays "running" and can be resumed).
+  RunOutcome run(const ProgressFn& progress = {});
+
+  const std::string& run_id() const { return run_id_; }
+  const RunSettings& settings() const { return settings_; }
+
+ private:
+  Session(RunSettings settings, Rater& rater, Store* store);
+  RunSettings settings_;
+  Rater* rater_;
+  Store* store_;
+  Surrogate surrogate_;
+  std::int64_t surrogate_id_ = 0;
+  std::vector<FaceSample> samples_;
+  std::optional<Population> pop_;
+  std::string run_id_;
+  bool resumed_ = false;        // the current generation's snapshot is already stored
+  RunOutcome outcome_;
+};
+
+}  // namespace mien::evolver

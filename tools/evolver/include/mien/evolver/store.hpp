@@ -1,0 +1,120 @@
+// mien/evolver/store.hpp — the project store: one SQLite database per project
+// holding the positive/negative face samples of each emotion with their source, the
+// trained surrogates, and every run with its generations (population snapshots),
+// shown candidates, ratings and decisions. WAL journal, synchronous=FULL, and one
+// transaction per rater reply: a reply is durable before the run goes on, so killing
+// the process at any moment loses nothing acknowledged and a run can be resumed.
+// Schema: docs/evolver.md, "Project store".
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mien/emotion.hpp"
+#include "mien/evolver/genome.hpp"
+#include "mien/evolver/rater.hpp"
+#include "mien/evolver/samples.hpp"
+#include "mien/evolver/surrogate.hpp"
+
+struct sqlite3;
+
+namespace mien::evolver {
+
+// A store operation failed; what() names the database file and the fault.
+struct StoreError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct StoredSurrogate {
+  std::int64_t id = 0;
+  Surrogate net;
+  nlohmann::json report;
+};
+
+struct RunRecord {
+  std::string id;
+  Emotion emotion = Emotion::Neutral;
+  nlohmann::json params;   // GaParams::to_json() plus "controls", "train"
+  std::string rater;
+  std::string status;      // running | converged | aborted | limit | failed
+  std::int64_t surrogate_id = 0;
+  nlohmann::json result;
+};
+
+struct Snapshot {
+  int generation = 0;
+  std::uint64_t next_id = 1;
+  std::vector<Chromosome> members;
+};
+
+struct StoredReply {
+  int generation = 0;
+  std::vector<std::string> ids;  // candidate ids in shown order
+  RateReply reply;
+};
+
+struct RatedCandidate {
+  int generation = 0;
+  std::string id;
+  int rating = 0;
+  float surrogate = 0;
+  std::vector<std::vector<float>> keyframes;
+};
+
+class Store {
+ public:
+  // Opens (creating if needed) the project database. Throws StoreError.
+  explicit Store(const std::filesystem::path& path);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+
+  // --- face samples
+  // Inserts the synthetic starter set for `e` unless the emotion already has one.
+  // Returns the number inserted.
+  int ensure_starter(Emotion e, const std::vector<std::string>& controls, const StarterOptions& opt = {});
+  std::vector<FaceSample> samples(Emotion e);
+  void add_sample(Emotion e, const FaceSample& s);
+
+  // --- surrogates
+  std::int64_t save_surrogate(Emotion e, const Surrogate& net, const nlohmann::json& report);
+  std::optional<StoredSurrogate> latest_surrogate(Emotion e);
+  std::optional<StoredSurrogate> surrogate(std::int64_t id);
+
+  // --- runs
+  std::string create_run(Emotion e, const nlohmann::json& params, const std::string& rater,
+                         std::int64_t surrogate_id);
+  std::optional<RunRecord> run(const std::string& id);
+  std::vector<RunRecord> runs();
+  void set_run_surrogate(const std::string& run_id, std::int64_t surrogate_id);
+  void finish_run(const std::string& run_id, const std::string& status, const nlohmann::json& result);
+
+  // The population of generation `s.generation`, before it is shown.
+  void save_generation(const std::string& run_id, const Snapshot& s);
+  std::optional<Snapshot> last_generation(const std::string& run_id);
+
+  // One rater reply, durably, in one transaction: the shown candidates (with their
+  // keyframes and surrogate scores), their ratings, the decision and the face samples
+  // the rater added (resolved to faces, with their source).
+  void save_reply(const std::string& run_id, Emotion e, int generation,
+                  const std::vector<Candidate>& shown, const std::vector<float>& surrogate,
+                  const RateReply& reply);
+  std::optional<StoredReply> reply(const std::string& run_id, int generation);
+  std::vector<RatedCandidate> rated(const std::string& run_id);
+  int rating_count(const std::string& run_id);
+
+ private:
+  void exec(const char* sql);
+  std::filesystem::path path_;
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace mien::evolver

@@ -1,0 +1,215 @@
+// command_rater.cpp — the JSON-lines external rater (see command_rater.hpp).
+#include "mien/evolver/command_rater.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+namespace mien::evolver {
+
+CommandRater::CommandRater(std::string command, double timeout_seconds)
+    : command_(std::move(command)), timeout_(timeout_seconds) {
+  // A rater that dies must give an error, not kill the evolver with SIGPIPE.
+  ::signal(SIGPIPE, SIG_IGN);
+  int in[2], out[2];
+  if (pipe(in) != 0) throw RaterError("cannot create a pipe for the rater: " + std::string(std::strerror(errno)));
+  if (pipe(out) != 0) {
+    ::close(in[0]);
+    ::close(in[1]);
+    throw RaterError("cannot create a pipe for the rater: " + std::string(std::strerror(errno)));
+  }
+  pid_ = fork();
+  if (pid_ < 0) throw RaterError("cannot start the rater: " + std::string(std::strerror(errno)));
+  if (pid_ == 0) {
+    setpgid(0, 0);  // its own process group, so ending it ends what it started too
+    dup2(in[0], STDIN_FILENO);
+    dup2(out[1], STDOUT_FILENO);
+    ::close(in[0]);
+    ::close(in[1]);
+    ::close(out[0]);
+    ::close(out[1]);
+    ::signal(SIGPIPE, SIG_DFL);
+    execl("/bin/sh", "sh", "-c", command_.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  setpgid(pid_, pid_);  // (also here: whichever runs first)
+  ::close(in[0]);
+  ::close(out[1]);
+  to_child_ = in[1];
+  from_child_ = out[0];
+  fcntl(to_child_, F_SETFD, FD_CLOEXEC);
+  fcntl(from_child_, F_SETFD, FD_CLOEXEC);
+}
+
+CommandRater::~CommandRater() { close_and_reap(); }
+
+void CommandRater::close_and_reap() {
+  if (to_child_ >= 0) ::close(to_child_);
+  to_child_ = -1;
+  if (from_child_ >= 0) ::close(from_child_);
+  from_child_ = -1;
+  if (pid_ > 0) {
+    // Give the program a moment to finish after its stdin closed, then end it.
+    for (int i = 0; i < 50; ++i) {
+      int st = 0;
+      if (waitpid(pid_, &st, WNOHANG) == pid_) {
+        pid_ = -1;
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    kill(-pid_, SIGTERM);  // the rater's process group (see the constructor)
+    int st = 0;
+    waitpid(pid_, &st, 0);
+    pid_ = -1;
+  }
+}
+
+std::string CommandRater::exit_description() {
+  if (pid_ <= 0) return "the rater is not running";
+  int st = 0;
+  pid_t r = 0;
+  for (int i = 0; i < 25 && (r = waitpid(pid_, &st, WNOHANG)) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (r != pid_) return "the rater closed its output";
+  pid_ = -1;
+  if (WIFEXITED(st)) return "the rater exited with status " + std::to_string(WEXITSTATUS(st));
+  if (WIFSIGNALED(st)) return "the rater was killed by signal " + std::to_string(WTERMSIG(st));
+  return "the rater stopped";
+}
+
+std::string CommandRater::request_line(const RateRequest& r) {
+  nlohmann::json cands = nlohmann::json::array();
+  for (const auto& c : r.candidates) cands.push_back({{"id", c.id}, {"keyframes", c.keyframes}});
+  nlohmann::json j{{"type", "rate"},
+                   {"emotion", std::string(name_of(r.emotion))},
+                   {"generation", r.generation},
+                   {"controls", r.controls},
+                   {"fps", r.fps},
+                   {"frames_per_key", r.frames_per_key},
+                   {"hold_frames", r.hold_frames},
+                   {"candidates", cands}};
+  return j.dump();
+}
+
+RateReply CommandRater::parse_reply(const std::string& line, const RateRequest& request) {
+  const std::string where = "rater reply for generation " + std::to_string(request.generation);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw RaterError(where + " is not JSON: " + e.what());
+  }
+  if (!j.is_object()) throw RaterError(where + " is not a JSON object");
+  RateReply reply;
+  if (!j.contains("ratings") || !j["ratings"].is_array()) throw RaterError(where + " has no \"ratings\" array");
+  for (const auto& v : j["ratings"]) {
+    if (!v.is_number()) throw RaterError(where + ": rating " + v.dump() + " is not a number");
+    const double d = v.get<double>();
+    if (d != std::floor(d)) throw RaterError(where + ": rating " + v.dump() + " is not a whole number");
+    if (d < 1 || d > 10) throw RaterError(where + ": rating " + v.dump() + " is not in 1..10");
+    reply.ratings.push_back(static_cast<int>(d));
+  }
+  if (!j.contains("decision") || !j["decision"].is_string()) throw RaterError(where + " has no \"decision\" string");
+  const auto d = j["decision"].get<std::string>();
+  if (d == "continue") reply.decision = Decision::Continue;
+  else if (d == "satisfied") reply.decision = Decision::Satisfied;
+  else if (d == "abort") reply.decision = Decision::Abort;
+  else throw RaterError(where + ": decision \"" + d + "\" is not continue, satisfied or abort");
+  auto refs = [&](const char* key, std::vector<SampleRef>& out) {
+    if (!j.contains(key) || j[key].is_null()) return;
+    if (!j[key].is_array()) throw RaterError(where + ": \"" + key + "\" is not an array");
+    for (const auto& r : j[key]) {
+      if (!r.is_object() || !r.contains("id") || !r["id"].is_string() || !r.contains("key") ||
+          !r["key"].is_number_integer())
+        throw RaterError(where + ": \"" + key + "\" entries need a string \"id\" and an integer \"key\"");
+      out.push_back({r["id"].get<std::string>(), r["key"].get<int>()});
+    }
+  };
+  refs("add_positive", reply.add_positive);
+  refs("add_negative", reply.add_negative);
+  if (j.contains("retrain")) {
+    if (!j["retrain"].is_boolean()) throw RaterError(where + ": \"retrain\" is not true/false");
+    reply.retrain = j["retrain"].get<bool>();
+  }
+  try {
+    check_reply(request, reply);
+  } catch (const RaterError& e) {
+    throw RaterError(where + ": " + e.what());
+  }
+  return reply;
+}
+
+void CommandRater::write_line(const std::string& line) {
+  if (to_child_ < 0) throw RaterError("the rater's input is closed");
+  std::string s = line + "\n";
+  const char* p = s.data();
+  std::size_t left = s.size();
+  while (left > 0) {
+    const ssize_t n = ::write(to_child_, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw RaterError("cannot write to the rater (" + exit_description() + ")");
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+std::string CommandRater::read_line(int generation) {
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    const auto nl = buffer_.find('\n');
+    if (nl != std::string::npos) {
+      std::string line = buffer_.substr(0, nl);
+      buffer_.erase(0, nl + 1);
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines are skipped
+      return line;
+    }
+    int wait_ms = -1;
+    if (timeout_ > 0) {
+      const double left = timeout_ - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (left <= 0)
+        throw RaterError("the rater did not reply to generation " + std::to_string(generation) + " within " +
+                         std::to_string(static_cast<int>(timeout_)) + " s");
+      wait_ms = static_cast<int>(left * 1000) + 1;
+    }
+    pollfd pfd{from_child_, POLLIN, 0};
+    const int pr = poll(&pfd, 1, wait_ms);
+    if (pr < 0 && errno == EINTR) continue;
+    if (pr == 0) continue;  // the deadline check above reports it
+    char buf[65536];
+    const ssize_t n = ::read(from_child_, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw RaterError("no reply to generation " + std::to_string(generation) + ": " + exit_description());
+    buffer_.append(buf, static_cast<std::size_t>(n));
+  }
+}
+
+RateReply CommandRater::rate(const RateRequest& request) {
+  write_line(request_line(request));
+  return parse_reply(read_line(request.generation), request);
+}
+
+void CommandRater::done(const nlohmann::json& result) {
+  nlohmann::json j = result;
+  j["type"] = "done";
+  try {
+    write_line(j.dump());
+  } catch (const RaterError&) {
+    // The run is complete and saved; a rater that already left misses only the summary.
+  }
+  close_and_reap();
+}
+
+}  // namespace mien::evolver

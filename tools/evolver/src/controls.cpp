@@ -1,0 +1,97 @@
+// controls.cpp — control lookup and FACS facts as indices (see controls.hpp).
+#include "mien/evolver/controls.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+#include "mien/facs.hpp"
+
+namespace mien::evolver {
+
+namespace {
+bool iequal(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
+std::vector<int> indices_of(const std::vector<std::string>& controls, std::span<const int> aus) {
+  std::vector<int> out;
+  for (int au : aus) {
+    const int i = au_index(controls, au);
+    if (i >= 0) out.push_back(i);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+}  // namespace
+
+const std::vector<std::string>& default_controls() {
+  static const std::vector<std::string> list = [] {
+    std::vector<std::string> v;
+    for (const auto& c : facs::kDefaultControls) v.emplace_back(c.code);
+    return v;
+  }();
+  return list;
+}
+
+int control_index(const std::vector<std::string>& controls, std::string_view name) {
+  for (std::size_t i = 0; i < controls.size(); ++i)
+    if (iequal(controls[i], name)) return static_cast<int>(i);
+  return -1;
+}
+
+int au_index(const std::vector<std::string>& controls, int au) {
+  return control_index(controls, "AU" + std::to_string(au));
+}
+
+std::vector<int> target_indices(const std::vector<std::string>& controls, Emotion e) {
+  return indices_of(controls, facs::target_aus(e));
+}
+
+std::vector<int> prototype_indices(const std::vector<std::string>& controls, Emotion e) {
+  return indices_of(controls, facs::composite_aus(e));
+}
+
+int composite_index(const std::vector<std::string>& controls, Emotion e) {
+  if (e == Emotion::Neutral) return -1;
+  std::string n(name_of(e));
+  return control_index(controls, n);
+}
+
+bool parse_emotion_name(std::string_view text, Emotion& out) {
+  struct Alias { std::string_view word; Emotion e; };
+  static constexpr Alias aliases[] = {
+      {"neutral", Emotion::Neutral},     {"happiness", Emotion::Happiness},
+      {"happy", Emotion::Happiness},     {"joy", Emotion::Happiness},
+      {"sadness", Emotion::Sadness},     {"sad", Emotion::Sadness},
+      {"anger", Emotion::Anger},         {"angry", Emotion::Anger},
+      {"fear", Emotion::Fear},           {"afraid", Emotion::Fear},
+      {"scared", Emotion::Fear},         {"surprise", Emotion::Surprise},
+      {"surprised", Emotion::Surprise},  {"disgust", Emotion::Disgust},
+      {"disgusted", Emotion::Disgust},
+  };
+  for (const auto& a : aliases)
+    if (iequal(a.word, text)) { out = a.e; return true; }
+  return false;
+}
+
+std::vector<float> effective_face(const std::vector<std::string>& controls, const float* face) {
+  std::vector<float> eff(controls.size(), 0.0f);
+  for (std::size_t i = 0; i < controls.size(); ++i) eff[i] = face[i];
+  for (Emotion e : kBasicEmotions) {
+    const int ci = composite_index(controls, e);
+    if (ci < 0) continue;
+    eff[static_cast<std::size_t>(ci)] = 0.0f;
+    const float w = face[ci];
+    if (w <= 0.0f) continue;
+    for (int i : prototype_indices(controls, e)) eff[static_cast<std::size_t>(i)] += w;
+  }
+  for (float& v : eff) v = std::clamp(v, 0.0f, 1.0f);
+  return eff;
+}
+
+}  // namespace mien::evolver

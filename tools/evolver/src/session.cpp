@@ -1,0 +1,195 @@
+// session.cpp — the IGA run loop with durable recording and resume (see session.hpp).
+#include "mien/evolver/session.hpp"
+
+#include <algorithm>
+
+#include "mien/evolver/controls.hpp"
+
+namespace mien::evolver {
+
+nlohmann::json RunSettings::to_json() const {
+  auto j = ga.to_json();
+  j["controls"] = controls.empty() ? default_controls() : controls;
+  j["train"] = train.to_json();
+  j["fps"] = fps;
+  j["frames_per_key"] = frames_per_key;
+  j["hold_frames"] = hold_frames;
+  return j;
+}
+
+RunSettings RunSettings::from_json(const nlohmann::json& j) {
+  RunSettings s;
+  s.ga = GaParams::from_json(j);
+  s.controls = j.value("controls", default_controls());
+  if (j.contains("train")) {
+    const auto& t = j.at("train");
+    s.train.hidden = t.value("hidden", s.train.hidden);
+    s.train.desired_mse = t.value("desired_mse", s.train.desired_mse);
+    s.train.max_epochs = t.value("max_epochs", s.train.max_epochs);
+    s.train.test_fraction = t.value("test_fraction", s.train.test_fraction);
+    s.train.seed = t.value("seed", s.train.seed);
+  }
+  s.fps = j.value("fps", s.fps);
+  s.frames_per_key = j.value("frames_per_key", s.frames_per_key);
+  s.hold_frames = j.value("hold_frames", s.hold_frames);
+  return s;
+}
+
+nlohmann::json RunOutcome::to_json() const {
+  nlohmann::json h = nlohmann::json::array();
+  for (const auto& g : history)
+    h.push_back({{"generation", g.generation}, {"best_subjective", g.best_subjective},
+                 {"mean_subjective", g.mean_subjective}, {"best_surrogate", g.best_surrogate},
+                 {"mean_surrogate", g.mean_surrogate}, {"decision", to_string(g.decision)},
+                 {"retrained", g.retrained}});
+  nlohmann::json j{{"run_id", run_id}, {"status", status}, {"generations", generations},
+                   {"ratings", ratings}, {"satisfaction", satisfaction}, {"history", h}};
+  if (best) j["best"] = {{"id", best->id}, {"generation", best->generation}, {"rating", best->rating},
+                         {"surrogate", best->surrogate}, {"keyframes", best->keyframes}};
+  return j;
+}
+
+Session::Session(RunSettings settings, Rater& rater, Store* store)
+    : settings_(std::move(settings)), rater_(&rater), store_(store) {
+  if (settings_.controls.empty()) settings_.controls = default_controls();
+}
+
+Session::Session(RunSettings settings, Rater& rater, Store* store, Surrogate surrogate,
+                 std::int64_t surrogate_id, std::vector<FaceSample> samples)
+    : Session(std::move(settings), rater, store) {
+  surrogate_ = std::move(surrogate);
+  surrogate_id_ = surrogate_id;
+  samples_ = std::move(samples);
+  if (settings_.ga.use_surrogate && !surrogate_.valid())
+    throw std::invalid_argument("the run uses a surrogate but none was given");
+  pop_.emplace(settings_.ga, settings_.controls);
+  if (store_) run_id_ = store_->create_run(settings_.ga.emotion, settings_.to_json(), rater.name(), surrogate_id_);
+}
+
+Session Session::resume(Store& store, const std::string& run_id, Rater& rater) {
+  auto rec = store.run(run_id);
+  if (!rec) throw StoreError(store.path().string() + ": no run '" + run_id + "'");
+  if (rec->status != "running")
+    throw StoreError(store.path().string() + ": run " + run_id + " is already " + rec->status);
+  Session s(RunSettings::from_json(rec->params), rater, &store);
+  s.run_id_ = run_id;
+  s.surrogate_id_ = rec->surrogate_id;
+  if (s.settings_.ga.use_surrogate) {
+    auto net = rec->surrogate_id > 0 ? store.surrogate(rec->surrogate_id) : std::nullopt;
+    if (!net) throw StoreError(store.path().string() + ": run " + run_id + " has lost its surrogate");
+    s.surrogate_ = std::move(net->net);
+  }
+  auto snap = store.last_generation(run_id);
+  if (!snap) {
+    s.pop_.emplace(s.settings_.ga, s.settings_.controls);
+  } else {
+    s.pop_.emplace(s.settings_.ga, s.settings_.controls, snap->generation, std::move(snap->members), snap->next_id);
+    s.resumed_ = true;
+  }
+  s.outcome_.rated = store.rated(run_id);
+  for (const auto& r : s.outcome_.rated) s.outcome_.generations = std::max(s.outcome_.generations, r.generation);
+  return s;
+}
+
+RunOutcome Session::run(const ProgressFn& progress) {
+  Population& pop = *pop_;
+  const auto& ga = settings_.ga;
+  outcome_.run_id = run_id_;
+  if (store_ && samples_.empty()) samples_ = store_->samples(ga.emotion);
+
+  for (;;) {
+    const int gen = pop.generation();
+    pop.score(surrogate_.valid() ? &surrogate_ : nullptr);
+    if (store_ && !resumed_) store_->save_generation(run_id_, {gen, pop.next_id(), pop.members()});
+    resumed_ = false;
+
+    const auto shown = pop.shown();
+    RateRequest req;
+    req.emotion = ga.emotion;
+    req.generation = gen;
+    req.controls = settings_.controls;
+    req.fps = settings_.fps;
+    req.frames_per_key = settings_.frames_per_key;
+    req.hold_frames = settings_.hold_frames;
+    std::vector<float> scores;
+    for (auto i : shown) {
+      const auto& c = pop.members()[i];
+      req.candidates.push_back({c.name(), c.keyframes()});
+      scores.push_back(c.surrogate);
+    }
+
+    RateReply reply;
+    std::optional<StoredReply> stored = store_ ? store_->reply(run_id_, gen) : std::nullopt;
+    if (stored) {
+      reply = stored->reply;  // acknowledged before an interruption: not asked again
+    } else {
+      reply = rater_->rate(req);
+      check_reply(req, reply);
+      if (store_) store_->save_reply(run_id_, ga.emotion, gen, req.candidates, scores, reply);
+      for (std::size_t k = 0; k < shown.size(); ++k)
+        outcome_.rated.push_back({gen, req.candidates[k].id, reply.ratings[k], scores[k], req.candidates[k].keyframes});
+    }
+    outcome_.generations = gen;
+    outcome_.ratings += stored ? 0 : static_cast<int>(reply.ratings.size());
+    for (std::size_t k = 0; k < shown.size(); ++k) pop.rate(shown[k], reply.ratings[k]);
+
+    GenerationReport rep;
+    rep.generation = gen;
+    rep.decision = reply.decision;
+    double sum = 0;
+    for (int r : reply.ratings) {
+      rep.best_subjective = std::max(rep.best_subjective, r);
+      sum += r;
+    }
+    rep.mean_subjective = reply.ratings.empty() ? 0 : sum / static_cast<double>(reply.ratings.size());
+    const auto st = pop.stats();
+    rep.best_surrogate = st.best_surrogate;
+    rep.mean_surrogate = st.mean_surrogate;
+
+    // Face samples the rater added (already stored with the reply) and retraining.
+    for (const auto* list : {&reply.add_positive, &reply.add_negative}) {
+      for (const auto& ref : *list) {
+        for (const auto& c : req.candidates)
+          if (c.id == ref.id)
+            samples_.push_back({c.keyframes[static_cast<std::size_t>(ref.key)], list == &reply.add_positive,
+                                "run:" + run_id_ + "/g" + std::to_string(gen) + "/" + c.id + "/k" + std::to_string(ref.key)});
+      }
+    }
+    if (reply.retrain && ga.use_surrogate) {
+      SurrogateReport sr;
+      TrainOptions t = settings_.train;
+      surrogate_ = Surrogate::train(ga.emotion, samples_, static_cast<int>(settings_.controls.size()), t, &sr);
+      if (store_) {
+        surrogate_id_ = store_->save_surrogate(ga.emotion, surrogate_, sr.to_json());
+        store_->set_run_surrogate(run_id_, surrogate_id_);
+      }
+      for (auto& m : pop.members()) m.surrogate = -1.0f;  // rescored by the new net
+      rep.retrained = true;
+    }
+    outcome_.history.push_back(rep);
+    if (progress) progress(rep);
+
+    // The best of this generation: highest rating, first shown on ties.
+    std::size_t best_k = 0;
+    for (std::size_t k = 1; k < shown.size(); ++k)
+      if (reply.ratings[k] > reply.ratings[best_k]) best_k = k;
+    outcome_.satisfaction = reply.ratings.empty() ? 0 : reply.ratings[best_k];
+    outcome_.best = RatedCandidate{gen, req.candidates[best_k].id, reply.ratings[best_k], scores[best_k],
+                                   req.candidates[best_k].keyframes};
+
+    if (reply.decision == Decision::Satisfied) outcome_.status = "converged";
+    else if (reply.decision == Decision::Abort) outcome_.status = "aborted";
+    else if (gen >= ga.max_generations) outcome_.status = "limit";
+    if (!outcome_.status.empty()) break;
+    pop.next_generation();
+  }
+
+  if (store_) {
+    outcome_.ratings = store_->rating_count(run_id_);
+    store_->finish_run(run_id_, outcome_.status, outcome_.to_json());
+  }
+  rater_->done(outcome_.to_json());
+  return outcome_;
+}
+
+}  // namespace mien::evolver
