@@ -1,0 +1,36 @@
+# samples/eca_demo — mien-eca-demo, a rule-based conversational agent driving the
+# runtime. mien_eca (rules, emotional state, conversation) is the testable core; the
+# program adds rendering through the rig toolkit. The bank it plays is made at build
+# time (see README.md in this folder).
+add_library(mien_eca STATIC src/rules.cpp src/emotional_state.cpp src/conversation.cpp)
+target_include_directories(mien_eca PUBLIC "${CMAKE_CURRENT_LIST_DIR}/src")
+target_link_libraries(mien_eca PUBLIC mien::runtime PRIVATE mien::warnings)
+
+# The shipped rules and conversation are compiled in: no arguments, no files needed.
+foreach(_f rules conversation)
+  file(READ "${CMAKE_CURRENT_LIST_DIR}/data/${_f}.txt" _text)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/data/${_f}.txt")
+  set(MIEN_TEXT "${_text}")
+  set(_inc "${_f}")
+  if(_f STREQUAL "conversation")
+    set(_inc "script")
+  endif()
+  configure_file("${CMAKE_CURRENT_LIST_DIR}/src/text.inc.in" "${CMAKE_CURRENT_BINARY_DIR}/generated/default_${_inc}.inc" @ONLY)
+endforeach()
+
+# The bank the sample plays, evolved at build time by the evolver in batch mode with
+# simulated users (make_bank.cmake says how).
+set(MIEN_ECA_BANK "${CMAKE_CURRENT_BINARY_DIR}/eca_demo.mienbank" CACHE INTERNAL "The ECA sample's bank")
+add_custom_command(OUTPUT "${MIEN_ECA_BANK}"
+  COMMAND "${CMAKE_COMMAND}" "-DEVOLVER=$<TARGET_FILE:mien-evolver>" "-DOUT=${MIEN_ECA_BANK}"
+          "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/bank_runs" -P "${CMAKE_CURRENT_LIST_DIR}/make_bank.cmake"
+  DEPENDS mien-evolver "${CMAKE_CURRENT_LIST_DIR}/make_bank.cmake"
+  COMMENT "mien-evolver: evolving the ECA sample's bank (6 emotions, simulated users)"
+  VERBATIM)
+add_custom_target(mien_eca_bank ALL DEPENDS "${MIEN_ECA_BANK}")
+
+add_executable(mien-eca-demo src/main.cpp)
+target_include_directories(mien-eca-demo PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_compile_definitions(mien-eca-demo PRIVATE MIEN_ECA_DEFAULT_BANK="${MIEN_ECA_BANK}")
+target_link_libraries(mien-eca-demo PRIVATE mien_eca mien::rig mien::bank_writer mien::warnings)
+add_dependencies(mien-eca-demo mien_eca_bank)

@@ -1,0 +1,128 @@
+// conversation.cpp — see conversation.hpp.
+#include "conversation.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+
+namespace mien::eca {
+
+std::vector<ScriptLine> parse_script(std::string_view text, const std::string& source) {
+  std::vector<ScriptLine> out;
+  int line_no = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    std::string line(text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
+    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
+    ++line_no;
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    std::size_t b = 0;
+    while (b < line.size() && std::isspace(static_cast<unsigned char>(line[b]))) ++b;
+    line.erase(0, b);
+    if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("wait", 0) == 0 && (line.size() == 4 || line[4] == ' ')) {
+      char* end = nullptr;
+      const std::string num = line.substr(4);
+      const float s = std::strtof(num.c_str(), &end);
+      if (num.find_first_not_of(' ') == std::string::npos || *end != '\0' || !(s > 0.0f && s <= 60.0f))
+        throw RulesError(source + ":" + std::to_string(line_no) + ": wait wants seconds in (0, 60], e.g. 'wait 2'");
+      out.push_back(ScriptLine{"", s, line_no});
+    } else {
+      out.push_back(ScriptLine{line, 0.0f, line_no});
+    }
+  }
+  if (out.empty()) throw RulesError(source + ": the script has no lines");
+  return out;
+}
+
+Agent::Agent(const Rules& rules, const Bank& bank, std::uint64_t seed, float fps)
+    : rules_(rules), bank_(bank), mood_(rules.settings), fps_(fps) {
+  auto made = Expresser::create(bank, {.seed = seed, .transition_seconds = 0.3f, .after_play = AfterPlay::Hold,
+                                       .relax_seconds = 0.8f});
+  if (!made) throw RulesError(std::string("cannot drive the bank: ") + made.error().message);
+  face_ = made.value();
+}
+
+void Agent::show(Emotion e, float intensity, Turn* turn) {
+  const ExpressResult r = face_.express(e, intensity);
+  showing_ = r.emotion;
+  if (turn) {
+    turn->emotion = e;
+    turn->intensity = e == Emotion::Neutral ? 0.0f : intensity;
+    turn->variant = r.variant;
+    turn->missing = r.status == ExpressStatus::NoVariant;
+    turn->variant_id = r.variant >= 0 ? std::string(bank_.variant(e, static_cast<std::size_t>(r.variant)).id) : "";
+  }
+}
+
+Turn Agent::say(const std::string& line) {
+  const Rule& rule = rules_.match(line);
+  for (std::size_t e : rule.events) mood_.apply(rules_.events[e].effect);
+  if (rule.push) mood_.push(rule.push->first, rule.push->second);
+  Turn t;
+  t.number = static_cast<int>(turns_.size()) + 1;
+  t.user = line;
+  t.reply = rule.reply;
+  turns_.push_back(t);
+  show(mood_.dominant(), mood_.intensity(), &turns_.back());
+  return turns_.back();
+}
+
+void Agent::play(float seconds, const FrameSink& sink) {
+  const float dt = 1.0f / fps_;
+  const int frames = std::max(1, static_cast<int>(seconds * fps_ + 0.5f));
+  for (int f = 0; f < frames; ++f) {
+    mood_.decay(dt);
+    const Emotion now = mood_.dominant();
+    // Follow the mood when it changes on its own (e.g. anger fading to neutral), but
+    // do not re-pick while the same emotion merely decays.
+    if (now != showing_ && !(now == Emotion::Neutral && showing_ == Emotion::Neutral)) show(now, mood_.intensity(), nullptr);
+    face_.update(dt);
+    clock_ += dt;
+    if (sink) sink(Frame{clock_, face_.weights(), current()});
+  }
+}
+
+float turn_seconds(const Turn& turn, float minimum) {
+  const float reading = 0.6f + 0.06f * static_cast<float>(turn.reply.size() + turn.user.size() / 2);
+  return std::max(minimum, reading);
+}
+
+std::vector<Turn> run_script(Agent& agent, const std::vector<ScriptLine>& script, const FrameSink& sink) {
+  agent.play(0.5f, sink);  // a moment of neutral before the first line
+  for (const ScriptLine& l : script) {
+    if (l.user.empty()) {
+      agent.play(l.wait, sink);
+      continue;
+    }
+    const Turn t = agent.say(l.user);
+    agent.play(turn_seconds(t), sink);
+  }
+  return {agent.turns().begin(), agent.turns().end()};
+}
+
+std::string transcript(const std::vector<Turn>& turns) {
+  std::string out = "# mien-eca-demo transcript\n\n";
+  char buf[256];
+  for (const Turn& t : turns) {
+    out += "turn " + std::to_string(t.number) + "\n";
+    out += "  user:    " + t.user + "\n";
+    out += "  agent:   " + t.reply + "\n";
+    if (t.emotion == Emotion::Neutral) {
+      out += "  face:    neutral\n";
+    } else if (t.missing) {
+      std::snprintf(buf, sizeof buf, "  face:    %s %.2f (no variant in the bank: neutral)\n",
+                    std::string(name_of(t.emotion)).c_str(), double(t.intensity));
+      out += buf;
+    } else {
+      std::snprintf(buf, sizeof buf, "  face:    %s %.2f, variant %d (%s)\n", std::string(name_of(t.emotion)).c_str(),
+                    double(t.intensity), t.variant, t.variant_id.c_str());
+      out += buf;
+    }
+  }
+  return out;
+}
+
+}  // namespace mien::eca

@@ -1,0 +1,7 @@
+# tests/eca_demo — the sample agent: rules parsing and its errors, the emotional
+# state's dynamics, and the shipped conversation played headless.
+mien_add_test(mien_eca_tests SOURCES rules_test.cpp emotional_state_test.cpp conversation_test.cpp
+  LIBS mien_eca mien::bank_writer)
+target_include_directories(mien_eca_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/runtime")
+target_compile_definitions(mien_eca_tests PRIVATE MIEN_ECA_BANK="${MIEN_ECA_BANK}")
+add_dependencies(mien_eca_tests mien_eca_bank)

@@ -1,0 +1,78 @@
+// tests/eca_demo/rules_test.cpp — the rules file: the shipped one parses and matches
+// as its comments promise; broken ones say file and line.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "rules.hpp"
+
+namespace mien::eca {
+namespace {
+
+std::string shipped(const char* name) {
+  std::ifstream in(std::string(MIEN_SOURCE_DIR) + "/samples/eca_demo/data/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_rules(text, "r.txt");
+  } catch (const RulesError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Rules, ShippedRulesParseAndMatch) {
+  const Rules r = parse_rules(shipped("rules.txt"), "rules.txt");
+  EXPECT_FLOAT_EQ(r.settings.half_life, 3.5f);
+  EXPECT_GE(r.rules.size(), 8u);
+  EXPECT_EQ(r.match("You are a THIEF!!").reply, "How dare you speak to me like that!");
+  EXPECT_EQ(r.match("my cat died").reply, "Oh no... I am so sorry to hear that.");
+  EXPECT_EQ(r.match("what is the time").reply, "Hmm, I see.") << "no rule: the default";
+  EXPECT_EQ(r.match("this isn't thieving").reply, "Hmm, I see.") << "whole words only";
+  const Rule& insult = r.match("idiot");
+  ASSERT_EQ(insult.events.size(), 1u);
+  EXPECT_EQ(r.events[insult.events[0]].name, "insult");
+  EXPECT_GT(r.events[insult.events[0]].effect.delta[index_of(Emotion::Anger)], 0.5f);
+  EXPECT_LT(r.events[insult.events[0]].effect.delta[index_of(Emotion::Happiness)], 0.0f);
+  const Rule& bye = r.match("bye now");
+  ASSERT_TRUE(bye.push.has_value());
+  EXPECT_EQ(bye.push->first, Emotion::Happiness);
+}
+
+TEST(Rules, FirstMatchingRuleWins) {
+  const Rules r = parse_rules("[rule]\nmatch = won\nreply = A\n[rule]\nmatch = guess what | won\nreply = B\n", "r");
+  EXPECT_EQ(r.match("guess what, I won").reply, "A");
+  EXPECT_EQ(r.match("guess what").reply, "B");
+}
+
+TEST(Rules, ErrorsNameFileAndLine) {
+  struct Case {
+    std::string text, want;
+  };
+  const Case cases[] = {
+      {"[rule]\nmatch = hi\nreply = hello\nevent = nope\n", "r.txt:4: unknown event 'nope'"},
+      {"[rule]\nmatch = hi\n\n[rule]\nmatch = x\nreply = y\n", "r.txt:4: the rule that starts on line 1 has no reply"},
+      {"[rule]\nreply = y\n", "r.txt:2: the rule that starts on line 1 has no match"},
+      {"[settings]\nhalf_life = soon\n", "r.txt:2: half_life must be a number, got 'soon'"},
+      {"[settings]\nspeed = 3\n", "r.txt:2: unknown setting 'speed'"},
+      {"[event insult]\ncontempt = +0.5\n", "r.txt:2: unknown emotion 'contempt'"},
+      {"[event insult]\nanger = +3\n", "r.txt:2: amount must be in [-1, 1]"},
+      {"# comment\n[rules]\n", "r.txt:2: unknown section [rules]"},
+      {"[rule]\nmatch hi\n", "r.txt:2: expected 'key = value'"},
+      {"reply = x\n", "r.txt:1: 'reply' outside any section"},
+      {"[rule\n", "r.txt:1: section header must end with ']'"},
+      {"[rule]\nmatch = a || b\nreply = c\n", "r.txt:2: empty pattern in match"},
+      {"[rule]\nmatch = a\nreply = b\nemotion = anger\n", "r.txt:4: emotion wants 'EMOTION LEVEL'"},
+      {"[event x]\n[event x]\n", "r.txt:2: event 'x' is defined twice"},
+      {"[settings]\n", "r.txt: no [rule] sections"},
+  };
+  for (const Case& c : cases) EXPECT_NE(error_of(c.text).find(c.want), std::string::npos) << error_of(c.text);
+}
+
+}  // namespace
+}  // namespace mien::eca
