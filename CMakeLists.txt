@@ -18,6 +18,10 @@ endif()
 # Warnings for mien's own targets (not for third-party headers: those are SYSTEM).
 add_library(mien_warnings INTERFACE)
 target_compile_options(mien_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12 at -O3 warns falsely about `"literal" + std::string` (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(mien_warnings INTERFACE -Wno-restrict)
+endif()
 add_library(mien::warnings ALIAS mien_warnings)
 
 # The runtime needs only FlatBuffers and GLM; it is usable on its own through
