@@ -6,7 +6,6 @@
 #include "mien/facs.hpp"
 
 namespace mien {
-namespace {
 
 bool iequals(std::string_view a, std::string_view b) noexcept {
   if (a.size() != b.size()) return false;
@@ -18,8 +17,6 @@ bool iequals(std::string_view a, std::string_view b) noexcept {
   }
   return true;
 }
-
-}  // namespace
 
 std::optional<Emotion> parse_emotion(std::string_view text) noexcept {
   struct Alias {

@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "mien/bank.hpp"
-#include "mien/checksum.hpp"
 #include "mien/schema/bank_generated.h"
 #include "test_banks.hpp"
 
@@ -25,20 +24,8 @@ bank::BankSpec small_spec() {
   return spec;
 }
 
-// Recomputes the checksum after a test edits a finished blob on purpose.
-void reseal(Blob& b) {
-  auto* root = fb::GetMutableBank(b.data());
-  root->mutate_checksum(0);
-  const auto* bytes = b.data();
-  const auto* field = reinterpret_cast<const std::byte*>(
-      reinterpret_cast<const flatbuffers::Table*>(root)->GetAddressOf(fb::Bank::VT_CHECKSUM));
-  const std::size_t at = static_cast<std::size_t>(field - bytes);
-  const std::byte zeros[4] = {};
-  std::uint32_t crc = crc32({bytes, at});
-  crc = crc32({zeros, 4}, crc);
-  crc = crc32({bytes + at + 4, b.size() - at - 4}, crc);
-  root->mutate_checksum(crc);
-}
+// Makes a blob consistent again after a test edits a field on purpose.
+void reseal(Blob& b) { bank::seal({reinterpret_cast<std::uint8_t*>(b.data()), b.size()}); }
 
 TEST(Bank, RoundTripKeepsEveryField) {
   const auto spec = small_spec();

@@ -48,4 +48,8 @@ constexpr std::string_view name_of(Emotion e) noexcept {
 // "afraid"/"scared", "surprised", "disgusted"). Returns nullopt for anything else.
 std::optional<Emotion> parse_emotion(std::string_view text) noexcept;
 
+// ASCII case-insensitive equality, the comparison mien uses for every name it matches
+// (emotions, controls, rig targets).
+bool iequals(std::string_view a, std::string_view b) noexcept;
+
 }  // namespace mien

@@ -123,19 +123,24 @@ std::vector<std::uint8_t> write_bank(const BankSpec& spec) {
   fbb.Finish(bb.Finish(), fb::BankIdentifier());
 
   std::vector<std::uint8_t> out(fbb.GetBufferPointer(), fbb.GetBufferPointer() + fbb.GetSize());
-  fb::Bank* root = fb::GetMutableBank(out.data());
-  if (!root->mutate_byte_size(static_cast<std::uint32_t>(out.size())))
-    throw BankError("internal: bank byte_size field missing");
-  const auto* bytes = reinterpret_cast<const std::byte*>(out.data());
+  seal(out);
+  return out;
+}
+
+void seal(std::span<std::uint8_t> blob) {
+  if (!fb::BankBufferHasIdentifier(blob.data())) throw BankError("seal: not a bank buffer");
+  fb::Bank* root = fb::GetMutableBank(blob.data());
+  if (!root->mutate_byte_size(static_cast<std::uint32_t>(blob.size())) || !root->mutate_checksum(0))
+    throw BankError("seal: the bank has no byte_size/checksum fields to patch");
+  const auto* bytes = reinterpret_cast<const std::byte*>(blob.data());
   const auto* field = reinterpret_cast<const std::byte*>(
       reinterpret_cast<const flatbuffers::Table*>(root)->GetAddressOf(fb::Bank::VT_CHECKSUM));
   const std::size_t at = static_cast<std::size_t>(field - bytes);
   const std::byte zeros[4] = {};
   std::uint32_t crc = crc32({bytes, at});
   crc = crc32({zeros, 4}, crc);
-  crc = crc32({bytes + at + 4, out.size() - at - 4}, crc);
-  if (!root->mutate_checksum(crc)) throw BankError("internal: bank checksum field missing");
-  return out;
+  crc = crc32({bytes + at + 4, blob.size() - at - 4}, crc);
+  root->mutate_checksum(crc);
 }
 
 BankSpec read_bank(std::span<const std::uint8_t> blob, const std::string& what) {

@@ -9,13 +9,6 @@
 namespace mien::evolver {
 
 namespace {
-bool iequal(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
-}
 
 std::vector<int> indices_of(const std::vector<std::string>& controls, std::span<const int> aus) {
   std::vector<int> out;
@@ -40,7 +33,7 @@ const std::vector<std::string>& default_controls() {
 
 int control_index(const std::vector<std::string>& controls, std::string_view name) {
   for (std::size_t i = 0; i < controls.size(); ++i)
-    if (iequal(controls[i], name)) return static_cast<int>(i);
+    if (iequals(controls[i], name)) return static_cast<int>(i);
   return -1;
 }
 
@@ -63,20 +56,9 @@ int composite_index(const std::vector<std::string>& controls, Emotion e) {
 }
 
 bool parse_emotion_name(std::string_view text, Emotion& out) {
-  struct Alias { std::string_view word; Emotion e; };
-  static constexpr Alias aliases[] = {
-      {"neutral", Emotion::Neutral},     {"happiness", Emotion::Happiness},
-      {"happy", Emotion::Happiness},     {"joy", Emotion::Happiness},
-      {"sadness", Emotion::Sadness},     {"sad", Emotion::Sadness},
-      {"anger", Emotion::Anger},         {"angry", Emotion::Anger},
-      {"fear", Emotion::Fear},           {"afraid", Emotion::Fear},
-      {"scared", Emotion::Fear},         {"surprise", Emotion::Surprise},
-      {"surprised", Emotion::Surprise},  {"disgust", Emotion::Disgust},
-      {"disgusted", Emotion::Disgust},
-  };
-  for (const auto& a : aliases)
-    if (iequal(a.word, text)) { out = a.e; return true; }
-  return false;
+  const auto e = parse_emotion(text);
+  if (e) out = *e;
+  return e.has_value();
 }
 
 std::vector<float> effective_face(const std::vector<std::string>& controls, const float* face) {

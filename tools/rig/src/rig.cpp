@@ -1,6 +1,8 @@
 // rig.cpp — Rig helpers: names, views for the deformer, consistency check, normals.
 #include "mien/rig/rig.hpp"
 
+#include "mien/emotion.hpp"
+
 #include <algorithm>
 #include <cctype>
 
@@ -67,15 +69,6 @@ std::vector<glm::vec3> smooth_normals(const std::vector<glm::vec3>& positions,
   return acc;
 }
 
-namespace {
-bool iequal(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
-}
-}  // namespace
 
 std::vector<float> weights_from_pairs(const Rig& rig,
                                       const std::vector<std::pair<std::string, float>>& pairs) {
@@ -84,7 +77,7 @@ std::vector<float> weights_from_pairs(const Rig& rig,
     int k = rig.target_index(name);
     if (k < 0)
       for (std::size_t i = 0; i < rig.targets.size(); ++i)
-        if (iequal(rig.targets[i].name, name)) {
+        if (mien::iequals(rig.targets[i].name, name)) {
           k = static_cast<int>(i);
           break;
         }

@@ -64,6 +64,11 @@ std::vector<std::string> default_controls();
 // serialises it. Throws BankError naming the first problem.
 std::vector<std::uint8_t> write_bank(const BankSpec& spec);
 
+// Finishes a bank buffer in place: writes its byte_size and then its CRC-32 (over the
+// buffer with the checksum field taken as zero). write_bank() ends with it; tools and
+// tests that edit a blob's fields on purpose call it to make the blob consistent again.
+void seal(std::span<std::uint8_t> blob);
+
 // Opens a blob with the runtime's verifier and copies it into a BankSpec.
 // `what` names the source in error messages (a path, usually).
 BankSpec read_bank(std::span<const std::uint8_t> blob, const std::string& what);
