@@ -64,8 +64,8 @@ Error check_rules(const fb::Bank& b) {
   }
   const auto* timing = b.timing();
   if (!timing) return make_error(Errc::Invalid, "bank has no timing");
-  if (!std::isfinite(timing->fps()) || timing->fps() <= 0.0f || timing->fps() > 1000.0f)
-    return make_error(Errc::Invalid, "timing fps %g is not in (0, 1000]", double(timing->fps()));
+  if (!std::isfinite(timing->fps()) || timing->fps() < 1.0f || timing->fps() > 1000.0f)
+    return make_error(Errc::Invalid, "timing fps %g is not in [1, 1000]", double(timing->fps()));
   if (timing->frames_per_key() == 0) return make_error(Errc::Invalid, "timing frames_per_key is 0");
   const auto* emotions = b.emotions();
   bool seen[kEmotionCount] = {};
@@ -79,6 +79,9 @@ Error check_rules(const fb::Bank& b) {
       seen[e] = true;
       const auto* vs = ev->variants();
       if (!vs || vs->size() == 0) return make_error(Errc::Invalid, "emotion '%s' has no variants", ename);
+      if (vs->size() > kMaxVariantsPerEmotion)
+        return make_error(Errc::CapacityExceeded, "emotion '%s' has %u variants; at most %zu are allowed", ename,
+                          vs->size(), kMaxVariantsPerEmotion);
       for (flatbuffers::uoffset_t i = 0; i < vs->size(); ++i) {
         const auto* v = vs->Get(i);
         const unsigned k = v->key_count();
@@ -122,6 +125,8 @@ Result<Bank> Bank::open(const void* data, std::size_t size) noexcept {
     return make_error(Errc::Foreign, "not a mien bank: file identifier is '%s', expected '%s'", id,
                       fb::BankIdentifier());
   }
+  if (size >= FLATBUFFERS_MAX_BUFFER_SIZE)
+    return make_error(Errc::CapacityExceeded, "blob is %zu bytes; banks are smaller than 2 GiB", size);
   const std::uint64_t declared = declared_size(bytes, size);
   if (declared > size)
     return make_error(Errc::Truncated, "blob is truncated: %zu bytes of the %llu the bank declares", size,

@@ -168,7 +168,7 @@ void Expresser::update(float dt) noexcept {
   using namespace kernels;
   const std::size_t C = control_count_;
   if (C == 0) return;       // unbound
-  if (dt > 0.0f) t_ += dt;  // ignores negative and NaN dt
+  if (dt > 0.0f && std::isfinite(dt)) t_ += dt;  // ignores negative, NaN and infinite dt
   float* out = out_.data();
   for (;;) {
     switch (phase_) {
@@ -187,6 +187,12 @@ void Expresser::update(float dt) noexcept {
         if (t_ < attack_) {
           blend_from(out, from_.data(), keys_, C, scale_, cosine_ease(t_ * inv_attack_));
           return;
+        }
+        if (key_count_ < 2) {  // a single key: the attack leads straight to the hold
+          t_ -= attack_;
+          phase_ = Phase::Hold;
+          dirty_ = true;
+          continue;
         }
         const float u = (t_ - attack_) * inv_key_s_;
         std::size_t j = static_cast<std::size_t>(u);
@@ -221,6 +227,7 @@ void Expresser::update(float dt) noexcept {
             // A very long dt must not spin through many loops: drop whole cycles.
             const float cycle = key_s_ + static_cast<float>(key_count_ - 1) * key_s_ + hold_s_ + key_s_;
             if (t_ > cycle) t_ = std::fmod(t_, cycle);
+            if (!(t_ >= 0.0f)) t_ = 0.0f;
             restart_play(key_s_);
           } else {
             phase_ = Phase::Rest;

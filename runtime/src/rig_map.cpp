@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "mien/facs.hpp"
 
@@ -154,18 +155,11 @@ class Builder {
 
 std::size_t normalize_target_name(std::string_view name, std::span<char> out) noexcept {
   if (out.empty()) return 0;
-  if (const auto dot = name.rfind('.'); dot != std::string_view::npos && dot + 1 < name.size()) {
-    const std::string_view tail = name.substr(dot + 1);
-    // ".L"/".R" is a side suffix (Blender), anything longer is a "prefix." to drop.
-    if (!(tail.size() == 1 && (lower(tail[0]) == 'l' || lower(tail[0]) == 'r'))) name = tail;
-  }
-  std::size_t n = 0;
-  const std::size_t cap = out.size() - 1;
-  auto put = [&](std::string_view s) {
-    for (char c : s)
-      if (n < cap) out[n++] = lower(c);
-  };
-  // A trailing single-letter side after a separator: "_L", "-R", ".L", " l".
+  // 1. A numeric copy suffix (Blender's "browDown_L.001") is not part of the name.
+  if (const auto dot = name.rfind('.'); dot != std::string_view::npos && dot + 1 < name.size() &&
+                                        name.find_first_not_of("0123456789", dot + 1) == std::string_view::npos)
+    name = name.substr(0, dot);
+  // 2. A trailing single-letter side after a separator: "_L", "-R", ".L", " l".
   std::string_view side;
   if (name.size() >= 2) {
     const char sep = name[name.size() - 2];
@@ -175,9 +169,15 @@ std::size_t normalize_target_name(std::string_view name, std::span<char> out) no
       name.remove_suffix(2);
     }
   }
+  // 3. Any "prefix." (Maya's "blendShape1.browDown_L").
+  if (const auto dot = name.rfind('.'); dot != std::string_view::npos && dot + 1 < name.size())
+    name = name.substr(dot + 1);
+  std::size_t n = 0;
+  const std::size_t cap = out.size() - 1;
   for (char c : name)
     if (c != '_' && c != '-' && c != '.' && c != ' ' && n < cap) out[n++] = lower(c);
-  put(side);
+  for (char c : side)
+    if (n < cap) out[n++] = c;
   out[n] = '\0';
   return n;
 }
@@ -197,11 +197,15 @@ Result<RigMap> RigMap::build(std::span<const std::string_view> controls, std::sp
 
   // User rows first: a row naming a target the rig lacks is a data error worth failing on.
   for (const MappingRow& row : options.user) {
-    bool target_exists = false;
-    const Norm want(row.to);
-    for (auto t : targets)
-      if (Norm(t).view() == want.view()) target_exists = true;
-    if (!target_exists) {
+    if (!std::isfinite(row.weight))
+      return make_error(Errc::Invalid, "mapping row %.*s -> %.*s: the weight is not a finite number",
+                        static_cast<int>(row.from.size()), row.from.data(), static_cast<int>(row.to.size()),
+                        row.to.data());
+    // The target exists if the row would reach it: exactly, or as its _L/_R pair.
+    RigMap::Entries probe_entries{};
+    std::uint16_t probe_count = 0;
+    Builder probe(targets, {}, probe_entries, probe_count);
+    if (probe.add_by_name(0, row.to, 1.0f) == 0) {
       return make_error(Errc::Invalid, "mapping row %.*s -> %.*s: the rig has no target '%.*s'",
                         static_cast<int>(row.from.size()), row.from.data(), static_cast<int>(row.to.size()),
                         row.to.data(), static_cast<int>(row.to.size()), row.to.data());
@@ -261,7 +265,10 @@ void RigMap::apply(std::span<const float> control_weights, std::span<float> targ
     const RigMapEntry& e = entries_[i];
     target_weights[e.target] += e.weight * control_weights[e.control];
   }
-  for (std::uint16_t t = 0; t < target_count_; ++t) target_weights[t] = std::clamp(target_weights[t], 0.0f, 1.0f);
+  for (std::uint16_t t = 0; t < target_count_; ++t) {
+    const float v = target_weights[t];
+    target_weights[t] = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // NaN -> 0
+  }
 }
 
 }  // namespace mien

@@ -184,6 +184,13 @@ TEST(Bank, BrokenRulesAreRefusedEvenWithAGoodChecksum) {
     reseal(b);
     EXPECT_EQ(b.open().error().code, Errc::Invalid);
   }
+  {  // a frame rate that would make key intervals infinite
+    Blob b(bank::write_bank(small_spec()));
+    fb::GetMutableBank(b.data())->mutable_timing()->mutate_fps(1e-45f);
+    reseal(b);
+    EXPECT_EQ(b.open().error().code, Errc::Invalid);
+    EXPECT_NE(b.open().error().what().find("fps"), std::string_view::npos) << b.open().error().what();
+  }
   {  // Neutral is not an emotion a bank holds variants for
     Blob b(bank::write_bank(small_spec()));
     ASSERT_TRUE(fb::GetMutableBank(b.data())->mutable_emotions()->GetMutableObject(0)->mutate_emotion(fb::Emotion::Neutral));

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <map>
 #include <numbers>
 
@@ -318,6 +320,64 @@ TEST(Expresser, LoopSurvivesHugeSteps) {
   x.update(1e7f);
   for (float w : x.weights()) EXPECT_TRUE(w >= 0.0f && w <= 1.0f);
   EXPECT_EQ(x.emotion(), Emotion::Anger);
+}
+
+// Banks at the edges of the kernels: one keyframe, fewer controls than a block (8),
+// exactly one block, and the full capacity.
+TEST(Expresser, EdgeSizesPlayWithinTheKeyframes) {
+  for (std::size_t controls : {std::size_t{1}, std::size_t{5}, std::size_t{8}, std::size_t{9}, std::size_t{39}}) {
+    for (int keys : {1, 2, 5}) {
+      auto spec = test::make_spec({Emotion::Anger}, 2, keys, controls, [](int v, int k, std::size_t c) {
+        return std::fmod(0.3f * (v + 1) + 0.2f * static_cast<float>(k) + 0.1f * static_cast<float>(c), 1.0f);
+      });
+      // Exact-size copy, so ASan sees any read past the blob.
+      const auto bytes = bank::write_bank(spec);
+      std::vector<std::uint64_t> words(bytes.size() / 8 + (bytes.size() % 8 != 0));
+      std::memcpy(words.data(), bytes.data(), bytes.size());
+      const auto opened = Bank::open(words.data(), bytes.size());
+      ASSERT_TRUE(opened.ok()) << opened.error().what();
+      for (AfterPlay mode : {AfterPlay::Hold, AfterPlay::Loop, AfterPlay::Relax}) {
+        Expresser x = make(opened.value(), {.after_play = mode});
+        x.express(Emotion::Anger, 1.0f);
+        for (int f = 0; f < 200; ++f) {
+          x.update(1.0f / 60.0f);
+          ASSERT_EQ(x.weights().size(), controls);
+          for (float w : x.weights()) ASSERT_TRUE(w >= 0.0f && w <= 1.0f) << controls << "x" << keys;
+        }
+        if (mode == AfterPlay::Hold) {
+          const VariantView v = opened.value().variant(Emotion::Anger, static_cast<std::size_t>(x.variant()));
+          for (std::size_t c = 0; c < controls; ++c)
+            EXPECT_NEAR(x.weights()[c], v.weight(static_cast<std::size_t>(keys - 1), c, controls), 1e-6f);
+        }
+      }
+    }
+  }
+}
+
+TEST(Expresser, InfiniteStepIsIgnored) {
+  Fixture f = single_variant();
+  for (AfterPlay mode : {AfterPlay::Hold, AfterPlay::Loop, AfterPlay::Relax}) {
+    Expresser x = make(f.bank, {.after_play = mode});
+    x.express(Emotion::Anger, 1.0f);
+    x.update(0.1f);
+    const std::vector<float> before(x.weights().begin(), x.weights().end());
+    x.update(std::numeric_limits<float>::infinity());
+    EXPECT_EQ(std::vector<float>(x.weights().begin(), x.weights().end()), before);
+    x.update(1.0f / 60.0f);
+    for (std::size_t c = 0; c < before.size(); ++c) EXPECT_NEAR(x.weights()[c], before[c], 0.1f);
+  }
+}
+
+TEST(Expresser, TwoVariantsAlternate) {
+  Fixture f(Blob(bank::write_bank(test::make_spec({Emotion::Happiness}, 2, 3, 39,
+                                                  [](int v, int k, std::size_t) { return 0.2f * (k + 1) + 0.1f * v; }))));
+  Expresser x = make(f.bank, {.seed = 4});
+  int last = x.express(Emotion::Happiness, 1.0f).variant;
+  for (int i = 0; i < 50; ++i) {
+    const int v = x.express(Emotion::Happiness, 1.0f).variant;
+    ASSERT_EQ(v, 1 - last);
+    last = v;
+  }
 }
 
 TEST(CosineEase, MatchesTheFormula) {

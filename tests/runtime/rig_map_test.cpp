@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "mien/facs.hpp"
 #include "mien/rig_map.hpp"
@@ -185,6 +186,26 @@ TEST(RigMap, UserRowNamingAMissingTargetIsAnError) {
   EXPECT_NE(r.error().what().find("Smiel"), std::string_view::npos) << r.error().what();
 }
 
+TEST(RigMap, UserRowsReachSidedTargetsAndRejectBadWeights) {
+  const std::vector<std::string_view> rig = {"browDown_L", "browDown_R"};
+  const MappingRow sided[] = {{"AU4", "browDown", 0.5f}};
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, rig, {.user = sided});
+  ASSERT_TRUE(r.ok()) << r.error().what();
+  const auto tw = drive(r.value(), controls.size(), "AU4", 1.0f);
+  EXPECT_FLOAT_EQ(tw[0], 0.5f);
+  EXPECT_FLOAT_EQ(tw[1], 0.5f);
+  const MappingRow nan_row[] = {{"AU4", "browDown_L", std::nanf("")}};
+  const auto bad = RigMap::build(controls, rig, {.user = nan_row});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().what().find("not a finite number"), std::string_view::npos);
+  // NaN control weights (a caller's bug) come out as 0, never as NaN.
+  std::vector<float> cw(controls.size(), std::nanf(""));
+  std::vector<float> out(rig.size(), -1.0f);
+  r->apply(cw, out);
+  for (float w : out) EXPECT_EQ(w, 0.0f);
+}
+
 TEST(RigMap, ShortSpansWriteNothing) {
   const auto controls = default_controls();
   const auto r = RigMap::build(controls, kFaceCap);
@@ -203,6 +224,8 @@ TEST(RigMap, NormalisesNames) {
   EXPECT_EQ(norm("brow_down.R"), "browdownright");
   EXPECT_EQ(norm("jawOpen"), "jawopen");
   EXPECT_EQ(norm("AU12"), "au12");
+  EXPECT_EQ(norm("blendShape1.browDown.L"), "browdownleft");
+  EXPECT_EQ(norm("browDown_L.001"), "browdownleft") << "Blender copy suffix";
 }
 
 }  // namespace

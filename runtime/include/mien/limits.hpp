@@ -13,6 +13,9 @@ inline constexpr std::size_t kMaxControls = 64;
 // Keyframes a variant may have (the dissertation's default is 5).
 inline constexpr std::size_t kMaxKeys = 64;
 
+// Variants one emotion may have (picks are remembered as 16-bit indices).
+inline constexpr std::size_t kMaxVariantsPerEmotion = 0xFFFE;
+
 // Variants remembered per emotion for the "spread over the bank" rule.
 inline constexpr std::size_t kRecentPicks = 3;
 

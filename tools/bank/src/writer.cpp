@@ -35,7 +35,7 @@ void validate(const BankSpec& spec) {
     if (c.empty()) throw BankError("a control has an empty name");
     if (!names.insert(c).second) throw BankError("control '" + c + "' appears twice");
   }
-  if (!(spec.timing.fps > 0.0f && spec.timing.fps <= 1000.0f)) throw BankError("timing fps must be in (0, 1000]");
+  if (!(spec.timing.fps >= 1.0f && spec.timing.fps <= 1000.0f)) throw BankError("timing fps must be in [1, 1000]");
   if (spec.timing.frames_per_key == 0) throw BankError("timing frames_per_key must be >= 1");
   std::set<std::string> ids;
   for (const auto& [emotion, variants] : spec.emotions) {
@@ -43,6 +43,8 @@ void validate(const BankSpec& spec) {
     if (emotion == Emotion::Neutral || index_of(emotion) >= kEmotionCount)
       throw BankError("variants must belong to one of the six basic emotions, not '" + en + "'");
     if (variants.empty()) throw BankError("emotion '" + en + "' is listed with no variants");
+    if (variants.size() > kMaxVariantsPerEmotion)
+      throw BankError("emotion '" + en + "' has more than " + std::to_string(kMaxVariantsPerEmotion) + " variants");
     for (const auto& v : variants) {
       const std::string where = en + " variant '" + v.id + "'";
       if (v.id.empty()) throw BankError("an " + en + " variant has no id");
@@ -128,14 +130,20 @@ std::vector<std::uint8_t> write_bank(const BankSpec& spec) {
 }
 
 void seal(std::span<std::uint8_t> blob) {
-  if (!fb::BankBufferHasIdentifier(blob.data())) throw BankError("seal: not a bank buffer");
+  flatbuffers::Verifier verifier(blob.data(), blob.size());
+  if (blob.size() < 8 || !fb::BankBufferHasIdentifier(blob.data()) || !fb::VerifyBankBuffer(verifier))
+    throw BankError("seal: not a well-formed bank buffer");
   fb::Bank* root = fb::GetMutableBank(blob.data());
-  if (!root->mutate_byte_size(static_cast<std::uint32_t>(blob.size())) || !root->mutate_checksum(0))
+  const auto* table = reinterpret_cast<const flatbuffers::Table*>(root);
+  // mutate_* also "succeeds" on an absent field holding its default: require presence.
+  if (!table->GetAddressOf(fb::Bank::VT_BYTE_SIZE) || !table->GetAddressOf(fb::Bank::VT_CHECKSUM))
     throw BankError("seal: the bank has no byte_size/checksum fields to patch");
+  root->mutate_byte_size(static_cast<std::uint32_t>(blob.size()));
+  root->mutate_checksum(0);
   const auto* bytes = reinterpret_cast<const std::byte*>(blob.data());
-  const auto* field = reinterpret_cast<const std::byte*>(
-      reinterpret_cast<const flatbuffers::Table*>(root)->GetAddressOf(fb::Bank::VT_CHECKSUM));
+  const auto* field = reinterpret_cast<const std::byte*>(table->GetAddressOf(fb::Bank::VT_CHECKSUM));
   const std::size_t at = static_cast<std::size_t>(field - bytes);
+  if (at + 4 > blob.size()) throw BankError("seal: checksum field out of range");
   const std::byte zeros[4] = {};
   std::uint32_t crc = crc32({bytes, at});
   crc = crc32({zeros, 4}, crc);
