@@ -9,17 +9,13 @@
 #include <sstream>
 
 #include "conversation.hpp"
+#include "shipped_data.hpp"
 #include "test_banks.hpp"
 
 namespace mien::eca {
 namespace {
 
-std::string shipped(const char* name) {
-  std::ifstream in(std::string(MIEN_SOURCE_DIR) + "/samples/eca_demo/data/" + name);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testdata::shipped;
 
 TEST(Conversation, RepeatedEmotionsShowDifferentVariantsWithoutJumps) {
   const Rules rules = parse_rules(shipped("rules.txt"), "rules.txt");

@@ -6,16 +6,12 @@
 #include <sstream>
 
 #include "rules.hpp"
+#include "shipped_data.hpp"
 
 namespace mien::eca {
 namespace {
 
-std::string shipped(const char* name) {
-  std::ifstream in(std::string(MIEN_SOURCE_DIR) + "/samples/eca_demo/data/" + name);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testdata::shipped;
 
 std::string error_of(const std::string& text) {
   try {
