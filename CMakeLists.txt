@@ -40,6 +40,7 @@ if(MIEN_BUILD_TOOLS)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(FANN REQUIRED IMPORTED_TARGET fann)
   pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)   # the studio's server
   add_subdirectory(tools)
   if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/samples/eca_demo/CMakeLists.txt")
     add_subdirectory(samples/eca_demo)

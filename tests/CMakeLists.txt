@@ -16,7 +16,7 @@ function(mien_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(_part runtime bank rig evolver eca_demo)
+foreach(_part runtime bank rig evolver studio eca_demo)
   if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/${_part}/CMakeLists.txt")
     if(_part STREQUAL "runtime" OR _part STREQUAL "bank" OR MIEN_BUILD_TOOLS)
       add_subdirectory(${_part})

@@ -1,5 +1,5 @@
-# tools/evolver — the offline evolver: mien::evolver_core (library, src/) and the
-# mien-evolver command-line program (cli/).
+# tools/evolver — the offline evolver: mien::evolver_core (library, src/), the studio
+# (mien::studio, studio/) and the mien-evolver command-line program (cli/).
 file(GLOB _core_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/src/*.cpp")
 if(_core_sources)
   add_library(mien_evolver_core STATIC ${_core_sources})
@@ -13,12 +13,16 @@ if(_core_sources)
   endif()
 endif()
 
+if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/studio/CMakeLists.txt")
+  add_subdirectory(studio)
+endif()
+
 file(GLOB _cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/cli/*.cpp")
 add_executable(mien-evolver ${_cli_sources})
 target_include_directories(mien-evolver PRIVATE "${CMAKE_CURRENT_LIST_DIR}/cli")
 target_link_libraries(mien-evolver PRIVATE mien::runtime mien::bank_writer
   nlohmann_json::nlohmann_json mien::warnings)
-foreach(_lib mien::evolver_core mien::rig)
+foreach(_lib mien::evolver_core mien::rig mien::studio)
   if(TARGET ${_lib})
     target_link_libraries(mien-evolver PRIVATE ${_lib})
   endif()

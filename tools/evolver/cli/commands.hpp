@@ -25,5 +25,6 @@ int cmd_render(std::vector<std::string> args);
 int cmd_run(std::vector<std::string> args);
 int cmd_train(std::vector<std::string> args);
 int cmd_experiment(std::vector<std::string> args);
+int cmd_studio(std::vector<std::string> args);
 
 }  // namespace mien::cli

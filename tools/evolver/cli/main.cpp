@@ -13,6 +13,8 @@ namespace {
 using mien::cli::Command;
 
 constexpr Command kCommands[] = {
+    {"studio", "the designer's web UI: evolve variants by rating eight animations per generation",
+     mien::cli::cmd_studio},
     {"demo", "evolve a small bank with simulated users and play it through the runtime (the quick start)",
      mien::cli::cmd_demo},
     {"bank", "inspect | verify | to-json | merge | remove | prototypes: work with variant bank files",

@@ -42,6 +42,17 @@ std::vector<RatedCandidate> pick_distinct(const RunOutcome& outcome, const Expor
   std::vector<RatedCandidate> out;
   if (!outcome.best) return out;
   out.push_back(*outcome.best);
+  if (!options.also.empty()) {
+    for (const auto& id : options.also) {
+      if (std::any_of(out.begin(), out.end(), [&](const RatedCandidate& o) { return o.id == id; })) continue;
+      auto it = std::find_if(outcome.rated.rbegin(), outcome.rated.rend(),
+                             [&](const RatedCandidate& c) { return c.id == id; });
+      if (it == outcome.rated.rend())
+        throw std::invalid_argument("candidate '" + id + "' was not rated in run " + outcome.run_id);
+      out.push_back(*it);
+    }
+    return out;
+  }
   std::vector<RatedCandidate> pool = outcome.rated;
   std::stable_sort(pool.begin(), pool.end(), [](const RatedCandidate& a, const RatedCandidate& b) {
     return a.rating != b.rating ? a.rating > b.rating : a.generation > b.generation;
@@ -56,10 +67,12 @@ std::vector<RatedCandidate> pick_distinct(const RunOutcome& outcome, const Expor
   return out;
 }
 
-std::vector<std::string> export_to_bank(const std::filesystem::path& bank, const RunSettings& settings,
-                                        const RunOutcome& outcome, const std::string& rater,
-                                        const ExportOptions& options) {
-  const auto& controls = settings.controls.empty() ? default_controls() : settings.controls;
+namespace {
+
+// The bank at `bank` (or a new one with the run's controls and timing); refuses a bank
+// whose timing differs from the run's.
+bank::BankSpec open_for(const std::filesystem::path& bank, const RunSettings& settings,
+                        const std::vector<std::string>& controls, const ExportOptions& options) {
   bank::BankSpec spec;
   if (std::filesystem::exists(bank)) {
     spec = bank::load_bank(bank);
@@ -75,36 +88,58 @@ std::vector<std::string> export_to_bank(const std::filesystem::path& bank, const
     spec.timing.frames_per_key = static_cast<std::uint16_t>(settings.frames_per_key);
     spec.timing.hold_frames = static_cast<std::uint16_t>(settings.hold_frames);
   }
-  // Map the run's controls onto the bank's by name.
+  return spec;
+}
+
+// Keyframes over `controls` mapped onto the bank's controls by name.
+std::vector<std::vector<float>> onto_bank(const bank::BankSpec& spec, const std::vector<std::string>& controls,
+                                          const std::vector<std::vector<float>>& keys,
+                                          const std::filesystem::path& bank, const std::string& id) {
   std::vector<int> to_bank(controls.size(), -1);
   for (std::size_t i = 0; i < controls.size(); ++i) to_bank[i] = control_index(spec.controls, controls[i]);
+  std::vector<std::vector<float>> out;
+  for (const auto& key : keys) {
+    std::vector<float> k(spec.controls.size(), 0.0f);
+    for (std::size_t i = 0; i < key.size() && i < to_bank.size(); ++i) {
+      if (to_bank[i] >= 0) k[static_cast<std::size_t>(to_bank[i])] = std::clamp(key[i], 0.0f, 1.0f);
+      else if (key[i] > 0.0f)
+        throw bank::BankError(bank.string() + ": the bank has no control '" + controls[i] +
+                              "', which variant " + id + " uses");
+    }
+    out.push_back(std::move(k));
+  }
+  return out;
+}
 
-  const Emotion e = settings.ga.emotion;
-  auto& variants = spec.emotions[e];
+std::string unique_id(const std::vector<bank::VariantSpec>& variants, const std::string& base) {
   std::set<std::string> ids;
   for (const auto& v : variants) ids.insert(v.id);
-  const auto now = std::chrono::duration_cast<std::chrono::seconds>(
-                       std::chrono::system_clock::now().time_since_epoch()).count();
+  std::string id = base;
+  for (int n = 2; ids.count(id); ++n) id = base + "-" + std::to_string(n);
+  return id;
+}
+
+std::int64_t now_unix() {
+  return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+std::vector<std::string> export_to_bank(const std::filesystem::path& bank, const RunSettings& settings,
+                                        const RunOutcome& outcome, const std::string& rater,
+                                        const ExportOptions& options) {
+  const auto& controls = settings.controls.empty() ? default_controls() : settings.controls;
+  bank::BankSpec spec = open_for(bank, settings, controls, options);
+  const Emotion e = settings.ga.emotion;
+  auto& variants = spec.emotions[e];
+  const auto now = now_unix();
   std::vector<std::string> added;
   for (const auto& c : pick_distinct(outcome, options)) {
     bank::VariantSpec v;
-    std::string base = std::string(name_of(e)) + "-" +
-                       (outcome.run_id.empty() ? "s" + std::to_string(settings.ga.seed) : outcome.run_id) +
-                       "-g" + std::to_string(c.generation) + "-" + c.id;
-    std::string id = base;
-    for (int n = 2; ids.count(id); ++n) id = base + "-" + std::to_string(n);
-    ids.insert(id);
-    v.id = id;
-    for (const auto& key : c.keyframes) {
-      std::vector<float> k(spec.controls.size(), 0.0f);
-      for (std::size_t i = 0; i < key.size() && i < to_bank.size(); ++i) {
-        if (to_bank[i] >= 0) k[static_cast<std::size_t>(to_bank[i])] = std::clamp(key[i], 0.0f, 1.0f);
-        else if (key[i] > 0.0f)
-          throw bank::BankError(bank.string() + ": the bank has no control '" + controls[i] +
-                                "', which variant " + id + " uses");
-      }
-      v.keyframes.push_back(std::move(k));
-    }
+    v.id = unique_id(variants, std::string(name_of(e)) + "-" +
+                                   (outcome.run_id.empty() ? "s" + std::to_string(settings.ga.seed) : outcome.run_id) +
+                                   "-g" + std::to_string(c.generation) + "-" + c.id);
+    v.keyframes = onto_bank(spec, controls, c.keyframes, bank, v.id);
     v.natural_intensity = natural_intensity(controls, e, c.keyframes);
     v.rating = static_cast<float>(c.rating);
     v.surrogate_score = c.surrogate;
@@ -116,11 +151,34 @@ std::vector<std::string> export_to_bank(const std::filesystem::path& bank, const
     v.provenance.run_id = outcome.run_id;
     v.provenance.rater = rater;
     v.provenance.created_unix = now;
+    added.push_back(v.id);
     variants.push_back(std::move(v));
-    added.push_back(id);
   }
   bank::save_bank(bank, spec);
   return added;
+}
+
+std::string export_manual(const std::filesystem::path& bank, const RunSettings& settings,
+                          const ManualAnimation& animation, const ExportOptions& options) {
+  const auto& controls = settings.controls.empty() ? default_controls() : settings.controls;
+  if (animation.emotion == Emotion::Neutral) throw bank::BankError("a manual animation needs an emotion, not Neutral");
+  bank::BankSpec spec = open_for(bank, settings, controls, options);
+  auto& variants = spec.emotions[animation.emotion];
+  bank::VariantSpec v;
+  v.id = unique_id(variants, std::string(name_of(animation.emotion)) + "-manual-" + std::to_string(animation.id));
+  v.keyframes = onto_bank(spec, controls, animation.keyframes, bank, v.id);
+  v.natural_intensity = natural_intensity(controls, animation.emotion, animation.keyframes);
+  v.rating = 0.0f;
+  v.surrogate_score = -1.0f;
+  v.provenance.strategy = "manual";
+  v.provenance.manual = true;
+  v.provenance.parameters_json = nlohmann::json{{"name", animation.name}, {"manual_id", animation.id}}.dump();
+  v.provenance.rater = "studio";
+  v.provenance.created_unix = now_unix();
+  const std::string id = v.id;
+  variants.push_back(std::move(v));
+  bank::save_bank(bank, spec);
+  return id;
 }
 
 }  // namespace mien::evolver

@@ -15,7 +15,9 @@ const char* to_string(Decision d) {
 }
 
 void check_reply(const RateRequest& request, const RateReply& reply) {
-  if (reply.ratings.size() != request.candidates.size())
+  if (reply.ratings.empty() && reply.decision == Decision::Abort) {
+    // an abort before every candidate is rated: nothing is rated
+  } else if (reply.ratings.size() != request.candidates.size())
     throw RaterError("expected " + std::to_string(request.candidates.size()) + " ratings, got " +
                      std::to_string(reply.ratings.size()));
   for (std::size_t i = 0; i < reply.ratings.size(); ++i)

@@ -126,12 +126,12 @@ RunOutcome Session::run(const ProgressFn& progress) {
       reply = rater_->rate(req);
       check_reply(req, reply);
       if (store_) store_->save_reply(run_id_, ga.emotion, gen, req.candidates, scores, reply);
-      for (std::size_t k = 0; k < shown.size(); ++k)
+      for (std::size_t k = 0; k < reply.ratings.size(); ++k)
         outcome_.rated.push_back({gen, req.candidates[k].id, reply.ratings[k], scores[k], req.candidates[k].keyframes});
     }
     outcome_.generations = gen;
     outcome_.ratings += stored ? 0 : static_cast<int>(reply.ratings.size());
-    for (std::size_t k = 0; k < shown.size(); ++k) pop.rate(shown[k], reply.ratings[k]);
+    for (std::size_t k = 0; k < reply.ratings.size(); ++k) pop.rate(shown[k], reply.ratings[k]);
 
     GenerationReport rep;
     rep.generation = gen;
@@ -155,7 +155,18 @@ RunOutcome Session::run(const ProgressFn& progress) {
                                 "run:" + run_id_ + "/g" + std::to_string(gen) + "/" + c.id + "/k" + std::to_string(ref.key)});
       }
     }
-    if (reply.retrain && ga.use_surrogate) {
+    if (reply.surrogate_id > 0 && ga.use_surrogate) {
+      // The rater trained it while the generation was on show (the studio).
+      auto net = store_ ? store_->surrogate(reply.surrogate_id) : std::nullopt;
+      if (!net || net->net.inputs() != static_cast<int>(settings_.controls.size()))
+        throw RaterError("the reply names surrogate " + std::to_string(reply.surrogate_id) +
+                         ", which the project does not have for these controls");
+      surrogate_ = std::move(net->net);
+      surrogate_id_ = reply.surrogate_id;
+      store_->set_run_surrogate(run_id_, surrogate_id_);
+      for (auto& m : pop.members()) m.surrogate = -1.0f;
+      rep.retrained = true;
+    } else if (reply.retrain && ga.use_surrogate) {
       SurrogateReport sr;
       TrainOptions t = settings_.train;
       surrogate_ = Surrogate::train(ga.emotion, samples_, static_cast<int>(settings_.controls.size()), t, &sr);
@@ -169,13 +180,16 @@ RunOutcome Session::run(const ProgressFn& progress) {
     outcome_.history.push_back(rep);
     if (progress) progress(rep);
 
-    // The best of this generation: highest rating, first shown on ties.
-    std::size_t best_k = 0;
-    for (std::size_t k = 1; k < shown.size(); ++k)
-      if (reply.ratings[k] > reply.ratings[best_k]) best_k = k;
-    outcome_.satisfaction = reply.ratings.empty() ? 0 : reply.ratings[best_k];
-    outcome_.best = RatedCandidate{gen, req.candidates[best_k].id, reply.ratings[best_k], scores[best_k],
-                                   req.candidates[best_k].keyframes};
+    // The best of this generation: highest rating, first shown on ties (an abort
+    // before rating leaves the previous generation's best).
+    if (!reply.ratings.empty()) {
+      std::size_t best_k = 0;
+      for (std::size_t k = 1; k < shown.size(); ++k)
+        if (reply.ratings[k] > reply.ratings[best_k]) best_k = k;
+      outcome_.satisfaction = reply.ratings[best_k];
+      outcome_.best = RatedCandidate{gen, req.candidates[best_k].id, reply.ratings[best_k], scores[best_k],
+                                     req.candidates[best_k].keyframes};
+    }
 
     if (reply.decision == Decision::Satisfied) outcome_.status = "converged";
     else if (reply.decision == Decision::Abort) outcome_.status = "aborted";

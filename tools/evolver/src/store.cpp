@@ -41,6 +41,12 @@ CREATE TABLE IF NOT EXISTS decisions(
   run_id TEXT NOT NULL REFERENCES runs(id), generation INTEGER NOT NULL, decision TEXT NOT NULL,
   retrain INTEGER NOT NULL, reply TEXT NOT NULL, decided_unix INTEGER NOT NULL,
   PRIMARY KEY(run_id, generation));
+CREATE TABLE IF NOT EXISTS drafts(
+  run_id TEXT NOT NULL REFERENCES runs(id), generation INTEGER NOT NULL, state TEXT NOT NULL,
+  updated_unix INTEGER NOT NULL, PRIMARY KEY(run_id, generation));
+CREATE TABLE IF NOT EXISTS manual(
+  id INTEGER PRIMARY KEY, emotion TEXT NOT NULL, name TEXT NOT NULL, keyframes BLOB NOT NULL,
+  created_unix INTEGER NOT NULL, updated_unix INTEGER NOT NULL, exported TEXT);
 INSERT OR IGNORE INTO meta(key, value) VALUES('schema_version', '1');
 )SQL";
 
@@ -406,6 +412,7 @@ void Store::save_reply(const std::string& run_id, Emotion e, int generation,
           .bind(5, i < surrogate.size() ? static_cast<double>(surrogate[i]) : -1.0).bind(6, keyframes_blob(shown[i].keyframes));
       c.run();
       c.reset();
+      if (reply.ratings.empty()) continue;  // an abort before rating
       r.bind(1, run_id).bind(2, generation).bind(3, static_cast<int>(i)).bind(4, shown[i].id)
           .bind(5, reply.ratings.at(i)).bind(6, now);
       r.run();
@@ -413,6 +420,7 @@ void Store::save_reply(const std::string& run_id, Emotion e, int generation,
     }
   }
   nlohmann::json j{{"ratings", reply.ratings}, {"decision", to_string(reply.decision)}, {"retrain", reply.retrain}};
+  if (reply.surrogate_id > 0) j["surrogate_id"] = reply.surrogate_id;
   auto refs = [](const std::vector<SampleRef>& v) {
     nlohmann::json a = nlohmann::json::array();
     for (const auto& s : v) a.push_back({{"id", s.id}, {"key", s.key}});
@@ -459,6 +467,7 @@ std::optional<StoredReply> Store::reply(const std::string& run_id, int generatio
     const auto d = j.at("decision").get<std::string>();
     s.reply.decision = d == "satisfied" ? Decision::Satisfied : d == "abort" ? Decision::Abort : Decision::Continue;
     s.reply.retrain = j.value("retrain", false);
+    s.reply.surrogate_id = j.value("surrogate_id", std::int64_t{0});
     for (const auto& r : j.at("add_positive")) s.reply.add_positive.push_back({r.at("id"), r.at("key")});
     for (const auto& r : j.at("add_negative")) s.reply.add_negative.push_back({r.at("id"), r.at("key")});
   } catch (const std::exception& e) {
@@ -493,6 +502,95 @@ int Store::rating_count(const std::string& run_id) {
   Stmt q(db_, "SELECT COUNT(*) FROM ratings WHERE run_id=?1", path_);
   q.bind(1, run_id);
   return q.step() ? static_cast<int>(q.i64(0)) : 0;
+}
+
+void Store::save_draft(const std::string& run_id, int generation, const nlohmann::json& state) {
+  Stmt u(db_, "INSERT OR REPLACE INTO drafts(run_id, generation, state, updated_unix) VALUES(?1,?2,?3,?4)", path_);
+  u.bind(1, run_id).bind(2, generation).bind(3, state.dump()).bind(4, now_unix());
+  u.run();
+}
+
+std::optional<nlohmann::json> Store::draft(const std::string& run_id, int generation) {
+  Stmt q(db_, "SELECT state FROM drafts WHERE run_id=?1 AND generation=?2", path_);
+  q.bind(1, run_id).bind(2, generation);
+  if (!q.step()) return std::nullopt;
+  try {
+    return nlohmann::json::parse(q.text(0));
+  } catch (const std::exception& e) {
+    throw StoreError(path_.string() + ": draft of run " + run_id + " generation " + std::to_string(generation) +
+                     ": " + e.what());
+  }
+}
+
+void Store::set_setting(const std::string& key, const std::string& value) {
+  Stmt u(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES(?1,?2)", path_);
+  u.bind(1, key).bind(2, value);
+  u.run();
+}
+
+std::optional<std::string> Store::setting(const std::string& key) {
+  Stmt q(db_, "SELECT value FROM meta WHERE key=?1", path_);
+  q.bind(1, key);
+  if (!q.step()) return std::nullopt;
+  return q.text(0);
+}
+
+namespace {
+ManualAnimation manual_from(Stmt& q, const std::filesystem::path& path) {
+  ManualAnimation a;
+  a.id = q.i64(0);
+  const auto em = q.text(1);
+  if (!parse_emotion_name(em, a.emotion)) throw StoreError(path.string() + ": manual animation " + std::to_string(a.id) + " has unknown emotion '" + em + "'");
+  a.name = q.text(2);
+  a.keyframes = keyframes_from(q.blob(3), q.bytes(3), path.string() + ": manual animation " + std::to_string(a.id));
+  a.created_unix = q.i64(4);
+  a.updated_unix = q.i64(5);
+  a.exported = q.is_null(6) ? std::string() : q.text(6);
+  return a;
+}
+constexpr const char* kManualColumns = "SELECT id, emotion, name, keyframes, created_unix, updated_unix, exported FROM manual";
+}  // namespace
+
+std::int64_t Store::save_manual(const ManualAnimation& a) {
+  const auto now = now_unix();
+  if (a.id == 0) {
+    Stmt ins(db_, "INSERT INTO manual(emotion, name, keyframes, created_unix, updated_unix) VALUES(?1,?2,?3,?4,?4)", path_);
+    ins.bind(1, std::string(name_of(a.emotion))).bind(2, a.name).bind(3, keyframes_blob(a.keyframes)).bind(4, now);
+    ins.run();
+    return sqlite3_last_insert_rowid(db_);
+  }
+  Stmt u(db_, "UPDATE manual SET emotion=?2, name=?3, keyframes=?4, updated_unix=?5, exported=NULL WHERE id=?1", path_);
+  u.bind(1, a.id).bind(2, std::string(name_of(a.emotion))).bind(3, a.name).bind(4, keyframes_blob(a.keyframes)).bind(5, now);
+  u.run();
+  if (sqlite3_changes(db_) == 0) throw StoreError(path_.string() + ": no manual animation " + std::to_string(a.id));
+  return a.id;
+}
+
+std::vector<ManualAnimation> Store::manual_animations() {
+  Stmt q(db_, (std::string(kManualColumns) + " ORDER BY id").c_str(), path_);
+  std::vector<ManualAnimation> out;
+  while (q.step()) out.push_back(manual_from(q, path_));
+  return out;
+}
+
+std::optional<ManualAnimation> Store::manual_animation(std::int64_t id) {
+  Stmt q(db_, (std::string(kManualColumns) + " WHERE id=?1").c_str(), path_);
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return manual_from(q, path_);
+}
+
+bool Store::delete_manual(std::int64_t id) {
+  Stmt d(db_, "DELETE FROM manual WHERE id=?1", path_);
+  d.bind(1, id);
+  d.run();
+  return sqlite3_changes(db_) > 0;
+}
+
+void Store::set_manual_exported(std::int64_t id, const std::string& bank_id) {
+  Stmt u(db_, "UPDATE manual SET exported=?2 WHERE id=?1", path_);
+  u.bind(1, id).bind(2, bank_id);
+  u.run();
 }
 
 }  // namespace mien::evolver

@@ -123,6 +123,7 @@ Surrogate Surrogate::train(Emotion e, const std::vector<FaceSample>& samples, in
   while (epochs < options.max_epochs) {
     mse = fann_train_epoch(s.ann_, data.d);
     ++epochs;
+    if (options.progress) options.progress(epochs, options.max_epochs);
     if (mse <= options.desired_mse) break;
   }
   if (report) {

@@ -17,6 +17,8 @@ struct ExportOptions {
   double min_distance = 0.05;  // "distinct": mean absolute weight difference at least this
   int min_rating = 1;          // never export a candidate rated below this
   std::string bank_name;       // name for a new bank ("" = the file's stem)
+  std::vector<std::string> also;  // non-empty: add exactly the best plus these rated
+                                  // candidates (by id, in this order) instead of top_k
 };
 
 // Adds the outcome's variants for settings.ga.emotion to the bank at `bank` (created
@@ -27,6 +29,12 @@ struct ExportOptions {
 std::vector<std::string> export_to_bank(const std::filesystem::path& bank, const RunSettings& settings,
                                         const RunOutcome& outcome, const std::string& rater,
                                         const ExportOptions& options = {});
+
+// Adds a hand-made animation (keyframes over `controls`, played with `settings`'
+// timing) to the bank as variant `<Emotion>-manual-<id>`, provenance strategy "manual",
+// manual true. Same rules and atomic write as export_to_bank; returns the id added.
+std::string export_manual(const std::filesystem::path& bank, const RunSettings& settings,
+                          const ManualAnimation& animation, const ExportOptions& options = {});
 
 // The candidates export_to_bank would add, best first (rating, then later generation).
 std::vector<RatedCandidate> pick_distinct(const RunOutcome& outcome, const ExportOptions& options);

@@ -44,11 +44,16 @@ struct SampleRef {
 };
 
 struct RateReply {
-  std::vector<int> ratings;              // one per candidate, 1..10, in request order
+  std::vector<int> ratings;              // one per candidate, 1..10, in request order;
+                                         // may be empty only with Decision::Abort
   Decision decision = Decision::Continue;
   std::vector<SampleRef> add_positive;
   std::vector<SampleRef> add_negative;
   bool retrain = false;
+  // Non-zero: the rater already trained this surrogate (stored in the project, on the
+  // emotion's samples plus add_positive/add_negative) while the generation was on show;
+  // the run switches to it instead of training again. Needs a store.
+  std::int64_t surrogate_id = 0;
 };
 
 class Rater {

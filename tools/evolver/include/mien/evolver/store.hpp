@@ -59,6 +59,16 @@ struct StoredReply {
   RateReply reply;
 };
 
+// A hand-made animation (the dissertation's manual baseline), kept in the project.
+struct ManualAnimation {
+  std::int64_t id = 0;                         // 0: not stored yet
+  Emotion emotion = Emotion::Neutral;
+  std::string name;
+  std::vector<std::vector<float>> keyframes;   // [key][control], the project's controls
+  std::int64_t created_unix = 0, updated_unix = 0;
+  std::string exported;                        // bank variant id once exported, else ""
+};
+
 struct RatedCandidate {
   int generation = 0;
   std::string id;
@@ -110,6 +120,24 @@ class Store {
   std::optional<StoredReply> reply(const std::string& run_id, int generation);
   std::vector<RatedCandidate> rated(const std::string& run_id);
   int rating_count(const std::string& run_id);
+
+  // --- a reply in the making: an interactive rater's ratings and samples of the
+  // generation on show, stored as they are given so a restart loses none of them.
+  void save_draft(const std::string& run_id, int generation, const nlohmann::json& state);
+  std::optional<nlohmann::json> draft(const std::string& run_id, int generation);
+
+  // --- project settings (key/value text, e.g. the studio's chosen rig)
+  void set_setting(const std::string& key, const std::string& value);
+  std::optional<std::string> setting(const std::string& key);
+
+  // --- manual animations
+  // Inserts (id 0) or updates the animation; returns its id. Throws StoreError when an
+  // update names an id the project does not have.
+  std::int64_t save_manual(const ManualAnimation& a);
+  std::vector<ManualAnimation> manual_animations();
+  std::optional<ManualAnimation> manual_animation(std::int64_t id);
+  bool delete_manual(std::int64_t id);
+  void set_manual_exported(std::int64_t id, const std::string& bank_id);
 
  private:
   void exec(const char* sql);

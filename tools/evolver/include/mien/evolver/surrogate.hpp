@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -32,6 +33,8 @@ struct TrainOptions {
   int max_epochs = 600;        // ... or after this many RPROP epochs
   double test_fraction = 0.2;  // held-out share (the dissertation's 80/20)
   std::uint64_t seed = 1;      // split and initial weights
+  // Called after every epoch with (epochs done, max_epochs); not part of to_json().
+  std::function<void(int, int)> progress;
   nlohmann::json to_json() const;
 };
 

@@ -1,0 +1,457 @@
+// studio_test.cpp — the studio's HTTP API in process: the token, a whole run (rate,
+// next, sample, retrain, satisfied, bank), bad input, resuming after a restart, a
+// second client following by long poll, abort, the manual editor's store, static files,
+// and the frames the page plays being the runtime's own preview timeline.
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <thread>
+
+#include "mien/bank/writer.hpp"
+#include "mien/evolver/controls.hpp"
+#include "mien/evolver/store.hpp"
+#include "mien/preview.hpp"
+#include "mien/studio/server.hpp"
+#include "mien/studio/studio.hpp"
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = fs::temp_directory_path() /
+            ("mien-studio-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+             std::to_string(rd()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  fs::path operator/(const std::string& f) const { return path_ / f; }
+
+ private:
+  fs::path path_;
+};
+
+// A studio and its server on a free port, serving on a thread.
+class Running {
+ public:
+  explicit Running(const TempDir& dir) {
+    mien::studio::StudioOptions so;
+    so.project = dir / "p.db";
+    so.bank = dir / "p.mienbank";
+    studio_ = std::make_unique<mien::studio::Studio>(so);
+    mien::studio::ServerOptions sv;
+    sv.port = 0;
+    server_ = std::make_unique<mien::studio::Server>(*studio_, sv);
+    thread_ = std::thread([this] { server_->run(); });
+  }
+  ~Running() { stop(); }
+  void stop() {
+    if (!server_) return;
+    studio_->shutdown();
+    server_->stop();
+    thread_.join();
+    server_.reset();
+    studio_.reset();
+  }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", server_->port());
+    c.set_read_timeout(60, 0);
+    return c;
+  }
+  const std::string& token() const { return server_->token(); }
+
+  // Calls the API with the token; returns {status, parsed body}.
+  std::pair<int, json> call(const std::string& path, const json* body = nullptr) const {
+    auto c = client();
+    httplib::Headers h{{"X-Mien-Token", token()}};
+    auto r = body ? c.Post(path.c_str(), h, body->dump(), "application/json") : c.Get(path.c_str(), h);
+    if (!r) return {0, json()};
+    return {r->status, json::parse(r->body, nullptr, false)};
+  }
+  std::pair<int, json> post(const std::string& path, const json& body) const { return call(path, &body); }
+  json ok(const std::string& path, const json& body) const {
+    auto [st, j] = call(path, &body);
+    EXPECT_EQ(st, 200) << path << ": " << j.dump();
+    return j;
+  }
+  json state() const { return call("/api/state").second; }
+  json raw_post(const std::string& path, const std::string& body, int expect) const {
+    auto c = client();
+    auto r = c.Post(path.c_str(), httplib::Headers{{"X-Mien-Token", token()}}, body, "application/json");
+    EXPECT_TRUE(r);
+    if (!r) return json();
+    EXPECT_EQ(r->status, expect) << path << " " << body.substr(0, 40);
+    return json::parse(r->body, nullptr, false);
+  }
+
+ private:
+  std::unique_ptr<mien::studio::Studio> studio_;
+  std::unique_ptr<mien::studio::Server> server_;
+  std::thread thread_;
+};
+
+const json kSmallRun = {{"emotion", "anger"}, {"population", 30}, {"genes", 3}, {"max_generations", 4}, {"seed", 7}};
+
+void rate_all(const Running& s, int rating) {
+  const auto st = s.state();  // (not iterated as a temporary's member: it would dangle)
+  for (const auto& c : st["run"]["candidates"]) s.ok("/api/rate", {{"id", c["id"]}, {"rating", rating}});
+}
+
+std::vector<std::string> ids_of(const json& state) {
+  std::vector<std::string> ids;
+  for (const auto& c : state["run"]["candidates"]) ids.push_back(c["id"].get<std::string>());
+  return ids;
+}
+
+json wait_idle(const Running& s) {
+  for (int i = 0; i < 6000; ++i) {
+    auto st = s.state();
+    if (st["busy"].is_null()) return st;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ADD_FAILURE() << "the studio stayed busy";
+  return s.state();
+}
+
+TEST(StudioApi, EveryApiCallNeedsTheTokenAndAFailedOneChangesNothing) {
+  TempDir dir;
+  Running s(dir);
+  s.ok("/api/run", kSmallRun);
+  const auto before = s.state();
+  const auto id = before["run"]["candidates"][0]["id"].get<std::string>();
+  auto c = s.client();
+  for (const char* path : {"/api/state", "/api/bank", "/api/stats", "/api/manual", "/api/rig.glb", "/api/bank/file"}) {
+    auto none = c.Get(path);
+    ASSERT_TRUE(none);
+    EXPECT_EQ(none->status, 403) << path;
+    auto wrong = c.Get((std::string(path) + "?token=" + std::string(32, '0')).c_str());
+    EXPECT_EQ(wrong->status, 403) << path;
+  }
+  const json rate{{"id", id}, {"rating", 9}};
+  auto r1 = c.Post("/api/rate", rate.dump(), "application/json");
+  EXPECT_EQ(r1->status, 403);
+  auto r2 = c.Post("/api/rate", httplib::Headers{{"X-Mien-Token", s.token() + "x"}}, rate.dump(), "application/json");
+  EXPECT_EQ(r2->status, 403);
+  auto r3 = c.Post("/api/abort", httplib::Headers{{"X-Mien-Token", "nope"}}, "{}", "application/json");
+  EXPECT_EQ(r3->status, 403);
+  EXPECT_NE(json::parse(r3->body)["error"].get<std::string>().find("token"), std::string::npos);
+  const auto after = s.state();
+  EXPECT_EQ(after["version"], before["version"]);
+  EXPECT_TRUE(after["run"]["candidates"][0]["rating"].is_null());
+  // The query parameter works as well as the header (downloads use it).
+  auto q = c.Get(("/api/rig.glb?token=" + s.token()).c_str());
+  ASSERT_EQ(q->status, 200);
+  EXPECT_EQ(q->body.substr(0, 4), "glTF");
+}
+
+TEST(StudioApi, AWholeRunEndsWithItsVariantsInTheBankFile) {
+  TempDir dir;
+  Running s(dir);
+  auto st = s.ok("/api/run", kSmallRun);
+  ASSERT_FALSE(st["run"].is_null());
+  EXPECT_EQ(st["run"]["generation"], 1);
+  EXPECT_EQ(st["run"]["candidates"].size(), 8u);
+  EXPECT_EQ(s.call("/api/run", &kSmallRun).first, 409);  // one active run at a time
+
+  // Enter before all eight are rated is refused, and says which are missing.
+  s.ok("/api/rate", {{"id", st["run"]["candidates"][0]["id"]}, {"rating", 4}});
+  auto [code, err] = s.post("/api/next", json::object());
+  EXPECT_EQ(code, 400);
+  EXPECT_NE(err["error"].get<std::string>().find("unrated: 2, 3"), std::string::npos) << err.dump();
+  rate_all(s, 5);
+  const auto gen1 = ids_of(s.state());
+  st = s.ok("/api/next", json::object());
+  EXPECT_EQ(st["run"]["generation"], 2);
+  EXPECT_TRUE(st.contains("next_ms"));
+  EXPECT_NE(ids_of(st), gen1);
+  for (const auto& c : st["run"]["candidates"]) EXPECT_TRUE(c["rating"].is_null());
+
+  // A face sample, then retraining on it; the new surrogate's figures are shown.
+  const auto c0 = st["run"]["candidates"][0]["id"].get<std::string>();
+  st = s.ok("/api/sample", {{"id", c0}, {"key", 2}, {"positive", true}});
+  ASSERT_EQ(st["run"]["samples"].size(), 1u);
+  EXPECT_EQ(s.post("/api/sample", json{{"id", c0}, {"key", 3}, {"positive", true}}).first, 400);  // 3 keys
+  const auto old_sur = st["run"]["surrogate"]["id"].get<int>();
+  s.ok("/api/retrain", json::object());
+  st = wait_idle(s);
+  ASSERT_TRUE(st["error"].is_null()) << st["error"];
+  EXPECT_TRUE(st["run"]["surrogate"]["retrained"].get<bool>());
+  const auto retrained_id = st["run"]["surrogate"]["id"].get<std::int64_t>();
+  EXPECT_GT(retrained_id, old_sur);
+  EXPECT_EQ(st["run"]["surrogate"]["samples"], 1001);
+  EXPECT_GT(st["run"]["surrogate"]["auc"].get<double>(), 0.5);
+
+  const auto ids = ids_of(st);
+  for (std::size_t i = 0; i < ids.size(); ++i) s.ok("/api/rate", {{"id", ids[i]}, {"rating", i == 3 ? 9 : 6}});
+  st = s.ok("/api/satisfied", {{"also", {ids[5]}}});
+  EXPECT_TRUE(st["run"].is_null());
+  ASSERT_EQ(st["last_result"]["status"], "converged");
+  const auto added = st["last_result"]["added"];
+  ASSERT_EQ(added.size(), 2u);
+  EXPECT_NE(added[0].get<std::string>().find(ids[3]), std::string::npos);  // the best first
+  EXPECT_NE(added[1].get<std::string>().find(ids[5]), std::string::npos);
+
+  const auto spec = mien::bank::load_bank(dir / "p.mienbank");
+  const auto& v = spec.emotions.at(mien::Emotion::Anger);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].rating, 9.0f);
+  EXPECT_EQ(v[0].provenance.rater, "studio");
+  EXPECT_EQ(v[0].provenance.generation, 2u);
+  EXPECT_EQ(v[0].keyframes.size(), 3u);
+
+  auto bank = s.call("/api/bank").second;
+  ASSERT_EQ(bank["emotions"]["anger"].size(), 2u);
+  EXPECT_EQ(bank["emotions"]["anger"][0]["provenance"]["run_id"], st["last_result"]["run_id"]);
+  EXPECT_FALSE(bank["emotions"]["anger"][0]["frames"].empty());
+  auto file = s.client().Get(("/api/bank/file?token=" + s.token()).c_str());
+  ASSERT_EQ(file->status, 200);
+  EXPECT_EQ(file->body.substr(4, 4), "MIEN");
+
+  // The run, its reply with the retrained surrogate, and the sample are in the store.
+  mien::evolver::Store store(dir / "p.db");
+  const auto runs = store.runs();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].status, "converged");
+  EXPECT_EQ(runs[0].rater, "studio");
+  EXPECT_EQ(runs[0].surrogate_id, retrained_id);
+  EXPECT_EQ(store.rating_count(runs[0].id), 16);
+  int from_run = 0;
+  for (const auto& smp : store.samples(mien::Emotion::Anger)) from_run += smp.source.rfind("run:", 0) == 0;
+  EXPECT_EQ(from_run, 1);
+
+  // Stats: the run with two generations of history, and the emotion's ROC.
+  auto stats = s.call("/api/stats").second;
+  ASSERT_EQ(stats["runs"].size(), 1u);
+  EXPECT_TRUE(stats["runs"][0]["converged"].get<bool>());
+  EXPECT_EQ(stats["runs"][0]["history"].size(), 2u);
+  EXPECT_FALSE(stats["surrogates"]["anger"]["roc"].empty());
+
+  // Deleting a variant rewrites the bank.
+  auto del = s.ok("/api/bank/delete", {{"id", added[1]}});
+  EXPECT_EQ(del["emotions"]["anger"].size(), 1u);
+  EXPECT_EQ(s.post("/api/bank/delete", json{{"id", "nope"}}).first, 404);
+  EXPECT_EQ(mien::bank::load_bank(dir / "p.mienbank").emotions.at(mien::Emotion::Anger).size(), 1u);
+}
+
+TEST(StudioApi, BadInputGetsA4xxWithAMessageAndTheServerGoesOn) {
+  TempDir dir;
+  Running s(dir);
+  EXPECT_EQ(s.post("/api/rate", json{{"id", "c1"}, {"rating", 5}}).first, 409);  // no run yet
+  for (const json& bad : {json{{"emotion", "joyful-ish"}}, json{{"emotion", "anger"}, {"population", -3}},
+                          json{{"emotion", "anger"}, {"genes", "five"}}, json{{"emotion", "anger"}, {"evolve", {"AU999"}}},
+                          json{{"emotion", "anger"}, {"colour", 3}}, json::array()}) {
+    auto [code, j] = s.call("/api/run", &bad);
+    EXPECT_EQ(code, 400) << bad.dump();
+    EXPECT_TRUE(j["error"].is_string()) << bad.dump();
+  }
+  s.ok("/api/run", kSmallRun);
+  const auto id = s.state()["run"]["candidates"][0]["id"].get<std::string>();
+  for (const json& bad : {json{{"id", id}, {"rating", 0}}, json{{"id", id}, {"rating", 11}},
+                          json{{"id", id}, {"rating", 3.5}}, json{{"id", id}, {"rating", "x"}}, json{{"id", id}}}) {
+    auto [code, j] = s.call("/api/rate", &bad);
+    EXPECT_EQ(code, 400) << bad.dump();
+    EXPECT_TRUE(j["error"].is_string());
+  }
+  auto [code, j] = s.post("/api/rate", json{{"id", "c424242"}, {"rating", 5}});
+  EXPECT_EQ(code, 404);
+  EXPECT_NE(j["error"].get<std::string>().find("c424242"), std::string::npos);
+  EXPECT_TRUE(s.raw_post("/api/rate", "{\"id\": ", 400)["error"].get<std::string>().find("malformed JSON") == 0);
+  EXPECT_NE(s.raw_post("/api/rate", std::string(2 << 20, ' '), 413)["error"].get<std::string>().find("larger"), std::string::npos);
+  EXPECT_EQ(s.call("/api/state?since=abc").first, 400);
+  EXPECT_EQ(s.post("/api/rig", json{{"name", "no such rig"}}).first, 404);
+  EXPECT_EQ(s.call("/api/nothing-here").first, 404);
+  // Still serving, nothing was rated.
+  const auto st = s.state();
+  EXPECT_EQ(st["run"]["generation"], 1);
+  for (const auto& c : st["run"]["candidates"]) EXPECT_TRUE(c["rating"].is_null());
+}
+
+TEST(StudioApi, ARestartResumesTheSameGenerationWithItsRatingsSamplesAndSurrogate) {
+  TempDir dir;
+  std::vector<std::string> ids;
+  json sur;
+  {
+    Running s(dir);
+    s.ok("/api/run", kSmallRun);
+    rate_all(s, 4);
+    s.ok("/api/next", json::object());
+    const auto st = s.state();
+    ids = ids_of(st);
+    for (int i = 0; i < 3; ++i) s.ok("/api/rate", {{"id", ids[static_cast<std::size_t>(i)]}, {"rating", 7 + i}});
+    s.ok("/api/sample", {{"id", ids[1]}, {"key", 0}, {"positive", false}});
+    s.ok("/api/retrain", json::object());
+    sur = wait_idle(s)["run"]["surrogate"];
+    ASSERT_TRUE(sur["retrained"].get<bool>());
+  }  // the server stops here, mid-generation
+  Running s(dir);
+  const auto st = s.state();
+  ASSERT_FALSE(st["run"].is_null());
+  EXPECT_EQ(st["run"]["generation"], 2);
+  EXPECT_EQ(ids_of(st), ids);
+  EXPECT_EQ(st["run"]["candidates"][0]["rating"], 7);
+  EXPECT_EQ(st["run"]["candidates"][2]["rating"], 9);
+  EXPECT_TRUE(st["run"]["candidates"][3]["rating"].is_null());
+  ASSERT_EQ(st["run"]["samples"].size(), 1u);
+  EXPECT_EQ(st["run"]["samples"][0]["positive"], false);
+  EXPECT_EQ(st["run"]["surrogate"]["id"], sur["id"]);
+  EXPECT_TRUE(st["run"]["surrogate"]["retrained"].get<bool>());
+  // It goes on from there, breeding with the retrained surrogate.
+  rate_all(s, 5);
+  EXPECT_EQ(s.ok("/api/next", json::object())["run"]["generation"], 3);
+  mien::evolver::Store store(dir / "p.db");
+  EXPECT_EQ(store.runs()[0].surrogate_id, sur["id"].get<std::int64_t>());
+}
+
+TEST(StudioApi, ASecondClientSeesTheFirstOnesRatingByLongPoll) {
+  TempDir dir;
+  Running s(dir);
+  s.ok("/api/run", kSmallRun);
+  const auto st = s.state();
+  const auto v = st["version"].get<std::uint64_t>();
+  json seen;
+  std::thread tab2([&] { seen = s.call("/api/state?since=" + std::to_string(v)).second; });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  s.ok("/api/rate", {{"id", st["run"]["candidates"][4]["id"]}, {"rating", 8}});
+  tab2.join();
+  EXPECT_GT(seen["version"].get<std::uint64_t>(), v);
+  EXPECT_EQ(seen["run"]["candidates"][4]["rating"], 8);
+}
+
+TEST(StudioApi, AbortEndsTheRunWithoutInventingRatings) {
+  TempDir dir;
+  Running s(dir);
+  s.ok("/api/run", kSmallRun);
+  s.ok("/api/rate", {{"id", s.state()["run"]["candidates"][0]["id"]}, {"rating", 3}});
+  const auto st = s.ok("/api/abort", json::object());
+  EXPECT_TRUE(st["run"].is_null());
+  EXPECT_EQ(st["last_result"]["status"], "aborted");
+  mien::evolver::Store store(dir / "p.db");
+  EXPECT_EQ(store.runs()[0].status, "aborted");
+  EXPECT_EQ(store.rating_count(store.runs()[0].id), 0);
+  EXPECT_FALSE(fs::exists(dir / "p.mienbank"));
+  s.ok("/api/run", kSmallRun);  // a new run can start
+}
+
+TEST(StudioApi, TheGenerationLimitEndsTheRun) {
+  TempDir dir;
+  Running s(dir);
+  auto run = kSmallRun;
+  run["max_generations"] = 2;
+  s.ok("/api/run", run);
+  rate_all(s, 5);
+  EXPECT_EQ(s.ok("/api/next", json::object())["run"]["generation"], 2);
+  rate_all(s, 5);
+  const auto st = s.ok("/api/next", json::object());
+  EXPECT_TRUE(st["run"].is_null());
+  EXPECT_EQ(st["last_result"]["status"], "limit");
+}
+
+TEST(StudioApi, ManualAnimationsAreStoredEditedAndExportedTaggedManual) {
+  TempDir dir;
+  Running s(dir);
+  json keys = json::array();
+  for (int k = 0; k < 2; ++k) {
+    json row = json::array();
+    for (int c = 0; c < 39; ++c) row.push_back(c == 9 ? 0.4 * (k + 1) : 0.0);  // AU12
+    keys.push_back(row);
+  }
+  auto saved = s.ok("/api/manual", {{"emotion", "happiness"}, {"name", "smile"}, {"keyframes", keys}});
+  const auto id = saved["animation"]["id"].get<int>();
+  EXPECT_GT(id, 0);
+  keys[1][9] = 1.0;
+  s.ok("/api/manual", {{"id", id}, {"emotion", "happiness"}, {"name", "big smile"}, {"keyframes", keys}});
+  auto list = s.call("/api/manual").second["animations"];
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0]["name"], "big smile");
+  EXPECT_DOUBLE_EQ(list[0]["keyframes"][1][9].get<double>(), 1.0);
+  for (const json& bad : {json{{"emotion", "happiness"}, {"name", "x"}, {"keyframes", json::array()}},
+                          json{{"emotion", "happiness"}, {"name", ""}, {"keyframes", keys}},
+                          json{{"emotion", "neutral"}, {"name", "x"}, {"keyframes", keys}},
+                          json{{"emotion", "happiness"}, {"name", "x"}, {"keyframes", {{0.5, 0.5}}}},
+                          json{{"emotion", "happiness"}, {"name", "x"}, {"keyframes", {json::array({1.5})}}}}) {
+    EXPECT_EQ(s.call("/api/manual", &bad).first, 400) << bad.dump();
+  }
+  EXPECT_EQ(s.post("/api/manual", json{{"id", 99}, {"emotion", "happiness"}, {"name", "x"}, {"keyframes", keys}}).first, 404);
+
+  const auto ex = s.ok("/api/manual/export", {{"id", id}});
+  const auto bank_id = ex["bank_id"].get<std::string>();
+  EXPECT_EQ(ex["animation"]["exported"], bank_id);
+  const auto spec = mien::bank::load_bank(dir / "p.mienbank");
+  const auto& v = spec.emotions.at(mien::Emotion::Happiness).at(0);
+  EXPECT_EQ(v.id, bank_id);
+  EXPECT_TRUE(v.provenance.manual);
+  EXPECT_EQ(v.provenance.strategy, "manual");
+  EXPECT_NEAR(v.keyframes[1][9], 1.0f, 1e-4f);
+
+  s.ok("/api/manual/delete", {{"id", id}});
+  EXPECT_TRUE(s.call("/api/manual").second["animations"].empty());
+  EXPECT_EQ(s.post("/api/manual/delete", json{{"id", id}}).first, 404);
+}
+
+TEST(StudioApi, FramesAreTheRuntimePreviewTimelineOnTheRig) {
+  TempDir dir;
+  Running s(dir);
+  const auto st = s.ok("/api/run", kSmallRun);
+  const auto& run = st["run"];
+  const auto& controls = st["controls"];
+  const auto& targets = st["targets"];
+  ASSERT_EQ(targets, controls);  // the default head has one target per control
+  const mien::Timing timing{run["fps"].get<float>(), static_cast<std::uint16_t>(run["frames_per_key"].get<int>()),
+                            static_cast<std::uint16_t>(run["hold_frames"].get<int>())};
+  for (const auto& c : run["candidates"]) {
+    std::vector<float> flat;
+    for (const auto& k : c["keyframes"])
+      for (const auto& w : k) flat.push_back(w.get<float>());
+    const std::size_t keys = c["keyframes"].size();
+    const auto& frames = c["frames"];
+    EXPECT_EQ(frames.size(), static_cast<std::size_t>(std::lround(mien::preview_cycle_seconds(keys, timing) * timing.fps)));
+    std::vector<float> w(controls.size());
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      mien::sample_preview(flat, keys, controls.size(), timing, static_cast<float>(f) / timing.fps, true, w);
+      for (std::size_t t = 0; t < w.size(); ++t) ASSERT_NEAR(frames[f][t].get<float>(), w[t], 1.1e-4f) << f << "/" << t;
+    }
+    EXPECT_EQ(c["keys"].size(), keys);
+  }
+  // The editor's preview is sampled the same way.
+  json one = json::array();
+  one.push_back(json::array());
+  for (int i = 0; i < 39; ++i) one[0].push_back(i == 2 ? 1.0 : 0.0);
+  const auto p = s.ok("/api/preview", {{"keyframes", one}});
+  EXPECT_EQ(p["frames"].size(), static_cast<std::size_t>(std::lround(mien::preview_cycle_seconds(1, timing) * timing.fps)));
+  EXPECT_EQ(p["frames"][0][2], 0.0);   // starts at neutral
+  EXPECT_EQ(p["frames"][4][2], 1.0);   // reaches the key after frames_per_key
+}
+
+TEST(StudioApi, StaticFilesComeFromTheWebRootAndNothingOutsideIt) {
+  TempDir dir;
+  Running s(dir);
+  auto c = s.client();
+  auto index = c.Get("/");
+  ASSERT_TRUE(index);
+  EXPECT_EQ(index->status, 200);
+  EXPECT_NE(index->body.find("<html"), std::string::npos);
+  auto three = c.Get("/vendor/three/three.module.js");
+  ASSERT_EQ(three->status, 200);
+  EXPECT_NE(three->get_header_value("Content-Type").find("javascript"), std::string::npos);
+  EXPECT_EQ(c.Get("/vendor/three/addons/loaders/GLTFLoader.js")->status, 200);
+  for (const char* p : {"/../CMakeCache.txt", "/vendor/../../CMakeCache.txt", "/%2e%2e/CMakeCache.txt",
+                        "/..%2fCMakeCache.txt", "/no-such-file.js"}) {
+    auto r = c.Get(p);
+    ASSERT_TRUE(r) << p;
+    EXPECT_GE(r->status, 400) << p;
+    EXPECT_EQ(r->body.find("CMAKE"), std::string::npos) << p;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,47 @@
+// mien/studio/server.hpp — the studio's HTTP server (cpp-httplib): the API of
+// docs/studio.md over a Studio, bound to 127.0.0.1 only; every /api/ request must
+// carry the session token (403 otherwise, before anything runs); static files from the
+// web root (the page and three.js), paths outside it refused; JSON errors throughout.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "mien/studio/studio.hpp"
+
+namespace mien::studio {
+
+struct ServerOptions {
+  int port = 8480;                    // 0: any free port
+  std::filesystem::path web_root;     // empty: the build tree's web root
+  std::size_t max_body = 1 << 20;     // bytes; larger bodies get 413
+  std::string token;                  // empty: a fresh random token
+};
+
+// The web root the build made (page + three.js), compiled in.
+std::filesystem::path default_web_root();
+// 32 hex digits from std::random_device.
+std::string random_token();
+
+class Server {
+ public:
+  // Binds 127.0.0.1:port. Throws std::runtime_error when the port is taken or the web
+  // root is missing.
+  Server(Studio& studio, ServerOptions options);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  int port() const;
+  const std::string& token() const;
+  std::string url() const;  // http://127.0.0.1:PORT/?token=TOKEN
+  void run();               // serves until stop()
+  void stop();              // thread-safe; run() returns
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mien::studio
