@@ -213,3 +213,99 @@ TEST(BankExport, RefusesABankWithOtherTimingAndLeavesItUntouched) {
   EXPECT_THROW(export_to_bank(path, small_settings(Emotion::Happiness, 1), out, "sim"), bank::BankError);
   EXPECT_EQ(bank::read_file(path), before);
 }
+
+namespace {
+// Rates everything 5; at generation 1 trains and stores a surrogate itself (as the
+// studio does while a generation is on show) and names it in the reply; aborts at
+// `abort_at` without rating.
+class SelfTrainingRater : public Rater {
+ public:
+  SelfTrainingRater(Store& store, Emotion e, int abort_at) : store_(store), e_(e), abort_at_(abort_at) {}
+  RateReply rate(const RateRequest& r) override {
+    RateReply reply;
+    if (r.generation >= abort_at_) {
+      reply.decision = Decision::Abort;
+      return reply;
+    }
+    reply.ratings.assign(r.candidates.size(), 5);
+    if (r.generation == 1) {
+      TrainOptions t;
+      t.max_epochs = 20;
+      int calls = 0;
+      t.progress = [&](int epoch, int max) {
+        ++calls;
+        EXPECT_EQ(max, 20);
+        EXPECT_EQ(epoch, calls);
+      };
+      auto net = Surrogate::train(e_, store_.samples(e_), 39, t, nullptr);
+      EXPECT_GT(calls, 0);
+      trained = store_.save_surrogate(e_, net, {{"by", "rater"}});
+      reply.surrogate_id = trained;
+    }
+    return reply;
+  }
+  std::string name() const override { return "self-training"; }
+  std::int64_t trained = 0;
+
+ private:
+  Store& store_;
+  Emotion e_;
+  int abort_at_;
+};
+}  // namespace
+
+TEST(Session, AReplyNamingARaterTrainedSurrogateSwitchesToItAndAnUnratedAbortStoresNoRatings) {
+  TempDir dir;
+  Store store(dir / "p.db");
+  const Emotion e = Emotion::Fear;
+  store.ensure_starter(e, default_controls());
+  const auto id0 = store.save_surrogate(e, starter_net(e), {});
+  SelfTrainingRater rater(store, e, 3);
+  Session session(small_settings(e, 5), rater, &store, starter_net(e), id0);
+  const auto out = session.run();
+  EXPECT_EQ(out.status, "aborted");
+  ASSERT_EQ(out.history.size(), 3u);
+  EXPECT_TRUE(out.history[0].retrained);
+  EXPECT_FALSE(out.history[1].retrained);
+  EXPECT_EQ(store.run(out.run_id)->surrogate_id, rater.trained) << "the run now breeds with the rater's surrogate";
+  EXPECT_EQ(store.reply(out.run_id, 1)->reply.surrogate_id, rater.trained) << "and a resume would replay it";
+  EXPECT_EQ(store.rating_count(out.run_id), 16) << "generations 1 and 2; the abort rated nothing";
+  EXPECT_TRUE(store.reply(out.run_id, 3)->reply.ratings.empty());
+  ASSERT_TRUE(out.best);
+  EXPECT_EQ(out.best->generation, 2) << "the best stays the last rated generation's";
+}
+
+TEST(BankExport, AlsoAddsExactlyTheChosenCandidatesAndManualAnimationsAreTaggedManual) {
+  TempDir dir;
+  const auto path = dir / "b.mienbank";
+  RunOutcome out;
+  out.run_id = "r9";
+  out.status = "converged";
+  auto keys = [](float w) { return std::vector<std::vector<float>>(3, std::vector<float>(39, w)); };
+  out.rated = {{1, "c1", 4, 1.0f, keys(0.1f)}, {2, "c2", 9, 2.0f, keys(0.2f)}, {2, "c3", 3, 0.5f, keys(0.2f)}};
+  out.best = out.rated[1];
+  ExportOptions eo;
+  eo.also = {"c3", "c2"};  // c2 is the best: not added twice; c3 is a near copy but chosen
+  const auto ids = export_to_bank(path, small_settings(Emotion::Anger, 1), out, "studio", eo);
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_EQ(ids[0], "anger-r9-g2-c2");
+  EXPECT_EQ(ids[1], "anger-r9-g2-c3");
+  eo.also = {"c404"};
+  EXPECT_THROW(export_to_bank(path, small_settings(Emotion::Anger, 1), out, "studio", eo), std::invalid_argument);
+
+  ManualAnimation m;
+  m.id = 4;
+  m.emotion = Emotion::Happiness;
+  m.name = "grin";
+  m.keyframes = keys(0.3f);
+  const auto mid = export_manual(path, RunSettings{}, m);
+  EXPECT_EQ(mid, "happiness-manual-4");
+  EXPECT_EQ(export_manual(path, RunSettings{}, m), "happiness-manual-4-2") << "ids stay unique";
+  const auto spec = bank::load_bank(path);
+  const auto& v = spec.emotions.at(Emotion::Happiness).at(0);
+  EXPECT_TRUE(v.provenance.manual);
+  EXPECT_EQ(v.provenance.strategy, "manual");
+  EXPECT_EQ(v.rating, 0.0f);
+  EXPECT_NE(v.provenance.parameters_json.find("grin"), std::string::npos);
+  EXPECT_EQ(spec.emotions.at(Emotion::Anger).size(), 2u);
+}

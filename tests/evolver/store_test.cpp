@@ -175,3 +175,44 @@ TEST(Store, SigkillMidRunLosesNoAcknowledgedRatingAndResumes) {
     EXPECT_EQ(a[i].keyframes, b[i].keyframes) << i;
   }
 }
+
+TEST(Store, DraftsSettingsAndManualAnimationsRoundTripAcrossReopening) {
+  TempDir dir;
+  std::int64_t id = 0;
+  {
+    Store s(dir / "p.db");
+    const auto run = s.create_run(Emotion::Anger, small_settings(Emotion::Anger, 1).to_json(), "studio", 0);
+    s.save_draft(run, 3, {{"ratings", {{"c7", 9}}}});
+    s.save_draft(run, 3, {{"ratings", {{"c7", 4}}}});  // replaced, not added
+    s.set_setting("studio.rig", "ict.glb");
+    ManualAnimation a;
+    a.emotion = Emotion::Sadness;
+    a.name = "droop";
+    a.keyframes = {std::vector<float>(39, 0.25f), std::vector<float>(39, 0.5f)};
+    id = s.save_manual(a);
+    EXPECT_GT(id, 0);
+  }
+  Store s(dir / "p.db");
+  const auto run = s.runs().at(0).id;
+  ASSERT_TRUE(s.draft(run, 3));
+  EXPECT_EQ((*s.draft(run, 3))["ratings"]["c7"], 4);
+  EXPECT_FALSE(s.draft(run, 2));
+  EXPECT_EQ(s.setting("studio.rig"), "ict.glb");
+  EXPECT_FALSE(s.setting("nothing"));
+  auto a = s.manual_animation(id);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->emotion, Emotion::Sadness);
+  EXPECT_EQ(a->keyframes[1], std::vector<float>(39, 0.5f));
+  s.set_manual_exported(id, "sadness-manual-1");
+  EXPECT_EQ(s.manual_animation(id)->exported, "sadness-manual-1");
+  a->name = "deep droop";
+  EXPECT_EQ(s.save_manual(*a), id);
+  EXPECT_EQ(s.manual_animation(id)->name, "deep droop");
+  EXPECT_EQ(s.manual_animation(id)->exported, "") << "an edited animation is no longer the exported one";
+  a->id = 999;
+  EXPECT_THROW(s.save_manual(*a), StoreError);
+  EXPECT_EQ(s.manual_animations().size(), 1u);
+  EXPECT_TRUE(s.delete_manual(id));
+  EXPECT_FALSE(s.delete_manual(id));
+  EXPECT_TRUE(s.manual_animations().empty());
+}
