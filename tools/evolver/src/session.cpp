@@ -114,7 +114,7 @@ RunOutcome Session::run(const ProgressFn& progress) {
     std::vector<float> scores;
     for (auto i : shown) {
       const auto& c = pop.members()[i];
-      req.candidates.push_back({c.name(), c.keyframes()});
+      req.candidates.push_back({c.name(), c.keyframes(), c.surrogate});
       scores.push_back(c.surrogate);
     }
 

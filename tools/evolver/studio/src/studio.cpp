@@ -279,13 +279,6 @@ evolver::RateReply Studio::wait_reply(const evolver::RateRequest& req) {
   std::unique_lock lk(mu_);
   Shown sh;
   sh.request = req;
-  sh.surrogate.assign(req.candidates.size(), -1.0f);
-  if (auto snap = store_.last_generation(run_id_); snap && snap->generation == req.generation) {
-    std::map<std::string, float> score;
-    for (const auto& m : snap->members) score[m.name()] = m.surrogate;
-    for (std::size_t i = 0; i < req.candidates.size(); ++i)
-      if (auto it = score.find(req.candidates[i].id); it != score.end()) sh.surrogate[i] = it->second;
-  }
   if (auto rec = store_.run(run_id_); rec && rec->surrogate_id > 0)
     if (auto net = store_.surrogate(rec->surrogate_id)) surrogate_info_ = surrogate_summary(*net);
   shown_ = std::move(sh);
@@ -323,7 +316,7 @@ void Studio::build_candidates_locked() {
   for (std::size_t i = 0; i < shown_->request.candidates.size(); ++i) {
     const auto& c = shown_->request.candidates[i];
     a.push_back({{"id", c.id},
-                 {"surrogate", shown_->surrogate[i] < 0 ? json() : json(std::round(shown_->surrogate[i] * 1e3) / 1e3)},
+                 {"surrogate", c.surrogate < 0 ? json() : json(std::round(c.surrogate * 1e3) / 1e3)},
                  {"keyframes", keys_json(c.keyframes)},
                  {"frames", rf.frames(c.keyframes, timing)},
                  {"keys", rf.key_poses(c.keyframes)}});

@@ -23,6 +23,7 @@ struct RaterError : std::runtime_error {
 struct Candidate {
   std::string id;                              // "c<id>", unique within the request
   std::vector<std::vector<float>> keyframes;   // [key][control]; playback starts at neutral
+  float surrogate = -1.0f;                     // the surrogate's score (-1: none); for display
 };
 
 struct RateRequest {

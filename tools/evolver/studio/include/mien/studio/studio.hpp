@@ -93,7 +93,6 @@ class Studio {
   };
   struct Shown {                       // the generation on show
     evolver::RateRequest request;
-    std::vector<float> surrogate;      // per candidate, -1 = none
     nlohmann::json candidates_json;    // keyframes + frames + keys on the current rig
   };
 
