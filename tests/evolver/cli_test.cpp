@@ -3,7 +3,11 @@
 // bad files give one-line errors and non-zero exits.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -106,4 +110,33 @@ TEST(Cli, BankMergeAndRemove) {
   EXPECT_NE(r.out.find("no variant 'no-such-variant'"), std::string::npos) << r.out;
   r = run("bank merge " + a);
   EXPECT_EQ(r.code, 2) << r.out;
+}
+
+TEST(Cli, StudioRefusesBadOptionsATakenPortAndAMissingRigWithOneLine) {
+  TempDir dir;
+  const auto db = (dir / "p.db").string();
+  auto help = run("studio --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--project"), std::string::npos);
+  EXPECT_EQ(run("studio --colour red").code, 2);
+  EXPECT_EQ(run("studio --port 70000").code, 2);
+  auto rig = run("studio --project " + db + " --rig " + (dir / "none.glb").string());
+  EXPECT_EQ(rig.code, 2);
+  EXPECT_NE(rig.out.find("none.glb"), std::string::npos);
+  // Port 1 on 127.0.0.1 cannot be bound without privileges, or (as root) is refused
+  // when taken; either way the message says which address. Use a port we hold instead.
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  ASSERT_EQ(listen(fd, 1), 0);
+  socklen_t len = sizeof a;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  const int port = ntohs(a.sin_port);
+  auto taken = run("studio --project " + db + " --port " + std::to_string(port));
+  close(fd);
+  EXPECT_EQ(taken.code, 1);
+  EXPECT_NE(taken.out.find("127.0.0.1:" + std::to_string(port)), std::string::npos) << taken.out;
 }
