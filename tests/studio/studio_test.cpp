@@ -306,6 +306,11 @@ TEST(StudioApi, ARestartResumesTheSameGenerationWithItsRatingsSamplesAndSurrogat
   EXPECT_EQ(st["run"]["samples"][0]["positive"], false);
   EXPECT_EQ(st["run"]["surrogate"]["id"], sur["id"]);
   EXPECT_TRUE(st["run"]["surrogate"]["retrained"].get<bool>());
+  // The stats of the running run have generation 1's figures, surrogate included.
+  const auto stats = s.call("/api/stats").second;
+  ASSERT_EQ(stats["runs"][0]["history"].size(), 1u);
+  EXPECT_EQ(stats["runs"][0]["status"], "running");
+  EXPECT_GT(stats["runs"][0]["history"][0]["best_surrogate"].get<double>(), 0.0);
   // It goes on from there, breeding with the retrained surrogate.
   rate_all(s, 5);
   EXPECT_EQ(s.ok("/api/next", json::object())["run"]["generation"], 3);

@@ -238,8 +238,19 @@ void Studio::start_worker_locked(std::unique_ptr<evolver::Session> s, std::uniqu
 void Studio::worker(evolver::Session* s) {
   evolver::RunOutcome out;
   std::string err;
+  // Each generation's figures go into its draft, so the stats of a run still going
+  // (or resumed) have the surrogate's per-generation figures too.
+  auto progress = [this](const evolver::GenerationReport& r) {
+    std::lock_guard lk(mu_);
+    auto d = store_.draft(run_id_, r.generation).value_or(json::object());
+    d["report"] = {{"generation", r.generation}, {"best_subjective", r.best_subjective},
+                   {"mean_subjective", r.mean_subjective}, {"best_surrogate", r.best_surrogate},
+                   {"mean_surrogate", r.mean_surrogate}, {"decision", evolver::to_string(r.decision)},
+                   {"retrained", r.retrained}};
+    store_.save_draft(run_id_, r.generation, d);
+  };
   try {
-    out = s->run();
+    out = s->run(progress);
   } catch (const std::exception& e) {
     err = e.what();
   }
@@ -742,15 +753,19 @@ json Studio::stats() {
       satisfaction = r.result.value("satisfaction", 0);
       generations = r.result.value("generations", 0);
     } else {
-      // Still running (or failed): the subjective figures from the stored ratings.
+      // Still running (or failed): each rated generation's figures from its draft (the
+      // studio's runs), else the subjective ones from the stored ratings.
       std::map<int, std::vector<int>> by_gen;
       for (const auto& c : store_.rated(r.id)) by_gen[c.generation].push_back(c.rating);
       for (const auto& [gen, ratings] : by_gen) {
         const int best = *std::max_element(ratings.begin(), ratings.end());
         double sum = 0;
         for (int x : ratings) sum += x;
-        history.push_back({{"generation", gen}, {"best_subjective", best}, {"mean_subjective", sum / ratings.size()},
-                           {"best_surrogate", nullptr}, {"mean_surrogate", nullptr}, {"retrained", false}});
+        const auto d = store_.draft(r.id, gen);
+        if (d && d->contains("report")) history.push_back((*d)["report"]);
+        else history.push_back({{"generation", gen}, {"best_subjective", best},
+                                {"mean_subjective", sum / static_cast<double>(ratings.size())},
+                                {"best_surrogate", nullptr}, {"mean_surrogate", nullptr}, {"retrained", false}});
         satisfaction = best;
         generations = gen;
       }
