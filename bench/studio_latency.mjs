@@ -1,0 +1,47 @@
+// bench/studio_latency.mjs — how long the designer waits in the studio: from pressing
+// Enter (all eight rated) to the next eight animations playing in the page, at a small
+// and a large population (n_p 100 and 10,000), in Debian's headless Chromium with
+// software GL. Reports the median and range over several generations, split into the
+// server's part (`next_ms`: store the reply, breed, score, store the generation) and
+// the page's part (receive the state, rebuild the eight cells, first frames drawn).
+//
+//   MIEN_EVOLVER=build/release/tools/evolver/mien-evolver node bench/studio_latency.mjs [generations]
+//
+// A measurement, not a test: nothing here passes or fails on time.
+import { api, getState, launchBrowser, startStudio, stopStudio, waitGeneration } from '../tests/studio/browser/harness.mjs';
+
+const generations = Number(process.argv[2] || 8);
+const median = (a) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
+const fmt = (a) => `median ${median(a).toFixed(0)} ms (${Math.min(...a).toFixed(0)}–${Math.max(...a).toFixed(0)})`;
+
+for (const population of [100, 10000]) {
+  const studio = await startStudio();
+  const browser = await launchBrowser();
+  try {
+    const page = await browser.newPage(studio.url);
+    const started = await api(studio, 'POST', '/api/run', {
+      body: { emotion: 'happiness', population, max_generations: generations + 2, seed: 3 },
+    });
+    if (started.status !== 200) throw new Error(`POST /api/run: ${started.text}`);
+    let g = started.json.run.generation;
+    await waitGeneration(page, g);
+    const total = [], server = [];
+    for (let i = 0; i < generations; ++i) {
+      const state = await getState(studio);
+      for (const c of state.run.candidates) await api(studio, 'POST', '/api/rate', { body: { id: c.id, rating: 5 } });
+      await page.waitForFunction(() => [...document.querySelectorAll('#generation .candidate .rating')]
+        .every((e) => e.textContent.trim() === '5'));
+      const next = page.waitForResponse((r) => r.url().includes('/api/next'));
+      const t0 = Date.now();
+      await page.keyboard.press('Enter');
+      const answer = await (await next).json();
+      await waitGeneration(page, ++g);
+      total.push(Date.now() - t0);
+      server.push(answer.next_ms);
+    }
+    console.log(`n_p ${population}: Enter → eight new animations playing: ${fmt(total)}; of which the server ${fmt(server)} (${generations} generations)`);
+  } finally {
+    await browser.close();
+    await stopStudio(studio);
+  }
+}
