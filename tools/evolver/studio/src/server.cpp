@@ -108,7 +108,8 @@ struct Server::Impl {
     auto& h = http;
     h.new_task_queue = [] { return new httplib::ThreadPool(32); };  // long polls hold a thread each
     h.set_payload_max_length(options.max_body);
-    h.set_keep_alive_timeout(30);
+    // Short: an idle keep-alive connection holds a worker, and Ctrl-C waits for it.
+    h.set_keep_alive_timeout(2);
     h.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       if (req.path.rfind("/api/", 0) != 0) return httplib::Server::HandlerResponse::Unhandled;
       if (authorised(req)) return httplib::Server::HandlerResponse::Unhandled;

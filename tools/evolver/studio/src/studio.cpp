@@ -855,7 +855,9 @@ json Studio::preview(const json& body) {
   const auto keys = keys_field(body, evolver::default_controls().size());
   std::lock_guard lk(mu_);
   const auto rf = rig_frames_locked(evolver::default_controls());
-  return {{"frames", rf.frames(keys, default_timing())}, {"keys", rf.key_poses(keys)}};
+  const auto t = default_timing();
+  return {{"frames", rf.frames(keys, t)}, {"keys", rf.key_poses(keys)},
+          {"timing", {{"fps", t.fps}, {"frames_per_key", t.frames_per_key}, {"hold_frames", t.hold_frames}}}};
 }
 
 }  // namespace mien::studio

@@ -1,0 +1,93 @@
+// bank.js — the bank view: every variant of the bank file, per emotion, looping, with
+// its figures and provenance; delete; download the file.
+import { h, fmt, fmtDate } from './dom.js';
+import { get, act, withToken } from './api.js';
+
+export class BankView {
+  constructor(ctx) {
+    this.ctx = ctx;
+    this.root = document.getElementById('bank');
+    this.cells = new Map();   // variant id → {el, cell, framesKey}
+    this.download = h('a', { id: 'bank-download', href: withToken('/api/bank/file'), download: 'studio.mienbank' }, 'Download bank');
+    this.info = h('p', { class: 'bank-path hint' });
+    this.body = h('div', { class: 'bank-body' });
+    this.root.append(h('h2', {}, 'Bank ', this.download), this.info, this.body);
+    this.loadedVersion = -1;
+    this.loading = false;
+  }
+
+  async refresh(force = false) {
+    const s = this.ctx.state();
+    const v = s ? s.version : 0;
+    if (this.loading || (!force && v === this.loadedVersion)) return;
+    this.loading = true;
+    try {
+      const bank = await get('/api/bank');
+      this.loadedVersion = v;
+      this.render(bank);
+    } catch { /* shown */ } finally { this.loading = false; }
+    const now = this.ctx.state();
+    if (now && now.version !== this.loadedVersion && this.ctx.currentTab() === 'bank') this.refresh();
+  }
+
+  render(bank) {
+    const state = this.ctx.state() || {};
+    const fps = (bank.timing && bank.timing.fps) || 24;
+    this.info.textContent = `${bank.path || ''}${bank.exists ? '' : ' (no bank file yet)'}`;
+    this.download.hidden = !bank.exists;
+    this.root.dataset.exists = bank.exists ? '1' : '0';
+    const seen = new Set();
+    const sections = [];
+    const emotions = bank.emotions || {};
+    for (const [emotion, variants] of Object.entries(emotions)) {
+      if (!variants || !variants.length) continue;
+      const items = variants.map((v) => {
+        seen.add(v.id);
+        let entry = this.cells.get(v.id);
+        if (!entry) {
+          const view = h('div', { class: 'view' });
+          const meta = h('div', { class: 'meta' });
+          const del = h('button', { type: 'button', class: 'delete', title: 'remove from the bank' }, 'Delete');
+          del.addEventListener('click', () => this.remove(v.id));
+          const el = h('div', { class: 'variant', dataset: { id: v.id } }, h('div', { class: 'cell-head' }, h('span', { class: 'vid' }, v.id)), view, meta, del);
+          entry = { el, view, meta, cell: this.ctx.viewer.add(view), framesKey: null };
+          this.cells.set(v.id, entry);
+        }
+        const framesKey = `${v.id}|${state.rig}|${JSON.stringify(v.frames ? v.frames.length : 0)}`;
+        if (framesKey !== entry.framesKey) {
+          entry.framesKey = framesKey;
+          entry.cell.setFrames(v.frames, { fps, targets: state.targets, token: framesKey });
+        }
+        const p = v.provenance || {};
+        entry.el.dataset.manual = p.manual ? '1' : '0';
+        entry.el.dataset.strategy = p.strategy || '';
+        const has = (x) => x !== undefined && x !== null && x !== '';
+        entry.meta.replaceChildren(
+          h('div', {}, `rating ${fmt(v.rating, 1)} · natural intensity ${fmt(v.natural_intensity)} · surrogate ${fmt(v.surrogate_score)}`),
+          h('div', { class: 'provenance' },
+            'strategy ', h('span', { class: 'strategy' }, p.strategy || '–'),
+            p.manual ? h('span', { class: 'manual' }, ' · manual') : '',
+            has(p.run_id) ? ` · run ${p.run_id}` : '',
+            has(p.generation) && !p.manual ? ` · generation ${p.generation}` : '',
+            has(p.rater) ? ` · rater ${p.rater}` : '',
+            has(p.seed) && !p.manual ? ` · seed ${p.seed}` : '',
+            ` · ${fmtDate(p.created_unix)}`));
+        return entry.el;
+      });
+      sections.push(h('section', { class: 'bank-emotion', dataset: { emotion } },
+        h('h3', {}, `${emotion} (${variants.length})`), h('div', { class: 'variants' }, items)));
+    }
+    for (const [id, entry] of this.cells) {
+      if (!seen.has(id)) { entry.cell.dispose(); entry.el.remove(); this.cells.delete(id); }
+    }
+    if (!sections.length) sections.push(h('p', { class: 'hint' }, 'The bank is empty: a run ended "Satisfied" or an exported manual animation puts variants here.'));
+    this.body.replaceChildren(...sections);
+  }
+
+  async remove(id) {
+    if (!confirm(`Delete ${id} from the bank?`)) return;
+    const answer = await act('POST', '/api/bank/delete', { id });
+    if (answer && answer.emotions) this.render(answer);
+    else this.refresh(true);
+  }
+}

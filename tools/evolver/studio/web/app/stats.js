@@ -1,0 +1,72 @@
+// stats.js — the stats view: every run of the project, per-run curves of the
+// subjective and surrogate fitness, per-emotion ROC curves of the surrogates.
+import { h, fmt } from './dom.js';
+import { get } from './api.js';
+import { linePlot, rocPlot } from './svg.js';
+
+export class StatsView {
+  constructor(ctx) {
+    this.ctx = ctx;
+    this.root = document.getElementById('stats');
+    this.body = h('div', { class: 'stats-body' }, h('p', { class: 'hint' }, 'loading…'));
+    this.root.append(h('h2', {}, 'Stats'), this.body);
+    this.loadedVersion = -1;
+    this.loading = false;
+  }
+
+  // Called when the tab is shown and on every new state while it is shown.
+  async refresh(force = false) {
+    const s = this.ctx.state();
+    const v = s ? s.version : 0;
+    if (this.loading || (!force && v === this.loadedVersion)) return;
+    this.loading = true;
+    try {
+      const stats = await get('/api/stats');
+      this.loadedVersion = v;
+      this.render(stats);
+    } catch { /* shown in #message */ } finally { this.loading = false; }
+    const now = this.ctx.state();
+    if (now && now.version !== this.loadedVersion && this.ctx.currentTab() === 'stats') this.refresh();
+  }
+
+  render(stats) {
+    const runs = stats.runs || [];
+    const surrogates = stats.surrogates || {};
+    const rocs = Object.entries(surrogates).filter(([, sg]) => sg).map(([emotion, sg]) =>
+      h('figure', { class: 'roc-figure', dataset: { emotion } },
+        rocPlot({ roc: sg.roc || [], auc: sg.auc, tpr: sg.tpr, fpr: sg.fpr, title: emotion }),
+        h('figcaption', {}, `${emotion}: AUC ${fmt(sg.auc, 3)} · TPR ${fmt(sg.tpr)} · FPR ${fmt(sg.fpr)}`,
+          sg.samples !== undefined ? ` · ${sg.samples} samples` : '', sg.id !== undefined ? ` · surrogate ${sg.id}` : '')));
+    const rows = runs.map((r) => {
+      const hist = r.history || [];
+      const plot = linePlot({
+        title: `${r.id} ${r.emotion}`,
+        series: [
+          { label: 'best subjective', cls: 'best-subj', values: hist.map((g) => [g.generation, num(g.best_subjective)]) },
+          { label: 'mean subjective', cls: 'mean-subj', values: hist.map((g) => [g.generation, num(g.mean_subjective)]) },
+          { label: 'best surrogate', cls: 'best-surr', values: hist.map((g) => [g.generation, num(g.best_surrogate)]) },
+          { label: 'mean surrogate', cls: 'mean-surr', values: hist.map((g) => [g.generation, num(g.mean_surrogate)]) },
+        ],
+        marks: hist.filter((g) => g.retrained).map((g) => g.generation),
+      });
+      return [
+        h('tr', { class: 'run', dataset: { id: r.id } },
+          h('td', {}, r.id), h('td', {}, r.emotion), h('td', {}, r.status),
+          h('td', {}, r.converged ? 'yes' : 'no'), h('td', {}, r.satisfaction === null || r.satisfaction === undefined ? '–' : fmt(r.satisfaction)),
+          h('td', {}, r.generations ?? '–'), h('td', {}, r.ratings ?? '–'), h('td', {}, r.rater ?? '–')),
+        h('tr', { class: 'run-plot-row' }, h('td', { colspan: 8 }, hist.length ? plot : h('span', { class: 'hint' }, 'no generation stored yet'))),
+      ];
+    });
+    this.body.replaceChildren(
+      h('h3', {}, 'Surrogates'),
+      rocs.length ? h('div', { class: 'rocs' }, rocs) : h('p', { class: 'hint' }, 'no surrogate yet'),
+      h('h3', {}, 'Runs'),
+      runs.length
+        ? h('table', { class: 'runs' },
+            h('thead', {}, h('tr', {}, ['run', 'emotion', 'status', 'converged', 'satisfaction', 'generations', 'ratings', 'rater'].map((t) => h('th', {}, t)))),
+            h('tbody', {}, rows))
+        : h('p', { class: 'hint' }, 'no runs yet'));
+  }
+}
+
+function num(x) { return x === null || x === undefined ? NaN : Number(x); }

@@ -1,0 +1,300 @@
+// viewer.js — one WebGLRenderer on one page-wide canvas; every animation cell is an
+// element of the page whose rectangle the renderer draws into with scissor/viewport
+// (browsers cap WebGL contexts, so there is never more than one). Each cell holds its
+// own clone of the loaded glTF scene (geometry shared, morphTargetInfluences its own)
+// and plays frames the server sampled: frame f sets
+//   mesh.morphTargetInfluences[mesh.morphTargetDictionary[targets[t]]] = frames[f][t]
+// on every mesh that has the target, one frame every 1/fps seconds, looping. The page
+// never interpolates.
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { clone as cloneSkinned } from 'three/addons/utils/SkeletonUtils.js';
+
+const CELL_BG = new THREE.Color(0x2b2f36);
+const FOV = 22;
+
+export class Cell {
+  constructor(viewer, el) {
+    this.viewer = viewer;
+    this.el = el;
+    this.scene = new THREE.Scene();
+    this.scene.background = null;
+    this.scene.add(new THREE.AmbientLight(0xffffff, 1.2));
+    this.light = new THREE.DirectionalLight(0xffffff, 2.2);
+    this.scene.add(this.light);
+    this.scene.add(this.light.target);
+    this.camera = new THREE.PerspectiveCamera(FOV, 1, 0.01, 100);
+    this.model = null;
+    this.rigKey = null;
+    this.bindings = [];       // [influences array, influence index, target column]
+    this.frames = null;       // frames[f][t]
+    this.targets = null;      // column names of frames
+    this.fps = 24;
+    this.time = 0;
+    this.playing = true;
+    this.pose = null;         // weights shown instead of the frames (a keyframe), or null
+    this.token = null;        // caller's name for the frames now set
+    this.drawnToken = null;   // token of the frames last drawn with the rig loaded
+    this.shownKey = null;     // what was last drawn (frame index or pose), to skip redraws
+    this.lastRect = '';
+  }
+
+  // frames: [[...target weights...]], opts: {fps, targets, token}
+  setFrames(frames, { fps = 24, targets, token = null } = {}) {
+    this.frames = Array.isArray(frames) && frames.length ? frames : null;
+    this.fps = fps > 0 ? fps : 24;
+    if (targets !== this.targets) {
+      this.targets = targets || null;
+      this.bind();
+    }
+    this.token = token;
+    this.drawnToken = null;
+    this.time = 0;
+    this.shownKey = null;
+  }
+
+  setPlaying(on) {
+    if (this.playing !== on) { this.playing = on; this.shownKey = null; }
+  }
+
+  setPose(weights) {
+    if (this.pose !== weights) { this.pose = weights || null; this.shownKey = null; }
+  }
+
+  restart() { this.time = 0; this.shownKey = null; }
+
+  frameIndex() {
+    if (!this.frames) return -1;
+    return Math.floor(this.time * this.fps + 1e-6) % this.frames.length;
+  }
+
+  attachModel(rig) {
+    if (this.model) this.scene.remove(this.model);
+    this.model = null;
+    this.rigKey = null;
+    if (rig) {
+      this.model = rig.skinned ? cloneSkinned(rig.scene) : rig.scene.clone(true);
+      this.model.traverse((o) => { if (o.isMesh) o.frustumCulled = false; });
+      this.scene.add(this.model);
+      this.rigKey = rig.key;
+      this.frame(rig);
+    }
+    this.bind();
+    this.drawnToken = null;
+    this.shownKey = null;
+  }
+
+  bind() {
+    this.bindings = [];
+    if (!this.model || !this.targets) return;
+    this.model.traverse((o) => {
+      if (!o.isMesh || !o.morphTargetDictionary || !o.morphTargetInfluences) return;
+      o.morphTargetInfluences.fill(0);
+      this.targets.forEach((name, t) => {
+        const i = o.morphTargetDictionary[name];
+        if (i !== undefined) this.bindings.push([o.morphTargetInfluences, i, t]);
+      });
+    });
+  }
+
+  apply(weights) {
+    for (const [inf, i, t] of this.bindings) {
+      const w = Number(weights[t]);
+      inf[i] = Number.isFinite(w) ? w : 0;
+    }
+  }
+
+  // Camera in front of the head (+Z, glTF's forward), looking at the face: from just
+  // under the top of the bounding box (hair) down to the chin (the lower part is neck).
+  frame(rig) {
+    const { box } = rig;
+    const size = box.getSize(new THREE.Vector3());
+    const top = box.max.y - size.y * 0.08;
+    const bottom = box.max.y - size.y * 0.66;
+    this.focus = new THREE.Vector3((box.min.x + box.max.x) / 2, (top + bottom) / 2, (box.min.z + box.max.z) / 2);
+    this.fitH = top - bottom;
+    this.fitW = size.x;
+    this.depth = size.z;
+    this.light.position.set(this.focus.x + size.x, this.focus.y + size.y, this.focus.z + 2 * size.z + 1);
+    this.light.target.position.copy(this.focus);
+  }
+
+  placeCamera(aspect) {
+    if (!this.focus) return;
+    const tan = Math.tan(THREE.MathUtils.degToRad(FOV / 2));
+    const dist = Math.max(this.fitH / 2 / tan, this.fitW / 2 / (tan * aspect)) * 1.04 + this.depth / 2;
+    this.camera.aspect = aspect;
+    this.camera.near = Math.max(0.001, dist / 100);
+    this.camera.far = dist * 10;
+    this.camera.position.set(this.focus.x, this.focus.y, this.focus.z + dist);
+    this.camera.lookAt(this.focus);
+    this.camera.updateProjectionMatrix();
+  }
+
+  dispose() { this.viewer.remove(this); }
+}
+
+export class Viewer {
+  constructor(canvas) {
+    this.canvas = canvas;
+    this.cells = new Set();
+    this.rig = null;
+    this.rigKey = null;
+    this.rigLoading = null;
+    this.hooks = new Set();
+    this.error = null;
+    this.lastVisible = '';
+    this.perFrame = 64;   // cells drawn per animation frame, adapted in loop()
+    this.slow = 0;
+    this.lastTime = performance.now();
+    try {
+      this.renderer = new THREE.WebGLRenderer({
+        canvas, antialias: false, alpha: true, powerPreference: 'low-power',
+        preserveDrawingBuffer: true,
+      });
+      this.renderer.setPixelRatio(1);
+      this.renderer.shadowMap.enabled = false;
+      this.renderer.autoClear = false;
+      canvas.addEventListener('webglcontextlost', (e) => {
+        e.preventDefault();
+        this.error = 'The WebGL context was lost; reload the page.';
+        if (this.onError) this.onError(this.error);
+      });
+    } catch (e) {
+      this.renderer = null;
+      this.error = `WebGL is not available, animations cannot be shown (${e.message || e}).`;
+    }
+    this.loop = this.loop.bind(this);
+    requestAnimationFrame(this.loop);
+  }
+
+  add(el) {
+    const cell = new Cell(this, el);
+    if (this.rig) cell.attachModel(this.rig);
+    this.cells.add(cell);
+    return cell;
+  }
+
+  remove(cell) { this.cells.delete(cell); }
+
+  // Called after every drawn frame; return nothing. Used for data-ready attributes.
+  onRendered(fn) { this.hooks.add(fn); }
+
+  get rigReady() { return !!this.rig; }
+
+  // Loads the rig once per key (the server's rig name); fetchBuffer() → ArrayBuffer.
+  async loadRig(key, fetchBuffer) {
+    if (key === this.rigKey && (this.rig || this.rigLoading)) return this.rigLoading;
+    this.rigKey = key;
+    const loading = (async () => {
+      const buffer = await fetchBuffer();
+      const gltf = await new GLTFLoader().parseAsync(buffer, '');
+      if (this.rigKey !== key) return;  // another rig was asked for meanwhile
+      const scene = gltf.scene || gltf.scenes[0];
+      scene.updateMatrixWorld(true);
+      let skinned = false;
+      scene.traverse((o) => { if (o.isSkinnedMesh) skinned = true; });
+      const box = new THREE.Box3().setFromObject(scene);
+      if (box.isEmpty()) box.set(new THREE.Vector3(-0.1, -0.1, -0.1), new THREE.Vector3(0.1, 0.1, 0.1));
+      const old = this.rig;
+      this.rig = { key, scene, box, skinned };
+      for (const cell of this.cells) cell.attachModel(this.rig);
+      if (old) old.scene.traverse((o) => {
+        if (o.geometry) o.geometry.dispose();
+        if (o.material) (Array.isArray(o.material) ? o.material : [o.material]).forEach((m) => m.dispose());
+      });
+    })();
+    this.rigLoading = loading;
+    try { await loading; } catch (e) {
+      if (this.rigKey === key) { this.rigKey = null; this.rigLoading = null; }
+      throw e;
+    }
+    if (this.rigLoading === loading) this.rigLoading = null;
+  }
+
+  loop(now) {
+    requestAnimationFrame(this.loop);
+    const period = now - this.lastTime;
+    const dt = Math.min(0.25, Math.max(0, period / 1000));
+    this.lastTime = now;
+    // The GPU's pace shows in the frame period: when frames take long (a software
+    // rasteriser), draw fewer cells a frame so input and the page stay responsive.
+    if (this.drewLast) {
+      if (period > 70) this.perFrame = Math.max(1, Math.floor(this.perFrame / 2));
+      else if (period < 30 && this.perFrame < 64) this.perFrame++;
+    }
+    if (!this.renderer) return;
+    try { this.tick(dt); } catch (e) { console.error(e); }
+  }
+
+  // Draws the cells whose shown frame changed, oldest first, at most perFrame of them
+  // per animation frame: on a GPU that is all of them every frame; on a software
+  // rasteriser (SwiftShader) the cells take turns and the page stays responsive. The drawing buffer is preserved, so cells not redrawn keep their image.
+  tick(dt) {
+    const W = this.canvas.clientWidth;
+    const H = this.canvas.clientHeight;
+    let full = false;
+    const size = this.renderer.getSize(new THREE.Vector2());
+    if (size.x !== W || size.y !== H) {
+      this.renderer.setSize(W, H, false);
+      full = true;
+    }
+    const visible = [];
+    let signature = '';
+    for (const cell of this.cells) {
+      if (cell.playing && cell.frames && !cell.pose) cell.time += dt;
+      if (!cell.el.isConnected) continue;
+      const r = cell.el.getBoundingClientRect();
+      if (r.width < 2 || r.height < 2 || r.bottom <= 0 || r.right <= 0 || r.top >= H || r.left >= W) continue;
+      const rect = `${Math.round(r.left)},${Math.round(r.top)},${Math.round(r.width)},${Math.round(r.height)}`;
+      signature += rect + ';';
+      visible.push({ cell, r, rect });
+    }
+    if (signature !== this.lastVisible) full = true;
+    this.lastVisible = signature;
+    const renderer = this.renderer;
+    if (full) {
+      renderer.setScissorTest(false);
+      renderer.setClearColor(0x000000, 0);
+      renderer.clear(true, true, false);
+      for (const v of visible) v.cell.shownKey = null;
+    }
+    const stale = [];
+    for (const v of visible) {
+      const { cell } = v;
+      v.shown = !cell.model ? 'none' : cell.pose ? cell.pose : cell.frameIndex();
+      if (v.shown !== cell.shownKey || v.rect !== cell.lastRect) stale.push(v);
+    }
+    this.drewLast = stale.length > 0;
+    if (!stale.length) return;
+    // never drawn with these frames first, then the one waiting longest
+    stale.sort((a, b) => ((a.cell.drawnToken === a.cell.token) - (b.cell.drawnToken === b.cell.token)) ||
+      (a.cell.lastDraw || 0) - (b.cell.lastDraw || 0));
+    renderer.setScissorTest(true);
+    let drawn = 0;
+    for (const { cell, r, rect, shown } of stale) {
+      if (drawn++ >= this.perFrame) break;
+      const x = Math.round(r.left);
+      const y = Math.round(H - r.bottom);
+      const w = Math.round(r.width);
+      const hgt = Math.round(r.height);
+      renderer.setViewport(x, y, w, hgt);
+      renderer.setScissor(x, y, w, hgt);
+      renderer.setClearColor(CELL_BG, 1);
+      renderer.clear(true, true, false);
+      if (cell.model) {
+        if (cell.pose) cell.apply(cell.pose);
+        else if (cell.frames && shown >= 0) cell.apply(cell.frames[shown]);
+        cell.placeCamera(w / hgt);
+        renderer.render(cell.scene, cell.camera);
+        if (cell.frames) cell.drawnToken = cell.token;
+      }
+      cell.shownKey = shown;
+      cell.lastRect = rect;
+      cell.lastDraw = performance.now();
+    }
+    for (const fn of this.hooks) {
+      try { fn(); } catch (e) { console.error(e); }
+    }
+  }
+}
