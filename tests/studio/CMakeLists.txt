@@ -4,7 +4,7 @@ mien_add_test(mien_test_studio SOURCES studio_test.cpp LIBS mien::studio mien::b
 
 find_program(MIEN_NODE node REQUIRED)
 add_test(NAME studio.browser
-  COMMAND "${MIEN_NODE}" --test --test-concurrency=1 "${CMAKE_CURRENT_LIST_DIR}/browser/"
+  COMMAND "${MIEN_NODE}" --test "${CMAKE_CURRENT_LIST_DIR}/browser/"
   WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
 set_tests_properties(studio.browser PROPERTIES TIMEOUT 900
   ENVIRONMENT "MIEN_EVOLVER=$<TARGET_FILE:mien-evolver>;MIEN_WRITE_DOCS=$ENV{MIEN_WRITE_DOCS}")

@@ -54,6 +54,7 @@ class Running {
     sv.port = 0;
     server_ = std::make_unique<mien::studio::Server>(*studio_, sv);
     thread_ = std::thread([this] { server_->run(); });
+    while (!server_->running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ~Running() { stop(); }
   void stop() {
@@ -250,7 +251,8 @@ TEST(StudioApi, BadInputGetsA4xxWithAMessageAndTheServerGoesOn) {
   EXPECT_EQ(s.post("/api/rate", json{{"id", "c1"}, {"rating", 5}}).first, 409);  // no run yet
   for (const json& bad : {json{{"emotion", "joyful-ish"}}, json{{"emotion", "anger"}, {"population", -3}},
                           json{{"emotion", "anger"}, {"genes", "five"}}, json{{"emotion", "anger"}, {"evolve", {"AU999"}}},
-                          json{{"emotion", "anger"}, {"colour", 3}}, json::array()}) {
+                          json{{"emotion", "anger"}, {"colour", 3}}, json::array(),
+                          json{{"emotion", "anger"}, {"population", 100000}, {"genes", 64}}}) {
     auto [code, j] = s.call("/api/run", &bad);
     EXPECT_EQ(code, 400) << bad.dump();
     EXPECT_TRUE(j["error"].is_string()) << bad.dump();
@@ -457,6 +459,65 @@ TEST(StudioApi, StaticFilesComeFromTheWebRootAndNothingOutsideIt) {
     EXPECT_GE(r->status, 400) << p;
     EXPECT_EQ(r->body.find("CMAKE"), std::string::npos) << p;
   }
+}
+
+TEST(StudioApi, AnExportACrashInterruptedIsFinishedOnOpenWithoutDuplicates) {
+  TempDir dir;
+  std::string run;
+  int gen = 0;
+  {
+    Running s(dir);
+    s.ok("/api/run", kSmallRun);
+    const auto st = s.state();
+    rate_all(s, 6);
+    const auto done = s.ok("/api/satisfied", {{"also", {st["run"]["candidates"][3]["id"]}}});
+    run = done["last_result"]["run_id"].get<std::string>();
+    gen = done["last_result"]["generations"].get<int>();
+    ASSERT_EQ(done["last_result"]["added"].size(), 2u);
+  }
+  // As if the process died after the run was stored converged, before the bank write.
+  fs::remove(dir / "p.mienbank");
+  {
+    mien::evolver::Store store(dir / "p.db");
+    auto d = *store.draft(run, gen);
+    d["export"] = {{"pending", true}};
+    store.save_draft(run, gen, d);
+  }
+  { Running s(dir); }
+  auto spec = mien::bank::load_bank(dir / "p.mienbank");
+  ASSERT_EQ(spec.emotions.at(mien::Emotion::Anger).size(), 2u) << "the best and the extra pick, as asked";
+  // Interrupted again after the bank write but before the mark was cleared: no copies.
+  {
+    mien::evolver::Store store(dir / "p.db");
+    auto d = *store.draft(run, gen);
+    d["export"] = {{"pending", true}};
+    store.save_draft(run, gen, d);
+  }
+  { Running s(dir); }
+  spec = mien::bank::load_bank(dir / "p.mienbank");
+  EXPECT_EQ(spec.emotions.at(mien::Emotion::Anger).size(), 2u);
+  { Running s(dir); }
+  EXPECT_EQ(mien::bank::load_bank(dir / "p.mienbank").emotions.at(mien::Emotion::Anger).size(), 2u);
+}
+
+TEST(StudioApi, ARunThatCannotResumeIsMarkedFailedAndTheProjectStaysUsable) {
+  TempDir dir;
+  std::string run;
+  {
+    mien::evolver::Store store(dir / "p.db");
+    auto settings = mien::evolver::RunSettings{};
+    settings.controls = mien::evolver::default_controls();
+    run = store.create_run(mien::Emotion::Fear, settings.to_json(), "studio", 999);  // no surrogate 999
+  }
+  Running s(dir);
+  const auto st = s.state();
+  EXPECT_TRUE(st["run"].is_null());
+  ASSERT_TRUE(st["error"].is_string());
+  EXPECT_NE(st["error"].get<std::string>().find(run), std::string::npos);
+  EXPECT_NE(st["error"].get<std::string>().find("surrogate"), std::string::npos);
+  mien::evolver::Store store(dir / "p.db");
+  EXPECT_EQ(store.run(run)->status, "failed");
+  EXPECT_FALSE(s.ok("/api/run", kSmallRun)["run"].is_null());
 }
 
 }  // namespace

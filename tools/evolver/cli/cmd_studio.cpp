@@ -3,6 +3,8 @@
 // already stored and resumes the next time the studio opens the project.
 #include <pthread.h>
 
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <thread>
@@ -68,6 +70,18 @@ int cmd_studio(std::vector<std::string> words) {
 
   studio::Studio st(so);
   studio::Server server(st, sv);
+  std::atomic<bool> served{false};
+  std::thread http([&] {
+    server.run();
+    served = true;
+  });
+  // cpp-httplib 0.11's stop() is a no-op until listening has begun: print the URL (and
+  // so accept Ctrl-C) only once it has.
+  while (!server.running() && !served) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  if (served) {
+    http.join();
+    throw Failure("the studio's server stopped before it began listening");
+  }
   std::printf("project %s, bank %s\n", so.project.string().c_str(), so.bank.string().c_str());
   if (auto s = st.state(); !s["run"].is_null())
     std::printf("resumed run %s (%s, generation %s)\n", s["run"]["id"].get<std::string>().c_str(),
@@ -76,9 +90,14 @@ int cmd_studio(std::vector<std::string> words) {
   std::printf("(Ctrl-C stops it; the run is stored and resumes next time)\n");
   std::fflush(stdout);
 
-  std::thread http([&] { server.run(); });
+  if (auto e = st.state()["error"]; e.is_string()) std::printf("note: %s\n", e.get<std::string>().c_str());
+  std::fflush(stdout);
   int sig = 0;
   sigwait(&sigs, &sig);
+  // A second Ctrl-C ends the process at once.
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  pthread_sigmask(SIG_UNBLOCK, &sigs, nullptr);
   std::printf("\nstopping the studio...\n");
   std::fflush(stdout);
   st.shutdown();

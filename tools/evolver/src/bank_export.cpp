@@ -136,9 +136,15 @@ std::vector<std::string> export_to_bank(const std::filesystem::path& bank, const
   std::vector<std::string> added;
   for (const auto& c : pick_distinct(outcome, options)) {
     bank::VariantSpec v;
-    v.id = unique_id(variants, std::string(name_of(e)) + "-" +
-                                   (outcome.run_id.empty() ? "s" + std::to_string(settings.ga.seed) : outcome.run_id) +
-                                   "-g" + std::to_string(c.generation) + "-" + c.id);
+    const std::string base = std::string(name_of(e)) + "-" +
+                             (outcome.run_id.empty() ? "s" + std::to_string(settings.ga.seed) : outcome.run_id) +
+                             "-g" + std::to_string(c.generation) + "-" + c.id;
+    if (options.skip_existing &&
+        std::any_of(variants.begin(), variants.end(), [&](const bank::VariantSpec& x) { return x.id == base; })) {
+      added.push_back(base);
+      continue;
+    }
+    v.id = unique_id(variants, base);
     v.keyframes = onto_bank(spec, controls, c.keyframes, bank, v.id);
     v.natural_intensity = natural_intensity(controls, e, c.keyframes);
     v.rating = static_cast<float>(c.rating);

@@ -210,6 +210,7 @@ int Server::port() const { return impl_->port; }
 const std::string& Server::token() const { return impl_->options.token; }
 std::string Server::url() const { return impl_->url; }
 void Server::run() { impl_->http.listen_after_bind(); }
+bool Server::running() const { return impl_->http.is_running(); }
 void Server::stop() { impl_->http.stop(); }
 
 }  // namespace mien::studio

@@ -31,6 +31,7 @@ namespace {
 constexpr const char* kDefaultRigName = "default head";
 constexpr const char* kRigSetting = "studio.rig";
 constexpr std::size_t kMaxNameLength = 100;
+constexpr long long kMaxGenesPerGeneration = 2'000'000;  // ~312 MB of stored population
 
 [[noreturn]] void bad(const std::string& m) { throw ApiError(400, m); }
 
@@ -178,19 +179,57 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)), store_(opt
     for (std::size_t i = 0; i < rigs_.size(); ++i)
       if (rigs_[i].choice.name == *s) rig_ = i;
 
-  // Resume the project's most recent active studio run, if any.
+  // Finish exports a crash interrupted (the run is converged, its bank write pending).
+  for (const auto& r : store_.runs()) {
+    if (r.status != "converged" || r.rater != "studio" || !r.result.is_object()) continue;
+    const int gen = r.result.value("generations", 0);
+    auto d = store_.draft(r.id, gen);
+    if (!d || !d->contains("export") || !(*d)["export"].value("pending", false)) continue;
+    evolver::RunOutcome out;
+    out.run_id = r.id;
+    out.status = r.status;
+    out.rated = store_.rated(r.id);
+    if (r.result.contains("best")) {
+      const auto& b = r.result["best"];
+      out.best = evolver::RatedCandidate{b.value("generation", gen), b.value("id", std::string()), b.value("rating", 0),
+                                         b.value("surrogate", -1.0f), b.value("keyframes", Keys{})};
+    }
+    (*d)["export"] = export_locked(evolver::RunSettings::from_json(r.params), out, d->value("also", std::vector<std::string>{}), true);
+    store_.save_draft(r.id, gen, *d);
+  }
+
+  // Resume the project's most recent active studio run, if any; one that cannot go on
+  // is marked failed (its generations and ratings stay for the stats).
   std::string resume;
   for (const auto& r : store_.runs())
     if (r.status == "running" && r.rater == "studio") resume = r.id;
   if (!resume.empty()) {
-    auto st = std::make_unique<evolver::Store>(options_.project);
-    auto rater = std::make_unique<StudioRater>(*this);
-    auto session = std::make_unique<evolver::Session>(evolver::Session::resume(*st, resume, *rater));
-    std::unique_lock lk(mu_);
-    settings_ = session->settings();
-    run_id_ = resume;
-    start_worker_locked(std::move(session), std::move(st), std::move(rater));
-    cv_.wait(lk, [&] { return shown_.has_value() || !active_; });
+    try {
+      auto st = std::make_unique<evolver::Store>(options_.project);
+      auto rater = std::make_unique<StudioRater>(*this);
+      auto session = std::make_unique<evolver::Session>(evolver::Session::resume(*st, resume, *rater));
+      std::unique_lock lk(mu_);
+      settings_ = session->settings();
+      run_id_ = resume;
+      start_worker_locked(std::move(session), std::move(st), std::move(rater));
+      cv_.wait(lk, [&] { return shown_.has_value() || !active_; });
+    } catch (const std::exception& e) {
+      store_.finish_run(resume, "failed", {{"error", e.what()}});
+      error_ = "run " + resume + " could not be resumed and is marked failed: " + e.what();
+    }
+  }
+}
+
+json Studio::export_locked(const evolver::RunSettings& settings, const evolver::RunOutcome& out,
+                           const std::vector<std::string>& also, bool retry) {
+  try {
+    std::lock_guard bl(bank_mu_);
+    evolver::ExportOptions eo;
+    eo.also = also;
+    eo.skip_existing = retry;
+    return {{"added", evolver::export_to_bank(options_.bank, settings, out, "studio", eo)}};
+  } catch (const std::exception& e) {
+    return {{"added", json::array()}, {"error", std::string("the bank was not written: ") + e.what()}};
   }
 }
 
@@ -206,8 +245,14 @@ void Studio::shutdown() {
 }
 
 void Studio::join_threads() {
-  if (worker_.joinable()) worker_.join();
-  if (trainer_.joinable()) trainer_.join();
+  std::thread w, t;
+  {
+    std::lock_guard lk(mu_);
+    w = std::move(worker_);
+    t = std::move(trainer_);
+  }
+  if (w.joinable()) w.join();
+  if (t.joinable()) t.join();
 }
 
 void Studio::changed_locked() {
@@ -254,33 +299,32 @@ void Studio::worker(evolver::Session* s) {
   } catch (const std::exception& e) {
     err = e.what();
   }
+  std::lock_guard lk(mu_);
   json result;
-  std::vector<std::string> also;
-  bool stopped = false;
-  {
-    std::lock_guard lk(mu_);
-    stopped = stopping_;
-    if (draft_.contains("also")) also = draft_["also"].get<std::vector<std::string>>();
-  }
   if (err.empty()) {
     result = {{"run_id", out.run_id}, {"status", out.status}, {"generations", out.generations},
               {"satisfaction", out.satisfaction}, {"added", json::array()}};
     if (out.status == "converged") {
-      try {
-        std::lock_guard bl(bank_mu_);
-        evolver::ExportOptions eo;
-        eo.also = also;
-        result["added"] = evolver::export_to_bank(options_.bank, s->settings(), out, "studio", eo);
-      } catch (const std::exception& e) {
-        result["error"] = std::string("the bank was not written: ") + e.what();
-      }
+      // The satisfied generation's draft holds the extra picks and the pending-export
+      // mark (stored before the reply); a crash before this point is finished on open.
+      auto d = store_.draft(out.run_id, out.generations).value_or(json::object());
+      const auto ex = export_locked(s->settings(), out, d.value("also", std::vector<std::string>{}), false);
+      result["added"] = ex["added"];
+      if (ex.contains("error")) result["error"] = ex["error"];
+      d["export"] = ex;
+      store_.save_draft(out.run_id, out.generations, d);
     }
+  } else if (!stopping_) {
+    // Not a Ctrl-C: the run cannot go on; mark it so the project is never stuck on it.
+    try {
+      store_.finish_run(run_id_, "failed", {{"error", err}});
+    } catch (const std::exception&) {
+    }
+    error_ = "run " + run_id_ + " failed and is closed: " + err;
   }
-  std::lock_guard lk(mu_);
   active_ = false;
   breeding_ = false;
   shown_.reset();
-  if (!err.empty() && !stopped) error_ = "the run stopped: " + err + " (it is stored; restart the studio to resume it)";
   if (err.empty()) last_result_ = result;
   ++generation_serial_;
   changed_locked();
@@ -426,6 +470,9 @@ json Studio::start_run(const json& body) {
   g.evolve = string_list(body, "evolve");
   g.lock = string_list(body, "lock");
   g.shown = 8;
+  if (static_cast<long long>(g.population) * g.genes > kMaxGenesPerGeneration)
+    bad("population x genes is at most " + std::to_string(kMaxGenesPerGeneration) +
+        " (each generation is stored whole)");
   settings.controls = evolver::default_controls();
   try {
     g.validate();
@@ -544,6 +591,7 @@ json Studio::remove_sample(const json& body) {
 json Studio::retrain() {
   std::lock_guard lk(mu_);
   const auto& sh = require_shown_locked("retrain");
+  if (stopping_) throw ApiError(409, "the studio is stopping");
   if (!settings_.ga.use_surrogate) throw ApiError(409, "this run does not use a surrogate");
   if (training_) throw ApiError(409, "the surrogate is already retraining");
   const Emotion e = settings_.ga.emotion;
@@ -574,12 +622,12 @@ json Studio::retrain() {
       auto net = evolver::Surrogate::train(e, samples, inputs, opts, &rep);
       std::lock_guard tlk(mu_);
       evolver::StoredSurrogate stored{store_.save_surrogate(e, net, rep.to_json()), {}, rep.to_json()};
-      if (active_ && run_id_ == run && shown_ && shown_->request.generation == generation) {
-        json d = draft_;
-        d["surrogate"] = surrogate_summary(stored);
-        store_.save_draft(run_id_, generation, d);
-        draft_ = d;
-      }
+      // Into the generation's stored draft even if the studio is stopping meanwhile
+      // (the run resumes with it); into the page's state if it is still on show.
+      auto d = store_.draft(run, generation).value_or(json::object());
+      d["surrogate"] = surrogate_summary(stored);
+      store_.save_draft(run, generation, d);
+      if (active_ && run_id_ == run && shown_ && shown_->request.generation == generation) draft_["surrogate"] = d["surrogate"];
       training_ = false;
       changed_locked();
     } catch (const std::exception& ex) {
@@ -643,9 +691,11 @@ json Studio::satisfied(const json& body) {
       throw ApiError(404, "no candidate '" + id + "' in generation " + std::to_string(shown_->request.generation));
     also.push_back(id);
   }
+  if (training_) throw ApiError(409, "the surrogate is retraining; wait until it is done");
   (void)reply_locked(Decision::Satisfied, true);  // every candidate rated, before anything is stored
   json d = draft_;
   d["also"] = also;
+  d["export"] = {{"pending", true}};
   save_draft_locked(d);
   return submit(Decision::Satisfied, true, lk);
 }
@@ -677,17 +727,24 @@ std::vector<std::uint8_t> Studio::rig_glb() {
 
 // ---------------------------------------------------------------- bank
 
+// Lock order everywhere: mu_ before bank_mu_ (never the other way round).
 json Studio::bank() {
-  std::lock_guard bl(bank_mu_);
-  json out{{"path", std::filesystem::absolute(options_.bank).string()}, {"exists", false}, {"emotions", json::object()}};
-  if (!std::filesystem::exists(options_.bank)) return out;
-  const auto spec = bank::load_bank(options_.bank);
   std::vector<std::string> targets;
   {
     std::lock_guard lk(mu_);
     targets = rigs_[rig_].targets;
   }
-  const RigFrames rf(spec.controls, targets);
+  std::lock_guard bl(bank_mu_);
+  json out{{"path", std::filesystem::absolute(options_.bank).string()}, {"exists", false}, {"emotions", json::object()}};
+  if (!std::filesystem::exists(options_.bank)) return out;
+  const auto spec = bank::load_bank(options_.bank);
+  std::optional<RigFrames> maybe;
+  try {
+    maybe.emplace(spec.controls, targets);
+  } catch (const std::runtime_error& e) {
+    throw ApiError(409, std::string("the bank cannot be shown on this rig: ") + e.what());
+  }
+  const RigFrames& rf = *maybe;
   const Timing timing{spec.timing.fps, spec.timing.frames_per_key, spec.timing.hold_frames};
   out["exists"] = true;
   out["name"] = spec.name;
@@ -847,7 +904,9 @@ json Studio::manual_export(const json& body) {
   std::lock_guard lk(mu_);
   store_.set_manual_exported(*id, bank_id);
   changed_locked();
-  return {{"bank_id", bank_id}, {"animation", manual_json(*store_.manual_animation(*id))}};
+  const auto now = store_.manual_animation(*id);
+  if (!now) throw ApiError(404, "manual animation " + std::to_string(*id) + " was deleted meanwhile (the bank has it as " + bank_id + ")");
+  return {{"bank_id", bank_id}, {"animation", manual_json(*now)}};
 }
 
 json Studio::preview(const json& body) {

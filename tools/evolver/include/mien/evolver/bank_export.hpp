@@ -19,6 +19,8 @@ struct ExportOptions {
   std::string bank_name;       // name for a new bank ("" = the file's stem)
   std::vector<std::string> also;  // non-empty: add exactly the best plus these rated
                                   // candidates (by id, in this order) instead of top_k
+  bool skip_existing = false;     // a variant whose id the bank already has is not added
+                                  // again (finishing an interrupted export)
 };
 
 // Adds the outcome's variants for settings.ga.emotion to the bank at `bank` (created

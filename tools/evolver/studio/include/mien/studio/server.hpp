@@ -37,6 +37,7 @@ class Server {
   const std::string& token() const;
   std::string url() const;  // http://127.0.0.1:PORT/?token=TOKEN
   void run();               // serves until stop()
+  bool running() const;     // run() has begun listening (stop() works from then on)
   void stop();              // thread-safe; run() returns
 
  private:

@@ -110,6 +110,9 @@ class Studio {
   void start_worker_locked(std::unique_ptr<evolver::Session> s, std::unique_ptr<evolver::Store> st,
                            std::unique_ptr<StudioRater> r);
   void worker(evolver::Session* s);
+  // Adds a converged run's best (and `also`) to the bank; {"added": ids} or with "error".
+  nlohmann::json export_locked(const evolver::RunSettings& settings, const evolver::RunOutcome& out,
+                               const std::vector<std::string>& also, bool retry);
   evolver::RateReply wait_reply(const evolver::RateRequest& req);  // on the worker thread
   RigFrames rig_frames_locked(const std::vector<std::string>& controls) const;
   Timing run_timing_locked() const;
