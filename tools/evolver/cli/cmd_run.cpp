@@ -139,19 +139,13 @@ int cmd_run(std::vector<std::string> words) {
     evolver::Surrogate net;
     std::int64_t net_id = 0;
     if (g.use_surrogate) {
-      store.ensure_starter(g.emotion, settings.controls);
-      auto stored = store.latest_surrogate(g.emotion);
-      if (stored && stored->net.inputs() == static_cast<int>(settings.controls.size())) {
-        net = std::move(stored->net);
-        net_id = stored->id;
-      } else {
-        evolver::SurrogateReport rep;
-        net = evolver::Surrogate::train(g.emotion, store.samples(g.emotion),
-                                        static_cast<int>(settings.controls.size()), settings.train, &rep);
-        net_id = store.save_surrogate(g.emotion, net, rep.to_json());
+      evolver::SurrogateReport rep;
+      auto s = evolver::surrogate_for_run(store, g.emotion, settings.controls, settings.train, &rep);
+      net = std::move(s.net);
+      net_id = s.id;
+      if (rep.test_samples > 0)
         std::printf("trained the %s surrogate: TPR %.3f FPR %.3f AUC %.3f (held-out %d)\n",
                     em.c_str(), rep.test.confusion.tpr(), rep.test.confusion.fpr(), rep.test.auc, rep.test_samples);
-      }
     }
     rater = make_rater(g.emotion, settings.controls);
     session = std::make_unique<evolver::Session>(settings, *rater, &store, std::move(net), net_id);

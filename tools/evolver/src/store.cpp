@@ -593,4 +593,18 @@ void Store::set_manual_exported(std::int64_t id, const std::string& bank_id) {
   u.run();
 }
 
+StoredSurrogate surrogate_for_run(Store& store, Emotion e, const std::vector<std::string>& controls,
+                                  const TrainOptions& train, SurrogateReport* trained) {
+  store.ensure_starter(e, controls);
+  auto stored = store.latest_surrogate(e);
+  if (stored && stored->net.inputs() == static_cast<int>(controls.size())) return std::move(*stored);
+  SurrogateReport rep;
+  StoredSurrogate out;
+  out.net = Surrogate::train(e, store.samples(e), static_cast<int>(controls.size()), train, &rep);
+  out.report = rep.to_json();
+  out.id = store.save_surrogate(e, out.net, out.report);
+  if (trained) *trained = rep;
+  return out;
+}
+
 }  // namespace mien::evolver

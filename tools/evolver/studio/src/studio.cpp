@@ -491,17 +491,9 @@ json Studio::start_run(const json& body) {
   evolver::Surrogate net;
   std::int64_t net_id = 0;
   if (g.use_surrogate) {
-    store_.ensure_starter(g.emotion, settings.controls);
-    auto stored = store_.latest_surrogate(g.emotion);
-    if (stored && stored->net.inputs() == static_cast<int>(settings.controls.size())) {
-      net = std::move(stored->net);
-      net_id = stored->id;
-    } else {
-      evolver::SurrogateReport rep;
-      net = evolver::Surrogate::train(g.emotion, store_.samples(g.emotion), static_cast<int>(settings.controls.size()),
-                                      settings.train, &rep);
-      net_id = store_.save_surrogate(g.emotion, net, rep.to_json());
-    }
+    auto s = evolver::surrogate_for_run(store_, g.emotion, settings.controls, settings.train);
+    net = std::move(s.net);
+    net_id = s.id;
   }
   auto st = std::make_unique<evolver::Store>(options_.project);
   auto rater = std::make_unique<StudioRater>(*this);

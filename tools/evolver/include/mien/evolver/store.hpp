@@ -145,4 +145,12 @@ class Store {
   sqlite3* db_ = nullptr;
 };
 
+// The surrogate a new run of `e` over `controls` starts with: the emotion's latest stored
+// network when it takes that many inputs, else one trained (with `train`) on the
+// project's samples and stored; the synthetic starter set is added first if the emotion
+// has none. `trained` is filled only when it trained. Throws StoreError, or
+// std::invalid_argument when the samples cannot train a network.
+StoredSurrogate surrogate_for_run(Store& store, Emotion e, const std::vector<std::string>& controls,
+                                  const TrainOptions& train, SurrogateReport* trained = nullptr);
+
 }  // namespace mien::evolver

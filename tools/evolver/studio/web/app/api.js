@@ -111,3 +111,21 @@ export async function act(method, path, body) {
     return null;
   }
 }
+
+// Loads `path` into view.render(answer) when the studio's state version has moved since
+// the view's last load (or when forced), one request at a time; loads once more if the
+// state moved on meanwhile and the view's tab is still shown. `view` has ctx, loading
+// and loadedVersion.
+export async function refreshView(view, path, tab, force = false) {
+  const s = view.ctx.state();
+  const v = s ? s.version : 0;
+  if (view.loading || (!force && v === view.loadedVersion)) return;
+  view.loading = true;
+  try {
+    const answer = await get(path);
+    view.loadedVersion = v;
+    view.render(answer);
+  } catch { /* shown in #message */ } finally { view.loading = false; }
+  const now = view.ctx.state();
+  if (now && now.version !== view.loadedVersion && view.ctx.currentTab() === tab) refreshView(view, path, tab);
+}

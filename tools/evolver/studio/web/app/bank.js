@@ -1,7 +1,7 @@
 // bank.js — the bank view: every variant of the bank file, per emotion, looping, with
 // its figures and provenance; delete; download the file.
 import { h, fmt, fmtDate } from './dom.js';
-import { get, act, withToken } from './api.js';
+import { act, refreshView, withToken } from './api.js';
 
 export class BankView {
   constructor(ctx) {
@@ -16,19 +16,7 @@ export class BankView {
     this.loading = false;
   }
 
-  async refresh(force = false) {
-    const s = this.ctx.state();
-    const v = s ? s.version : 0;
-    if (this.loading || (!force && v === this.loadedVersion)) return;
-    this.loading = true;
-    try {
-      const bank = await get('/api/bank');
-      this.loadedVersion = v;
-      this.render(bank);
-    } catch { /* shown */ } finally { this.loading = false; }
-    const now = this.ctx.state();
-    if (now && now.version !== this.loadedVersion && this.ctx.currentTab() === 'bank') this.refresh();
-  }
+  refresh(force = false) { return refreshView(this, '/api/bank', 'bank', force); }
 
   render(bank) {
     const state = this.ctx.state() || {};

@@ -1,7 +1,7 @@
 // stats.js — the stats view: every run of the project, per-run curves of the
 // subjective and surrogate fitness, per-emotion ROC curves of the surrogates.
 import { h, fmt } from './dom.js';
-import { get } from './api.js';
+import { refreshView } from './api.js';
 import { linePlot, rocPlot } from './svg.js';
 
 export class StatsView {
@@ -15,19 +15,7 @@ export class StatsView {
   }
 
   // Called when the tab is shown and on every new state while it is shown.
-  async refresh(force = false) {
-    const s = this.ctx.state();
-    const v = s ? s.version : 0;
-    if (this.loading || (!force && v === this.loadedVersion)) return;
-    this.loading = true;
-    try {
-      const stats = await get('/api/stats');
-      this.loadedVersion = v;
-      this.render(stats);
-    } catch { /* shown in #message */ } finally { this.loading = false; }
-    const now = this.ctx.state();
-    if (now && now.version !== this.loadedVersion && this.ctx.currentTab() === 'stats') this.refresh();
-  }
+  refresh(force = false) { return refreshView(this, '/api/stats', 'stats', force); }
 
   render(stats) {
     const runs = stats.runs || [];
