@@ -3,7 +3,9 @@
 // and a large population (n_p 100 and 10,000), in Debian's headless Chromium with
 // software GL. Reports the median and range over several generations, split into the
 // server's part (`next_ms`: store the reply, breed, score, store the generation) and
-// the page's part (receive the state, rebuild the eight cells, first frames drawn).
+// the page's part: the new state applied in the page, then every cell drawn once (with
+// software GL, drawing dominates: the viewer draws a few cells per frame to stay
+// responsive, about ten cell draws a second here).
 //
 //   MIEN_EVOLVER=build/release/tools/evolver/mien-evolver node bench/studio_latency.mjs [generations]
 //
@@ -25,7 +27,7 @@ for (const population of [100, 10000]) {
     if (started.status !== 200) throw new Error(`POST /api/run: ${started.text}`);
     let g = started.json.run.generation;
     await waitGeneration(page, g);
-    const total = [], server = [];
+    const total = [], server = [], inPage = [];
     for (let i = 0; i < generations; ++i) {
       const state = await getState(studio);
       for (const c of state.run.candidates) await api(studio, 'POST', '/api/rate', { body: { id: c.id, rating: 5 } });
@@ -35,11 +37,15 @@ for (const population of [100, 10000]) {
       const t0 = Date.now();
       await page.keyboard.press('Enter');
       const answer = await (await next).json();
-      await waitGeneration(page, ++g);
+      ++g;
+      await page.waitForFunction((gen) => window.mienState && window.mienState.run && window.mienState.run.generation === gen, g);
+      inPage.push(Date.now() - t0);
+      await waitGeneration(page, g);
       total.push(Date.now() - t0);
       server.push(answer.next_ms);
     }
-    console.log(`n_p ${population}: Enter → eight new animations playing: ${fmt(total)}; of which the server ${fmt(server)} (${generations} generations)`);
+    console.log(`n_p ${population} (${generations} generations): Enter → eight new animations playing ${fmt(total)}; ` +
+      `the new state in the page ${fmt(inPage)}; the server's part ${fmt(server)}`);
   } finally {
     await browser.close();
     await stopStudio(studio);
