@@ -8,7 +8,6 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
-#include <random>
 #include <thread>
 
 #include "mien/bank/writer.hpp"
@@ -17,30 +16,14 @@
 #include "mien/preview.hpp"
 #include "mien/studio/server.hpp"
 #include "mien/studio/studio.hpp"
+#include "../evolver/test_util.hpp"
 
 namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() /
-            ("mien-studio-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-             std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path operator/(const std::string& f) const { return path_ / f; }
-
- private:
-  fs::path path_;
-};
+using mien::evolver::test::TempDir;  // the evolver tests' temporary directory
 
 // A studio and its server on a free port, serving on a thread.
 class Running {

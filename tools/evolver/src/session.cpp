@@ -49,6 +49,24 @@ nlohmann::json RunOutcome::to_json() const {
   return j;
 }
 
+RunOutcome RunOutcome::from_stored(const RunRecord& run, std::vector<RatedCandidate> rated) {
+  RunOutcome o;
+  o.run_id = run.id;
+  o.status = run.status;
+  o.rated = std::move(rated);
+  const auto& r = run.result;
+  if (!r.is_object()) return o;
+  o.generations = r.value("generations", 0);
+  o.ratings = r.value("ratings", 0);
+  o.satisfaction = r.value("satisfaction", 0);
+  if (r.contains("best")) {
+    const auto& b = r["best"];
+    o.best = RatedCandidate{b.value("generation", o.generations), b.value("id", std::string()), b.value("rating", 0),
+                            b.value("surrogate", -1.0f), b.value("keyframes", std::vector<std::vector<float>>{})};
+  }
+  return o;
+}
+
 Session::Session(RunSettings settings, Rater& rater, Store* store)
     : settings_(std::move(settings)), rater_(&rater), store_(store) {
   if (settings_.controls.empty()) settings_.controls = default_controls();

@@ -106,28 +106,31 @@ Keys keys_field(const json& body, std::size_t controls) {
   return keys;
 }
 
-json emotion_names() {
-  json a = json::array();
-  for (Emotion e : {Emotion::Anger, Emotion::Disgust, Emotion::Fear, Emotion::Happiness, Emotion::Sadness, Emotion::Surprise})
-    a.push_back(std::string(name_of(e)));
-  return a;
-}
-
 // The dissertation's recommendation (chapter 5): let the user choose which AUs evolve,
 // the same set every run; here the emotion's Table-5 target AUs, with head and eye
 // turns locked (they read as glances, not as the emotion).
 json recommended() {
   const auto& controls = evolver::default_controls();
   json out = json::object();
-  for (const auto& n : emotion_names()) {
-    Emotion e = Emotion::Neutral;
-    evolver::parse_emotion_name(n.get<std::string>(), e);
+  for (Emotion e : kBasicEmotions) {
     json evolve = json::array();
     for (int i : evolver::target_indices(controls, e)) evolve.push_back(controls[static_cast<std::size_t>(i)]);
-    out[n.get<std::string>()] = {{"evolve", evolve},
-                                 {"lock", json::array({"AU51", "AU52", "AU61", "AU62", "AU63", "AU64"})}};
+    out[std::string(name_of(e))] = {{"evolve", evolve},
+                                    {"lock", json::array({"AU51", "AU52", "AU61", "AU62", "AU63", "AU64"})}};
   }
   return out;
+}
+
+// The parts of the state that never change: computed once, not on every poll.
+const json& fixed_state() {
+  static const json fixed = [] {
+    std::vector<std::string> names;
+    for (Emotion e : kBasicEmotions) names.emplace_back(name_of(e));
+    std::sort(names.begin(), names.end());
+    return json{{"controls", evolver::default_controls()}, {"emotions", names},
+                {"defaults", evolver::GaParams{}.to_json()}, {"recommended", recommended()}};
+  }();
+  return fixed;
 }
 
 json surrogate_summary(const evolver::StoredSurrogate& s) {
@@ -185,15 +188,7 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)), store_(opt
     const int gen = r.result.value("generations", 0);
     auto d = store_.draft(r.id, gen);
     if (!d || !d->contains("export") || !(*d)["export"].value("pending", false)) continue;
-    evolver::RunOutcome out;
-    out.run_id = r.id;
-    out.status = r.status;
-    out.rated = store_.rated(r.id);
-    if (r.result.contains("best")) {
-      const auto& b = r.result["best"];
-      out.best = evolver::RatedCandidate{b.value("generation", gen), b.value("id", std::string()), b.value("rating", 0),
-                                         b.value("surrogate", -1.0f), b.value("keyframes", Keys{})};
-    }
+    const auto out = evolver::RunOutcome::from_stored(r, store_.rated(r.id));
     (*d)["export"] = export_locked(evolver::RunSettings::from_json(r.params), out, d->value("also", std::vector<std::string>{}), true);
     store_.save_draft(r.id, gen, *d);
   }
@@ -274,10 +269,14 @@ void Studio::start_worker_locked(std::unique_ptr<evolver::Session> s, std::uniqu
   draft_ = json::object();
   error_.clear();
   last_result_ = nullptr;
-  if (auto rec = store_.run(run_id_); rec && rec->surrogate_id > 0)
-    if (auto net = store_.surrogate(rec->surrogate_id)) surrogate_info_ = surrogate_summary(*net);
+  refresh_surrogate_info_locked();
   worker_ = std::thread([this, p = session_.get()] { worker(p); });
   changed_locked();
+}
+
+void Studio::refresh_surrogate_info_locked() {
+  if (auto rec = store_.run(run_id_); rec && rec->surrogate_id > 0)
+    if (auto net = store_.surrogate(rec->surrogate_id)) surrogate_info_ = surrogate_summary(*net);
 }
 
 void Studio::worker(evolver::Session* s) {
@@ -334,8 +333,7 @@ evolver::RateReply Studio::wait_reply(const evolver::RateRequest& req) {
   std::unique_lock lk(mu_);
   Shown sh;
   sh.request = req;
-  if (auto rec = store_.run(run_id_); rec && rec->surrogate_id > 0)
-    if (auto net = store_.surrogate(rec->surrogate_id)) surrogate_info_ = surrogate_summary(*net);
+  refresh_surrogate_info_locked();
   shown_ = std::move(sh);
   draft_ = store_.draft(run_id_, req.generation).value_or(json::object());
   if (!draft_.is_object()) draft_ = json::object();
@@ -415,10 +413,10 @@ json Studio::state_locked() {
           {"rig", rigs_[rig_].choice.name},
           {"rigs", rigs},
           {"targets", rigs_[rig_].targets},
-          {"controls", evolver::default_controls()},
-          {"emotions", emotion_names()},
-          {"defaults", evolver::GaParams{}.to_json()},
-          {"recommended", recommended()},
+          {"controls", fixed_state()["controls"]},
+          {"emotions", fixed_state()["emotions"]},
+          {"defaults", fixed_state()["defaults"]},
+          {"recommended", fixed_state()["recommended"]},
           {"busy", busy ? json(busy) : json()},
           {"training", training_ ? json{{"epoch", train_epoch_}, {"max_epochs", train_max_}} : json()},
           {"error", error_.empty() ? json() : json(error_)},
@@ -540,42 +538,46 @@ json Studio::rate(const json& body) {
   return state_locked();
 }
 
-json Studio::add_sample(const json& body) {
+// The generation's samples without the one naming keyframe `key` of `id`; `found` says
+// whether there was one.
+static json samples_without(const json& samples, const std::string& id, long long key, bool& found) {
+  json list = json::array();
+  found = false;
+  for (const auto& s : samples) {
+    if (s["id"] == id && s["key"] == key) found = true;
+    else list.push_back(s);
+  }
+  return list;
+}
+
+std::pair<const evolver::Candidate*, long long> Studio::sample_ref_locked(const json& body, const char* action) const {
   require_object(body);
-  std::lock_guard lk(mu_);
-  require_shown_locked("add a sample");
-  const int i = candidate_index_locked(body);
-  const auto& c = shown_->request.candidates[static_cast<std::size_t>(i)];
+  require_shown_locked(action);
+  const auto& c = shown_->request.candidates[static_cast<std::size_t>(candidate_index_locked(body))];
   const auto key = int_field(body, "key", 0, static_cast<long long>(c.keyframes.size()) - 1);
   if (!key) bad("key (the keyframe, from 0) is required");
+  return {&c, *key};
+}
+
+json Studio::add_sample(const json& body) {
+  std::lock_guard lk(mu_);
+  const auto [c, key] = sample_ref_locked(body, "add a sample");
   if (!body.contains("positive") || !body["positive"].is_boolean()) bad("positive (true or false) is required");
   json d = draft_;
-  json list = json::array();
-  for (const auto& s : d["samples"])
-    if (!(s["id"] == c.id && s["key"] == *key)) list.push_back(s);
-  list.push_back({{"id", c.id}, {"key", *key}, {"positive", body["positive"].get<bool>()}});
-  d["samples"] = list;
+  bool replaced = false;
+  d["samples"] = samples_without(d["samples"], c->id, key, replaced);
+  d["samples"].push_back({{"id", c->id}, {"key", key}, {"positive", body["positive"].get<bool>()}});
   save_draft_locked(d);
   return state_locked();
 }
 
 json Studio::remove_sample(const json& body) {
-  require_object(body);
   std::lock_guard lk(mu_);
-  require_shown_locked("remove a sample");
-  const int i = candidate_index_locked(body);
-  const auto& c = shown_->request.candidates[static_cast<std::size_t>(i)];
-  const auto key = int_field(body, "key", 0, static_cast<long long>(c.keyframes.size()) - 1);
-  if (!key) bad("key (the keyframe, from 0) is required");
+  const auto [c, key] = sample_ref_locked(body, "remove a sample");
   json d = draft_;
-  json list = json::array();
   bool found = false;
-  for (const auto& s : d["samples"]) {
-    if (s["id"] == c.id && s["key"] == *key) found = true;
-    else list.push_back(s);
-  }
-  if (!found) throw ApiError(404, "key " + std::to_string(*key) + " of " + c.id + " is not among this generation's samples");
-  d["samples"] = list;
+  d["samples"] = samples_without(d["samples"], c->id, key, found);
+  if (!found) throw ApiError(404, "key " + std::to_string(key) + " of " + c->id + " is not among this generation's samples");
   save_draft_locked(d);
   return state_locked();
 }
@@ -825,13 +827,11 @@ json Studio::stats() {
                     {"history", history}});
   }
   json surrogates = json::object();
-  for (const auto& n : emotion_names()) {
-    Emotion e = Emotion::Neutral;
-    evolver::parse_emotion_name(n.get<std::string>(), e);
+  for (Emotion e : kBasicEmotions) {
     if (auto s = store_.latest_surrogate(e)) {
       auto j = surrogate_summary(*s);
       j["roc"] = s->report.value("roc", json::array());
-      surrogates[n.get<std::string>()] = j;
+      surrogates[std::string(name_of(e))] = j;
     }
   }
   return {{"runs", runs}, {"surrogates", surrogates}};

@@ -54,6 +54,8 @@ struct RunOutcome {
   std::vector<RatedCandidate> rated;   // every rated candidate of the run, in order
   std::vector<GenerationReport> history;
   nlohmann::json to_json() const;      // the summary (no keyframes but the best's)
+  // A finished run as stored: its result (to_json()) and every rated candidate.
+  static RunOutcome from_stored(const RunRecord& run, std::vector<RatedCandidate> rated);
 };
 
 using ProgressFn = std::function<void(const GenerationReport&)>;

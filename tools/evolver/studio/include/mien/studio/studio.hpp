@@ -104,12 +104,15 @@ class Studio {
   void changed_locked();                        // version++ and wake waiters
   const Shown& require_shown_locked(const char* action) const;
   int candidate_index_locked(const nlohmann::json& body) const;
+  // The shown candidate and keyframe a sample request names (400/404/409 otherwise).
+  std::pair<const evolver::Candidate*, long long> sample_ref_locked(const nlohmann::json& body, const char* action) const;
   void build_candidates_locked();
   evolver::RateReply reply_locked(evolver::Decision d, bool require_all);
   nlohmann::json submit(evolver::Decision d, bool require_all, std::unique_lock<std::mutex>& lk);
   void start_worker_locked(std::unique_ptr<evolver::Session> s, std::unique_ptr<evolver::Store> st,
                            std::unique_ptr<StudioRater> r);
   void worker(evolver::Session* s);
+  void refresh_surrogate_info_locked();        // surrogate_info_ from the run's stored surrogate
   // Adds a converged run's best (and `also`) to the bank; {"added": ids} or with "error".
   nlohmann::json export_locked(const evolver::RunSettings& settings, const evolver::RunOutcome& out,
                                const std::vector<std::string>& also, bool retry);
