@@ -5,7 +5,8 @@
 // server's part (`next_ms`: store the reply, breed, score, store the generation) and
 // the page's part: the new state applied in the page, then every cell drawn once (with
 // software GL, drawing dominates: the viewer draws a few cells per frame to stay
-// responsive, about ten cell draws a second here).
+// responsive, about ten cell draws a second here). The server's part is also measured
+// with no browser running (the browser competes for the cores).
 //
 //   MIEN_EVOLVER=build/release/tools/evolver/mien-evolver node bench/studio_latency.mjs [generations]
 //
@@ -16,7 +17,29 @@ const generations = Number(process.argv[2] || 8);
 const median = (a) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
 const fmt = (a) => `median ${median(a).toFixed(0)} ms (${Math.min(...a).toFixed(0)}–${Math.max(...a).toFixed(0)})`;
 
+// The server alone, no browser attached: rate eight and POST /api/next over the API.
+async function serverAlone(population) {
+  const studio = await startStudio();
+  try {
+    const started = await api(studio, 'POST', '/api/run', {
+      body: { emotion: 'happiness', population, max_generations: generations + 2, seed: 3 },
+    });
+    if (started.status !== 200) throw new Error(`POST /api/run: ${started.text}`);
+    let state = started.json;
+    const server = [];
+    for (let i = 0; i < generations; ++i) {
+      for (const c of state.run.candidates) await api(studio, 'POST', '/api/rate', { body: { id: c.id, rating: 5 } });
+      state = (await api(studio, 'POST', '/api/next', { body: {} })).json;
+      server.push(state.next_ms);
+    }
+    console.log(`n_p ${population} (${generations} generations), no browser: the server's part ${fmt(server)}`);
+  } finally {
+    await stopStudio(studio);
+  }
+}
+
 for (const population of [100, 10000]) {
+  await serverAlone(population);
   const studio = await startStudio();
   const browser = await launchBrowser();
   try {
