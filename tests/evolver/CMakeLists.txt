@@ -10,3 +10,6 @@ target_compile_definitions(mien_test_evolver_cli PRIVATE MIEN_EVOLVER_EXE="$<TAR
 add_dependencies(mien_test_evolver_cli mien-evolver)
 mien_add_test(mien_test_evolver_bank_edit SOURCES bank_edit_test.cpp LIBS mien::evolver_core mien::bank_writer)
 mien_add_test(mien_test_evolver_sim_rater SOURCES sim_rater_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_discerning SOURCES discerning_rater_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_plausibility SOURCES plausibility_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_mien SOURCES mien_strategy_test.cpp LIBS mien::evolver_core)

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <string>
@@ -110,6 +111,69 @@ TEST(Cli, BankMergeAndRemove) {
   EXPECT_NE(r.out.find("no variant 'no-such-variant'"), std::string::npos) << r.out;
   r = run("bank merge " + a);
   EXPECT_EQ(r.code, 2) << r.out;
+}
+
+// bank lint: every keyframe of every variant against the plausibility table, for the
+// variant's emotion. A planted pressed-lips-yet-parted face is named with both AUs.
+TEST(Cli, BankLintReportsAPlantedViolationAndPassesAPrototypeBank) {
+  TempDir dir;
+  mien::bank::BankSpec spec;
+  spec.name = "lint test";
+  spec.controls = mien::bank::default_controls();
+  const auto control = [&](const std::string& code) {
+    const auto it = std::find(spec.controls.begin(), spec.controls.end(), code);
+    return static_cast<std::size_t>(it - spec.controls.begin());
+  };
+  const auto variant = [&](const std::string& id, std::vector<std::pair<std::string, float>> apex) {
+    mien::bank::VariantSpec v;
+    v.id = id;
+    v.keyframes.assign(3, std::vector<float>(spec.controls.size(), 0.0f));
+    for (const auto& [code, w] : apex) {
+      v.keyframes[0][control(code)] = w * 0.5f;
+      v.keyframes[1][control(code)] = w;
+      v.keyframes[2][control(code)] = w;
+    }
+    return v;
+  };
+  auto& happy = spec.emotions[mien::Emotion::Happiness];
+  happy.push_back(variant("happy-clean", {{"AU6", 0.6f}, {"AU12", 0.8f}}));
+  happy.push_back(variant("happy-pressed", {{"AU6", 0.6f}, {"AU12", 0.8f}, {"AU24", 1.0f}, {"AU25", 0.97f}}));
+  const auto bad = (dir / "bad.mienbank").string();
+  mien::bank::save_bank(bad, spec);
+  auto r = run("bank lint " + bad);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("happy-pressed key 1: AU24 lip pressor 1.00 with AU25 lips part 0.97"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("happy-pressed key 2: AU24"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("happy-pressed key 0: AU24 lip pressor 0.50 with AU25 lips part 0.4"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("happy-clean"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 variants, 1 with violations"), std::string::npos) << r.out;
+  // The emotion matters: a jaw drop is fine in surprise, not in sadness.
+  spec.emotions.clear();
+  spec.emotions[mien::Emotion::Sadness].push_back(
+      variant("sad-open", {{"AU1", 0.6f}, {"AU4", 0.45f}, {"AU15", 0.6f}, {"AU26", 0.8f}}));
+  spec.emotions[mien::Emotion::Surprise].push_back(
+      variant("surprise-open", {{"AU1", 0.7f}, {"AU2", 0.7f}, {"AU5", 0.45f}, {"AU26", 0.8f}}));
+  mien::bank::save_bank(bad, spec);
+  r = run("bank lint " + bad);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("sad-open key 1: AU26 jaw drop 0.80 contradicts sadness"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("surprise-open"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 variants, 1 with violations"), std::string::npos) << r.out;
+  // The FACS-prototype bank is clean.
+  const auto good = (dir / "good.mienbank").string();
+  ASSERT_EQ(run("bank prototypes -o " + good + " --seed 1").code, 0);
+  r = run("bank lint " + good);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("24 variants, 0 with violations"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  // Usage and unreadable files.
+  EXPECT_EQ(run("bank lint").code, 2);
+  EXPECT_EQ(run("bank lint " + good + " " + good).code, 2);
+  r = run("bank lint " + (dir / "missing.mienbank").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("missing.mienbank"), std::string::npos) << r.out;
 }
 
 TEST(Cli, StudioRefusesBadOptionsATakenPortAndAMissingRigWithOneLine) {

@@ -149,7 +149,7 @@ std::vector<std::string> export_to_bank(const std::filesystem::path& bank, const
     v.natural_intensity = natural_intensity(controls, e, c.keyframes);
     v.rating = static_cast<float>(c.rating);
     v.surrogate_score = c.surrogate;
-    v.provenance.strategy = "seed";
+    v.provenance.strategy = to_string(settings.ga.strategy);
     v.provenance.manual = false;
     v.provenance.parameters_json = settings.to_json().dump();
     v.provenance.seed = settings.ga.seed;

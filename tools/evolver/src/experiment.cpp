@@ -1,13 +1,16 @@
 // experiment.cpp — the Table 29 parameter study with simulated users (see experiment.hpp).
 #include "mien/evolver/experiment.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
+#include "mien/evolver/apex.hpp"
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/session.hpp"
 
@@ -183,6 +186,187 @@ std::string StudyResult::to_table() const {
                   r.row.random_controls, r.row.tournament, r.row.use_surrogate ? "on" : "off",
                   r.convergence_rate * 100, paper_c, r.mean_satisfaction, paper_s, r.mean_generations,
                   r.mean_ratings_to_convergence);
+    o << buf;
+  }
+  return o.str();
+}
+
+namespace {
+
+// Runs `count` jobs on `jobs` threads.
+void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& body) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t j; (j = next.fetch_add(1)) < count;) body(j);
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::max(1, jobs); ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  // Linear interpolation between closest ranks (type 7, as R's and numpy's default).
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+ComparisonResult run_comparison(const ComparisonOptions& options) {
+  const auto& controls = default_controls();
+  ComparisonResult result;
+  result.options = options;
+  std::vector<Emotion> emotions = options.emotions;
+  if (emotions.empty()) emotions.assign(kBasicEmotions.begin(), kBasicEmotions.end());
+
+  std::map<Emotion, Surrogate> nets;
+  for (Emotion e : emotions) {
+    SurrogateReport rep;
+    nets.emplace(e, Surrogate::train(e, starter_samples(e, controls), static_cast<int>(controls.size()), options.train, &rep));
+    result.surrogates.push_back(rep);
+  }
+
+  struct Job { std::size_t strategy, emotion; int user; };
+  struct Outcome { RunOutcome run; int complaints = 0; };
+  std::vector<Job> jobs;
+  for (std::size_t s = 0; s < options.strategies.size(); ++s)
+    for (std::size_t e = 0; e < emotions.size(); ++e)
+      for (int u = 0; u < options.runs; ++u) jobs.push_back({s, e, u});
+  std::vector<Outcome> outcomes(jobs.size());
+  std::mutex clone_mutex;
+  parallel_for(jobs.size(), options.jobs, [&](std::size_t j) {
+    const Emotion e = emotions[jobs[j].emotion];
+    const Strategy strategy = options.strategies[jobs[j].strategy];
+    const std::uint64_t user_seed = options.seed + static_cast<std::uint64_t>(jobs[j].user);
+    RunSettings s;
+    s.ga.strategy = strategy;
+    s.ga.emotion = e;
+    s.ga.population = strategy == Strategy::Mien ? options.mien_population : options.seed_population;
+    s.ga.max_generations = options.max_generations;
+    s.ga.seed = user_seed * 7919 + 17;  // the GA's own stream, independent of the user's
+    s.controls = controls;
+    std::unique_ptr<Rater> rater;
+    DiscerningRater* discerning = nullptr;
+    if (options.user == UserModel::Discerning) {
+      DiscerningOptions u = options.discerning;
+      u.seed = user_seed;
+      u.patience = std::max(u.patience, 1);
+      auto d = std::make_unique<DiscerningRater>(e, controls, u);
+      discerning = d.get();
+      rater = std::move(d);
+    } else {
+      SimUserOptions u = options.classic;
+      u.seed = user_seed;
+      rater = std::make_unique<SimRater>(e, controls, u);
+    }
+    Surrogate net;
+    {
+      std::lock_guard<std::mutex> lock(clone_mutex);
+      net = nets.at(e).clone();
+    }
+    Session session(s, *rater, nullptr, std::move(net), 0);
+    outcomes[j].run = session.run();
+    outcomes[j].complaints = discerning ? discerning->complaints() : 0;
+  });
+
+  for (std::size_t si = 0; si < options.strategies.size(); ++si) {
+    for (std::size_t ei = 0; ei < emotions.size(); ++ei) {
+      ComparisonRow row;
+      row.strategy = options.strategies[si];
+      row.emotion = emotions[ei];
+      std::vector<double> to_conv, min_d;
+      double sat = 0, complaints = 0;
+      int distinct = 0;
+      for (std::size_t j = 0; j < jobs.size(); ++j) {
+        if (jobs[j].strategy != si || jobs[j].emotion != ei) continue;
+        const auto& o = outcomes[j].run;
+        ++row.runs;
+        sat += o.satisfaction;
+        complaints += outcomes[j].complaints;
+        row.generations += o.generations;
+        for (const auto& g : o.history) {
+          min_d.push_back(g.min_distance);
+          if (g.min_distance >= kDistinctApexDistance) ++distinct;
+        }
+        if (o.status == "converged") {
+          ++row.converged;
+          to_conv.push_back(o.ratings);
+        }
+      }
+      if (row.runs) {
+        row.convergence_rate = static_cast<double>(row.converged) / row.runs;
+        row.mean_satisfaction = sat / row.runs;
+        row.complaints_per_run = complaints / row.runs;
+      }
+      row.median_ratings = quantile(to_conv, 0.5);
+      row.p90_ratings = quantile(to_conv, 0.9);
+      row.median_min_distance = quantile(min_d, 0.5);
+      row.distinct_share = min_d.empty() ? 0 : static_cast<double>(distinct) / static_cast<double>(min_d.size());
+      result.rows.push_back(row);
+    }
+  }
+  return result;
+}
+
+nlohmann::json ComparisonResult::to_json() const {
+  nlohmann::json rs = nlohmann::json::array();
+  for (const auto& r : rows)
+    rs.push_back({{"strategy", to_string(r.strategy)}, {"emotion", std::string(name_of(r.emotion))},
+                  {"runs", r.runs}, {"converged", r.converged}, {"convergence_rate", r.convergence_rate},
+                  {"median_ratings_to_convergence", r.median_ratings}, {"p90_ratings_to_convergence", r.p90_ratings},
+                  {"mean_satisfaction", r.mean_satisfaction}, {"generations", r.generations},
+                  {"distinct_share", r.distinct_share}, {"median_min_distance", r.median_min_distance},
+                  {"complaints_per_run", r.complaints_per_run}});
+  nlohmann::json ss = nlohmann::json::array();
+  for (const auto& s : surrogates) ss.push_back(s.to_json());
+  return {{"user", options.user == UserModel::Discerning ? "discerning" : "classic"},
+          {"runs", options.runs}, {"seed", options.seed}, {"max_generations", options.max_generations},
+          {"distinct_distance", kDistinctApexDistance}, {"rows", rs}, {"surrogates", ss}};
+}
+
+std::string ComparisonResult::to_csv() const {
+  std::ostringstream o;
+  o << "strategy,emotion,runs,converged,convergence_rate,median_ratings,p90_ratings,mean_satisfaction,"
+       "generations,distinct_share,median_min_distance,complaints_per_run\n";
+  for (const auto& r : rows) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%.3f,%.1f,%.1f,%.3f,%d,%.3f,%.3f,%.3f\n", to_string(r.strategy),
+                  std::string(name_of(r.emotion)).c_str(), r.runs, r.converged, r.convergence_rate, r.median_ratings,
+                  r.p90_ratings, r.mean_satisfaction, r.generations, r.distinct_share, r.median_min_distance,
+                  r.complaints_per_run);
+    o << buf;
+  }
+  return o.str();
+}
+
+std::string ComparisonResult::to_table() const {
+  std::ostringstream o;
+  o << "strategy  emotion     runs   conv  ratings-to-conv (median / p90)  satis  distinct eights  min-dist  complaints/run\n";
+  for (const auto& r : rows) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%-8s  %-9s  %5d  %4.0f%%  %14.1f / %-14.1f  %5.2f  %14.1f%%  %8.3f  %14.2f\n",
+                  to_string(r.strategy), std::string(name_of(r.emotion)).c_str(), r.runs, r.convergence_rate * 100,
+                  r.median_ratings, r.p90_ratings, r.mean_satisfaction, r.distinct_share * 100, r.median_min_distance,
+                  r.complaints_per_run);
+    o << buf;
+  }
+  return o.str();
+}
+
+std::string ComparisonResult::to_markdown() const {
+  std::ostringstream o;
+  o << "| strategy | emotion | runs | converged | median ratings to converge | 90th pct | satisfaction | "
+       "distinct eights | median min distance | complaints / run |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.0f%% | %.0f | %.0f | %.2f | %.1f%% | %.3f | %.2f |\n",
+                  to_string(r.strategy), std::string(name_of(r.emotion)).c_str(), r.runs, r.convergence_rate * 100,
+                  r.median_ratings, r.p90_ratings, r.mean_satisfaction, r.distinct_share * 100, r.median_min_distance,
+                  r.complaints_per_run);
     o << buf;
   }
   return o.str();

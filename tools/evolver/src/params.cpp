@@ -7,6 +7,15 @@
 
 namespace mien::evolver {
 
+const char* to_string(Strategy s) { return s == Strategy::Mien ? "mien" : "seed"; }
+
+bool parse_strategy(const std::string& s, Strategy& out) {
+  if (s == "seed") out = Strategy::Seed;
+  else if (s == "mien") out = Strategy::Mien;
+  else return false;
+  return true;
+}
+
 const char* to_string(FitnessScale s) {
   switch (s) {
     case FitnessScale::Raw: return "raw";
@@ -47,7 +56,7 @@ void GaParams::validate() const {
 
 nlohmann::json GaParams::to_json() const {
   return nlohmann::json{
-      {"strategy", "seed"},
+      {"strategy", to_string(strategy)},
       {"emotion", std::string(name_of(emotion))},
       {"population", population},
       {"genes", genes},
@@ -77,6 +86,8 @@ GaParams GaParams::from_json(const nlohmann::json& j) {
       if (!parse_emotion_name(j.at("emotion").get<std::string>(), p.emotion))
         throw std::invalid_argument("unknown emotion '" + j.at("emotion").get<std::string>() + "'");
     }
+    if (j.contains("strategy") && !parse_strategy(j.at("strategy").get<std::string>(), p.strategy))
+      throw std::invalid_argument("unknown strategy '" + j.at("strategy").get<std::string>() + "'");
     auto get = [&](const char* k, auto& field) {
       if (j.contains(k)) field = j.at(k).get<std::decay_t<decltype(field)>>();
     };

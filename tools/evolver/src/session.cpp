@@ -3,7 +3,9 @@
 
 #include <algorithm>
 
+#include "mien/evolver/apex.hpp"
 #include "mien/evolver/controls.hpp"
+#include "mien/evolver/mien_population.hpp"
 
 namespace mien::evolver {
 
@@ -14,6 +16,10 @@ nlohmann::json RunSettings::to_json() const {
   j["fps"] = fps;
   j["frames_per_key"] = frames_per_key;
   j["hold_frames"] = hold_frames;
+  if (!start.empty()) {
+    auto& arr = j["start"] = nlohmann::json::array();
+    for (const auto& f : start) arr.push_back({{"source", f.source}, {"w", f.w}});
+  }
   return j;
 }
 
@@ -32,6 +38,8 @@ RunSettings RunSettings::from_json(const nlohmann::json& j) {
   s.fps = j.value("fps", s.fps);
   s.frames_per_key = j.value("frames_per_key", s.frames_per_key);
   s.hold_frames = j.value("hold_frames", s.hold_frames);
+  if (j.contains("start"))
+    for (const auto& f : j.at("start")) s.start.push_back({f.at("source").get<std::string>(), f.at("w").get<std::vector<float>>()});
   return s;
 }
 
@@ -41,7 +49,8 @@ nlohmann::json RunOutcome::to_json() const {
     h.push_back({{"generation", g.generation}, {"best_subjective", g.best_subjective},
                  {"mean_subjective", g.mean_subjective}, {"best_surrogate", g.best_surrogate},
                  {"mean_surrogate", g.mean_surrogate}, {"decision", to_string(g.decision)},
-                 {"retrained", g.retrained}});
+                 {"retrained", g.retrained}, {"min_distance", g.min_distance},
+                 {"rated_samples", g.rated_samples}});
   nlohmann::json j{{"run_id", run_id}, {"status", status}, {"generations", generations},
                    {"ratings", ratings}, {"satisfaction", satisfaction}, {"history", h}};
   if (best) j["best"] = {{"id", best->id}, {"generation", best->generation}, {"rating", best->rating},
@@ -80,7 +89,7 @@ Session::Session(RunSettings settings, Rater& rater, Store* store, Surrogate sur
   samples_ = std::move(samples);
   if (settings_.ga.use_surrogate && !surrogate_.valid())
     throw std::invalid_argument("the run uses a surrogate but none was given");
-  pop_.emplace(settings_.ga, settings_.controls);
+  pop_ = make_strategy(settings_.ga, settings_.controls, settings_.start);
   if (store_) run_id_ = store_->create_run(settings_.ga.emotion, settings_.to_json(), rater.name(), surrogate_id_);
 }
 
@@ -99,9 +108,10 @@ Session Session::resume(Store& store, const std::string& run_id, Rater& rater) {
   }
   auto snap = store.last_generation(run_id);
   if (!snap) {
-    s.pop_.emplace(s.settings_.ga, s.settings_.controls);
+    s.pop_ = make_strategy(s.settings_.ga, s.settings_.controls, s.settings_.start);
   } else {
-    s.pop_.emplace(s.settings_.ga, s.settings_.controls, snap->generation, std::move(snap->members), snap->next_id);
+    s.pop_ = restore_strategy(s.settings_.ga, s.settings_.controls, s.settings_.start, snap->generation,
+                              std::move(snap->members), std::move(snap->archive), snap->next_id);
     s.resumed_ = true;
   }
   s.outcome_.rated = store.rated(run_id);
@@ -109,8 +119,38 @@ Session Session::resume(Store& store, const std::string& run_id, Rater& rater) {
   return s;
 }
 
+// `mien`: every rating is training data. A rated candidate's apex key (its strongest
+// key) becomes a positive sample at kPositiveRating or more and a negative one at
+// kNegativeRating or less, unless the rater already added a key of it; the samples
+// are stored with the reply and so feed the emotion's next surrogate.
+void Session::add_rated_samples(const RateRequest& req, RateReply& reply) {
+  rated_samples_ = 0;
+  if (reply.ratings.empty()) return;
+  auto named = [](const std::vector<SampleRef>& refs, const std::string& id) {
+    return std::any_of(refs.begin(), refs.end(), [&](const SampleRef& r) { return r.id == id; });
+  };
+  for (std::size_t k = 0; k < req.candidates.size(); ++k) {
+    const auto& c = req.candidates[k];
+    const int r = reply.ratings[k];
+    if ((r > kNegativeRating && r < kPositiveRating) || c.keyframes.empty()) continue;
+    if (named(reply.add_positive, c.id) || named(reply.add_negative, c.id)) continue;
+    int apex = 0;
+    double most = -1;
+    for (std::size_t key = 0; key < c.keyframes.size(); ++key) {
+      double total = 0;
+      for (float v : c.keyframes[key]) total += v;
+      if (total > most) {
+        most = total;
+        apex = static_cast<int>(key);
+      }
+    }
+    (r >= kPositiveRating ? reply.add_positive : reply.add_negative).push_back({c.id, apex});
+    ++rated_samples_;
+  }
+}
+
 RunOutcome Session::run(const ProgressFn& progress) {
-  Population& pop = *pop_;
+  RunPopulation& pop = *pop_;
   const auto& ga = settings_.ga;
   outcome_.run_id = run_id_;
   if (store_ && samples_.empty()) samples_ = store_->samples(ga.emotion);
@@ -118,7 +158,7 @@ RunOutcome Session::run(const ProgressFn& progress) {
   for (;;) {
     const int gen = pop.generation();
     pop.score(surrogate_.valid() ? &surrogate_ : nullptr);
-    if (store_ && !resumed_) store_->save_generation(run_id_, {gen, pop.next_id(), pop.members()});
+    if (store_ && !resumed_) store_->save_generation(run_id_, {gen, pop.next_id(), pop.members(), pop.archive()});
     resumed_ = false;
 
     const auto shown = pop.shown();
@@ -143,6 +183,7 @@ RunOutcome Session::run(const ProgressFn& progress) {
     } else {
       reply = rater_->rate(req);
       check_reply(req, reply);
+      if (ga.strategy == Strategy::Mien) add_rated_samples(req, reply);
       if (store_) store_->save_reply(run_id_, ga.emotion, gen, req.candidates, scores, reply);
       for (std::size_t k = 0; k < reply.ratings.size(); ++k)
         outcome_.rated.push_back({gen, req.candidates[k].id, reply.ratings[k], scores[k], req.candidates[k].keyframes});
@@ -154,6 +195,13 @@ RunOutcome Session::run(const ProgressFn& progress) {
     GenerationReport rep;
     rep.generation = gen;
     rep.decision = reply.decision;
+    {
+      std::vector<std::vector<float>> poses;
+      for (const auto& c : req.candidates) poses.push_back(apex_pose(settings_.controls, c.keyframes));
+      rep.min_distance = poses.size() < 2 ? 0.0 : min_pairwise_distance(poses);
+    }
+    rep.rated_samples = rated_samples_;
+    rated_samples_ = 0;
     double sum = 0;
     for (int r : reply.ratings) {
       rep.best_subjective = std::max(rep.best_subjective, r);

@@ -3,6 +3,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 
@@ -55,6 +56,7 @@ std::int64_t now_unix() {
 }
 
 // Little-endian-as-the-host blobs (the store is a local working file, not an exchange format).
+constexpr std::uint32_t kMotionTrailer = 0x4e45494du;  // "MIEN": a mien snapshot's trailer
 struct Writer {
   std::vector<unsigned char> b;
   template <class T> void put(T v) {
@@ -362,14 +364,32 @@ void Store::finish_run(const std::string& run_id, const std::string& status, con
 
 void Store::save_generation(const std::string& run_id, const Snapshot& s) {
   Writer w;
-  w.put<std::uint32_t>(static_cast<std::uint32_t>(s.members.size()));
-  for (const auto& m : s.members) {
+  auto put_member = [&](const Chromosome& m) {
     w.put<std::uint64_t>(m.id);
     w.put<std::int32_t>(m.rating);
     w.put<float>(m.surrogate);
     w.put<std::uint32_t>(static_cast<std::uint32_t>(m.genes));
     w.put<std::uint32_t>(static_cast<std::uint32_t>(m.controls));
     w.floats(m.w);
+  };
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(s.members.size()));
+  for (const auto& m : s.members) put_member(m);
+  // `mien` runs: a trailer with each member's motion genome and the archive of rated
+  // members (a `seed` snapshot has none, so its blob is exactly the old format).
+  const bool motion = !s.archive.empty() ||
+                      std::any_of(s.members.begin(), s.members.end(), [](const Chromosome& m) { return !m.motion.empty(); });
+  if (motion) {
+    w.put<std::uint32_t>(kMotionTrailer);
+    for (const auto& m : s.members) {
+      w.put<std::uint32_t>(static_cast<std::uint32_t>(m.motion.size()));
+      w.floats(m.motion);
+    }
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(s.archive.size()));
+    for (const auto& m : s.archive) {
+      put_member(m);
+      w.put<std::uint32_t>(static_cast<std::uint32_t>(m.motion.size()));
+      w.floats(m.motion);
+    }
   }
   Stmt ins(db_, "INSERT OR REPLACE INTO generations(run_id, generation, next_id, population) VALUES(?1,?2,?3,?4)", path_);
   ins.bind(1, run_id).bind(2, s.generation).bind(3, static_cast<std::int64_t>(s.next_id)).bind(4, w.b);
@@ -385,8 +405,7 @@ std::optional<Snapshot> Store::last_generation(const std::string& run_id) {
   s.next_id = static_cast<std::uint64_t>(q.i64(1));
   const std::string what = path_.string() + ": run " + run_id + " generation " + std::to_string(s.generation);
   Reader r{static_cast<const unsigned char*>(q.blob(2)), static_cast<std::size_t>(q.bytes(2)), 0, what};
-  const auto count = r.get<std::uint32_t>();
-  for (std::uint32_t i = 0; i < count; ++i) {
+  auto get_member = [&] {
     Chromosome c;
     c.id = r.get<std::uint64_t>();
     c.rating = r.get<std::int32_t>();
@@ -394,7 +413,19 @@ std::optional<Snapshot> Store::last_generation(const std::string& run_id) {
     c.genes = static_cast<int>(r.get<std::uint32_t>());
     c.controls = static_cast<int>(r.get<std::uint32_t>());
     c.w = r.floats(static_cast<std::size_t>(c.genes) * static_cast<std::size_t>(c.controls));
-    s.members.push_back(std::move(c));
+    return c;
+  };
+  const auto count = r.get<std::uint32_t>();
+  for (std::uint32_t i = 0; i < count; ++i) s.members.push_back(get_member());
+  if (r.at < r.n) {
+    if (r.get<std::uint32_t>() != kMotionTrailer) throw StoreError(what + ": unknown data after the population");
+    for (auto& m : s.members) m.motion = r.floats(r.get<std::uint32_t>());
+    const auto archived = r.get<std::uint32_t>();
+    for (std::uint32_t i = 0; i < archived; ++i) {
+      auto c = get_member();
+      c.motion = r.floats(r.get<std::uint32_t>());
+      s.archive.push_back(std::move(c));
+    }
   }
   return s;
 }
@@ -597,10 +628,18 @@ StoredSurrogate surrogate_for_run(Store& store, Emotion e, const std::vector<std
                                   const TrainOptions& train, SurrogateReport* trained) {
   store.ensure_starter(e, controls);
   auto stored = store.latest_surrogate(e);
-  if (stored && stored->net.inputs() == static_cast<int>(controls.size())) return std::move(*stored);
+  auto samples = store.samples(e);
+  // The latest surrogate serves while it was trained on every sample the project has;
+  // samples added since (a rater's additions, a `mien` run's rated candidates) retrain it.
+  const auto trained_on = [](const nlohmann::json& r) {
+    return r.value("train_samples", 0) + r.value("test_samples", 0);
+  };
+  if (stored && stored->net.inputs() == static_cast<int>(controls.size()) &&
+      static_cast<std::size_t>(trained_on(stored->report)) >= samples.size())
+    return std::move(*stored);
   SurrogateReport rep;
   StoredSurrogate out;
-  out.net = Surrogate::train(e, store.samples(e), static_cast<int>(controls.size()), train, &rep);
+  out.net = Surrogate::train(e, samples, static_cast<int>(controls.size()), train, &rep);
   out.report = rep.to_json();
   out.id = store.save_surrogate(e, out.net, out.report);
   if (trained) *trained = rep;

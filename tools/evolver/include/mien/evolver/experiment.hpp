@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mien/emotion.hpp"
+#include "mien/evolver/discerning_rater.hpp"
 #include "mien/evolver/params.hpp"
 #include "mien/evolver/sim_rater.hpp"
 #include "mien/evolver/surrogate.hpp"
@@ -66,5 +67,51 @@ struct StudyResult {
 
 // Runs `rows` (default: table29_rows()). Deterministic for given options.
 StudyResult run_study(const StudyOptions& options, std::vector<StudyRow> rows = {});
+
+// ---- Strategy comparison: `seed` against `mien` with discerning designers ----------
+
+enum class UserModel { Discerning, Classic };  // DiscerningRater, SimRater
+
+struct ComparisonOptions {
+  int runs = 100;                        // users per emotion and strategy
+  std::uint64_t seed = 1;                // user i has seed + i, in every row
+  int jobs = 2;
+  std::vector<Strategy> strategies = {Strategy::Seed, Strategy::Mien};
+  std::vector<Emotion> emotions;         // empty: all six
+  UserModel user = UserModel::Discerning;
+  DiscerningOptions discerning;          // seed set per run
+  SimUserOptions classic;                // seed set per run
+  TrainOptions train;
+  int max_generations = 20;
+  int seed_population = 100;             // the dissertation's final set: 100 / n_r 5 / tournament 8
+  int mien_population = kMienDefaultPopulation;
+};
+
+struct ComparisonRow {
+  Strategy strategy = Strategy::Mien;
+  Emotion emotion = Emotion::Happiness;
+  int runs = 0, converged = 0;
+  double convergence_rate = 0;
+  double median_ratings = 0;     // ratings to convergence, over converged runs (0 if none)
+  double p90_ratings = 0;
+  double mean_satisfaction = 0;  // best rating of the last generation shown, all runs
+  int generations = 0;           // generations shown, all runs
+  double distinct_share = 0;     // share of shown eights with min apex distance >= kDistinctApexDistance
+  double median_min_distance = 0;
+  double complaints_per_run = 0; // discerning users' near-duplicate complaints
+};
+
+struct ComparisonResult {
+  ComparisonOptions options;
+  std::vector<ComparisonRow> rows;   // strategy-major, emotions in kBasicEmotions order
+  std::vector<SurrogateReport> surrogates;
+  nlohmann::json to_json() const;
+  std::string to_csv() const;
+  std::string to_table() const;      // fixed-width text
+  std::string to_markdown() const;   // the docs/EXPERIMENTS.md table
+};
+
+// Runs every (strategy, emotion) with the same N users. Deterministic for given options.
+ComparisonResult run_comparison(const ComparisonOptions& options);
 
 }  // namespace mien::evolver

@@ -21,6 +21,8 @@ struct Chromosome {
   std::vector<float> w;        // gene-major: w[g * controls + c]
   int rating = 0;              // subjective rating 1..10, 0 = none
   float surrogate = -1.0f;     // surrogate fitness 0..n, < 0 = not scored yet
+  std::vector<float> motion;   // the `mien` strategy's genome (motion.hpp) that w was
+                               // rendered from; empty under `seed`
 
   bool rated() const { return rating > 0; }
   std::span<float> gene(int g) { return {w.data() + static_cast<std::size_t>(g) * controls, static_cast<std::size_t>(controls)}; }

@@ -1,6 +1,7 @@
-// mien/evolver/params.hpp — every parameter of the `seed` strategy (the dissertation's
-// IGA), with its default, validation and JSON form (stored with each run and in the
-// provenance of every exported variant).
+// mien/evolver/params.hpp — every parameter of a run: the strategy (`seed`, the
+// dissertation's IGA, or `mien`, docs/evolver.md), the GA's parameters, with their
+// defaults, validation and JSON form (stored with each run and in the provenance of
+// every exported variant).
 #pragma once
 
 #include <cstdint>
@@ -29,7 +30,20 @@ enum class SurrogateScore {
   Count,  // number of genes classified positive (output >= 0.5), as the dissertation words it
 };
 
+// Which evolver runs. `Seed` is the dissertation's IGA exactly; `Mien` starts around
+// the emotion's credible faces, evolves a motion (onset, apex, settle, per-region
+// timing), repairs every face against the plausibility table and picks the eight shown
+// with a per-run model of the designer's ratings (docs/evolver.md, "The mien strategy").
+// GaParams defaults to Seed (a stored run without a strategy is a seed run); every
+// command (run, experiment, demo, the studio, the sample's bank) defaults to Mien.
+enum class Strategy { Seed, Mien };
+
+// The population a `mien` run uses when none is given: large, since only the surrogate
+// and the per-run model see it (one generation at 10,000 is benchmarked).
+inline constexpr int kMienDefaultPopulation = 2000;
+
 struct GaParams {
+  Strategy strategy = Strategy::Seed;
   Emotion emotion = Emotion::Anger;
   int population = 100;        // n_p
   int genes = 5;               // n: keyframes per chromosome
@@ -61,6 +75,8 @@ struct GaParams {
   static GaParams from_json(const nlohmann::json& j);
 };
 
+const char* to_string(Strategy s);
+bool parse_strategy(const std::string& s, Strategy& out);
 const char* to_string(FitnessScale s);
 const char* to_string(SurrogateScore s);
 bool parse_fitness_scale(const std::string& s, FitnessScale& out);

@@ -13,27 +13,11 @@
 
 #include "mien/evolver/genome.hpp"
 #include "mien/evolver/params.hpp"
+#include "mien/evolver/strategy.hpp"
 
 namespace mien::evolver {
 
-// Scores one gene (a face: one weight per control) in [0,1]: how much it looks like
-// the target emotion. Non-const: FANN's run writes into the network.
-class GeneScorer {
- public:
-  virtual ~GeneScorer() = default;
-  virtual float score(std::span<const float> gene) = 0;
-};
-
-struct GenerationStats {
-  int generation = 0;
-  int rated = 0;                // chromosomes with a rating
-  double best_subjective = 0;   // over rated chromosomes (0 if none)
-  double mean_subjective = 0;
-  double best_surrogate = 0;    // over the whole population
-  double mean_surrogate = 0;
-};
-
-class Population {
+class Population final : public RunPopulation {
  public:
   // Generation 1: n_p random chromosomes over the evolving set.
   Population(GaParams params, std::vector<std::string> controls);
@@ -44,31 +28,32 @@ class Population {
   const GaParams& params() const { return params_; }
   const std::vector<std::string>& controls() const { return controls_; }
   const std::vector<int>& evolving() const { return evolving_; }
-  int generation() const { return generation_; }
-  std::uint64_t next_id() const { return next_id_; }
-  std::vector<Chromosome>& members() { return members_; }
-  const std::vector<Chromosome>& members() const { return members_; }
+  int generation() const override { return generation_; }
+  std::uint64_t next_id() const override { return next_id_; }
+  std::vector<Chromosome>& members() override { return members_; }
+  const std::vector<Chromosome>& members() const override { return members_; }
+  const std::vector<Chromosome>& archive() const override { return no_archive_; }
 
   // Gives every unscored chromosome its surrogate fitness (sum or count of its genes'
   // scores). Without a surrogate (params.use_surrogate false or scorer null) every
   // unscored chromosome gets 0.
-  void score(GeneScorer* scorer);
+  void score(GeneScorer* scorer) override;
 
   // Indices of the n_s chromosomes to show, best first (subjective priority, ties in a
   // seeded random order). Duplicates are allowed, as in the dissertation.
-  std::vector<std::size_t> shown() const;
+  std::vector<std::size_t> shown() const override;
 
   // Gives members()[index] its subjective rating (1..10), replacing an older one.
-  void rate(std::size_t index, int rating);
+  void rate(std::size_t index, int rating) override;
 
   // Builds generation()+1: the `elites` best are carried over unchanged (ratings
   // kept); the rest are children of tournament winners, crossed with p_c and mutated
   // with p_m; a child that was neither crossed nor mutated is its parent carried
   // over (keeps the rating when clones_keep_rating). Elites keep their ids; every
   // child, clones included, gets a new id.
-  void next_generation();
+  void next_generation() override;
 
-  GenerationStats stats() const;
+  GenerationStats stats() const override;
   // Index of the best chromosome under the ranking rule (seeded tie-break).
   std::size_t best() const;
 
@@ -79,6 +64,7 @@ class Population {
   int generation_ = 1;
   std::uint64_t next_id_ = 1;
   std::vector<Chromosome> members_;
+  std::vector<Chromosome> no_archive_;
 };
 
 }  // namespace mien::evolver

@@ -54,6 +54,9 @@ enum StreamTag : std::uint64_t {
   kTagStarter = 7,
   kTagSimUser = 8,
   kTagSimNoise = 9,
+  kTagMienInit = 20,   // the mien strategy's first population
+  kTagMienBreed = 21,  // its breeding of generation g
+  kTagDiscerning = 10,
 };
 
 }  // namespace mien::evolver

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 
 #include "mien/evolver/params.hpp"
 #include "mien/evolver/population.hpp"
+#include "mien/evolver/strategy.hpp"
 #include "mien/evolver/rater.hpp"
 #include "mien/evolver/samples.hpp"
 #include "mien/evolver/store.hpp"
@@ -30,7 +32,8 @@ struct RunSettings {
   float fps = 24.0f;
   int frames_per_key = 4;
   int hold_frames = 8;
-  nlohmann::json to_json() const;      // ga params + controls + train + timing
+  std::vector<StartFace> start;        // `mien`: bank variants and samples to start around
+  nlohmann::json to_json() const;      // ga params + controls + train + timing + start
   static RunSettings from_json(const nlohmann::json& j);
 };
 
@@ -42,6 +45,11 @@ struct GenerationReport {
   double mean_surrogate = 0;
   Decision decision = Decision::Continue;
   bool retrained = false;
+  // Diversity of the eight shown: the smallest apex distance between two of them
+  // (apex.hpp; >= kDistinctApexDistance means no near-duplicates), and how many
+  // rated candidates became surrogate samples (`mien`: every rating is training data).
+  double min_distance = 0;
+  int rated_samples = 0;
 };
 
 struct RunOutcome {
@@ -80,14 +88,16 @@ class Session {
 
  private:
   Session(RunSettings settings, Rater& rater, Store* store);
+  void add_rated_samples(const RateRequest& req, RateReply& reply);
   RunSettings settings_;
   Rater* rater_;
   Store* store_;
   Surrogate surrogate_;
   std::int64_t surrogate_id_ = 0;
   std::vector<FaceSample> samples_;
-  std::optional<Population> pop_;
+  std::unique_ptr<RunPopulation> pop_;
   std::string run_id_;
+  int rated_samples_ = 0;        // samples add_rated_samples made of the last reply
   bool resumed_ = false;        // the current generation's snapshot is already stored
   RunOutcome outcome_;
 };

@@ -51,6 +51,7 @@ struct Snapshot {
   int generation = 0;
   std::uint64_t next_id = 1;
   std::vector<Chromosome> members;
+  std::vector<Chromosome> archive;  // `mien`: rated members of earlier generations
 };
 
 struct StoredReply {

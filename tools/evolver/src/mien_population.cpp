@@ -1,0 +1,391 @@
+// mien_population.cpp — the `mien` strategy (see mien_population.hpp).
+#include "mien/evolver/mien_population.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "mien/evolver/apex.hpp"
+#include "mien/evolver/controls.hpp"
+#include "mien/evolver/credible_faces.hpp"
+#include "mien/evolver/face_facts.hpp"
+#include "mien/evolver/plausibility.hpp"
+#include "mien/facs.hpp"
+
+namespace mien::evolver {
+
+namespace {
+
+// Share of each generation's children by origin (the rest recombine the best three).
+constexpr double kFreshShare = 0.25;      // new credible starts: exploration
+constexpr double kMutateBestShare = 0.25; // the best-rated motion, mutated
+constexpr double kSigmaMin = 0.05, kSigmaSpan = 0.15;  // mutation s.d.: kSigmaMin + kSigmaSpan × (10 − best)/9
+constexpr double kAddAu = 0.25;           // a mutation adds one AU ...
+constexpr double kAddExtra = 0.7;         // ... mostly one of the emotion's plausible extras
+constexpr double kFreshExtra = 0.5;       // a fresh start gets one plausible extra
+constexpr int kExploit = 1;               // shown by the model's mean; the rest by expected improvement
+constexpr int kParents = 3;               // the best-rated motions recombined
+constexpr float kTimingFeatureScale = 0.5f;  // weight of the onset in the model's input
+
+bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+std::vector<int> mien_evolving_set(const GaParams& p, const std::vector<std::string>& controls,
+                                   const std::vector<StartFace>& start) {
+  auto lookup = [&](const std::string& name) {
+    const int i = control_index(controls, name);
+    if (i < 0) throw std::invalid_argument("unknown control '" + name + "'");
+    return i;
+  };
+  std::vector<int> set;
+  if (!p.evolve.empty()) {
+    for (const auto& n : p.evolve) set.push_back(lookup(n));
+  } else {
+    set = target_indices(controls, p.emotion);
+    for (const auto* f : credible_faces(p.emotion))
+      for (const auto& [au, level] : f->aus)
+        if (int i = au_index(controls, au); i >= 0) set.push_back(i);
+    for (int au : plausible_extra_aus(p.emotion))
+      if (int i = au_index(controls, au); i >= 0) set.push_back(i);
+    // The designer's own faces (bank variants, samples) may move other AUs too.
+    for (const auto& f : start)
+      for (std::size_t i = 0; i < f.w.size() && i < controls.size(); ++i)
+        if (f.w[i] > 0.05f) set.push_back(static_cast<int>(i));
+  }
+  for (const auto& n : p.lock) std::erase(set, lookup(n));
+  // Composites never evolve under mien: they move a whole prototype at once.
+  std::erase_if(set, [&](int i) { return facs::parse_composite(controls[static_cast<std::size_t>(i)]).has_value(); });
+  std::sort(set.begin(), set.end());
+  set.erase(std::unique(set.begin(), set.end()), set.end());
+  if (set.empty()) throw std::invalid_argument("the evolving set is empty");
+  return set;
+}
+
+double gauss(Rng& rng, double sd) { return std::normal_distribution<double>(0.0, sd)(rng); }
+
+}  // namespace
+
+MienPopulation::MienPopulation(GaParams params, std::vector<std::string> controls, std::vector<StartFace> start)
+    : params_(std::move(params)), controls_(std::move(controls)), start_(std::move(start)) {
+  params_.validate();
+  evolving_ = mien_evolving_set(params_, controls_, start_);
+  for (int au : facs::target_aus(params_.emotion)) keep_aus_.push_back(au);
+  for (int au : facs::composite_aus(params_.emotion)) keep_aus_.push_back(au);
+  for (const auto& c : controls_) regions_.push_back(region_of(c));
+  for (int au : plausible_extra_aus(params_.emotion))
+    if (int i = au_index(controls_, au); i >= 0 && contains(evolving_, i)) extras_.push_back(i);
+  for (const auto& s : start_)
+    if (s.w.size() != controls_.size()) throw std::invalid_argument("a start face has the wrong number of weights");
+  Rng rng = derive_rng(params_.seed, {kTagMienInit});
+  members_.reserve(static_cast<std::size_t>(params_.population));
+  for (int i = 0; i < params_.population; ++i) members_.push_back(fresh(rng));
+}
+
+MienPopulation::MienPopulation(GaParams params, std::vector<std::string> controls, std::vector<StartFace> start,
+                               int generation, std::vector<Chromosome> members, std::vector<Chromosome> archive,
+                               std::uint64_t next_id)
+    : params_(std::move(params)), controls_(std::move(controls)), start_(std::move(start)) {
+  params_.validate();
+  evolving_ = mien_evolving_set(params_, controls_, start_);
+  for (int au : facs::target_aus(params_.emotion)) keep_aus_.push_back(au);
+  for (int au : facs::composite_aus(params_.emotion)) keep_aus_.push_back(au);
+  for (const auto& c : controls_) regions_.push_back(region_of(c));
+  for (int au : plausible_extra_aus(params_.emotion))
+    if (int i = au_index(controls_, au); i >= 0 && contains(evolving_, i)) extras_.push_back(i);
+  generation_ = generation;
+  next_id_ = next_id;
+  members_ = std::move(members);
+  archive_ = std::move(archive);
+  const std::size_t flat = controls_.size() + 2 + kRegionCount;
+  for (const auto* list : {&members_, &archive_})
+    for (const auto& m : *list)
+      if (m.genes != params_.genes || m.controls != static_cast<int>(controls_.size()) ||
+          m.w.size() != static_cast<std::size_t>(m.genes) * controls_.size() || m.motion.size() != flat)
+        throw std::invalid_argument("restored mien population does not match the run's genes/controls");
+}
+
+Chromosome MienPopulation::child_of(const Motion& src) {
+  Motion m = src;
+  for (std::size_t i = 0; i < m.apex.size(); ++i)
+    if (!contains(evolving_, static_cast<int>(i))) m.apex[i] = 0.0f;
+  m.clamp();
+  repair(controls_, m.apex, params_.emotion, keep_aus_);
+  Chromosome c;
+  c.id = next_id_++;
+  c.genes = params_.genes;
+  c.controls = static_cast<int>(controls_.size());
+  c.w.assign(static_cast<std::size_t>(c.genes) * controls_.size(), 0.0f);
+  render(m, c.genes, regions_, c.w);
+  c.motion = m.flatten();
+  return c;
+}
+
+Chromosome MienPopulation::fresh(Rng& rng) {
+  Motion m;
+  m.apex.assign(controls_.size(), 0.0f);
+  const auto faces = credible_faces(params_.emotion);
+  const bool from_start = !start_.empty() && (faces.empty() || uniform01(rng) < 0.35);
+  if (from_start) {
+    m.apex = start_[static_cast<std::size_t>(uniform_int(rng, 0, static_cast<int>(start_.size()) - 1))].w;
+  } else {
+    if (faces.empty()) throw std::invalid_argument("no credible face for the emotion");
+    m.apex = to_weights(*faces[static_cast<std::size_t>(uniform_int(rng, 0, static_cast<int>(faces.size()) - 1))],
+                        controls_);
+  }
+  // Personal variation: an overall intensity and each AU's own level.
+  const float intensity = uniformf(rng, 0.6f, 1.15f);
+  for (float& a : m.apex) {
+    if (a <= 0.0f) continue;
+    a *= intensity * uniformf(rng, 0.8f, 1.2f);
+    if (a < 0.1f) a = 0.0f;
+  }
+  // Sometimes one plausible extra AU.
+  if (!extras_.empty() && uniform01(rng) < kFreshExtra) {
+    const int i = extras_[static_cast<std::size_t>(uniform_int(rng, 0, static_cast<int>(extras_.size()) - 1))];
+    auto& a = m.apex[static_cast<std::size_t>(i)];
+    if (a <= 0.0f) a = uniformf(rng, 0.15f, 0.4f);
+  }
+  m.onset = uniformf(rng, 0.45f, 0.8f);
+  m.settle = uniformf(rng, 0.8f, 1.0f);
+  for (float& l : m.lead) l = uniform01(rng) < 0.5 ? uniformf(rng, 0.0f, 0.12f) : 0.0f;
+  return child_of(m);
+}
+
+void MienPopulation::mutate(Motion& m, double sigma, Rng& rng) const {
+  for (int i : evolving_) {
+    auto& a = m.apex[static_cast<std::size_t>(i)];
+    if (a <= 0.0f || uniform01(rng) >= 0.6) continue;
+    a = static_cast<float>(a + gauss(rng, sigma));
+    if (a < 0.08f) a = 0.0f;
+  }
+  if (uniform01(rng) < kAddAu) {  // one more AU: mostly a plausible extra, else any of the set
+    std::vector<int> off;
+    const bool extra = !extras_.empty() && uniform01(rng) < kAddExtra;
+    for (int i : extra ? extras_ : evolving_)
+      if (m.apex[static_cast<std::size_t>(i)] <= 0.0f) off.push_back(i);
+    if (!off.empty())
+      m.apex[static_cast<std::size_t>(off[static_cast<std::size_t>(uniform_int(rng, 0, static_cast<int>(off.size()) - 1))])] =
+          uniformf(rng, 0.15f, 0.4f);
+  } else if (uniform01(rng) < 0.08) {  // one AU less: the weakest that is not core
+    int weakest = -1;
+    for (int i : evolving_) {
+      const float a = m.apex[static_cast<std::size_t>(i)];
+      const auto au = facs::parse_au(controls_[static_cast<std::size_t>(i)]);
+      if (a <= 0.0f || (au && contains(keep_aus_, *au))) continue;
+      if (weakest < 0 || a < m.apex[static_cast<std::size_t>(weakest)]) weakest = i;
+    }
+    if (weakest >= 0) m.apex[static_cast<std::size_t>(weakest)] = 0.0f;
+  }
+  m.onset = static_cast<float>(m.onset + gauss(rng, 0.06));
+  m.settle = static_cast<float>(m.settle + gauss(rng, 0.04));
+  for (float& l : m.lead)
+    if (uniform01(rng) < 0.3) l = static_cast<float>(l + gauss(rng, 0.04));
+}
+
+MienPopulation::Features MienPopulation::features(const Chromosome& c) const {
+  Features f;
+  f.apex.assign(evolving_.size(), 0.0f);
+  double peak_total = 0;
+  std::vector<double> totals(static_cast<std::size_t>(c.genes), 0.0);
+  for (int g = 0; g < c.genes; ++g) {
+    const auto key = c.gene(g);
+    for (std::size_t k = 0; k < evolving_.size(); ++k) {
+      const float v = key[static_cast<std::size_t>(evolving_[k])];
+      f.apex[k] = std::max(f.apex[k], v);
+      totals[static_cast<std::size_t>(g)] += v;
+    }
+    peak_total = std::max(peak_total, totals[static_cast<std::size_t>(g)]);
+  }
+  // Timing as the viewer sees it: the first key reaching 90% of the peak activation.
+  int reach = c.genes;
+  for (int g = 0; g < c.genes; ++g)
+    if (totals[static_cast<std::size_t>(g)] >= 0.9 * peak_total) {
+      reach = g + 1;
+      break;
+    }
+  f.x = f.apex;
+  f.x.push_back(kTimingFeatureScale * static_cast<float>(reach) / static_cast<float>(std::max(1, c.genes)));
+  return f;
+}
+
+float MienPopulation::prior(const Chromosome& c) const {
+  return c.surrogate < 0 ? 0.0f : c.surrogate / static_cast<float>(std::max(1, c.genes));
+}
+
+void MienPopulation::score(GeneScorer* scorer) {
+  const bool use = params_.use_surrogate && scorer != nullptr;
+  std::vector<float> apex(controls_.size());
+  for (auto& c : members_) {
+    if (c.surrogate >= 0.0f) continue;
+    if (!use) {
+      c.surrogate = 0.0f;
+      continue;
+    }
+    // The classifier judges the apex (the face at its strongest); on the seed
+    // strategy's 0..n scale so figures compare.
+    std::fill(apex.begin(), apex.end(), 0.0f);
+    for (int g = 0; g < c.genes; ++g) {
+      const auto key = c.gene(g);
+      for (int i : evolving_) apex[static_cast<std::size_t>(i)] = std::max(apex[static_cast<std::size_t>(i)], key[static_cast<std::size_t>(i)]);
+    }
+    c.surrogate = scorer->score(apex) * static_cast<float>(c.genes);
+  }
+  shown_.reset();
+}
+
+void MienPopulation::fit(bool with_current) const {
+  const int want = with_current ? 1 : 0;
+  if (model_state_ == want) return;
+  std::vector<Observation> obs;
+  auto add = [&](const Chromosome& c) {
+    if (!c.rated()) return;
+    obs.push_back({features(c).x, prior(c), static_cast<float>(c.rating)});
+  };
+  for (const auto& c : archive_) add(c);
+  if (with_current)
+    for (const auto& c : members_) add(c);
+  model_.fit(std::move(obs));
+  model_state_ = want;
+}
+
+const DesignerModel& MienPopulation::model() const {
+  fit(true);
+  return model_;
+}
+
+Prediction MienPopulation::predict(const Chromosome& c) const {
+  fit(true);
+  return model_.predict(features(c).x, prior(c));
+}
+
+std::vector<std::size_t> MienPopulation::shown() const {
+  if (shown_) return *shown_;
+  fit(false);  // what the model knew before this generation was rated
+  const std::size_t n = members_.size();
+  std::vector<Features> feats(n);
+  std::vector<double> mean(n), ei(n);
+  const double best = model_.size() > 0 ? model_.best_rating() : 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    feats[i] = features(members_[i]);
+    const auto p = model_.predict(feats[i].x, prior(members_[i]));
+    mean[i] = p.mean;
+    ei[i] = DesignerModel::expected_improvement(p, best);
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ei[a] > ei[b]; });
+
+  const std::size_t want = std::min<std::size_t>(n, static_cast<std::size_t>(params_.shown));
+  std::vector<std::size_t> picked;
+  std::vector<bool> taken(n, false);
+  auto far_enough = [&](std::size_t i, double thr) {
+    for (auto j : picked)
+      if (pose_distance(feats[i].apex, feats[j].apex) < thr) return false;
+    return true;
+  };
+  // The first shown is the model's best guess (exploitation); the others the highest
+  // expected improvement, each at least the distinct distance from those already picked
+  // (twice that in generation 1, to spread over the credible faces).
+  double thr = kDistinctApexDistance * (generation_ == 1 ? 2.0 : 1.0);
+  if (model_.size() > 0 && want > 0) {
+    std::vector<std::size_t> by_mean(n);
+    std::iota(by_mean.begin(), by_mean.end(), std::size_t{0});
+    std::stable_sort(by_mean.begin(), by_mean.end(), [&](std::size_t a, std::size_t b) { return mean[a] > mean[b]; });
+    for (auto i : by_mean) {
+      if (picked.size() >= std::min<std::size_t>(want, static_cast<std::size_t>(kExploit))) break;
+      if (!far_enough(i, thr)) continue;
+      picked.push_back(i);
+      taken[i] = true;
+    }
+  }
+  while (picked.size() < want) {
+    bool found = false;
+    for (auto i : order) {
+      if (taken[i] || !far_enough(i, thr)) continue;
+      picked.push_back(i);
+      taken[i] = true;
+      found = true;
+      break;
+    }
+    if (!found) thr = thr > 1e-3 ? thr * 0.7 : 0.0;  // the population is too alike: relax
+  }
+  shown_ = picked;
+  return picked;
+}
+
+void MienPopulation::rate(std::size_t index, int rating) {
+  if (index >= members_.size()) throw std::out_of_range("no such chromosome");
+  if (rating < 1 || rating > 10) throw std::invalid_argument("rating must be 1..10");
+  members_[index].rating = rating;
+  model_state_ = -1;
+}
+
+void MienPopulation::next_generation() {
+  for (auto& c : members_)
+    if (c.rated()) archive_.push_back(c);
+  model_state_ = -1;
+  // Parents: the best-rated motions so far, newest first among equals.
+  std::vector<const Chromosome*> ranked;
+  for (const auto& c : archive_) ranked.push_back(&c);
+  std::stable_sort(ranked.begin(), ranked.end(), [](const Chromosome* a, const Chromosome* b) {
+    return a->rating != b->rating ? a->rating > b->rating : a->id > b->id;
+  });
+  std::vector<Motion> parents;
+  for (std::size_t i = 0; i < ranked.size() && parents.size() < static_cast<std::size_t>(kParents); ++i)
+    parents.push_back(Motion::unflatten(ranked[i]->motion, controls_.size()));
+  const double best = ranked.empty() ? 1.0 : ranked.front()->rating;
+  // Mutation step: wide while the ratings are poor, fine once the designer is close.
+  const double sigma = kSigmaMin + kSigmaSpan * (10.0 - best) / 9.0;
+
+  Rng rng = derive_rng(params_.seed, {kTagMienBreed, static_cast<std::uint64_t>(generation_)});
+  std::vector<Chromosome> next;
+  next.reserve(static_cast<std::size_t>(params_.population));
+  while (next.size() < static_cast<std::size_t>(params_.population)) {
+    const double u = uniform01(rng);
+    if (parents.empty() || u < kFreshShare) {
+      next.push_back(fresh(rng));
+      continue;
+    }
+    Motion m = parents.front();
+    if (u >= kFreshShare + kMutateBestShare && parents.size() > 1) {
+      // Intermediate recombination of two of the best: a blend of their apexes, each
+      // timing field from one of them.
+      const auto a = static_cast<std::size_t>(uniform_int(rng, 0, static_cast<int>(parents.size()) - 1));
+      auto b = static_cast<std::size_t>(uniform_int(rng, 0, static_cast<int>(parents.size()) - 2));
+      if (b >= a) ++b;
+      const float alpha = uniformf(rng, 0.2f, 0.8f);
+      m = parents[a];
+      for (std::size_t i = 0; i < m.apex.size(); ++i) m.apex[i] = alpha * parents[a].apex[i] + (1 - alpha) * parents[b].apex[i];
+      if (uniform01(rng) < 0.5) m.onset = parents[b].onset;
+      if (uniform01(rng) < 0.5) m.settle = parents[b].settle;
+      if (uniform01(rng) < 0.5) m.lead = parents[b].lead;
+    }
+    mutate(m, sigma, rng);
+    next.push_back(child_of(m));
+  }
+  members_ = std::move(next);
+  shown_.reset();
+  ++generation_;
+}
+
+GenerationStats MienPopulation::stats() const {
+  GenerationStats s;
+  s.generation = generation_;
+  double sum_r = 0, sum_s = 0;
+  for (const auto& c : members_) {
+    if (c.rated()) {
+      ++s.rated;
+      sum_r += c.rating;
+      s.best_subjective = std::max<double>(s.best_subjective, c.rating);
+    }
+    const double sur = c.surrogate < 0 ? 0.0 : c.surrogate;
+    sum_s += sur;
+    s.best_surrogate = std::max(s.best_surrogate, sur);
+  }
+  if (s.rated > 0) s.mean_subjective = sum_r / s.rated;
+  if (!members_.empty()) s.mean_surrogate = sum_s / static_cast<double>(members_.size());
+  return s;
+}
+
+}  // namespace mien::evolver
