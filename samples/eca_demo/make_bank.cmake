@@ -1,6 +1,6 @@
 # samples/eca_demo/make_bank.cmake — makes the sample's bank with the evolver in batch
-# mode: for each emotion, seeded IGA runs (the dissertation's `seed` strategy) rated
-# by mien's simulated users, with head and eye turns locked (they read as glances,
+# mode: for each emotion, seeded runs of the `mien` strategy rated by simulated
+# discerning designers (threshold THRESHOLD), with head and eye turns locked (they read as glances,
 # not expressions), each converged run adding its 3 best mutually distinct
 # variants, until the emotion has at least MIN variants. Deterministic: the same
 # evolver gives the same bank.
@@ -21,7 +21,7 @@ foreach(emotion happiness sadness anger fear surprise disgust)
       break()
     endif()
     execute_process(
-      COMMAND "${EVOLVER}" run --emotion ${emotion} --rater sim:seed=${seed},threshold=${THRESHOLD} --seed ${seed}
+      COMMAND "${EVOLVER}" run --emotion ${emotion} --strategy mien --rater discerning:seed=${seed},threshold=${THRESHOLD} --seed ${seed}
               --lock AU51,AU52,AU61,AU62,AU63,AU64
               --project "${WORK}/${emotion}.db" --bank "${tmp}" --top-k 3
       RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

@@ -1,4 +1,4 @@
-// cli/cmd_bank.cpp — `mien-evolver bank`: inspect, verify, to-json and prototypes.
+// cli/cmd_bank.cpp — `mien-evolver bank`: inspect, verify, lint, to-json and prototypes.
 #include <cstdio>
 #include <iostream>
 
@@ -9,6 +9,7 @@
 #include "mien/bank/prototypes.hpp"
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/bank_edit.hpp"
+#include "mien/evolver/plausibility.hpp"
 
 namespace mien::cli {
 namespace {
@@ -16,6 +17,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: mien-evolver bank inspect FILE      controls, emotions, variant counts, ratings\n"
     "       mien-evolver bank verify FILE...    check each file; exit 1 if any is bad\n"
+    "       mien-evolver bank lint FILE         implausible faces (the plausibility table) in every\n"
+    "                                           variant's keyframes; exit 1 if any\n"
     "       mien-evolver bank to-json FILE      the bank as JSON (same as flatc --json)\n"
     "       mien-evolver bank prototypes -o FILE [--seed N] [--variants N] [--keys N]\n"
     "                                           a bank of FACS-prototype variants\n"
@@ -92,6 +95,34 @@ int verify(const std::vector<std::string>& paths) {
     }
   }
   return bad ? 1 : 0;
+}
+
+// Every keyframe of every variant against the plausibility table, for the variant's
+// own emotion: one line per violation, then a summary; 1 when any variant has one.
+int lint(const std::string& path) {
+  const OpenedBank ob = open_bank(path);
+  const mien::Bank& b = ob.bank;
+  std::vector<std::string> controls;
+  for (std::size_t c = 0; c < b.control_count(); ++c) controls.emplace_back(b.control(c));
+  std::size_t variants = 0, flagged = 0;
+  std::vector<float> face(controls.size());
+  for (Emotion e : kBasicEmotions) {
+    for (std::size_t i = 0; i < b.variant_count(e); ++i) {
+      const VariantView v = b.variant(e, i);
+      ++variants;
+      bool any = false;
+      for (std::size_t k = 0; k < v.key_count; ++k) {
+        for (std::size_t c = 0; c < controls.size(); ++c) face[c] = v.weight(k, c, controls.size());
+        for (const auto& viol : evolver::violations(controls, face, e)) {
+          std::printf("%.*s key %zu: %s\n", static_cast<int>(v.id.size()), v.id.data(), k, viol.describe().c_str());
+          any = true;
+        }
+      }
+      if (any) ++flagged;
+    }
+  }
+  std::printf("%zu variant%s, %zu with violations\n", variants, variants == 1 ? "" : "s", flagged);
+  return flagged ? 1 : 0;
 }
 
 int to_json(const std::string& path) {
@@ -178,11 +209,12 @@ int cmd_bank(std::vector<std::string> words) {
     if (files.empty()) throw UsageError("verify needs at least one FILE");
     return verify(files);
   }
-  if (sub == "inspect" || sub == "to-json") {
+  if (sub == "inspect" || sub == "to-json" || sub == "lint") {
     if (files.size() != 1) throw UsageError(sub + " needs exactly one FILE");
+    if (sub == "lint") return lint(files[0]);
     return sub == "inspect" ? inspect(files[0]) : to_json(files[0]);
   }
-  throw UsageError("unknown bank command '" + sub + "' (inspect, verify, to-json, prototypes, merge, remove)");
+  throw UsageError("unknown bank command '" + sub + "' (inspect, verify, lint, to-json, prototypes, merge, remove)");
 }
 
 }  // namespace mien::cli

@@ -8,6 +8,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "mien/bank/writer.hpp"
+#include "mien/evolver/params.hpp"
 #include "mien/mien.hpp"
 
 namespace mien::cli {
@@ -127,12 +128,14 @@ int cmd_demo(std::vector<std::string> words) {
   const long long seed0 = a.integer("seed").value_or(1);
   // A fresh demo each time: the project database and the bank are the demo's own.
   for (const std::string& f : {out, project, project + "-wal", project + "-shm"}) std::remove(f.c_str());
-  std::printf("== evolving variants with the IGA (population 100, surrogate-screened), rated by simulated users\n");
+  std::printf("== evolving variants with the mien strategy (population %d, surrogate-screened, a model of each\n"
+              "   designer's ratings choosing the eight shown), rated by simulated discerning designers\n",
+              evolver::kMienDefaultPopulation);
   for (const char* emotion : {"anger", "happiness", "sadness"}) {
     std::size_t have = 0;
     for (long long seed = seed0; have < 3 && seed < seed0 + 20; ++seed) {
       const std::string s = std::to_string(seed);
-      cmd_run({"--emotion", emotion, "--rater", "sim:seed=" + s + ",threshold=8", "--seed", s, "--lock",
+      cmd_run({"--emotion", emotion, "--strategy", "mien", "--rater", "discerning:seed=" + s, "--seed", s, "--lock",
                "AU51,AU52,AU61,AU62,AU63,AU64", "--project", project, "--bank", out, "--top-k", "3"});
       std::vector<std::uint8_t> bytes;
       try {

@@ -1,5 +1,5 @@
-// cli/cmd_run.cpp — `mien-evolver run`: one interactive-GA run (the `seed` strategy)
-// against a rater (a simulated user or an external command), recorded in the project
+// cli/cmd_run.cpp — `mien-evolver run`: one interactive-GA run (the `mien` strategy
+// by default, or the dissertation's `seed`) against a rater (a simulated user or an external command), recorded in the project
 // store as it goes, with one progress line per generation and, when it converges,
 // its best variant(s) added to a bank. `--resume RUN` continues an interrupted run.
 #include <cstdio>
@@ -13,7 +13,9 @@
 #include "mien/evolver/bank_export.hpp"
 #include "mien/evolver/command_rater.hpp"
 #include "mien/evolver/controls.hpp"
+#include "mien/evolver/discerning_rater.hpp"
 #include "mien/evolver/session.hpp"
+#include "mien/evolver/start_faces.hpp"
 #include "mien/evolver/sim_rater.hpp"
 #include "mien/evolver/store.hpp"
 
@@ -25,22 +27,29 @@ constexpr const char* kHelp = R"(usage: mien-evolver run --emotion E (--rater si
                         --project P [--bank OUT.mienbank] [parameters]
        mien-evolver run --resume RUN --project P (--rater ... | --rater-cmd ...) [--bank ...]
 
-Evolves variants of one emotion with the dissertation's IGA: the surrogate scores the
-whole population, the rater rates the n_s best each generation, and the run ends when
-the rater is satisfied, aborts, or the generation limit is reached. Everything is
-recorded in the project database P as it happens.
+Evolves variants of one emotion: the surrogate scores the whole population, the rater
+rates the n_s shown each generation, and the run ends when the rater is satisfied,
+aborts, or the generation limit is reached. Everything is recorded in the project
+database P as it happens.
 
+strategy:
+  --strategy mien|seed   mien (default): starts around the emotion's credible FACS faces
+                         (and the bank's variants and your samples), evolves natural motion,
+                         repairs contradictory AUs, learns your ratings as it goes and shows
+                         eight distinct faces. seed: the dissertation's IGA exactly.
 rater:
-  --rater sim[:k=v,...]  built-in simulated user; keys: seed, threshold (own: 6..8), patience (5),
-                         noise, tolerance (1.0), samples (0/1), retrain (0/1)
+  --rater discerning[:k=v,...]  simulated discerning designer; keys: seed, threshold (8),
+                         patience (20), noise, duplicates (0.25)
+  --rater sim[:k=v,...]  the dissertation-replay simulated user; keys: seed, threshold (own: 6..8),
+                         patience (5), noise, tolerance (1.0), samples (0/1), retrain (0/1)
   --rater-cmd 'PROGRAM'  external program speaking JSON lines on stdin/stdout
   --rater-timeout S      seconds to wait for each reply of a command rater (default: no limit)
-parameters (defaults are the dissertation's):
-  --population N (100)  --genes N (5)  --random-controls N (5)  --shown N (8)
-  --tournament N (8)  --p-crossover X (0.8)  --p-mutation X (0.001)  --elites N (2)
+parameters (defaults are the dissertation's; mien ignores the seed-only ones marked *):
+  --population N (mien 2000, seed 100)  --genes N (5)  --random-controls N (5)*  --shown N (8)
+  --tournament N (8)*  --p-crossover X (0.8)*  --p-mutation X (0.001)*  --elites N (2)*
   --generations N (20)  --seed N (1)  --evolve AU1,AU2,...  --lock AU51,AU52,...
-  --no-surrogate  --fitness-scale raw|normalized|rated-first (raw)
-  --surrogate-score sum|count (sum)  --mutation-same-value  --no-clone-ratings
+  --no-surrogate  --fitness-scale raw|normalized|rated-first (raw)*
+  --surrogate-score sum|count (sum)*  --mutation-same-value*  --no-clone-ratings*
 output:
   --bank FILE      add the converged run's best variant to this bank (atomic write)
   --top-k N        add up to N mutually distinct rated variants (default 1)
@@ -72,7 +81,7 @@ int cmd_run(std::vector<std::string> words) {
   a.allow_only({"help", "no-surrogate", "mutation-same-value", "no-clone-ratings", "emotion", "rater",
                 "rater-cmd", "rater-timeout", "project", "bank", "top-k", "json", "resume", "population",
                 "genes", "random-controls", "shown", "tournament", "p-crossover", "p-mutation", "elites",
-                "generations", "seed", "evolve", "lock", "fitness-scale", "surrogate-score"});
+                "generations", "seed", "evolve", "lock", "fitness-scale", "surrogate-score", "strategy"});
   const auto project = a.get("project");
   if (!project) throw UsageError("--project is required (the project database, created if missing)");
   if (a.has("rater") == a.has("rater-cmd")) throw UsageError("give exactly one of --rater and --rater-cmd");
@@ -87,6 +96,8 @@ int cmd_run(std::vector<std::string> words) {
   auto make_rater = [&](Emotion e, const std::vector<std::string>& controls) -> std::unique_ptr<evolver::Rater> {
     if (auto spec = a.get("rater")) {
       try {
+        if (spec->rfind("discerning", 0) == 0)
+          return std::make_unique<evolver::DiscerningRater>(e, controls, evolver::parse_discerning_spec(*spec));
         return std::make_unique<evolver::SimRater>(e, controls, evolver::parse_sim_spec(*spec));
       } catch (const std::invalid_argument& ex) {
         throw UsageError(std::string("--rater: ") + ex.what());
@@ -109,7 +120,11 @@ int cmd_run(std::vector<std::string> words) {
     if (em.empty()) throw UsageError("--emotion is required");
     if (!evolver::parse_emotion_name(em, g.emotion) || g.emotion == Emotion::Neutral)
       throw UsageError("unknown emotion '" + em + "'");
-    g.population = int_opt(a, "population", g.population);
+    if (auto v = a.get("strategy"); v && !evolver::parse_strategy(*v, g.strategy))
+      throw UsageError("--strategy is mien or seed");
+    if (!a.has("strategy")) g.strategy = evolver::Strategy::Mien;
+    g.population = int_opt(a, "population", g.strategy == evolver::Strategy::Mien ? evolver::kMienDefaultPopulation
+                                                                                   : g.population);
     g.genes = int_opt(a, "genes", g.genes);
     g.random_controls = int_opt(a, "random-controls", g.random_controls);
     g.shown = int_opt(a, "shown", g.shown);
@@ -147,20 +162,32 @@ int cmd_run(std::vector<std::string> words) {
         std::printf("trained the %s surrogate: TPR %.3f FPR %.3f AUC %.3f (held-out %d)\n",
                     em.c_str(), rep.test.confusion.tpr(), rep.test.confusion.fpr(), rep.test.auc, rep.test_samples);
     }
+    if (g.strategy == evolver::Strategy::Mien) {
+      try {
+        settings.start = evolver::start_faces(g.emotion, settings.controls, a.get_or("bank", ""), store.samples(g.emotion));
+      } catch (const std::exception& ex) {
+        throw Failure(ex.what());
+      }
+    }
     rater = make_rater(g.emotion, settings.controls);
     session = std::make_unique<evolver::Session>(settings, *rater, &store, std::move(net), net_id);
-    std::printf("run %s: %s, population %d, genes %d, n_r %d, tournament %d, rater %s\n",
-                session->run_id().c_str(), em.c_str(), g.population, g.genes, g.random_controls,
-                g.tournament, rater->name().c_str());
+    if (g.strategy == evolver::Strategy::Mien)
+      std::printf("run %s: %s, strategy mien, population %d, genes %d, %zu start faces from bank and samples, rater %s\n",
+                  session->run_id().c_str(), em.c_str(), g.population, g.genes, settings.start.size(),
+                  rater->name().c_str());
+    else
+      std::printf("run %s: %s, strategy seed, population %d, genes %d, n_r %d, tournament %d, rater %s\n",
+                  session->run_id().c_str(), em.c_str(), g.population, g.genes, g.random_controls,
+                  g.tournament, rater->name().c_str());
   }
   std::fflush(stdout);
 
   evolver::RunOutcome out;
   try {
     out = session->run([](const evolver::GenerationReport& r) {
-      std::printf("gen %2d  subjective best %2d mean %5.2f  |  surrogate best %5.2f mean %5.2f  %s%s\n",
+      std::printf("gen %2d  subjective best %2d mean %5.2f  |  surrogate best %5.2f mean %5.2f  |  distinct %.2f  %s%s\n",
                   r.generation, r.best_subjective, r.mean_subjective, r.best_surrogate, r.mean_surrogate,
-                  evolver::to_string(r.decision), r.retrained ? " (retrained)" : "");
+                  r.min_distance, evolver::to_string(r.decision), r.retrained ? " (retrained)" : "");
       std::fflush(stdout);
     });
   } catch (const evolver::RaterError& ex) {
