@@ -1,18 +1,22 @@
 // studio_test.cpp — the studio's HTTP API in process: the token, a whole run (rate,
 // next, sample, retrain, satisfied, bank), bad input, resuming after a restart, a
 // second client following by long poll, abort, the manual editor's store, static files,
-// and the frames the page plays being the runtime's own preview timeline.
+// the frames the page plays being the runtime's own preview timeline, the run's strategy
+// (mien by default, seed on request) and the controls' FACS names.
 #include <gtest/gtest.h>
 #include <httplib.h>
 
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <thread>
 
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/controls.hpp"
+#include "mien/evolver/params.hpp"
 #include "mien/evolver/store.hpp"
+#include "mien/facs.hpp"
 #include "mien/preview.hpp"
 #include "mien/studio/server.hpp"
 #include "mien/studio/studio.hpp"
@@ -210,9 +214,12 @@ TEST(StudioApi, AWholeRunEndsWithItsVariantsInTheBankFile) {
   EXPECT_EQ(runs[0].rater, "studio");
   EXPECT_EQ(runs[0].surrogate_id, retrained_id);
   EXPECT_EQ(store.rating_count(runs[0].id), 16);
-  int from_run = 0;
-  for (const auto& smp : store.samples(mien::Emotion::Anger)) from_run += smp.source.rfind("run:", 0) == 0;
-  EXPECT_EQ(from_run, 1);
+  // The designer's sample is stored once, as given (a mien run — the default — also
+  // turns clear ratings into samples of their own, so it need not be the only one).
+  const std::string given = "run:" + runs[0].id + "/g2/" + c0 + "/k2";
+  int from_designer = 0;
+  for (const auto& smp : store.samples(mien::Emotion::Anger)) from_designer += smp.source == given && smp.positive;
+  EXPECT_EQ(from_designer, 1) << given;
 
   // Stats: the run with two generations of history, and the emotion's ROC.
   auto stats = s.call("/api/stats").second;
@@ -331,6 +338,91 @@ TEST(StudioApi, AbortEndsTheRunWithoutInventingRatings) {
   EXPECT_EQ(store.rating_count(store.runs()[0].id), 0);
   EXPECT_FALSE(fs::exists(dir / "p.mienbank"));
   s.ok("/api/run", kSmallRun);  // a new run can start
+}
+
+TEST(StudioApi, TheStrategyIsRecordedMienByDefaultAndABadOneIsRefused) {
+  TempDir dir;
+  Running s(dir);
+  // The start screen's defaults are the mien strategy's, and each strategy's population.
+  const auto st0 = s.state();
+  EXPECT_EQ(st0["defaults"]["strategy"], "mien");
+  EXPECT_EQ(st0["defaults"]["population"], mien::evolver::kMienDefaultPopulation);
+  EXPECT_EQ(st0["strategies"]["mien"]["population"], mien::evolver::kMienDefaultPopulation);
+  EXPECT_EQ(st0["strategies"]["seed"]["population"], mien::evolver::GaParams{}.population);
+
+  // A bad strategy: 400 naming it, and nothing starts or changes.
+  for (const json& bad : {json{{"emotion", "anger"}, {"strategy", "darwin"}}, json{{"emotion", "anger"}, {"strategy", 3}},
+                          json{{"emotion", "anger"}, {"strategy", "Seed "}}}) {
+    auto [code, j] = s.call("/api/run", &bad);
+    EXPECT_EQ(code, 400) << bad.dump();
+    ASSERT_TRUE(j["error"].is_string()) << bad.dump();
+    EXPECT_NE(j["error"].get<std::string>().find("strategy"), std::string::npos) << j.dump();
+  }
+  {
+    auto [code, j] = s.call("/api/run", &kSmallRun);  // (just to be sure the bad ones left no run)
+    ASSERT_EQ(code, 200) << j.dump();
+    s.ok("/api/abort", json::object());
+  }
+  mien::evolver::Store store(dir / "p.db");
+  ASSERT_EQ(store.runs().size(), 1u) << "a refused start stores no run";
+
+  // seed, as asked: in the run's params (state and store), the stats and the run list.
+  auto seed_run = kSmallRun;
+  seed_run["strategy"] = "seed";
+  auto st = s.ok("/api/run", seed_run);
+  ASSERT_FALSE(st["run"].is_null());
+  EXPECT_EQ(st["run"]["strategy"], "seed");
+  EXPECT_EQ(st["run"]["params"]["strategy"], "seed");
+  EXPECT_EQ(st["run"]["population"], 30);
+  const auto seed_id = st["run"]["id"].get<std::string>();
+  EXPECT_EQ(store.run(seed_id)->params["strategy"], "seed");
+  s.ok("/api/abort", json::object());
+  const auto before = s.state();
+
+  // A bad strategy while idle changes nothing (version, runs).
+  const json bad{{"emotion", "anger"}, {"strategy", "random"}};
+  EXPECT_EQ(s.call("/api/run", &bad).first, 400);
+  EXPECT_EQ(s.state()["version"], before["version"]);
+  EXPECT_EQ(store.runs().size(), 2u);
+
+  // No strategy: mien; no population: the mien default for a mien run, 100 for seed.
+  // (Only the parameters are checked: the runs are aborted at once.)
+  st = s.ok("/api/run", {{"emotion", "anger"}, {"genes", 2}, {"max_generations", 2}, {"seed", 3}});
+  EXPECT_EQ(st["run"]["strategy"], "mien");
+  EXPECT_EQ(st["run"]["params"]["strategy"], "mien");
+  EXPECT_EQ(st["run"]["params"]["population"], mien::evolver::kMienDefaultPopulation);
+  const auto mien_id = st["run"]["id"].get<std::string>();
+  s.ok("/api/abort", json::object());
+  st = s.ok("/api/run", {{"emotion", "anger"}, {"strategy", "seed"}, {"genes", 2}, {"max_generations", 2}});
+  EXPECT_EQ(st["run"]["params"]["population"], 100);
+  s.ok("/api/abort", json::object());
+  EXPECT_EQ(store.run(mien_id)->params["strategy"], "mien");
+
+  const auto stats = s.call("/api/stats").second;
+  std::map<std::string, std::string> strategy_of;
+  for (const auto& r : stats["runs"]) strategy_of[r["id"].get<std::string>()] = r["strategy"].get<std::string>();
+  EXPECT_EQ(strategy_of[seed_id], "seed");
+  EXPECT_EQ(strategy_of[mien_id], "mien");
+}
+
+TEST(StudioApi, TheControlsComeWithTheirFacsNames) {
+  TempDir dir;
+  Running s(dir);
+  const auto st = s.state();
+  const auto& names = st["facs_names"];
+  ASSERT_TRUE(names.is_object());
+  EXPECT_EQ(names["AU12"], "lip corner puller");
+  EXPECT_EQ(names["AU1"], "inner brow raiser");
+  EXPECT_EQ(names["AU4"], "brow lowerer");
+  // Every control has one, as in mien::facs::kDefaultControls.
+  for (const auto& c : st["controls"]) {
+    const auto code = c.get<std::string>();
+    ASSERT_TRUE(names.contains(code)) << code;
+    const int i = mien::facs::default_control_index(code);
+    ASSERT_GE(i, 0) << code;
+    EXPECT_EQ(names[code].get<std::string>(), std::string(mien::facs::kDefaultControls[static_cast<std::size_t>(i)].facs_name));
+  }
+  EXPECT_EQ(names.size(), st["controls"].size());
 }
 
 TEST(StudioApi, TheGenerationLimitEndsTheRun) {

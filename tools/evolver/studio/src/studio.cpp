@@ -16,6 +16,7 @@
 #include "mien/evolver/bank_edit.hpp"
 #include "mien/evolver/bank_export.hpp"
 #include "mien/evolver/controls.hpp"
+#include "mien/evolver/params.hpp"
 #include "mien/facs.hpp"
 #include "mien/rig/gltf.hpp"
 #include "mien/rig/head.hpp"
@@ -76,6 +77,40 @@ std::vector<std::string> string_list(const json& body, const char* key) {
   return out;
 }
 
+// "strategy": "mien" (the studio's default) or "seed"; missing or null: mien.
+evolver::Strategy strategy_field(const json& body) {
+  if (!body.contains("strategy") || body.at("strategy").is_null()) return evolver::Strategy::Mien;
+  const auto& v = body.at("strategy");
+  evolver::Strategy s = evolver::Strategy::Mien;
+  if (!v.is_string() || !evolver::parse_strategy(v.get<std::string>(), s))
+    bad("unknown strategy " + (v.is_string() ? "'" + v.get<std::string>() + "'" : v.dump()) + " (mien or seed)");
+  return s;
+}
+
+// The population a run of strategy `s` has when the request gives none.
+int default_population(evolver::Strategy s) {
+  return s == evolver::Strategy::Mien ? evolver::kMienDefaultPopulation : evolver::GaParams{}.population;
+}
+
+// The GA's parameters a studio run starts from: the mien strategy, its population.
+evolver::GaParams studio_defaults() {
+  evolver::GaParams g;
+  g.strategy = evolver::Strategy::Mien;
+  g.population = default_population(g.strategy);
+  return g;
+}
+
+// FACS's name of each control ("AU12" -> "lip corner puller"); a control the FACS
+// table does not know is left out.
+json facs_names(const std::vector<std::string>& controls) {
+  json out = json::object();
+  for (const auto& c : controls) {
+    const int i = facs::default_control_index(c);
+    if (i >= 0) out[c] = std::string(facs::kDefaultControls[static_cast<std::size_t>(i)].facs_name);
+  }
+  return out;
+}
+
 Emotion emotion_field(const json& body, const char* key) {
   const auto name = string_field(body, key);
   Emotion e = Emotion::Neutral;
@@ -127,8 +162,12 @@ const json& fixed_state() {
     std::vector<std::string> names;
     for (Emotion e : kBasicEmotions) names.emplace_back(name_of(e));
     std::sort(names.begin(), names.end());
-    return json{{"controls", evolver::default_controls()}, {"emotions", names},
-                {"defaults", evolver::GaParams{}.to_json()}, {"recommended", recommended()}};
+    json strategies = json::object();
+    for (auto st : {evolver::Strategy::Mien, evolver::Strategy::Seed})
+      strategies[evolver::to_string(st)] = {{"population", default_population(st)}};
+    return json{{"controls", evolver::default_controls()}, {"facs_names", facs_names(evolver::default_controls())},
+                {"emotions", names}, {"defaults", studio_defaults().to_json()}, {"strategies", strategies},
+                {"recommended", recommended()}};
   }();
   return fixed;
 }
@@ -379,7 +418,8 @@ void Studio::build_candidates_locked() {
 
 json Studio::run_json_locked() {
   const auto& g = settings_.ga;
-  json r{{"id", run_id_}, {"emotion", std::string(name_of(g.emotion))}, {"max_generations", g.max_generations},
+  json r{{"id", run_id_}, {"emotion", std::string(name_of(g.emotion))}, {"strategy", evolver::to_string(g.strategy)},
+         {"population", g.population}, {"max_generations", g.max_generations},
          {"status", "running"}, {"params", settings_.to_json()}, {"fps", settings_.fps},
          {"frames_per_key", settings_.frames_per_key}, {"hold_frames", settings_.hold_frames},
          {"generation", nullptr}, {"candidates", json::array()}, {"samples", json::array()}};
@@ -414,8 +454,10 @@ json Studio::state_locked() {
           {"rigs", rigs},
           {"targets", rigs_[rig_].targets},
           {"controls", fixed_state()["controls"]},
+          {"facs_names", fixed_state()["facs_names"]},
           {"emotions", fixed_state()["emotions"]},
           {"defaults", fixed_state()["defaults"]},
+          {"strategies", fixed_state()["strategies"]},
           {"recommended", fixed_state()["recommended"]},
           {"busy", busy ? json(busy) : json()},
           {"training", training_ ? json{{"epoch", train_epoch_}, {"max_epochs", train_max_}} : json()},
@@ -439,7 +481,7 @@ json Studio::wait_state(std::uint64_t since, std::chrono::milliseconds max) {
 
 json Studio::start_run(const json& body) {
   require_object(body);
-  static const char* kKeys[] = {"emotion", "population", "genes", "random_controls", "tournament", "p_crossover",
+  static const char* kKeys[] = {"strategy", "emotion", "population", "genes", "random_controls", "tournament", "p_crossover",
                                 "p_mutation", "elites", "max_generations", "seed", "evolve", "lock",
                                 "use_surrogate", "rig"};
   for (const auto& [k, v] : body.items())
@@ -451,7 +493,9 @@ json Studio::start_run(const json& body) {
 
   evolver::RunSettings settings;
   auto& g = settings.ga;
+  g.strategy = strategy_field(body);
   g.emotion = emotion_field(body, "emotion");
+  g.population = default_population(g.strategy);
   if (auto v = int_field(body, "population", 2, 100000)) g.population = static_cast<int>(*v);
   if (auto v = int_field(body, "genes", 1, static_cast<long long>(kMaxKeys))) g.genes = static_cast<int>(*v);
   if (auto v = int_field(body, "random_controls", 0, 39)) g.random_controls = static_cast<int>(*v);
@@ -821,7 +865,13 @@ json Studio::stats() {
         generations = gen;
       }
     }
-    runs.push_back({{"id", r.id}, {"emotion", std::string(name_of(r.emotion))}, {"status", r.status},
+    // A run stored without a strategy is a seed run (GaParams' default).
+    const json& p = r.params;
+    const std::string strategy = p.is_object() && p.contains("strategy") && p["strategy"].is_string()
+                                     ? p["strategy"].get<std::string>() : "seed";
+    const json population = p.is_object() && p.contains("population") ? p["population"] : json();
+    runs.push_back({{"id", r.id}, {"emotion", std::string(name_of(r.emotion))}, {"strategy", strategy},
+                    {"population", population}, {"status", r.status},
                     {"converged", r.status == "converged"}, {"satisfaction", satisfaction},
                     {"generations", generations}, {"ratings", store_.rating_count(r.id)}, {"rater", r.rater},
                     {"history", history}});

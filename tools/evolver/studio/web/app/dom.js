@@ -78,3 +78,19 @@ export function isTyping(target) {
   }
   return false;
 }
+
+// A control as FACS names it: [code, name] children for h() — "AU12" + "lip corner
+// puller"; a composite "Happiness" + "composite". `names` is state.facs_names (the
+// server's table, mien::facs::kDefaultControls); a control it lacks shows its code only.
+export function controlLabel(code, names) {
+  let name = names && names[code] ? String(names[code]) : '';
+  if (name.toLowerCase().startsWith(`${String(code).toLowerCase()} `)) name = name.slice(String(code).length + 1);
+  return name
+    ? [h('span', { class: 'code' }, code), ' ', h('span', { class: 'facs' }, name)]
+    : [h('span', { class: 'code' }, code)];
+}
+
+// The same as one line of text: "AU12 lip corner puller".
+export function controlText(code, names) {
+  return controlLabel(code, names).map((n) => (typeof n === 'string' ? n : n.textContent)).join('');
+}

@@ -1,7 +1,8 @@
-// editor.js — the manual editor: keyframes set by hand with one slider per control,
+// editor.js — the manual editor: keyframes set by hand with one slider per control
+// (labelled as FACS names it: "AU12 lip corner puller"),
 // previewed with frames the server samples (POST /api/preview, debounced), saved as
 // manual animations and exported to the bank. The draft is the only page-local data.
-import { h, fillSelect, setText, setAttr, fmtDate } from './dom.js';
+import { h, fillSelect, setText, setAttr, fmtDate, controlLabel, controlText } from './dom.js';
 import { get, post, act, showNotice } from './api.js';
 
 const DEBOUNCE_MS = 150;
@@ -70,10 +71,14 @@ export class EditorView {
   update(state) {
     fillSelect(this.emotion, state.emotions || []);
     const controls = state.controls || [];
-    if (controls.join(',') !== this.controls.join(',')) {
+    const names = state.facs_names || {};
+    const namesKey = Object.keys(names).length;
+    if (controls.join(',') !== this.controls.join(',') || namesKey !== this.namesKey) {
       this.controls = controls;
-      this.buildSliders();
+      this.namesKey = namesKey;
+      this.buildSliders(names);
       if (!this.draft.keyframes.length || this.draft.keyframes[0].length !== controls.length) this.reset();
+      else this.syncSliders();
     }
     const targetsKey = `${state.rig}|${(state.targets || []).join(',')}`;
     if (targetsKey !== this.lastTargets) {
@@ -87,17 +92,19 @@ export class EditorView {
     return (this.previewFps) || (s && s.run && s.run.fps) || 24;
   }
 
-  buildSliders() {
+  // One row per control: its FACS label and value on a line, the slider under them,
+  // so a long name never runs into the value or the next column.
+  buildSliders(names = {}) {
     this.inputs = this.controls.map((name, i) => {
       const out = h('output', { class: 'val' }, '0.00');
-      const input = h('input', { type: 'range', min: 0, max: 1, step: 0.01, value: 0, 'data-control': name, 'aria-label': name });
+      const input = h('input', { type: 'range', min: 0, max: 1, step: 0.01, value: 0, 'data-control': name, 'aria-label': controlText(name, names) });
       input.addEventListener('input', () => {
         const v = Math.max(0, Math.min(1, Number(input.value)));
         this.draft.keyframes[this.key][i] = v;
         out.textContent = v.toFixed(2);
         this.schedulePreview();
       });
-      return { input, out, row: h('label', { class: 'slider' }, h('span', { class: 'name' }, name), input, out) };
+      return { input, out, row: h('label', { class: 'slider', 'data-control': name }, h('span', { class: 'name' }, controlLabel(name, names)), input, out) };
     });
     this.sliders.replaceChildren(...this.inputs.map((x) => x.row));
   }

@@ -29,6 +29,7 @@ export class GenerationView {
   build() {
     const b = (id, label, title, fn) => h('button', { type: 'button', id, title, onclick: fn }, label);
     this.elEmotion = h('span', { id: 'gen-emotion' }, '–');
+    this.elStrategy = h('span', { id: 'gen-strategy', title: 'the run\'s strategy' }, '–');
     this.elCounter = h('span', { id: 'gen-counter' }, '– / –');
     this.elSurrogate = h('span', { id: 'surrogate-stats' }, 'surrogate –');
     this.elBusyText = h('span', { class: 'busy-text' });
@@ -64,7 +65,8 @@ export class GenerationView {
       h('kbd', {}, '+'), h('kbd', {}, '−'), ' add the shown keyframe as positive/negative sample');
     this.elRunBox = h('div', { class: 'run-box' },
       h('div', { class: 'gen-header' },
-        this.elEmotion, h('span', { class: 'sep' }, '·'), h('span', {}, 'generation ', this.elCounter),
+        this.elEmotion, h('span', { class: 'sep' }, '·'), this.elStrategy,
+        h('span', { class: 'sep' }, '·'), h('span', {}, 'generation ', this.elCounter),
         h('span', { class: 'sep' }, '·'), this.elSurrogate, this.elBusy),
       this.toolbar, this.grid, this.elHelp, this.elSamplesBox);
     this.root.append(this.elResult, this.elNoRun, this.elRunBox);
@@ -134,6 +136,7 @@ export class GenerationView {
     setAttr(this.root, 'data-generation', String(run.generation));
     setAttr(this.root, 'data-run', String(run.id));
     setText(this.elEmotion, run.emotion);
+    setText(this.elStrategy, `${run.strategy || 'seed'}${run.population ? `, population ${run.population}` : ''}`);
     setText(this.elCounter, `${run.generation ?? '–'} / ${run.max_generations}`);
     const s = run.surrogate;
     if (s) {

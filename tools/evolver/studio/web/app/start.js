@@ -1,6 +1,6 @@
-// start.js — the "Start a run" screen: emotion, the GA's numbers, which controls evolve
-// or stay locked, the rig; Start → POST /api/run.
-import { h, fillSelect, setText } from './dom.js';
+// start.js — the "Start a run" screen: the strategy, emotion, the GA's numbers, which
+// controls evolve or stay locked (named as FACS names them), the rig; Start → POST /api/run.
+import { h, fillSelect, setText, controlLabel } from './dom.js';
 import { act } from './api.js';
 
 const NUMBERS = [
@@ -14,6 +14,14 @@ const NUMBERS = [
   ['seed', 'seed', 'the run is reproducible from it', 1],
 ];
 
+// The strategies a run can use (docs/evolver.md), the studio's default first.
+export const STRATEGIES = [
+  ['mien', 'starts from the emotion\'s credible FACS faces, evolves natural motion, never shows contradictory AUs, ' +
+    'learns your ratings as you go and shows eight distinct faces'],
+  ['seed', 'the dissertation\'s IGA: random start, independent keyframes — for comparison and the Table 29 replay'],
+];
+const DESCRIPTION = Object.fromEntries(STRATEGIES);
+
 export class StartView {
   constructor(ctx) {
     this.ctx = ctx;
@@ -25,6 +33,12 @@ export class StartView {
 
   build() {
     this.elActive = h('div', { class: 'active-run', id: 'start-active', hidden: true });
+    this.strategy = h('select', { id: 'start-strategy', name: 'strategy' },
+      STRATEGIES.map(([name]) => h('option', { value: name }, name)));
+    this.strategy.value = STRATEGIES[0][0];
+    this.strategyDesc = h('p', { id: 'start-strategy-desc', class: 'hint strategy-desc', 'aria-live': 'polite' });
+    this.strategyShown = this.strategy.value;
+    this.strategy.addEventListener('change', () => this.strategyChanged());
     this.emotion = h('select', { id: 'start-emotion' });
     this.rig = h('select', { id: 'start-rig', title: 'the rig candidates are shown on' });
     this.rig.addEventListener('change', () => {
@@ -46,6 +60,9 @@ export class StartView {
     this.btnDefaults.addEventListener('click', () => { this.filled = false; this.update(this.ctx.state()); });
     this.table = h('tbody');
     this.form = h('form', { id: 'start-form', onsubmit: (e) => { e.preventDefault(); this.start(); } },
+      h('div', { class: 'strategy-box' },
+        h('label', { class: 'field', for: 'start-strategy' }, h('span', {}, 'Strategy'), this.strategy),
+        this.strategyDesc),
       h('div', { class: 'row' },
         h('label', { class: 'field', for: 'start-emotion' }, h('span', {}, 'emotion'), this.emotion),
         h('label', { class: 'field', for: 'start-rig' }, h('span', {}, 'rig'), this.rig)),
@@ -57,6 +74,26 @@ export class StartView {
       h('div', { class: 'controls-table' }, h('table', {}, h('thead', {}, h('tr', {}, h('th', {}, 'control'), h('th', {}, 'evolve?'), h('th', {}, 'control'), h('th', {}, 'evolve?'), h('th', {}, 'control'), h('th', {}, 'evolve?'))), this.table)),
       h('div', { class: 'row actions' }, this.btnStart, this.btnDefaults));
     this.root.append(h('h2', {}, 'Start a run'), this.elActive, this.form);
+    this.describe();
+  }
+
+  describe() {
+    const s = this.strategy.value;
+    setText(this.strategyDesc, DESCRIPTION[s] || '');
+    this.strategyDesc.dataset.strategy = s;
+  }
+
+  // The description follows the selection; the population follows the strategy's
+  // default unless the designer has typed another one.
+  strategyChanged() {
+    const st = this.ctx.state() || {};
+    const pops = st.strategies || {};
+    const was = pops[this.strategyShown] && pops[this.strategyShown].population;
+    const now = pops[this.strategy.value] && pops[this.strategy.value].population;
+    const input = this.inputs.population;
+    if (now !== undefined && (input.value.trim() === '' || Number(input.value) === was)) input.value = now;
+    this.strategyShown = this.strategy.value;
+    this.describe();
   }
 
   update(state) {
@@ -64,7 +101,7 @@ export class StartView {
     fillSelect(this.rig, state.rigs || [], state.rig);
     if (state.rig && this.rig.value !== state.rig) this.rig.value = state.rig;
     const controls = state.controls || [];
-    const key = controls.join(',');
+    const key = `${controls.join(',')}|${Object.keys(state.facs_names || {}).length}`;
     if (key !== this.controlsKey) {
       this.controlsKey = key;
       this.selects = {};
@@ -79,8 +116,9 @@ export class StartView {
           const sel = h('select', { 'data-control': name, class: 'mode' },
             h('option', { value: 'auto' }, 'auto'), h('option', { value: 'evolve' }, 'evolve'), h('option', { value: 'lock' }, 'lock'));
           sel.addEventListener('change', () => { sel.dataset.mode = sel.value; });
+          sel.setAttribute('aria-label', `${name} ${(state.facs_names || {})[name] || ''}`.trim());
           this.selects[name] = sel;
-          tds.push(h('td', { class: 'name' }, name), h('td', {}, sel));
+          tds.push(h('td', { class: 'name', 'data-control': name }, controlLabel(name, state.facs_names)), h('td', {}, sel));
         }
         rows.push(h('tr', {}, tds));
       }
@@ -91,6 +129,9 @@ export class StartView {
       const d = state.defaults;
       for (const [k, input] of Object.entries(this.inputs)) if (d[k] !== undefined) input.value = d[k];
       if (d.emotion && (state.emotions || []).includes(d.emotion)) this.emotion.value = d.emotion;
+      if (d.strategy && DESCRIPTION[d.strategy]) this.strategy.value = d.strategy;
+      this.strategyShown = this.strategy.value;
+      this.describe();
       this.setAll({ evolve: d.evolve || [], lock: d.lock || [] });
       this.filled = true;
     }
@@ -98,7 +139,7 @@ export class StartView {
     this.elActive.hidden = !run;
     if (run) {
       this.elActive.replaceChildren(
-        h('p', {}, `A run is active: ${run.id}, ${run.emotion}, generation ${run.generation} / ${run.max_generations}. Only one run is active at a time — `,
+        h('p', {}, `A run is active: ${run.id}, ${run.emotion}, strategy ${run.strategy || 'seed'}, generation ${run.generation} / ${run.max_generations}. Only one run is active at a time — `,
           h('a', { href: '#generation', onclick: (e) => { e.preventDefault(); this.ctx.showTab('generation'); } }, 'go to the generation view'), '.'));
     }
     this.btnStart.disabled = !!run || !!state.busy;
@@ -123,7 +164,7 @@ export class StartView {
   }
 
   body() {
-    const body = { emotion: this.emotion.value };
+    const body = { strategy: this.strategy.value, emotion: this.emotion.value };
     for (const [k, input] of Object.entries(this.inputs)) {
       if (input.value.trim() === '') continue;
       const v = Number(input.value);

@@ -1,4 +1,4 @@
-// stats.js — the stats view: every run of the project, per-run curves of the
+// stats.js — the stats view: every run of the project (with its strategy), per-run curves of the
 // subjective and surrogate fitness, per-emotion ROC curves of the surrogates.
 import { h, fmt } from './dom.js';
 import { refreshView } from './api.js';
@@ -28,7 +28,7 @@ export class StatsView {
     const rows = runs.map((r) => {
       const hist = r.history || [];
       const plot = linePlot({
-        title: `${r.id} ${r.emotion}`,
+        title: `${r.id} ${r.emotion} (${r.strategy || 'seed'})`,
         series: [
           { label: 'best subjective', cls: 'best-subj', values: hist.map((g) => [g.generation, num(g.best_subjective)]) },
           { label: 'mean subjective', cls: 'mean-subj', values: hist.map((g) => [g.generation, num(g.mean_subjective)]) },
@@ -39,10 +39,11 @@ export class StatsView {
       });
       return [
         h('tr', { class: 'run', dataset: { id: r.id } },
-          h('td', {}, r.id), h('td', {}, r.emotion), h('td', {}, r.status),
+          h('td', {}, r.id), h('td', { class: 'strategy' }, r.strategy || 'seed'), h('td', {}, r.emotion),
+          h('td', { class: 'population' }, r.population ?? '–'), h('td', {}, r.status),
           h('td', {}, r.converged ? 'yes' : 'no'), h('td', {}, r.satisfaction === null || r.satisfaction === undefined ? '–' : fmt(r.satisfaction)),
           h('td', {}, r.generations ?? '–'), h('td', {}, r.ratings ?? '–'), h('td', {}, r.rater ?? '–')),
-        h('tr', { class: 'run-plot-row' }, h('td', { colspan: 8 }, hist.length ? plot : h('span', { class: 'hint' }, 'no generation stored yet'))),
+        h('tr', { class: 'run-plot-row' }, h('td', { colspan: 10 }, hist.length ? plot : h('span', { class: 'hint' }, 'no generation stored yet'))),
       ];
     });
     this.body.replaceChildren(
@@ -51,7 +52,7 @@ export class StatsView {
       h('h3', {}, 'Runs'),
       runs.length
         ? h('table', { class: 'runs' },
-            h('thead', {}, h('tr', {}, ['run', 'emotion', 'status', 'converged', 'satisfaction', 'generations', 'ratings', 'rater'].map((t) => h('th', {}, t)))),
+            h('thead', {}, h('tr', {}, ['run', 'strategy', 'emotion', 'population', 'status', 'converged', 'satisfaction', 'generations', 'ratings', 'rater'].map((t) => h('th', {}, t)))),
             h('tbody', {}, rows))
         : h('p', { class: 'hint' }, 'no runs yet'));
   }
