@@ -2,7 +2,7 @@
 # mode: for each emotion, seeded runs of the `mien` strategy rated by simulated
 # discerning designers (threshold THRESHOLD), with head and eye turns locked (they read as glances,
 # not expressions), each converged run adding its 3 best mutually distinct
-# variants, until the emotion has at least MIN variants. Deterministic: the same
+# variants rated 6 or more, until the emotion has at least MIN variants. Deterministic: the same
 # evolver gives the same bank.
 #   cmake -DEVOLVER=<mien-evolver> -DOUT=<bank> -DWORK=<scratch dir> [-DMIN=5] -P make_bank.cmake
 if(NOT THRESHOLD)
@@ -23,7 +23,7 @@ foreach(emotion happiness sadness anger fear surprise disgust)
     execute_process(
       COMMAND "${EVOLVER}" run --emotion ${emotion} --strategy mien --rater discerning:seed=${seed},threshold=${THRESHOLD} --seed ${seed}
               --lock AU51,AU52,AU61,AU62,AU63,AU64
-              --project "${WORK}/${emotion}.db" --bank "${tmp}" --top-k 3
+              --project "${WORK}/${emotion}.db" --bank "${tmp}" --top-k 3 --min-rating 6
       RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "mien-evolver run (${emotion}, seed ${seed}) failed: ${err}")

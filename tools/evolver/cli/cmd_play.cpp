@@ -136,7 +136,7 @@ int cmd_demo(std::vector<std::string> words) {
     for (long long seed = seed0; have < 3 && seed < seed0 + 20; ++seed) {
       const std::string s = std::to_string(seed);
       cmd_run({"--emotion", emotion, "--strategy", "mien", "--rater", "discerning:seed=" + s, "--seed", s, "--lock",
-               "AU51,AU52,AU61,AU62,AU63,AU64", "--project", project, "--bank", out, "--top-k", "3"});
+               "AU51,AU52,AU61,AU62,AU63,AU64", "--project", project, "--bank", out, "--top-k", "3", "--min-rating", "6"});
       std::vector<std::uint8_t> bytes;
       try {
         bytes = bank::read_file(out);

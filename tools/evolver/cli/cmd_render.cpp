@@ -37,7 +37,8 @@ constexpr const char* kUsage =
     "         [--bank FILE --emotion EMOTION [--variant N]] [--keys 'AU12=1;AU12=0.5,AU6=1']\n"
     "  --pose       weights of FACS controls (AU codes, composites) or of the rig's own targets\n"
     "  --prototype  one EMFACS prototype: happiness sadness anger fear surprise disgust\n"
-    "  --sheet      contact sheet: neutral + six prototypes, or the keyframes of --bank/--keys\n"
+    "  --sheet      contact sheet: neutral + six prototypes, or the keyframes of --bank/--keys;\n"
+    "               --bank without --emotion: every variant of the bank at its apex (rating)\n"
     "  --gif        animated GIF of a bank variant (--bank, --emotion, --variant) or of --keys\n"
     "               (bank timing: 24 fps, a key every 4 frames, last key held 8 frames, then\n"
     "               back to neutral over one key interval: one loop of the runtime's preview)\n"
@@ -223,6 +224,7 @@ int cmd_render(std::vector<std::string> words) {
   std::vector<std::vector<float>> keys;
   mien::Timing timing;
   std::string anim_name;
+  std::vector<std::string> key_labels;  // per key, when the sheet shows a whole bank
   if (auto b = args.get("bank")) {
     bank::BankSpec spec;
     try {
@@ -231,19 +233,44 @@ int cmd_render(std::vector<std::string> words) {
       throw Failure(e.what());
     }
     const auto em = args.get("emotion");
-    if (!em) throw UsageError("--bank needs --emotion");
-    const Emotion e = parse_emotion_arg(*em);
-    auto it = spec.emotions.find(e);
-    if (it == spec.emotions.end() || it->second.empty())
-      throw Failure(*b + ": the bank has no " + std::string(name_of(e)) + " variants");
-    const long long v = args.integer("variant").value_or(0);
-    if (v < 0 || static_cast<std::size_t>(v) >= it->second.size())
-      throw UsageError("--variant must be 0.." + std::to_string(it->second.size() - 1));
-    const auto& var = it->second[static_cast<std::size_t>(v)];
-    controls = spec.controls;
-    keys = var.keyframes;
-    timing = {spec.timing.fps, spec.timing.frames_per_key, spec.timing.hold_frames};
-    anim_name = var.id;
+    if (!em && args.has("sheet")) {
+      // The whole bank on one sheet: every variant at its apex (its strongest key).
+      controls = spec.controls;
+      for (const auto& [emo, vars] : spec.emotions)
+        for (std::size_t i = 0; i < vars.size(); ++i) {
+          std::size_t apex = 0;
+          double most = -1;
+          for (std::size_t k = 0; k < vars[i].keyframes.size(); ++k) {
+            double t = 0;
+            for (float w : vars[i].keyframes[k]) t += w;
+            if (t > most) {
+              most = t;
+              apex = k;
+            }
+          }
+          if (vars[i].keyframes.empty()) continue;
+          keys.push_back(vars[i].keyframes[apex]);
+          key_labels.push_back(std::string(name_of(emo)) + " " + std::to_string(i) + " (" +
+                               std::to_string(static_cast<int>(vars[i].rating)) + ")");
+        }
+      if (keys.empty()) throw Failure(*b + ": the bank has no variants");
+      anim_name = "bank";
+    }
+    if (!em && !args.has("sheet")) throw UsageError("--bank needs --emotion (or --sheet for the whole bank)");
+    if (em) {
+      const Emotion e = parse_emotion_arg(*em);
+      auto it = spec.emotions.find(e);
+      if (it == spec.emotions.end() || it->second.empty())
+        throw Failure(*b + ": the bank has no " + std::string(name_of(e)) + " variants");
+      const long long v = args.integer("variant").value_or(0);
+      if (v < 0 || static_cast<std::size_t>(v) >= it->second.size())
+        throw UsageError("--variant must be 0.." + std::to_string(it->second.size() - 1));
+      const auto& var = it->second[static_cast<std::size_t>(v)];
+      controls = spec.controls;
+      keys = var.keyframes;
+      timing = {spec.timing.fps, spec.timing.frames_per_key, spec.timing.hold_frames};
+      anim_name = var.id;
+    }
   }
   const auto map_rows = args.get("map") ? read_map(*args.get("map"))
                                          : std::vector<std::tuple<std::string, std::string, float>>{};
@@ -314,7 +341,7 @@ int cmd_render(std::vector<std::string> words) {
       if (!keys.empty()) {
         for (std::size_t i = 0; i < keys.size(); ++i) {
           cells.push_back(rig::render(*rig, poser.from_controls(keys[i]), ro));
-          std::string label;
+          std::string label = i < key_labels.size() ? key_labels[i] : std::string();
           if (anim_name == "keys")  // name the key by its controls
             for (std::size_t c = 0; c < controls.size(); ++c)
               if (keys[i][c] != 0.0f) label += (label.empty() ? "" : "+") + controls[c];

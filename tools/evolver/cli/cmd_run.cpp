@@ -53,6 +53,7 @@ parameters (defaults are the dissertation's; mien ignores the seed-only ones mar
 output:
   --bank FILE      add the converged run's best variant to this bank (atomic write)
   --top-k N        add up to N mutually distinct rated variants (default 1)
+  --min-rating N   never add a variant rated below N (default 1)
   --json FILE      write the run's result as JSON
 )";
 
@@ -79,7 +80,7 @@ int cmd_run(std::vector<std::string> words) {
     return 0;
   }
   a.allow_only({"help", "no-surrogate", "mutation-same-value", "no-clone-ratings", "emotion", "rater",
-                "rater-cmd", "rater-timeout", "project", "bank", "top-k", "json", "resume", "population",
+                "rater-cmd", "rater-timeout", "project", "bank", "top-k", "min-rating", "json", "resume", "population",
                 "genes", "random-controls", "shown", "tournament", "p-crossover", "p-mutation", "elites",
                 "generations", "seed", "evolve", "lock", "fitness-scale", "surrogate-score", "strategy"});
   const auto project = a.get("project");
@@ -92,6 +93,8 @@ int cmd_run(std::vector<std::string> words) {
   std::unique_ptr<evolver::Rater> rater;
   const int top_k = int_opt(a, "top-k", 1);
   if (top_k < 1) throw UsageError("--top-k must be >= 1");
+  const int min_rating = int_opt(a, "min-rating", 1);
+  if (min_rating < 1 || min_rating > 10) throw UsageError("--min-rating must be 1..10");
 
   auto make_rater = [&](Emotion e, const std::vector<std::string>& controls) -> std::unique_ptr<evolver::Rater> {
     if (auto spec = a.get("rater")) {
@@ -204,6 +207,7 @@ int cmd_run(std::vector<std::string> words) {
     if (out.status == "converged") {
       evolver::ExportOptions eo;
       eo.top_k = top_k;
+      eo.min_rating = min_rating;
       const auto ids = evolver::export_to_bank(*bank, settings, out, rater->name(), eo);
       for (const auto& id : ids) std::printf("added %s to %s\n", id.c_str(), bank->c_str());
     } else {

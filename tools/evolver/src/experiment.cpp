@@ -363,10 +363,14 @@ std::string ComparisonResult::to_markdown() const {
        "distinct eights | median min distance | complaints / run |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.0f%% | %.0f | %.0f | %.2f | %.1f%% | %.3f | %.2f |\n",
+    char med[16] = "—", p90[16] = "—";  // no converged run: no ratings to convergence
+    if (r.converged > 0) {
+      std::snprintf(med, sizeof med, "%.0f", r.median_ratings);
+      std::snprintf(p90, sizeof p90, "%.0f", r.p90_ratings);
+    }
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.0f%% | %s | %s | %.2f | %.1f%% | %.3f | %.2f |\n",
                   to_string(r.strategy), std::string(name_of(r.emotion)).c_str(), r.runs, r.convergence_rate * 100,
-                  r.median_ratings, r.p90_ratings, r.mean_satisfaction, r.distinct_share * 100, r.median_min_distance,
-                  r.complaints_per_run);
+                  med, p90, r.mean_satisfaction, r.distinct_share * 100, r.median_min_distance, r.complaints_per_run);
     o << buf;
   }
   return o.str();
