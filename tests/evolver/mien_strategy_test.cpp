@@ -186,35 +186,46 @@ TEST(MienStrategy, SameSeedSameRunBitForBit) {
   EXPECT_EQ(a.status, b.status);
 }
 
+// Passes a discerning user's ratings through but never lets the run end early, and
+// fails (like a killed rater) once `fail_after` generations were rated (0: never).
+class KeepRating : public Rater {
+ public:
+  KeepRating(Rater& inner, int fail_after) : in_(inner), fail_after_(fail_after) {}
+  RateReply rate(const RateRequest& r) override {
+    if (fail_after_ > 0 && r.generation > fail_after_) throw RaterError("interrupted");
+    auto reply = in_.rate(r);
+    reply.decision = Decision::Continue;
+    return reply;
+  }
+  std::string name() const override { return in_.name(); }
+
+ private:
+  Rater& in_;
+  int fail_after_;
+};
+
 TEST(MienStrategy, ResumeKeepsTheDesignerModelAndEndsAsTheUninterruptedRun) {
   TempDir dir;
   const Emotion e = Emotion::Sadness;
   auto settings = mien_settings(e, 13);
   settings.ga.use_surrogate = false;
+  settings.ga.max_generations = 5;
   DiscerningOptions o;
   o.seed = 8;
-  o.threshold = 10;  // keeps rating to the limit
-  settings.ga.max_generations = 5;
   RunOutcome whole;
   {
     Store store(dir / "whole.db");
-    DiscerningRater rater(e, settings.controls, o);
+    DiscerningRater user(e, settings.controls, o);
+    KeepRating rater(user, 0);
     whole = Session(settings, rater, &store, Surrogate(), 0).run();
   }
+  ASSERT_EQ(whole.status, "limit");
   // The same run, killed after generation 3 and resumed from the store.
   Store store(dir / "split.db");
   std::string run_id;
   {
-    DiscerningRater inner(e, settings.controls, o);
-    struct Stop : Rater {
-      Rater& in;
-      explicit Stop(Rater& r) : in(r) {}
-      RateReply rate(const RateRequest& r) override {
-        if (r.generation > 3) throw RaterError("interrupted");
-        return in.rate(r);
-      }
-      std::string name() const override { return in.name(); }
-    } stop(inner);
+    DiscerningRater user(e, settings.controls, o);
+    KeepRating stop(user, 3);
     Session s(settings, stop, &store, Surrogate(), 0);
     run_id = s.run_id();
     EXPECT_THROW(s.run(), RaterError);
@@ -222,7 +233,8 @@ TEST(MienStrategy, ResumeKeepsTheDesignerModelAndEndsAsTheUninterruptedRun) {
   const auto snap = store.last_generation(run_id);
   ASSERT_TRUE(snap);
   EXPECT_EQ(snap->archive.size(), 24u) << "the model's memory (three rated eights) is in the snapshot";
-  DiscerningRater rater(e, settings.controls, o);
+  DiscerningRater user(e, settings.controls, o);
+  KeepRating rater(user, 0);
   auto resumed = Session::resume(store, run_id, rater).run();
   ASSERT_EQ(resumed.rated.size(), whole.rated.size());
   for (std::size_t i = 0; i < whole.rated.size(); ++i) {

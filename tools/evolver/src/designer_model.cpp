@@ -27,6 +27,10 @@ double DesignerModel::kernel(std::span<const float> a, std::span<const float> b)
   return p_.signal_sd * p_.signal_sd * std::exp(-d2 / (2.0 * ell_ * ell_));
 }
 
+double DesignerModel::covariance(const Observation& a, const Observation& b) const {
+  return kernel(a.x, b.x) + (a.eight == b.eight ? p_.eight_sd * p_.eight_sd : 0.0);
+}
+
 double DesignerModel::fit_with(double ell) {
   ell_ = ell;
   const std::size_t n = obs_.size();
@@ -36,7 +40,7 @@ double DesignerModel::fit_with(double ell) {
   // K + noise² I, then its Cholesky factor in place (lower triangle).
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j <= i; ++j)
-      chol_[i * n + j] = kernel(obs_[i].x, obs_[j].x) + (i == j ? p_.noise_sd * p_.noise_sd : 0.0);
+      chol_[i * n + j] = covariance(obs_[i], obs_[j]) + (i == j ? p_.noise_sd * p_.noise_sd : 0.0);
   for (std::size_t j = 0; j < n; ++j) {
     double s = chol_[j * n + j];
     for (std::size_t k = 0; k < j; ++k) s -= chol_[j * n + k] * chol_[j * n + k];

@@ -25,9 +25,17 @@ constexpr double kSigmaMin = 0.05, kSigmaSpan = 0.15;  // mutation s.d.: kSigmaM
 constexpr double kAddAu = 0.25;           // a mutation adds one AU ...
 constexpr double kAddExtra = 0.7;         // ... mostly one of the emotion's plausible extras
 constexpr double kFreshExtra = 0.5;       // a fresh start gets one plausible extra
-constexpr int kExploit = 1;               // shown by the model's mean; the rest by expected improvement
+constexpr int kExploit = 1;
+constexpr float kProbeStep = 0.2f;        // probes of the best: one AU ± this
+constexpr double kTrustMin = 0.15, kTrustSpan = 0.2;  // trust radius: kTrustMin + kTrustSpan × (10 − best)/9               // shown by the model's mean; the rest by expected improvement
 constexpr int kParents = 3;               // the best-rated motions recombined
-constexpr float kTimingFeatureScale = 0.5f;  // weight of the onset in the model's input
+constexpr float kTimingFeatureScale = 1.0f;  // weight of the onset in the model's input
+
+// The trust region's radius (L2 over apex AU weights) around the best-rated faces:
+// wide while the best rating is poor, narrow once the designer is close.
+double trust_radius(double best_rating) {
+  return kTrustMin + kTrustSpan * std::clamp((10.0 - best_rating) / 9.0, 0.0, 1.0);
+}
 
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
@@ -79,7 +87,16 @@ MienPopulation::MienPopulation(GaParams params, std::vector<std::string> control
     if (s.w.size() != controls_.size()) throw std::invalid_argument("a start face has the wrong number of weights");
   Rng rng = derive_rng(params_.seed, {kTagMienInit});
   members_.reserve(static_cast<std::size_t>(params_.population));
-  for (int i = 0; i < params_.population; ++i) members_.push_back(fresh(rng));
+  // The credible faces themselves, at their table levels, come first: generation 1
+  // shows each of them once, so the first eight tells which face the designer means.
+  for (const auto* f : credible_faces(params_.emotion)) {
+    if (members_.size() + 1 >= static_cast<std::size_t>(params_.population)) break;
+    Motion m;
+    m.apex = to_weights(*f, controls_);
+    members_.push_back(child_of(m));
+  }
+  plain_ = members_.size();
+  while (members_.size() < static_cast<std::size_t>(params_.population)) members_.push_back(fresh(rng));
 }
 
 MienPopulation::MienPopulation(GaParams params, std::vector<std::string> controls, std::vector<StartFace> start,
@@ -96,6 +113,9 @@ MienPopulation::MienPopulation(GaParams params, std::vector<std::string> control
   generation_ = generation;
   next_id_ = next_id;
   members_ = std::move(members);
+  if (generation_ == 1)  // as the first constructor laid them out
+    plain_ = std::min(credible_faces(params_.emotion).size(),
+                      static_cast<std::size_t>(std::max(0, params_.population - 1)));
   archive_ = std::move(archive);
   const std::size_t flat = controls_.size() + 2 + kRegionCount;
   for (const auto* list : {&members_, &archive_})
@@ -146,7 +166,7 @@ Chromosome MienPopulation::fresh(Rng& rng) {
     auto& a = m.apex[static_cast<std::size_t>(i)];
     if (a <= 0.0f) a = uniformf(rng, 0.15f, 0.4f);
   }
-  m.onset = uniformf(rng, 0.45f, 0.8f);
+  m.onset = uniformf(rng, 0.4f, 0.75f);
   m.settle = uniformf(rng, 0.8f, 1.0f);
   for (float& l : m.lead) l = uniform01(rng) < 0.5 ? uniformf(rng, 0.0f, 0.12f) : 0.0f;
   return child_of(m);
@@ -240,7 +260,7 @@ void MienPopulation::fit(bool with_current) const {
   std::vector<Observation> obs;
   auto add = [&](const Chromosome& c) {
     if (!c.rated()) return;
-    obs.push_back({features(c).x, prior(c), static_cast<float>(c.rating)});
+    obs.push_back({features(c).x, prior(c), static_cast<float>(c.rating), c.rated_in > 0 ? c.rated_in : generation_});
   };
   for (const auto& c : archive_) add(c);
   if (with_current)
@@ -272,9 +292,34 @@ std::vector<std::size_t> MienPopulation::shown() const {
     mean[i] = p.mean;
     ei[i] = DesignerModel::expected_improvement(p, best);
   }
+  // A trust region: once there are ratings, candidates are drawn from within
+  // trust_radius() of the best-rated faces so far (the designer's variant lies near
+  // what they liked, not anywhere the model is merely uncertain); the rest only when
+  // the region cannot supply eight distinct faces.
+  std::vector<Features> anchors;
+  {
+    std::vector<const Chromosome*> rated;
+    for (const auto& c : archive_) rated.push_back(&c);
+    std::stable_sort(rated.begin(), rated.end(), [](const Chromosome* a, const Chromosome* b) {
+      return a->rating != b->rating ? a->rating > b->rating : a->id > b->id;
+    });
+    // The best-rated faces: the top kParents, as long as they are within a point of the best.
+    for (std::size_t i = 0; i < rated.size() && i < static_cast<std::size_t>(kParents); ++i)
+      if (rated[i]->rating + 1 >= rated.front()->rating) anchors.push_back(features(*rated[i]));
+  }
+  const double radius = trust_radius(model_.best_rating());
+  std::vector<bool> inside(n, anchors.empty());
+  for (std::size_t i = 0; i < n && !anchors.empty(); ++i)
+    for (const auto& a : anchors)
+      if (pose_distance(feats[i].apex, a.apex) <= radius) {
+        inside[i] = true;
+        break;
+      }
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ei[a] > ei[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return inside[a] != inside[b] ? static_cast<bool>(inside[a]) : ei[a] > ei[b];
+  });
 
   const std::size_t want = std::min<std::size_t>(n, static_cast<std::size_t>(params_.shown));
   std::vector<std::size_t> picked;
@@ -288,6 +333,12 @@ std::vector<std::size_t> MienPopulation::shown() const {
   // expected improvement, each at least the distinct distance from those already picked
   // (twice that in generation 1, to spread over the credible faces).
   double thr = kDistinctApexDistance * (generation_ == 1 ? 2.0 : 1.0);
+  if (generation_ == 1 && model_.size() == 0)
+    for (std::size_t i = 0; i < plain_ && i < n && picked.size() < want; ++i)
+      if (far_enough(i, thr)) {
+        picked.push_back(i);
+        taken[i] = true;
+      }
   if (model_.size() > 0 && want > 0) {
     std::vector<std::size_t> by_mean(n);
     std::iota(by_mean.begin(), by_mean.end(), std::size_t{0});
@@ -323,7 +374,10 @@ void MienPopulation::rate(std::size_t index, int rating) {
 
 void MienPopulation::next_generation() {
   for (auto& c : members_)
-    if (c.rated()) archive_.push_back(c);
+    if (c.rated()) {
+      archive_.push_back(c);
+      archive_.back().rated_in = generation_;
+    }
   model_state_ = -1;
   // Parents: the best-rated motions so far, newest first among equals.
   std::vector<const Chromosome*> ranked;
@@ -341,6 +395,29 @@ void MienPopulation::next_generation() {
   Rng rng = derive_rng(params_.seed, {kTagMienBreed, static_cast<std::uint64_t>(generation_)});
   std::vector<Chromosome> next;
   next.reserve(static_cast<std::size_t>(params_.population));
+  // Probes of the best motion: one AU of it stronger or weaker by kProbeStep, or one
+  // plausible extra AU added — a designed neighbourhood, pairwise distinct, so the
+  // eight shown can step from the best in several directions at once and the model
+  // learns which direction this designer wants.
+  if (!parents.empty()) {
+    const Motion& b = parents.front();
+    const float step = kProbeStep;
+    auto probe = [&](int i, float value) {
+      if (next.size() >= static_cast<std::size_t>(params_.population)) return;
+      Motion m = b;
+      m.apex[static_cast<std::size_t>(i)] = std::clamp(value, 0.0f, 1.0f);
+      next.push_back(child_of(m));
+    };
+    for (int i : evolving_) {
+      const float a = b.apex[static_cast<std::size_t>(i)];
+      if (a > 0.0f) {
+        probe(i, a + step);
+        probe(i, a - step);
+      }
+    }
+    for (int i : extras_)
+      if (b.apex[static_cast<std::size_t>(i)] <= 0.0f) probe(i, 0.3f);
+  }
   while (next.size() < static_cast<std::size_t>(params_.population)) {
     const double u = uniform01(rng);
     if (parents.empty() || u < kFreshShare) {

@@ -387,6 +387,7 @@ void Store::save_generation(const std::string& run_id, const Snapshot& s) {
     w.put<std::uint32_t>(static_cast<std::uint32_t>(s.archive.size()));
     for (const auto& m : s.archive) {
       put_member(m);
+      w.put<std::int32_t>(m.rated_in);
       w.put<std::uint32_t>(static_cast<std::uint32_t>(m.motion.size()));
       w.floats(m.motion);
     }
@@ -423,6 +424,7 @@ std::optional<Snapshot> Store::last_generation(const std::string& run_id) {
     const auto archived = r.get<std::uint32_t>();
     for (std::uint32_t i = 0; i < archived; ++i) {
       auto c = get_member();
+      c.rated_in = r.get<std::int32_t>();
       c.motion = r.floats(r.get<std::uint32_t>());
       s.archive.push_back(std::move(c));
     }

@@ -18,6 +18,10 @@ namespace mien::evolver {
 struct DesignerModelParams {
   double signal_sd = 3.0;      // GP signal s.d., in rating points (wide: explores more)
   double noise_sd = 1.0;       // a designer's rating noise (whole ratings, changing minds)
+  // Ratings are partly relative to the eight they were given in (the best of a poor
+  // eight still gets a 4): a random offset per eight, of this s.d., shared by its
+  // eight ratings and absent from predictions for a new eight.
+  double eight_sd = 3.0;
   double prior_gain = 2.0;     // prior mean = offset + prior_gain × surrogate score in [0,1]
   double prior_offset = 3.0;   // the offset before any rating; later the fitted one
   double offset_weight = 2.0;  // pseudo-observations behind prior_offset
@@ -30,6 +34,7 @@ struct Observation {
   std::vector<float> x;   // features (DesignerModel::features)
   float prior = 0;        // surrogate score in [0,1]
   float rating = 0;       // 1..10
+  int eight = 0;          // the shown eight it was rated in (its generation)
 };
 
 struct Prediction {
@@ -54,6 +59,7 @@ class DesignerModel {
 
  private:
   double kernel(std::span<const float> a, std::span<const float> b) const;
+  double covariance(const Observation& a, const Observation& b) const;
   double fit_with(double ell);  // returns the log marginal likelihood
 
   DesignerModelParams p_;

@@ -20,6 +20,7 @@ struct Chromosome {
   int controls = 0;            // weights per gene
   std::vector<float> w;        // gene-major: w[g * controls + c]
   int rating = 0;              // subjective rating 1..10, 0 = none
+  int rated_in = 0;            // `mien` archive: the generation whose eight it was rated in
   float surrogate = -1.0f;     // surrogate fitness 0..n, < 0 = not scored yet
   std::vector<float> motion;   // the `mien` strategy's genome (motion.hpp) that w was
                                // rendered from; empty under `seed`

@@ -76,6 +76,7 @@ class MienPopulation final : public RunPopulation {
   std::vector<int> extras_;            // plausible extra AUs (control indices) in the set
   int generation_ = 1;
   std::uint64_t next_id_ = 1;
+  std::size_t plain_ = 0;              // generation 1: members [0, plain_) are the credible faces as tabled
   std::vector<Chromosome> members_;
   std::vector<Chromosome> archive_;
   mutable DesignerModel model_;
