@@ -27,7 +27,7 @@ struct DesignerModelParams {
   double offset_weight = 2.0;  // pseudo-observations behind prior_offset
   // Length scales tried (maximum marginal likelihood once >= 8 observations);
   // the first is used before that.
-  std::vector<double> length_scales = {0.5, 0.35, 0.75};
+  std::vector<double> length_scales = {0.5, 0.35, 0.25};
 };
 
 struct Observation {
