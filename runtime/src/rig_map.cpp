@@ -1,5 +1,5 @@
 // rig_map.cpp — building a RigMap from names. The built-in AU -> ARKit table is data
-// (kArkit below); matching works on normalised names so "browDownLeft",
+// (runtime/data/arkit_map.tsv, parsed at compile time into kArkit below); matching works on normalised names so "browDownLeft",
 // "browDown_L" and "blendShape1.browDown_L" are the same target.
 #include "mien/rig_map.hpp"
 
@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 
+#include "mien/data/arkit_map_data.hpp"
 #include "mien/facs.hpp"
 
 namespace mien {
@@ -23,34 +24,96 @@ struct Norm {
   std::string_view view() const noexcept { return {buf.data(), len}; }
 };
 
-// One row of the built-in table: AU -> ARKit base name at a weight. A base name
-// without a side matches the unsided target if the rig has it, else both sides.
-struct ArkitRow {
-  int au;
-  std::string_view target;
-  float weight;
+// The built-in AU -> ARKit table is data: runtime/data/arkit_map.tsv, embedded by CMake
+// as a string constant and parsed here at compile time (rows "AU TARGET GAIN REASON",
+// '#' comments). A malformed row stops the build at the static_assert below.
+constexpr std::size_t kMaxArkitRows = 128;
+
+struct ParsedArkit {
+  std::array<ArkitRule, kMaxArkitRows> rows{};
+  std::size_t count = 0;
+  int bad_line = 0;  // first malformed line (1-based), 0 if none
 };
 
-// Usual AU -> ARKit correspondences (DESIGN.md), with approximations where ARKit has
-// no single shape: AU13 (sharp lip puller) as a partial smile, AU23 (lip tightener)
-// as a partial press, AU25 (lips part) as lower lip down + a little jaw, AU26 (jaw
-// drop) as most of jawOpen, AU27 (mouth stretch) as a full jawOpen, AU41 (lid droop)
-// as a partial blink. AU11, AU38, AU51 and AU52 have no ARKit shape (head turns are
-// bone rotations) and are reported unmapped.
-constexpr ArkitRow kArkit[] = {
-    {1, "browInnerUp", 1.0f},     {2, "browOuterUp", 1.0f},      {4, "browDown", 1.0f},
-    {5, "eyeWide", 1.0f},         {6, "cheekSquint", 1.0f},      {7, "eyeSquint", 1.0f},
-    {9, "noseSneer", 1.0f},       {10, "mouthUpperUp", 1.0f},    {12, "mouthSmile", 1.0f},
-    {13, "mouthSmile", 0.6f},     {14, "mouthDimple", 1.0f},     {15, "mouthFrown", 1.0f},
-    {16, "mouthLowerDown", 1.0f}, {17, "mouthShrugLower", 1.0f}, {18, "mouthPucker", 1.0f},
-    {20, "mouthStretch", 1.0f},   {22, "mouthFunnel", 1.0f},     {23, "mouthPress", 0.6f},
-    {24, "mouthPress", 1.0f},     {25, "mouthLowerDown", 0.35f}, {25, "jawOpen", 0.1f},
-    {26, "jawOpen", 0.7f},        {27, "jawOpen", 1.0f},         {27, "mouthStretch", 0.3f},
-    {28, "mouthRollLower", 1.0f}, {28, "mouthRollUpper", 1.0f},  {41, "eyeBlink", 0.4f},
-    {43, "eyeBlink", 1.0f},       {61, "eyeLookOutLeft", 1.0f},  {61, "eyeLookInRight", 1.0f},
-    {62, "eyeLookInLeft", 1.0f},  {62, "eyeLookOutRight", 1.0f}, {63, "eyeLookUp", 1.0f},
-    {64, "eyeLookDown", 1.0f},
-};
+constexpr bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+constexpr bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// Splits off the next whitespace-separated field of `line`.
+constexpr std::string_view next_field(std::string_view& line) {
+  std::size_t i = 0;
+  while (i < line.size() && is_space(line[i])) ++i;
+  std::size_t j = i;
+  while (j < line.size() && !is_space(line[j])) ++j;
+  const std::string_view f = line.substr(i, j - i);
+  line.remove_prefix(j);
+  return f;
+}
+
+// "[-]digits[.digits]" -> value; false if it is not that.
+constexpr bool parse_gain(std::string_view s, float& out) {
+  if (s.empty()) return false;
+  bool neg = false;
+  if (s[0] == '-' || s[0] == '+') {
+    neg = s[0] == '-';
+    s.remove_prefix(1);
+  }
+  double v = 0, scale = 1;
+  bool any = false, frac = false;
+  for (char c : s) {
+    if (c == '.' && !frac) {
+      frac = true;
+    } else if (is_digit(c)) {
+      any = true;
+      if (frac) {
+        scale /= 10;
+        v += (c - '0') * scale;
+      } else {
+        v = v * 10 + (c - '0');
+      }
+    } else {
+      return false;
+    }
+  }
+  out = static_cast<float>(neg ? -v : v);
+  return any && v <= 10.0;
+}
+
+constexpr ParsedArkit parse_arkit(std::string_view text) {
+  ParsedArkit p;
+  int line_no = 0;
+  while (!text.empty()) {
+    const std::size_t nl = text.find('\n');
+    std::string_view line = text.substr(0, nl);
+    text.remove_prefix(nl == std::string_view::npos ? text.size() : nl + 1);
+    ++line_no;
+    std::string_view rest = line;
+    const std::string_view au = next_field(rest);
+    if (au.empty() || au[0] == '#') continue;
+    const std::string_view target = next_field(rest);
+    const std::string_view gain = next_field(rest);
+    std::size_t r = 0;
+    while (r < rest.size() && is_space(rest[r])) ++r;
+    rest.remove_prefix(r);
+    ArkitRule row{};
+    bool ok = au.size() <= 3 && !target.empty() && p.count < kMaxArkitRows && parse_gain(gain, row.gain) &&
+              !rest.empty();
+    for (char c : au) ok = ok && is_digit(c);
+    for (char c : target) ok = ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_');
+    if (!ok) {
+      if (p.bad_line == 0) p.bad_line = line_no;
+      continue;
+    }
+    for (char c : au) row.au = row.au * 10 + (c - '0');
+    row.target = target;
+    row.reason = rest;
+    p.rows[p.count++] = row;
+  }
+  return p;
+}
+
+constexpr ParsedArkit kArkit = parse_arkit(data::kArkitMapTsv);
+static_assert(kArkit.bad_line == 0, "runtime/data/arkit_map.tsv has a malformed row (AU TARGET GAIN REASON)");
+static_assert(kArkit.count > 0, "runtime/data/arkit_map.tsv has no rows");
 
 class Builder {
  public:
@@ -109,8 +172,8 @@ class Builder {
     }
     if (!arkit) return 0;
     int found = 0;
-    for (const auto& row : kArkit)
-      if (row.au == au) found += add_by_name(control, row.target, weight * row.weight);
+    for (std::size_t i = 0; i < kArkit.count; ++i)
+      if (kArkit.rows[i].au == au) found += add_by_name(control, kArkit.rows[i].target, weight * kArkit.rows[i].gain);
     if (found && kind == MatchKind::None) kind = MatchKind::Arkit;
     return found;
   }
@@ -152,6 +215,8 @@ class Builder {
 };
 
 }  // namespace
+
+std::span<const ArkitRule> arkit_table() noexcept { return {kArkit.rows.data(), kArkit.count}; }
 
 std::size_t normalize_target_name(std::string_view name, std::span<char> out) noexcept {
   if (out.empty()) return 0;

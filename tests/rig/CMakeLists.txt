@@ -2,8 +2,9 @@
 # The deformer test is its own executable: it replaces global operator new to count
 # heap allocations in the per-frame call.
 mien_add_test(mien_rig_tests
-  SOURCES head_test.cpp gltf_test.cpp assets_test.cpp broken_files_test.cpp render_test.cpp validator_test.cpp cli_test.cpp
-  LIBS mien::rig)
+  SOURCES head_test.cpp head_facs_test.cpp gltf_test.cpp assets_test.cpp broken_files_test.cpp render_test.cpp validator_test.cpp cli_test.cpp
+          arkit_rigs_test.cpp
+  LIBS mien::rig nlohmann_json::nlohmann_json)
 find_package(GIF REQUIRED)
 target_link_libraries(mien_rig_tests PRIVATE GIF::GIF)
 if(TARGET mien-evolver)

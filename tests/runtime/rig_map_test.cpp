@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "mien/facs.hpp"
 #include "mien/rig_map.hpp"
@@ -106,6 +107,66 @@ TEST(RigMap, ArkitAppleSpellingGivesTheSameMapping) {
   }
 }
 
+// The built-in table (runtime/data/arkit_map.tsv, compiled in) parses into rows whose
+// targets are ARKit-52 base names, with finite gains and a reason each.
+TEST(RigMap, BuiltInArkitTableIsValidData) {
+  const std::vector<std::string_view> arkit52 = {
+      "browDownLeft", "browDownRight", "browInnerUp", "browOuterUpLeft", "browOuterUpRight", "cheekPuff",
+      "cheekSquintLeft", "cheekSquintRight", "eyeBlinkLeft", "eyeBlinkRight", "eyeLookDownLeft", "eyeLookDownRight",
+      "eyeLookInLeft", "eyeLookInRight", "eyeLookOutLeft", "eyeLookOutRight", "eyeLookUpLeft", "eyeLookUpRight",
+      "eyeSquintLeft", "eyeSquintRight", "eyeWideLeft", "eyeWideRight", "jawForward", "jawLeft", "jawOpen",
+      "jawRight", "mouthClose", "mouthDimpleLeft", "mouthDimpleRight", "mouthFrownLeft", "mouthFrownRight",
+      "mouthFunnel", "mouthLeft", "mouthLowerDownLeft", "mouthLowerDownRight", "mouthPressLeft", "mouthPressRight",
+      "mouthPucker", "mouthRight", "mouthRollLower", "mouthRollUpper", "mouthShrugLower", "mouthShrugUpper",
+      "mouthSmileLeft", "mouthSmileRight", "mouthStretchLeft", "mouthStretchRight", "mouthUpperUpLeft",
+      "mouthUpperUpRight", "noseSneerLeft", "noseSneerRight", "tongueOut"};
+  ASSERT_EQ(arkit52.size(), 52u);
+  const auto table = arkit_table();
+  ASSERT_GE(table.size(), 40u);
+  std::vector<int> aus;
+  for (const ArkitRule& row : table) {
+    SCOPED_TRACE(std::string(row.target));
+    // An unsided name must be an ARKit name itself or the base of a Left/Right pair.
+    const bool exact = std::find(arkit52.begin(), arkit52.end(), row.target) != arkit52.end();
+    const bool sided = std::find(arkit52.begin(), arkit52.end(), std::string(row.target) + "Left") != arkit52.end() &&
+                       std::find(arkit52.begin(), arkit52.end(), std::string(row.target) + "Right") != arkit52.end();
+    EXPECT_TRUE(exact || sided) << "not an ARKit-52 name";
+    EXPECT_TRUE(std::isfinite(row.gain));
+    EXPECT_GE(row.gain, -1.0f);
+    EXPECT_LE(row.gain, 1.0f);
+    EXPECT_GE(row.reason.size(), 10u) << "every row says why";
+    EXPECT_TRUE(facs::parse_au("AU" + std::to_string(row.au)).has_value()) << "AU" << row.au;
+    aus.push_back(row.au);
+  }
+  // every default-control AU with an ARKit counterpart has a row; the four without none
+  for (const auto& c : facs::kDefaultControls) {
+    if (c.au == 0) continue;
+    const bool has = std::find(aus.begin(), aus.end(), c.au) != aus.end();
+    const bool none = c.au == 11 || c.au == 38 || c.au == 51 || c.au == 52;
+    EXPECT_EQ(has, !none) << c.code;
+  }
+}
+
+// Whatever the gains, every prototype keeps every target weight in [0, 1].
+TEST(RigMap, PrototypesStayInRange) {
+  const auto controls = default_controls();
+  const auto r = RigMap::build(controls, kFaceCap);
+  ASSERT_TRUE(r.ok());
+  for (std::string_view c : {"Happiness", "Sadness", "Anger", "Fear", "Surprise", "Disgust", "AU1", "AU4"})
+    for (float w : {0.3f, 1.0f, 2.0f})
+      for (float t : drive(r.value(), controls.size(), c, w)) {
+        EXPECT_GE(t, 0.0f) << c;
+        EXPECT_LE(t, 1.0f) << c;
+      }
+  // AU1 holds back AU4's browDown (a negative row): alone it drives no browDown at all
+  const auto au1 = drive(r.value(), controls.size(), "AU1", 1.0f);
+  EXPECT_FLOAT_EQ(au1[index(kFaceCap, "browDown_L")], 0.0f);
+  const auto sad = drive(r.value(), controls.size(), "Sadness", 1.0f);
+  const auto anger = drive(r.value(), controls.size(), "Anger", 1.0f);
+  EXPECT_LT(sad[index(kFaceCap, "browDown_L")], anger[index(kFaceCap, "browDown_L")]);
+  EXPECT_GT(sad[index(kFaceCap, "browDown_L")], 0.0f);
+}
+
 TEST(RigMap, SidedTargetsCoverAnUnsidedArkitName) {
   // ICT-FaceKit splits browInnerUp into _L and _R; AU1 must drive both.
   const std::vector<std::string_view> ict = {"browInnerUp_L", "browInnerUp_R", "jawOpen"};
@@ -123,9 +184,18 @@ TEST(RigMap, CompositesExpandOnlyWhereTheRigHasNoCompositeShape) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->match(static_cast<std::size_t>(index(controls, "Happiness"))), MatchKind::Composite);
   const auto tw = drive(r.value(), controls.size(), "Happiness", 0.6f);  // AU6 + AU12
-  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "cheekSquint_L")], 0.6f);
-  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "mouthSmile_R")], 0.6f);
-  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "browDown_L")], 0.0f);
+  // each target gets 0.6 x the sum of the AU6 and AU12 rows' gains for it (clamped)
+  for (std::string_view t : {"cheekSquint_L", "mouthSmile_R", "eyeSquint_L", "browDown_L", "jawOpen"}) {
+    std::string base(t);
+    if (base.ends_with("_L") || base.ends_with("_R")) base.resize(base.size() - 2);
+    float gain = 0.0f;
+    for (const ArkitRule& row : arkit_table())
+      if ((row.au == 6 || row.au == 12) && row.target == base) gain += row.gain;
+    EXPECT_FLOAT_EQ(tw[index(kFaceCap, t)], std::clamp(0.6f * gain, 0.0f, 1.0f)) << t;
+  }
+  EXPECT_GE(tw[index(kFaceCap, "mouthSmile_R")], 0.6f);
+  EXPECT_GE(tw[index(kFaceCap, "cheekSquint_L")], 0.6f);
+  EXPECT_FLOAT_EQ(tw[index(kFaceCap, "jawOpen")], 0.0f);
 
   std::vector<std::string_view> with_shape = kFaceCap;
   with_shape.push_back("Happiness");

@@ -1,6 +1,6 @@
 // mien/rig_map.hpp — turns bank control weights into a rig's morph-target weights.
 // Built once at set-up from names: exact FACS codes, the built-in ARKit-52 table
-// (both "browDownLeft" and "browDown_L" spellings), composites expanded into their
+// (runtime/data/arkit_map.tsv, compiled in; both "browDownLeft" and "browDown_L" spellings), composites expanded into their
 // AUs where the rig has no composite shape, and user tables given as data. Applying
 // it is a fixed list of (control, target, weight) pairs: no allocation, no lookup.
 #pragma once
@@ -81,6 +81,19 @@ class RigMap {
   std::uint16_t unmapped_count_ = 0;
   std::uint16_t undriven_count_ = 0;
 };
+
+// One row of the built-in AU -> ARKit table (runtime/data/arkit_map.tsv, compiled in):
+// AU `au` drives the ARKit shape `target` (a base name; unsided names cover both _L/_R
+// shapes) at `gain` per unit of AU weight; `reason` is the row's justification.
+struct ArkitRule {
+  int au = 0;
+  std::string_view target;
+  float gain = 0.0f;
+  std::string_view reason;
+};
+
+// The built-in table, in file order (static storage; no allocation).
+std::span<const ArkitRule> arkit_table() noexcept;
 
 // The normalised form used for name matching: lower case, separators removed,
 // "_L"/"_R"/".L"/"Left" suffixes spelled "left"/"right", any "prefix." dropped

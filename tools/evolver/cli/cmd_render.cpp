@@ -21,6 +21,7 @@
 #include "mien/emotion.hpp"
 #include "mien/facs.hpp"
 #include "mien/preview.hpp"
+#include "mien/rig/eyes.hpp"
 #include "mien/rig/gif.hpp"
 #include "mien/rig/gltf.hpp"
 #include "mien/rig/head.hpp"
@@ -32,7 +33,7 @@ namespace mien::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: mien-evolver render [--rig R.glb [--map MAP.txt]] -o OUT (--pose AU12=1,AU6=0.8 | --prototype EMOTION |\n"
+    "usage: mien-evolver render [--rig R.glb [--map MAP.txt] [--eyes auto|none|EYES.json]] -o OUT (--pose AU12=1,AU6=0.8 | --prototype EMOTION |\n"
     "         --sheet | --gif) [--size PIXELS] [--yaw DEGREES]\n"
     "         [--bank FILE --emotion EMOTION [--variant N]] [--keys 'AU12=1;AU12=0.5,AU6=1']\n"
     "  --pose       weights of FACS controls (AU codes, composites) or of the rig's own targets\n"
@@ -43,6 +44,9 @@ constexpr const char* kUsage =
     "               (bank timing: 24 fps, a key every 4 frames, last key held 8 frames, then\n"
     "               back to neutral over one key interval: one loop of the runtime's preview)\n"
     "  --map        control->target table for rigs with other names: lines 'CONTROL TARGET [WEIGHT]'\n"
+    "  --eyes       eyeballs for rigs without visible ones (ARKit rigs): auto (default: R.eyes.json\n"
+    "               beside the rig if present, else found from the eye region), none, or a sidecar\n"
+    "               {\"eyes\": [{\"side\": \"left\", \"centre\": [x,y,z], \"radius\": r}, ...]}\n"
     "  the default rig is mien's generated FACS head.\n";
 
 // The composite control's code for an emotion ("Happiness", ...).
@@ -193,7 +197,7 @@ int cmd_render(std::vector<std::string> words) {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  args.allow_only({"rig", "map", "pose", "prototype", "sheet", "gif", "size", "yaw", "bank", "emotion", "variant", "keys",
+  args.allow_only({"rig", "map", "eyes", "pose", "prototype", "sheet", "gif", "size", "yaw", "bank", "emotion", "variant", "keys",
                    "out", "help"});
   if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional()[0] + "'");
   if (!out) out = args.get("out");
@@ -208,6 +212,15 @@ int cmd_render(std::vector<std::string> words) {
     if (auto r = args.get("rig")) {
       loaded = rig::load_gltf(*r);
       rig = &loaded;
+    }
+    // Eyeballs (sclera, iris, pupil, turned by the eyeLook targets) where the rig shows none.
+    const std::string eyes = args.get("eyes").value_or("auto");
+    if (eyes != "none" && rig == &loaded) {
+      const rig::EyePlacement placed =
+          eyes == "auto" ? rig::find_eyes(loaded, *args.get("rig")) : rig::find_eyes(loaded, {}, eyes);
+      rig::add_eyeballs(loaded, placed);
+    } else if (eyes != "none" && eyes != "auto") {
+      throw UsageError("--eyes needs --rig");
     }
   } catch (const rig::RigError& e) {
     throw Failure(e.what());

@@ -49,6 +49,39 @@ double bump(double dx, double dy, double rx, double ry) {
 }
 double gauss(double d, double s) { return std::exp(-(d * d) / (2 * s * s)); }
 
+// The nasolabial line, from beside the ala down and out past the mouth corner, in
+// neutral (|x|, y): s = signed distance from it (> 0 on the cheek side), u = position
+// along it (0 at the ala, 1 at its lower end).
+struct FoldCoord {
+  double s, u;
+};
+FoldCoord nasolabial(double ax, double y) {
+  const double ax0 = 0.0165, y0 = -0.037, ax1 = 0.0330, y1 = -0.083;
+  const double len = std::hypot(ax1 - ax0, y1 - y0);
+  const double dx = (ax1 - ax0) / len, dy = (y1 - y0) / len;
+  const double rx = ax - ax0, ry = y - y0;
+  return {rx * -dy + ry * dx, (rx * dx + ry * dy) / len};
+}
+// A crease along the nasolabial line (1 on the line) between u0 and u1.
+double nasolabial_groove(double ax, double y, double u0, double u1, double width) {
+  const FoldCoord f = nasolabial(ax, y);
+  return bump(f.s, 0, 2.5 * width, 1) * smoothstep(u0 - 0.15, u0 + 0.1, f.u) * smoothstep(u1 + 0.15, u1 - 0.1, f.u);
+}
+// The cheek just lateral of the nasolabial line (rises from 0 on the line).
+double nasolabial_cheek(double ax, double y, double u0, double u1) {
+  const FoldCoord f = nasolabial(ax, y);
+  return smoothstep(0.0005, 0.006, f.s) * std::exp(-std::max(0.0, f.s) / 0.016) * smoothstep(0.045, 0.030, f.s) *
+         smoothstep(u0 - 0.2, u0 + 0.1, f.u) * smoothstep(u1 + 0.2, u1 - 0.1, f.u);
+}
+// Lips compressed towards the mouth line: the vertical offset that maps a height d over
+// (d > 0) or under the line to d * (1 - k) up to |d| = h, fading back to no motion by
+// |d| = h + fade. Monotonic for k < 1, so the lip skin never folds over itself.
+double lip_squeeze(double d, double k, double h, double fade) {
+  const double a = std::abs(d), sg = d < 0 ? -1.0 : 1.0;
+  if (a <= h) return -k * d;
+  return -k * h * sg * (1 - smoothstep(h, h + fade, a));
+}
+
 // ---- head profile: horizontal cross-sections -------------------------------------------
 double cap(double y) {
   const double u = (y - 0.02) / 0.098;
@@ -115,7 +148,10 @@ double relief(double x, double y, double front) {
 }
 
 // Lid opening profiles (t = -1 .. 1 across the eye): upper lid above, lower below.
-double lid_up(double t) { return 0.0074 * std::pow(std::max(0.0, 1 - t * t), 0.7); }
+// Resting upper lid (FACS manual, Ekman, Friesen & Hager 2002: in a neutral face the
+// upper lid covers the top of the iris; sclera above the iris is the AU5 sign): the
+// margin rests at 4.7 mm over the slit, about 1 mm under the iris top (5.6 mm).
+double lid_up(double t) { return 0.0047 * std::pow(std::max(0.0, 1 - t * t), 0.7); }
 double lid_low(double t) { return 0.0046 * std::pow(std::max(0.0, 1 - t * t), 0.75); }
 
 // Parametric lid state relative to neutral (same for both eyes).
@@ -226,10 +262,10 @@ class Head {
   static AuEffect au_effect(int au) {
     AuEffect e;
     switch (au) {
-      case 4: e.lids.A = -0.22; break;
-      case 5: e.lids.A = 0.70; break;
-      case 6: e.lids.C = -0.50; break;
-      case 7: e.lids.A = -0.22; e.lids.C = -0.55; break;
+      case 4: e.lids.A = -0.22; break;                     // lowered brows push the upper lids down
+      case 5: e.lids.A = 0.85; break;                      // white shows above the iris
+      case 6: e.lids.A = -0.10; e.lids.C = -0.55; break;   // skin pushed towards the eye narrows it
+      case 7: e.lids.A = -0.20; e.lids.C = -0.65; break;   // lower lid raised and tightened
       case 9: e.lids.C = -0.45; e.lids.A = -0.20; break;
       case 26: e.jaw_deg = 11; break;
       case 27: e.jaw_deg = 24; break;
@@ -260,33 +296,70 @@ class Head {
       case 1: d = glm::dvec3(-sx * 0.0008, 0.0080, 0.0004) * bump(ax - 0.014, y0 - 0.022, 0.021, 0.030) * brow_gate; break;
       case 2: d = glm::dvec3(sx * 0.0010, 0.0080, 0.0) * bump(ax - 0.047, y0 - 0.022, 0.022, 0.030) * brow_gate; break;
       case 4:
-        // drawn together: the pull fades to nothing at the midline so the skin never folds over it
-        d = glm::dvec3(-sx * 0.0055 * smoothstep(0.0, 0.016, ax), -0.0075, 0.0012) *
+        // FACS manual (Ekman, Friesen & Hager 2002), AU4: brows lowered and drawn together,
+        // vertical wrinkles and bunching between the brows (glabella), the upper lid pushed down.
+        // The pull towards the midline fades to nothing there so the skin never folds over it.
+        d = glm::dvec3(-sx * 0.0060 * smoothstep(0.0, 0.016, ax), -0.0080, 0.0012) *
             bump(ax - 0.013, y0 - 0.020, 0.038, 0.024) * lid_gate;
-        d += glm::dvec3(0, 0, 0.0016) * bump(x0, y0 - 0.018, 0.011, 0.014);
+        d += glm::dvec3(0, 0, 0.0018) * bump(x0, y0 - 0.018, 0.011, 0.014);
+        // bunching: the medial brow heads bulge, two vertical furrows between them
+        d += glm::dvec3(0, 0, 0.0014) * bump(ax - 0.011, y0 - 0.017, 0.007, 0.010) * lid_gate;
+        d += glm::dvec3(0, 0, -0.0016) * gauss(ax - 0.0052, 0.0013) * bump(0, y0 - 0.019, 1, 0.012) * lid_gate;
         break;
       case 5: break;  // lids only
       case 6:
-        d = glm::dvec3(sx * 0.0010, 0.0060, 0.0035) * bump(ax - 0.034, y0 + 0.022, 0.026, 0.022) *
-            (1 - smoothstep(kEyeY - 0.006, kEyeY - 0.001, y0));
-        d += glm::dvec3(0, -0.0016, 0) * bump(ax - 0.049, y0 - 0.012, 0.016, 0.016);
+      {
+        // FACS manual (Ekman, Friesen & Hager 2002), AU6: the skin of the cheeks and of the
+        // crow's-feet region is drawn up towards the eye; the infraorbital triangle and the
+        // cheeks rise, the lower-lid skin bags and bulges, the eye opening narrows from below,
+        // the lateral brow may come down a little.
+        const double below = 1 - smoothstep(kEyeY - 0.006, kEyeY - 0.001, y0);
+        d = glm::dvec3(sx * 0.0006, 0.0070, 0.0045) * bump(ax - 0.035, y0 + 0.024, 0.028, 0.024) * below;
+        // crow's-feet region lateral of the eye pushed up and in
+        d += glm::dvec3(-sx * 0.0012, 0.0035, 0.0010) * bump(ax - 0.052, y0 + 0.004, 0.012, 0.014);
+        // lower-lid bulge under the margin, a furrow under the bulge
+        if (y0 < kEyeY || (y0 == kEyeY && v.side < 0)) {
+          d += glm::dvec3(0, 0.0008, 0.0028) * bump(ax - kEyeX, y0 - (kEyeY - 0.0070), 0.017, 0.0060);
+          d += glm::dvec3(0, 0, -0.0010) * bump(ax - kEyeX - 0.002, y0 - (kEyeY - 0.0135), 0.016, 0.0035);
+        }
+        d += glm::dvec3(0, -0.0018, 0) * bump(ax - 0.049, y0 - 0.012, 0.016, 0.016);
         break;
+      }
       case 7:
+        // FACS manual (Ekman, Friesen & Hager 2002), AU7: the lids tighten, the lower lid is
+        // raised and straightened and its skin bulges; the eye opening narrows.
         if (y0 < kEyeY || (y0 == kEyeY && v.side < 0))
-          d = glm::dvec3(0, 0.0005, 0.0012) * bump(ax - kEyeX, y0 - (kEyeY - 0.006), 0.017, 0.007);
+          d = glm::dvec3(0, 0.0010, 0.0018) * bump(ax - kEyeX, y0 - (kEyeY - 0.005), 0.018, 0.007);
         break;
       case 9:
-        d = glm::dvec3(0, 0.0058, 0.0008) * bump(ax - 0.011, y0 + 0.032, 0.016, 0.028);
-        d += glm::dvec3(0, -0.0022, -0.0010) * bump(x0, y0 - 0.006, 0.012, 0.012);
-        d += glm::dvec3(0, 0, -0.0014) * bump(x0, y0 - 0.001, 0.011, 0.0028);  // wrinkles across the root
-        d += glm::dvec3(0, 0, -0.0010) * bump(x0, y0 + 0.007, 0.012, 0.0025);
-        d += glm::dvec3(0, -0.0045, 0) * bump(ax - 0.015, y0 - 0.020, 0.018, 0.016) * brow_gate;
-        d += glm::dvec3(0, 0.0055, 0.0008) * bump(x0, y0 - (Ym + 0.006), 0.028, 0.018) * up;
-        d += glm::dvec3(0, 0.0020, 0.0010) * bump(ax - 0.030, y0 + 0.026, 0.020, 0.020);
+      {
+        // FACS manual (Ekman, Friesen & Hager 2002), AU9: the skin along the sides of the
+        // nose is pulled up towards the root, wrinkles appear across the root and along the
+        // sides of the nose, the nostril wings and the infraorbital triangle rise, the lower
+        // lids are pushed up, the inner brows are drawn down, the upper lip is raised and the
+        // upper nasolabial furrow deepens.
+        d = glm::dvec3(0, 0.0065, 0.0010) * bump(ax - 0.011, y0 + 0.032, 0.016, 0.028);
+        d += glm::dvec3(0, -0.0026, -0.0008) * bump(x0, y0 - 0.006, 0.012, 0.012);
+        // transverse wrinkles across the root and down the sides (troughs 4.8 mm apart)
+        const double ph = (y0 + 0.45 * ax - 0.0012) / 0.0048;
+        const double ripple = 0.5 + 0.5 * std::cos(2 * kPi * ph);
+        d += glm::dvec3(0, 0, -0.0017) * ripple * bump(ax * 0.85, y0 + 0.004, 0.015, 0.013);
+        d += glm::dvec3(0, -0.0050, 0) * bump(ax - 0.015, y0 - 0.020, 0.018, 0.016) * brow_gate;
+        d += glm::dvec3(0, 0.0062, 0.0010) * bump(x0, y0 - (Ym + 0.006), 0.028, 0.018) * up;
+        d += glm::dvec3(0, 0.0030, 0.0014) * bump(ax - 0.028, y0 + 0.026, 0.020, 0.020);
+        d += glm::dvec3(0, 0.0020, 0.0010) * bump(ax - 0.0125, y0 + 0.040, 0.008, 0.007);  // alae up
+        d += glm::dvec3(0, 0, -0.0016) * nasolabial_groove(ax, y0, 0.0, 0.55, 0.0016);
         break;
+      }
       case 10:
-        d = glm::dvec3(0, 0.0058, 0.0012) * bump(x0, y0 - Ym, 0.032, 0.022) * up;
-        d += glm::dvec3(0, 0.0015, 0) * bump(ax - 0.013, y0 + 0.042, 0.010, 0.010);
+        // FACS manual (Ekman, Friesen & Hager 2002), AU10: the upper lip is drawn straight up,
+        // its centre highest (an angular shape), the nostril wings widen and rise, the
+        // nasolabial furrow deepens and its upper part rises, the infraorbital skin is pushed up.
+        d = glm::dvec3(0, 0.0068, 0.0014) * bump(x0, y0 - Ym, 0.032, 0.022) * up;
+        d += glm::dvec3(0, 0.0012, 0) * bump(x0, y0 - Ym, 0.012, 0.012) * up;
+        d += glm::dvec3(sx * 0.0010, 0.0022, 0.0004) * bump(ax - 0.013, y0 + 0.042, 0.010, 0.010);
+        d += glm::dvec3(0, 0.0016, 0.0012) * bump(ax - 0.027, y0 + 0.030, 0.016, 0.016);
+        d += glm::dvec3(0, 0, -0.0016) * nasolabial_groove(ax, y0, 0.0, 0.75, 0.0016);
         break;
       case 11: d = glm::dvec3(sx * 0.0010, 0.0022, -0.0016) * bump(ax - 0.027, y0 - (Ym + 0.018), 0.011, 0.017); break;
       case 12:
@@ -294,10 +367,17 @@ class Head {
         // a U-shaped pull: rising towards the corners across the lips, fading over the cheek
         const double wx = ax <= mw ? std::pow(ax / mw, 1.5) : bump(ax - mw, 0, 0.030, 1);
         const double wy = bump(0, y0 - Ym, 1, 0.024);
-        d = glm::dvec3(sx * 0.0085, 0.0125, -0.0050) * (wx * wy);
-      }
+        // FACS manual (Ekman, Friesen & Hager 2002), AU12: the lip corners are pulled back and
+        // up obliquely (towards the cheekbone), the nasolabial furrow deepens and the skin
+        // lateral of it is pushed up and out, the infraorbital skin rises, the lips stretch.
+        d = glm::dvec3(sx * 0.0090, 0.0125, -0.0055) * (wx * wy);
         d += glm::dvec3(0, 0.0030, 0.0030) * bump(ax - 0.036, y0 - (Ym + 0.032), 0.022, 0.022);
+        d += glm::dvec3(sx * 0.0008, 0.0024, 0.0042) * nasolabial_cheek(ax, y0, 0.05, 0.95);
+        d += glm::dvec3(0, 0, -0.0015) * nasolabial_groove(ax, y0, 0.05, 0.9, 0.0024);
+        // the corner sinks into a small pocket (the buccinator/zygomatic node)
+        d += glm::dvec3(0, 0, -0.0016) * bump(ax - mw - 0.002, y0 - Ym, 0.005, 0.005);
         break;
+      }
       case 13: d = glm::dvec3(sx * 0.0018, 0.0072, -0.0010) * bump(ax - mw, y0 - Ym, 0.014, 0.015); break;
       case 14:
         d = glm::dvec3(-sx * 0.0020, 0.0010, -0.0050) * bump(ax - mw, y0 - Ym, 0.014, 0.012);
@@ -320,12 +400,26 @@ class Head {
         d += glm::dvec3(0, 0.0026, 0) * bump(x0, y0 - Ym, 0.021, 0.014) * up;
         d += glm::dvec3(0, -0.0030, 0) * bump(x0, y0 - Ym, 0.021, 0.014) * lo;
         break;
-      case 23: d = glm::dvec3(-x0 * 0.10, -(y0 - Ym) * 0.45, 0.0004) * bump(x0, y0 - Ym, 0.032, 0.018); break;
-      case 24:
-        d = glm::dvec3(0, -(y0 - Ym) * 0.42, -0.0016) * bump(x0, y0 - Ym, 0.030, 0.015);
-        d += glm::dvec3(0, 0, 0.0015) * bump(x0, y0 - (Ym + 0.014), 0.022, 0.006);
-        d += glm::dvec3(0, 0, 0.0015) * bump(x0, y0 - (Ym - 0.016), 0.022, 0.006);
+      case 23:
+      {
+        // FACS manual (Ekman, Friesen & Hager 2002), AU23: the lips tighten, their red parts
+        // narrow and may roll in a little, the lip margins flatten, the mouth narrows slightly.
+        const double gx = smoothstep(1.3 * mw, 0.7 * mw, ax);
+        d = glm::dvec3(-x0 * 0.07 * smoothstep(1.4 * mw, 0.9 * mw, ax) * bump(0, y0 - Ym, 1, 0.018), lip_squeeze(y0 - Ym, 0.60, 0.0085, 0.010) * gx, 0);
+        d += glm::dvec3(0, 0, -0.0016) * bump(x0, y0 - Ym, 0.026, 0.009);
         break;
+      }
+      case 24:
+      {
+        // FACS manual (Ekman, Friesen & Hager 2002), AU24: the lips are pressed together and
+        // back; the red parts narrow, the skin above and below the lips bulges.
+        const double gx = smoothstep(1.3 * mw, 0.7 * mw, ax);
+        d = glm::dvec3(0, lip_squeeze(y0 - Ym, 0.38, 0.0085, 0.010) * gx, 0);
+        d += glm::dvec3(0, 0, -0.0018) * bump(x0, y0 - Ym, 0.030, 0.011);
+        d += glm::dvec3(0, 0, 0.0017) * bump(x0, y0 - (Ym + 0.014), 0.022, 0.006);
+        d += glm::dvec3(0, 0, 0.0017) * bump(x0, y0 - (Ym - 0.016), 0.022, 0.006);
+        break;
+      }
       case 25:
         d = glm::dvec3(0, 0.0032, 0.0) * bump(x0, y0 - Ym, 0.027, 0.016) * up;
         d += glm::dvec3(0, -0.0044, 0.0005) * bump(x0, y0 - Ym, 0.027, 0.018) * lo;
@@ -602,8 +696,8 @@ class Head {
   }
 
   glm::dvec3 skin_color(const SkinVertex& v, const glm::dvec3& p) const {
-    const glm::dvec3 skin(0.84, 0.63, 0.52), lip(0.66, 0.30, 0.30), brow(0.17, 0.11, 0.075),
-        hair(0.14, 0.09, 0.06), lash(0.10, 0.06, 0.05), nostril(0.30, 0.15, 0.13);
+    const glm::dvec3 skin(0.84, 0.63, 0.52), lip(0.66, 0.30, 0.30), brow(0.12, 0.075, 0.05),
+        hair(0.14, 0.09, 0.06), lash(0.065, 0.045, 0.04), nostril(0.30, 0.15, 0.13);
     const double x = p.x, y = v.y, ax = std::abs(x);
     const double front = std::cos(v.th);
     glm::dvec3 col = skin;
@@ -626,19 +720,21 @@ class Head {
       if (y > 0.006 && y < 0.04 && ax > 0.004 && ax < 0.062) {
         const double u = clamp01((ax - 0.008) / 0.050);
         const double yb = 0.0185 + 0.0055 * std::sin(kPi * (0.25 + 0.75 * u));
-        const double hb = lerp(0.0046, 0.0022, u);
+        const double hb = lerp(0.0056, 0.0030, u);  // thick enough to read at 200 px
         const double m = smoothstep(hb, hb * 0.55, std::abs(y - yb)) * smoothstep(0.0065, 0.011, ax) * smoothstep(0.061, 0.054, ax);
         col = glm::mix(col, brow, m);
       }
-      // lash line on the upper lid margin, lighter on the lower
+      // lash line on the upper lid margin (about two rows, thicker towards the outer corner,
+      // so that it reads at 200 px), lighter on the lower
       const double xe = std::abs(col_x_at(v.th, rx_eye_row_));
       const double te = (xe - kEyeX) / kEyeHalfW;
-      if (std::abs(te) < 1.12) {
+      if (std::abs(te) < 1.2) {
         const double d = y - kEyeY;
         const bool upper = d > 0 || (d == 0 && v.side > 0);
-        const double edge = smoothstep(1.12, 0.9, std::abs(te));
-        if (upper) col = glm::mix(col, lash, edge * smoothstep(0.0030, 0.0008, d));
-        else col = glm::mix(col, glm::dvec3(0.55, 0.38, 0.33), 0.6 * edge * smoothstep(0.0016, 0.0, -d));
+        const double edge = smoothstep(1.2, 0.92, std::abs(te));
+        const double w = 0.0040 + 0.0012 * smoothstep(0.0, 1.0, te);
+        if (upper) col = glm::mix(col, lash, edge * smoothstep(w, w - 0.0025, d));
+        else col = glm::mix(col, glm::dvec3(0.52, 0.38, 0.33), 0.7 * edge * smoothstep(0.0018, 0.0, -d));
       }
       // nostrils
       col = glm::mix(col, nostril, 0.85 * gauss(ax - 0.0075, 0.0026) * gauss(y + 0.0445, 0.0020));

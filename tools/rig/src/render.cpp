@@ -1,12 +1,15 @@
 // render.cpp — software rasteriser: perspective camera, z-buffer, perspective-correct
 // interpolation of normals and colours, Lambert + Blinn shading from a key and a fill
-// light, back faces (the inside of the mouth, of the lids) shaded dark, supersampled.
+// light, back faces (the inside of the mouth, of the lids) shaded dark, a screen-space
+// ambient occlusion pass that darkens folds and creases (lid over eyeball, nasolabial
+// fold, pressed lips, wrinkles), supersampled.
 #include "mien/rig/render.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat4x4.hpp>
@@ -80,6 +83,11 @@ Image render_mesh(const Rig& rig, std::span<const glm::vec3> positions, std::spa
 
   std::vector<float> depth(static_cast<std::size_t>(W) * H, std::numeric_limits<float>::max());
   std::vector<glm::vec3> color(static_cast<std::size_t>(W) * H, o.background);
+  // for the occlusion pass: view-space position and normal per covered sample, the
+  // specular part (not occluded) and whether the sample is a lit front face
+  std::vector<glm::vec3> vpos(static_cast<std::size_t>(W) * H), vnrm(static_cast<std::size_t>(W) * H);
+  std::vector<float> spec_part(static_cast<std::size_t>(W) * H, 0.0f);
+  std::vector<std::uint8_t> cover(static_cast<std::size_t>(W) * H, 0);  // 0 none, 1 back face, 2 lit
 
   // Lights in world space, attached to the camera's frame (key upper left, fill right).
   const glm::vec3 fwd = glm::normalize(cam.target - cam.eye);
@@ -126,14 +134,17 @@ Image render_mesh(const Rig& rig, std::span<const glm::vec3> positions, std::spa
         p1 *= s;
         p2 *= s;
         const glm::vec3 albedo = p0 * rig.colors[ia] + p1 * rig.colors[ib] + p2 * rig.colors[ic];
+        const glm::vec3 P = p0 * positions[ia] + p1 * positions[ib] + p2 * positions[ic];
+        vpos[pi] = glm::vec3(view * glm::vec4(P, 1.0f));
         if (back) {
           color[pi] = albedo * 0.10f;
+          spec_part[pi] = 0.0f;
+          cover[pi] = 1;
           continue;
         }
         glm::vec3 N = p0 * normals[ia] + p1 * normals[ib] + p2 * normals[ic];
         const float nl = glm::length(N);
         N = nl > 1e-12f ? N / nl : -fwd;
-        const glm::vec3 P = p0 * positions[ia] + p1 * positions[ib] + p2 * positions[ic];
         const glm::vec3 V = glm::normalize(cam.eye - P);
         if (glm::dot(N, V) < 0) N = glm::normalize(N - 1.05f * glm::dot(N, V) * V);
         const float dk = std::max(0.0f, glm::dot(N, key));
@@ -142,9 +153,55 @@ Image render_mesh(const Rig& rig, std::span<const glm::vec3> positions, std::spa
         const glm::vec3 Hk = glm::normalize(key + V);
         const float spec = std::pow(std::max(0.0f, glm::dot(N, Hk)), 28.0f) * 0.10f;
         const float rim = std::pow(1.0f - std::max(0.0f, glm::dot(N, V)), 3.0f) * 0.10f;
-        color[pi] = albedo * (0.20f + 0.78f * dk + 0.28f * df + 0.22f * db) + glm::vec3(spec + rim);
+        color[pi] = albedo * (0.27f + 0.72f * dk + 0.28f * df + 0.20f * db);
+        spec_part[pi] = spec + rim;
+        vnrm[pi] = glm::vec3(view * glm::vec4(N, 0.0f));
+        cover[pi] = 2;
       }
     }
+  }
+
+  // Screen-space ambient occlusion: for each lit sample, points of the visible surface
+  // within a radius R (3 % of the framed extent: ~8 mm on the default head) that lie
+  // above its tangent plane occlude it, weighted by the cosine to its normal and fading
+  // with distance. Flat or convex surfaces (however slanted) get none; folds, creases and
+  // the eyeball under the lid margin get some. The sample pattern is a golden-angle
+  // spiral, turned per pixel over a 4x4 tile (averaged away by the supersampling).
+  {
+    const float tan_y = std::tan(glm::radians(cam.fov_y_deg) * 0.5f);
+    const float R = 0.03f * 2.0f * glm::length(cam.eye - cam.target) * tan_y;
+    const float px_per_unit = float(H) / (2.0f * tan_y);  // pixels per world unit at depth 1
+    constexpr int kSamples = 16;
+    constexpr float kStrength = 1.7f;
+    std::vector<float> ao(static_cast<std::size_t>(W) * H, 1.0f);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const std::size_t pi = static_cast<std::size_t>(y) * W + x;
+        if (cover[pi] != 2) continue;
+        const glm::vec3 P = vpos[pi], N = vnrm[pi];
+        const float d = std::max(-P.z, 1e-6f);
+        const float rpx = R * px_per_unit / d;
+        if (rpx < 1.0f) continue;
+        const float rot = float((x & 3) * 4 + (y & 3)) * (6.2831853f / 16.0f);
+        float occ = 0.0f;
+        for (int k = 0; k < kSamples; ++k) {
+          const float a = rot + 2.3999632f * float(k);
+          const float r = rpx * std::sqrt((float(k) + 0.5f) / float(kSamples));
+          const int sx = x + static_cast<int>(std::lround(r * std::cos(a)));
+          const int sy = y + static_cast<int>(std::lround(r * std::sin(a)));
+          if (sx < 0 || sy < 0 || sx >= W || sy >= H) continue;
+          const std::size_t si = static_cast<std::size_t>(sy) * W + sx;
+          if (cover[si] == 0) continue;
+          const glm::vec3 v = vpos[si] - P;
+          const float dist = glm::length(v);
+          if (dist < 1e-9f) continue;
+          const float c = glm::dot(v, N) / dist;
+          occ += std::max(0.0f, c - 0.12f) * (1.0f - glm::smoothstep(R, 2.5f * R, dist));
+        }
+        ao[pi] = std::clamp(1.0f - kStrength * occ / float(kSamples), 0.35f, 1.0f);
+      }
+    for (std::size_t i = 0; i < ao.size(); ++i)
+      if (cover[i] == 2) color[i] = color[i] * ao[i] + glm::vec3(spec_part[i]);
   }
 
   Image img(o.width, o.height);

@@ -18,6 +18,7 @@
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/params.hpp"
 #include "mien/facs.hpp"
+#include "mien/rig/eyes.hpp"
 #include "mien/rig/gltf.hpp"
 #include "mien/rig/head.hpp"
 #include "studio_rater.hpp"
@@ -206,12 +207,16 @@ Timing default_timing() {
 Studio::Studio(StudioOptions options) : options_(std::move(options)), store_(options_.project) {
   if (options_.rigs.empty()) options_.rigs.push_back({kDefaultRigName, {}});
   for (const auto& c : options_.rigs) {
-    Rig r{c, {}};
+    Rig r{c, {}, {}};
     if (c.path.empty()) {
       r.targets = rig::default_rig().target_names();
       if (default_glb_.empty()) default_glb_ = rig::glb_bytes(rig::default_rig());
+      r.eyes = json::parse(rig::eyes_json(rig::find_eyes(rig::default_rig())));
     } else {
-      r.targets = rig::load_gltf(c.path).target_names();
+      const rig::Rig loaded = rig::load_gltf(c.path);
+      r.targets = loaded.target_names();
+      // Where the rig's eyes show nothing (ARKit rigs), the page draws eyeballs here.
+      r.eyes = json::parse(rig::eyes_json(rig::find_eyes(loaded, c.path), loaded.vertex_count()));
     }
     if (r.targets.empty()) throw std::runtime_error(c.path.string() + ": the rig has no morph targets");
     RigFrames check(evolver::default_controls(), r.targets);  // throws when it cannot be mapped
@@ -453,6 +458,7 @@ json Studio::state_locked() {
           {"rig", rigs_[rig_].choice.name},
           {"rigs", rigs},
           {"targets", rigs_[rig_].targets},
+          {"eyes", rigs_[rig_].eyes},
           {"controls", fixed_state()["controls"]},
           {"facs_names", fixed_state()["facs_names"]},
           {"emotions", fixed_state()["emotions"]},

@@ -90,7 +90,7 @@ async function loadRig(s) {
     await viewer.loadRig(key, async () => {
       const res = await request('GET', withToken('/api/rig.glb'), undefined, { raw: true });
       return res.arrayBuffer();
-    });
+    }, s.eyes || null);
   } catch (e) {
     if (!(e instanceof ApiError)) showMessage(`The rig could not be loaded: ${e.message || e}`);
   }

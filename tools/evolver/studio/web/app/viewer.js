@@ -5,13 +5,91 @@
 // and plays frames the server sampled: frame f sets
 //   mesh.morphTargetInfluences[mesh.morphTargetDictionary[targets[t]]] = frames[f][t]
 // on every mesh that has the target, one frame every 1/fps seconds, looping. The page
-// never interpolates.
+// never interpolates. Rigs whose eyeballs do not show (ARKit rigs: untextured or none)
+// get eyeballs the server placed (state.eyes, from the C++ eye finder, mien/rig/eyes.hpp):
+// spheres with sclera, iris and pupil, turned by the frames' eyeLook columns.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { clone as cloneSkinned } from 'three/addons/utils/SkeletonUtils.js';
 
 const CELL_BG = new THREE.Color(0x2b2f36);
 const FOV = 22;
+
+// The same colours and angular bands as add_eyeballs() in tools/rig/src/eyes.cpp.
+const EYE = {
+  pupil: [0.02, 0.02, 0.025], irisIn: [0.42, 0.28, 0.15], irisOut: [0.20, 0.12, 0.07],
+  sclera: [0.90, 0.88, 0.85], scleraBack: [0.75, 0.70, 0.68],
+};
+const mix = (a, b, t) => a.map((v, i) => v + (b[i] - v) * t);
+
+function eyeColour(theta, irisRad, pupilRad) {
+  if (theta <= pupilRad) return EYE.pupil;
+  const edge = irisRad * 0.8;
+  const out13 = EYE.irisOut.map((v) => v * 1.3);
+  if (theta <= edge) return mix(EYE.irisIn, out13, (theta - pupilRad) / (edge - pupilRad));
+  if (theta <= irisRad) return mix(out13, EYE.irisOut.map((v) => v * 0.6), (theta - edge) / (irisRad - edge));
+  return mix(EYE.sclera, EYE.scleraBack, (theta - irisRad) / (Math.PI - irisRad));
+}
+
+// One eyeball per eye of `eyes` (the server's placement): a sphere whose pole faces the
+// eye's forward direction, inside a group placed at the eye's centre (rotate the group).
+// The rig's own untextured eye parts the server found inside each eyeball (eye.covered,
+// vertex indices in glTF order) are pulled inside it, as add_eyeballs() does for the CLI.
+// Only where the rig is one mesh with the server's vertex count (indices line up).
+function recessCovered(scene, eyes) {
+  if (!eyes || !Array.isArray(eyes.eyes) || !eyes.vertex_count) return;
+  const meshes = [];
+  scene.traverse((o) => { if (o.isMesh) meshes.push(o); });
+  if (meshes.length !== 1) return;
+  const mesh = meshes[0];
+  const pos = mesh.geometry.getAttribute('position');
+  if (!pos || pos.count !== eyes.vertex_count) return;
+  const world = mesh.matrixWorld, inv = world.clone().invert();
+  const p = new THREE.Vector3();
+  for (const e of eyes.eyes) {
+    const c = new THREE.Vector3(...e.centre);
+    for (const i of e.covered || []) {
+      if (i >= pos.count) continue;
+      p.fromBufferAttribute(pos, i).applyMatrix4(world);
+      const d = p.sub(c);
+      const l = d.length();
+      if (l > 0.96 * e.radius) {
+        d.multiplyScalar((0.96 * e.radius) / l).add(c).applyMatrix4(inv);
+        pos.setXYZ(i, d.x, d.y, d.z);
+      }
+    }
+  }
+  pos.needsUpdate = true;
+  mesh.geometry.computeBoundingSphere();
+}
+
+export function makeEyes(eyes) {
+  if (!eyes || !Array.isArray(eyes.eyes) || !eyes.eyes.length) return [];
+  const iris = THREE.MathUtils.degToRad(eyes.iris_deg || 23);
+  const pupil = THREE.MathUtils.degToRad(eyes.pupil_deg || 8.5);
+  const material = new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.3, metalness: 0 });
+  return eyes.eyes.map((e) => {
+    const geo = new THREE.SphereGeometry(e.radius, 48, 96);
+    geo.rotateX(Math.PI / 2);  // the pole (+y) to the front (+z)
+    const fwd = new THREE.Vector3(...(e.forward || [0, 0, 1])).normalize();
+    geo.applyQuaternion(new THREE.Quaternion().setFromUnitVectors(new THREE.Vector3(0, 0, 1), fwd));
+    const pos = geo.getAttribute('position');
+    const colours = new Float32Array(pos.count * 3);
+    const p = new THREE.Vector3();
+    for (let i = 0; i < pos.count; ++i) {
+      p.fromBufferAttribute(pos, i).normalize();
+      colours.set(eyeColour(Math.acos(Math.max(-1, Math.min(1, p.dot(fwd)))), iris, pupil), 3 * i);
+    }
+    geo.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+    const group = new THREE.Group();
+    group.position.set(...e.centre);
+    group.rotation.order = 'YXZ';  // yaw about +y, then pitch: as the C++ look rotations
+    group.add(new THREE.Mesh(geo, material));
+    group.userData.look = e.look || [];
+    group.name = `eyeball-${e.side}`;
+    return group;
+  });
+}
 
 export class Cell {
   constructor(viewer, el) {
@@ -27,6 +105,8 @@ export class Cell {
     this.model = null;
     this.rigKey = null;
     this.bindings = [];       // [influences array, influence index, target column]
+    this.eyes = [];           // eyeball groups (rigs whose own eyes do not show)
+    this.eyeBindings = [];    // [eye group, target column, yaw degrees, pitch degrees]
     this.frames = null;       // frames[f][t]
     this.targets = null;      // column names of frames
     this.fps = 24;
@@ -70,12 +150,20 @@ export class Cell {
 
   attachModel(rig) {
     if (this.model) this.scene.remove(this.model);
+    for (const e of this.eyes) this.scene.remove(e);
     this.model = null;
+    this.eyes = [];
     this.rigKey = null;
     if (rig) {
       this.model = rig.skinned ? cloneSkinned(rig.scene) : rig.scene.clone(true);
       this.model.traverse((o) => { if (o.isMesh) o.frustumCulled = false; });
       this.scene.add(this.model);
+      this.eyes = (rig.eyes || []).map((e) => {
+        const c = e.clone(true);
+        c.userData.look = e.userData.look;
+        this.scene.add(c);
+        return c;
+      });
       this.rigKey = rig.key;
       this.frame(rig);
     }
@@ -86,7 +174,15 @@ export class Cell {
 
   bind() {
     this.bindings = [];
+    this.eyeBindings = [];
     if (!this.model || !this.targets) return;
+    for (const eye of this.eyes) {
+      eye.rotation.set(0, 0, 0);
+      for (const l of eye.userData.look) {
+        const t = this.targets.indexOf(l.target);
+        if (t >= 0) this.eyeBindings.push([eye, t, l.yaw_deg || 0, l.pitch_deg || 0]);
+      }
+    }
     this.model.traverse((o) => {
       if (!o.isMesh || !o.morphTargetDictionary || !o.morphTargetInfluences) return;
       o.morphTargetInfluences.fill(0);
@@ -101,6 +197,13 @@ export class Cell {
     for (const [inf, i, t] of this.bindings) {
       const w = Number(weights[t]);
       inf[i] = Number.isFinite(w) ? w : 0;
+    }
+    for (const eye of this.eyes) eye.rotation.set(0, 0, 0);
+    for (const [eye, t, yaw, pitch] of this.eyeBindings) {
+      const w = Number(weights[t]);
+      if (!Number.isFinite(w)) continue;
+      eye.rotation.y += THREE.MathUtils.degToRad(yaw * w);
+      eye.rotation.x -= THREE.MathUtils.degToRad(pitch * w);  // +pitch: the front up
     }
   }
 
@@ -182,8 +285,9 @@ export class Viewer {
 
   get rigReady() { return !!this.rig; }
 
-  // Loads the rig once per key (the server's rig name); fetchBuffer() → ArrayBuffer.
-  async loadRig(key, fetchBuffer) {
+  // Loads the rig once per key (the server's rig name); fetchBuffer() → ArrayBuffer;
+  // eyes: the server's eyeball placement for this rig (state.eyes) or null.
+  async loadRig(key, fetchBuffer, eyes = null) {
     if (key === this.rigKey && (this.rig || this.rigLoading)) return this.rigLoading;
     this.rigKey = key;
     const loading = (async () => {
@@ -194,15 +298,16 @@ export class Viewer {
       scene.updateMatrixWorld(true);
       let skinned = false;
       scene.traverse((o) => { if (o.isSkinnedMesh) skinned = true; });
+      recessCovered(scene, eyes);
       const box = new THREE.Box3().setFromObject(scene);
       if (box.isEmpty()) box.set(new THREE.Vector3(-0.1, -0.1, -0.1), new THREE.Vector3(0.1, 0.1, 0.1));
       const old = this.rig;
-      this.rig = { key, scene, box, skinned };
+      this.rig = { key, scene, box, skinned, eyes: makeEyes(eyes) };
       for (const cell of this.cells) cell.attachModel(this.rig);
-      if (old) old.scene.traverse((o) => {
+      if (old) [old.scene, ...old.eyes].forEach((root) => root.traverse((o) => {
         if (o.geometry) o.geometry.dispose();
         if (o.material) (Array.isArray(o.material) ? o.material : [o.material]).forEach((m) => m.dispose());
-      });
+      }));
     })();
     this.rigLoading = loading;
     try { await loading; } catch (e) {

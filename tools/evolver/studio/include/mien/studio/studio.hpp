@@ -90,6 +90,7 @@ class Studio {
   struct Rig {
     RigChoice choice;
     std::vector<std::string> targets;
+    nlohmann::json eyes;   // eyeballs the page adds (mien::rig::find_eyes, once at set-up)
   };
   struct Shown {                       // the generation on show
     evolver::RateRequest request;
