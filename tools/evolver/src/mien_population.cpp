@@ -74,8 +74,7 @@ double gauss(Rng& rng, double sd) { return std::normal_distribution<double>(0.0,
 
 }  // namespace
 
-MienPopulation::MienPopulation(GaParams params, std::vector<std::string> controls, std::vector<StartFace> start)
-    : params_(std::move(params)), controls_(std::move(controls)), start_(std::move(start)) {
+void MienPopulation::set_up() {
   params_.validate();
   evolving_ = mien_evolving_set(params_, controls_, start_);
   for (int au : facs::target_aus(params_.emotion)) keep_aus_.push_back(au);
@@ -83,6 +82,11 @@ MienPopulation::MienPopulation(GaParams params, std::vector<std::string> control
   for (const auto& c : controls_) regions_.push_back(region_of(c));
   for (int au : plausible_extra_aus(params_.emotion))
     if (int i = au_index(controls_, au); i >= 0 && contains(evolving_, i)) extras_.push_back(i);
+}
+
+MienPopulation::MienPopulation(GaParams params, std::vector<std::string> controls, std::vector<StartFace> start)
+    : params_(std::move(params)), controls_(std::move(controls)), start_(std::move(start)) {
+  set_up();
   for (const auto& s : start_)
     if (s.w.size() != controls_.size()) throw std::invalid_argument("a start face has the wrong number of weights");
   Rng rng = derive_rng(params_.seed, {kTagMienInit});
@@ -103,13 +107,7 @@ MienPopulation::MienPopulation(GaParams params, std::vector<std::string> control
                                int generation, std::vector<Chromosome> members, std::vector<Chromosome> archive,
                                std::uint64_t next_id)
     : params_(std::move(params)), controls_(std::move(controls)), start_(std::move(start)) {
-  params_.validate();
-  evolving_ = mien_evolving_set(params_, controls_, start_);
-  for (int au : facs::target_aus(params_.emotion)) keep_aus_.push_back(au);
-  for (int au : facs::composite_aus(params_.emotion)) keep_aus_.push_back(au);
-  for (const auto& c : controls_) regions_.push_back(region_of(c));
-  for (int au : plausible_extra_aus(params_.emotion))
-    if (int i = au_index(controls_, au); i >= 0 && contains(evolving_, i)) extras_.push_back(i);
+  set_up();
   generation_ = generation;
   next_id_ = next_id;
   members_ = std::move(members);
@@ -446,23 +444,6 @@ void MienPopulation::next_generation() {
   ++generation_;
 }
 
-GenerationStats MienPopulation::stats() const {
-  GenerationStats s;
-  s.generation = generation_;
-  double sum_r = 0, sum_s = 0;
-  for (const auto& c : members_) {
-    if (c.rated()) {
-      ++s.rated;
-      sum_r += c.rating;
-      s.best_subjective = std::max<double>(s.best_subjective, c.rating);
-    }
-    const double sur = c.surrogate < 0 ? 0.0 : c.surrogate;
-    sum_s += sur;
-    s.best_surrogate = std::max(s.best_surrogate, sur);
-  }
-  if (s.rated > 0) s.mean_subjective = sum_r / s.rated;
-  if (!members_.empty()) s.mean_surrogate = sum_s / static_cast<double>(members_.size());
-  return s;
-}
+GenerationStats MienPopulation::stats() const { return generation_stats(generation_, members_); }
 
 }  // namespace mien::evolver

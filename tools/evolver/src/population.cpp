@@ -94,23 +94,6 @@ void Population::next_generation() {
   ++generation_;
 }
 
-GenerationStats Population::stats() const {
-  GenerationStats s;
-  s.generation = generation_;
-  double sum_r = 0, sum_s = 0;
-  for (const auto& c : members_) {
-    if (c.rated()) {
-      ++s.rated;
-      sum_r += c.rating;
-      s.best_subjective = std::max<double>(s.best_subjective, c.rating);
-    }
-    const double sur = c.surrogate < 0 ? 0.0 : c.surrogate;
-    sum_s += sur;
-    s.best_surrogate = std::max(s.best_surrogate, sur);
-  }
-  if (s.rated > 0) s.mean_subjective = sum_r / s.rated;
-  if (!members_.empty()) s.mean_surrogate = sum_s / static_cast<double>(members_.size());
-  return s;
-}
+GenerationStats Population::stats() const { return generation_stats(generation_, members_); }
 
 }  // namespace mien::evolver

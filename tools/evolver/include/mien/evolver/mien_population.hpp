@@ -60,6 +60,7 @@ class MienPopulation final : public RunPopulation {
     std::vector<float> apex;  // over the evolving controls
     std::vector<float> x;     // apex + timing: the model's input
   };
+  void set_up();  // what both constructors derive from params, controls and start
   Features features(const Chromosome& c) const;
   float prior(const Chromosome& c) const;
   Chromosome fresh(Rng& rng);

@@ -34,6 +34,9 @@ struct GenerationStats {
   double mean_surrogate = 0;
 };
 
+// The generation's figures: ratings over the rated members, surrogate over all.
+GenerationStats generation_stats(int generation, const std::vector<Chromosome>& members);
+
 // Faces a `mien` run starts around besides the emotion's credible faces: the emotion's
 // variants already in the bank and the positive samples the designer added (apex
 // poses, one weight per control). Stored with the run so resume needs nothing else.
