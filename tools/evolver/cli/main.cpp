@@ -17,7 +17,7 @@ constexpr Command kCommands[] = {
      mien::cli::cmd_studio},
     {"demo", "evolve a small bank with simulated users and play it through the runtime (the quick start)",
      mien::cli::cmd_demo},
-    {"bank", "inspect | verify | to-json | merge | remove | prototypes: work with variant bank files",
+    {"bank", "inspect | verify | lint | to-json | merge | remove | prototypes: work with variant bank files",
      mien::cli::cmd_bank},
     {"play", "play a bank's emotions through the runtime and print the weights",
      mien::cli::cmd_play},
