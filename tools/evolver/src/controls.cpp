@@ -62,15 +62,32 @@ bool parse_emotion_name(std::string_view text, Emotion& out) {
 }
 
 std::vector<float> effective_face(const std::vector<std::string>& controls, const float* face) {
+  // The composites' indices and the AUs they drive, remembered per thread for the last
+  // control list (the evolver sees thousands of faces of one rig per generation).
+  struct Composite {
+    int index;
+    std::vector<int> drives;
+  };
+  struct Memo {
+    std::vector<std::string> controls;
+    std::vector<Composite> composites;
+    bool valid = false;
+  };
+  thread_local Memo memo;
+  if (!memo.valid || memo.controls != controls) {
+    memo.controls = controls;
+    memo.composites.clear();
+    for (Emotion e : kBasicEmotions)
+      if (const int ci = composite_index(controls, e); ci >= 0) memo.composites.push_back({ci, prototype_indices(controls, e)});
+    memo.valid = true;
+  }
   std::vector<float> eff(controls.size(), 0.0f);
   for (std::size_t i = 0; i < controls.size(); ++i) eff[i] = face[i];
-  for (Emotion e : kBasicEmotions) {
-    const int ci = composite_index(controls, e);
-    if (ci < 0) continue;
-    eff[static_cast<std::size_t>(ci)] = 0.0f;
-    const float w = face[ci];
+  for (const auto& c : memo.composites) {
+    eff[static_cast<std::size_t>(c.index)] = 0.0f;
+    const float w = face[c.index];
     if (w <= 0.0f) continue;
-    for (int i : prototype_indices(controls, e)) eff[static_cast<std::size_t>(i)] += w;
+    for (int i : c.drives) eff[static_cast<std::size_t>(i)] += w;
   }
   for (float& v : eff) v = std::clamp(v, 0.0f, 1.0f);
   return eff;

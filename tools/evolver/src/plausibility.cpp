@@ -70,10 +70,50 @@ std::string au_label(int au, float level) {
 struct Bound {
   const PlausibilityRule* rule;
   int ia, ib;
+  std::size_t rule_index;  // the rule's position in its table
 };
 
+bool same_rules(const std::vector<PlausibilityRule>& a, std::span<const PlausibilityRule> b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].kind != b[i].kind || a[i].a != b[i].a || a[i].b != b[i].b || a[i].emotion != b[i].emotion ||
+        a[i].threshold != b[i].threshold)
+      return false;
+  return true;
+}
+
+std::vector<Bound> bind_uncached(const std::vector<std::string>& controls, std::span<const PlausibilityRule> rules,
+                                 Emotion emotion);
+
+// The rules resolved to control indices, remembered per thread for the last (controls,
+// rules, emotion): the evolver repairs thousands of faces of one rig per generation, and
+// resolving 46 rules by name for each was half of a `mien` generation's time.
 std::vector<Bound> bind(const std::vector<std::string>& controls, std::span<const PlausibilityRule> rules,
                         Emotion emotion) {
+  struct Memo {
+    std::vector<std::string> controls;
+    std::vector<PlausibilityRule> rules;  // kind, AUs, emotion and threshold compared
+    Emotion emotion = Emotion::Neutral;
+    std::vector<Bound> bound;
+    bool valid = false;
+  };
+  thread_local Memo memo;
+  if (!(memo.valid && memo.emotion == emotion && memo.controls == controls && same_rules(memo.rules, rules))) {
+    memo.controls = controls;
+    memo.rules.assign(rules.begin(), rules.end());
+    memo.emotion = emotion;
+    memo.bound = bind_uncached(controls, rules, emotion);
+    memo.valid = true;
+  }
+  // The bound rows point at the caller's rules (the memo holds only a copy to compare).
+  std::vector<Bound> out = memo.bound;
+  for (std::size_t i = 0, k = 0; i < rules.size() && k < out.size(); ++i)
+    if (out[k].rule_index == i) out[k++].rule = &rules[i];
+  return out;
+}
+
+std::vector<Bound> bind_uncached(const std::vector<std::string>& controls, std::span<const PlausibilityRule> rules,
+                                 Emotion emotion) {
   std::vector<Bound> out;
   for (const auto& r : rules) {
     if (r.kind == PlausibilityRule::Kind::Emotion && (emotion == Emotion::Neutral || r.emotion != emotion)) continue;
@@ -84,7 +124,7 @@ std::vector<Bound> bind(const std::vector<std::string>& controls, std::span<cons
       ib = au_index(controls, r.b);
       if (ib < 0) continue;
     }
-    out.push_back({&r, ia, ib});
+    out.push_back({&r, ia, ib, static_cast<std::size_t>(&r - rules.data())});
   }
   return out;
 }
