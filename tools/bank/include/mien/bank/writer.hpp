@@ -55,7 +55,8 @@ struct BankSpec {
   std::map<Emotion, std::vector<VariantSpec>> emotions;  // no Neutral entry
 };
 
-// The 39 default controls of DESIGN.md, in order.
+// The 39 default controls (mien::facs::kDefaultControls; docs/design.md, "FACS facts
+// the code relies on"), in order.
 std::vector<std::string> default_controls();
 
 // Checks the spec (control names unique and non-empty, <= mien::kMaxControls, every

@@ -26,7 +26,7 @@ enum class FitnessScale {
 
 // How a chromosome's surrogate fitness is made from its genes' classifier outputs.
 enum class SurrogateScore {
-  Sum,    // sum of the genes' outputs in [0,1] (DESIGN.md: "sum of its genes' scores") [default]
+  Sum,    // sum of the genes' outputs in [0,1] (docs/design.md, "The two evolver strategies") [default]
   Count,  // number of genes classified positive (output >= 0.5), as the dissertation words it
 };
 
