@@ -68,8 +68,8 @@ void BM_Deformer(benchmark::State& state) {
   Case& c = get(which);
   const mien::DeformJob job{c.rig->positions, c.rig->normals, c.views, c.weights, c.out_p, c.out_n};
   for (auto _ : state) {
-    const mien::Error e = mien::deform(job);
-    benchmark::DoNotOptimize(e.code);
+    const mien::Status s = mien::deform(job);
+    benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(c.out_p.data());
     benchmark::ClobberMemory();
   }

@@ -49,7 +49,7 @@ std::uint64_t declared_size(const std::byte* data, std::size_t size) {
   return read_u32(data + root + field);
 }
 
-Error check_rules(const fb::Bank& b) {
+Status check_rules(const fb::Bank& b) {
   const auto* controls = b.controls();
   if (!controls || controls->size() == 0) return make_error(Errc::Invalid, "bank has no controls");
   if (controls->size() > kMaxControls)
@@ -103,7 +103,7 @@ Error check_rules(const fb::Bank& b) {
       }
     }
   }
-  return Error{};
+  return {};
 }
 
 }  // namespace
@@ -156,7 +156,7 @@ Result<Bank> Bank::open(const void* data, std::size_t size) noexcept {
   if (root->format_version() != kBankFormatVersion)
     return make_error(Errc::UnsupportedVersion, "bank format version %u; this runtime reads version %u",
                       root->format_version(), kBankFormatVersion);
-  if (Error e = check_rules(*root); e.code != Errc::Ok) return e;
+  if (const Status rules = check_rules(*root); !rules) return rules.error();
 
   Bank bank;
   bank.data_ = bytes;

@@ -1,5 +1,5 @@
-// preview.cpp — the preview timeline (see preview.hpp) on float keyframes.
-#include "mien/preview.hpp"
+// preview.cpp — the preview timeline (see mien/tools/preview.hpp) on float keyframes.
+#include "mien/tools/preview.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,6 @@ namespace mien {
 
 std::string_view errc_name(Errc e) noexcept {
   switch (e) {
-    case Errc::Ok: return "ok";
     case Errc::Empty: return "empty";
     case Errc::Truncated: return "truncated";
     case Errc::Foreign: return "foreign";

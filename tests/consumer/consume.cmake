@@ -2,6 +2,7 @@
 # -DMODE=subdirectory|package -DSRC=<mien source> -DBIN=<scratch dir> -DBANK=<file>
 # [-DPREFIX=<install prefix>] [-DMIEN_BUILD=<mien build tree to install from>]
 # [-DCXX_FLAGS=...] [-DLD_FLAGS=...] (the parent build's, e.g. sanitizers)
+# Runs `game` (mien::runtime alone) and `skin` (mien::deformer) on the bank.
 file(REMOVE_RECURSE "${BIN}")
 set(extra)
 if(MODE STREQUAL "package")
@@ -29,5 +30,14 @@ if(rc)
 endif()
 message(STATUS "${out}")
 if(NOT out MATCHES "anger: strongest AU(4|5|7|23)=")
+  message(FATAL_ERROR "unexpected output: ${out}")
+endif()
+# The deformer moves the anger AU's vertex and leaves the smile's alone.
+execute_process(COMMAND "${BIN}/skin" "${BANK}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "skin failed (${rc}): ${err}")
+endif()
+message(STATUS "${out}")
+if(NOT out MATCHES "skin: AU4 vertex up (0\\.[1-9][0-9]|1\\.00), AU12 vertex up 0\\.00")
   message(FATAL_ERROR "unexpected output: ${out}")
 endif()

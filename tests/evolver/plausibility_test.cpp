@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mien/bank/facs_targets.hpp"
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/credible_faces.hpp"
 #include "mien/evolver/plausibility.hpp"

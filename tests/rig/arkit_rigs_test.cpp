@@ -59,7 +59,7 @@ std::vector<glm::vec3> pose(const Rig& rig, std::string_view control) {
   map->apply(cw, tw);
   std::vector<glm::vec3> pos(rig.vertex_count()), nrm(rig.vertex_count());
   const auto views = rig.views();
-  EXPECT_EQ(deform({rig.positions, rig.normals, views, tw, pos, nrm}).code, Errc::Ok);
+  EXPECT_TRUE(deform({rig.positions, rig.normals, views, tw, pos, nrm}).ok());
   return pos;
 }
 
@@ -213,7 +213,7 @@ TEST(ArkitRigs, EyeballsFollowTheEyeLookTargets) {
     w[static_cast<std::size_t>(r.target_index(target))] = 1.0f;
     std::vector<glm::vec3> pos(r.vertex_count()), nrm(r.vertex_count());
     const auto views = r.views();
-    EXPECT_EQ(deform({r.positions, r.normals, views, w, pos, nrm}).code, Errc::Ok);
+    EXPECT_TRUE(deform({r.positions, r.normals, views, w, pos, nrm}).ok());
     return glm::normalize(pos[pupil] - left.centre);
   };
   const glm::vec3 out = posed("eyeLookOut_L"), up = posed("eyeLookUp_L"), in = posed("eyeLookIn_L");

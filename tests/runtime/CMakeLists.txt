@@ -1,7 +1,9 @@
 # tests/runtime — the runtime's behaviour: banks, expressers, rig maps, crowds,
-# allocation-freedom. Banks are made with the bank writer (tools/bank).
+# allocation-freedom, and the CPU deformer (mien::deformer). Banks are made with the bank
+# writer (tools/bank).
 mien_add_test(mien_runtime_tests
   SOURCES bank_test.cpp expresser_test.cpp rig_map_test.cpp crowd_test.cpp emotion_test.cpp preview_test.cpp
+          result_test.cpp
   LIBS mien::runtime mien::bank_writer mien::schema)
 target_include_directories(mien_runtime_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}")
 find_package(Threads REQUIRED)
@@ -10,3 +12,7 @@ target_link_libraries(mien_runtime_tests PRIVATE Threads::Threads)
 # Its own executable: it replaces the global operator new to count allocations.
 mien_add_test(mien_runtime_alloc_tests SOURCES alloc_test.cpp LIBS mien::runtime mien::bank_writer)
 target_include_directories(mien_runtime_alloc_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}")
+
+# The deformer alone (mien::deformer, the only runtime target with GLM); its own
+# executable because it too counts the global operator new.
+mien_add_test(mien_deformer_tests SOURCES deformer_test.cpp LIBS mien::deformer)

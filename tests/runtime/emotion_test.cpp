@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "mien/bank/facs_targets.hpp"
 #include "mien/emotion.hpp"
 #include "mien/facs.hpp"
 

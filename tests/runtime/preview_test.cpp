@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "mien/expresser.hpp"
-#include "mien/preview.hpp"
+#include "mien/tools/preview.hpp"
 #include "test_banks.hpp"
 
 namespace mien {

@@ -10,7 +10,7 @@ add_library(mien_rig STATIC ${_rig_sources})
 add_library(mien::rig ALIAS mien_rig)
 target_include_directories(mien_rig PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include")
 target_link_libraries(mien_rig
-  PUBLIC mien::runtime glm::glm
+  PUBLIC mien::runtime mien::deformer glm::glm
   PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json GIF::GIF ${MIEN_STB_LIBRARY} mien::warnings)
 target_compile_features(mien_rig PUBLIC cxx_std_20)
 

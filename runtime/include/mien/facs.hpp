@@ -1,6 +1,7 @@
-// mien/facs.hpp — the FACS facts every part of mien shares: the 39 controls of the
-// default head (33 action units + 6 emotion composites), the AUs each composite
-// drives, and the target AUs of each basic emotion (Matsumoto & Ekman 2008).
+// mien/facs.hpp — the FACS facts the runtime and the tools share: the 39 controls of the
+// default head (33 action units + 6 emotion composites), the AUs each composite drives
+// (RigMap expands composites into them) and control-name parsing. The evolver's target
+// AUs per emotion live with the tools (mien/bank/facs_targets.hpp).
 // Pure constexpr data; no allocation, no I/O.
 #pragma once
 
@@ -77,12 +78,6 @@ inline constexpr int kCompositeAnger[] = {4, 5, 7, 23};
 inline constexpr int kCompositeFear[] = {1, 2, 4, 5, 7, 20, 26};
 inline constexpr int kCompositeSurprise[] = {1, 2, 5, 26};
 inline constexpr int kCompositeDisgust[] = {9, 15, 16};
-inline constexpr int kTargetHappiness[] = {6, 12};
-inline constexpr int kTargetSadness[] = {1, 4, 15, 17};
-inline constexpr int kTargetAnger[] = {4, 5, 7, 22, 23, 24};
-inline constexpr int kTargetFear[] = {1, 2, 4, 5, 7, 20, 25, 26};
-inline constexpr int kTargetSurprise[] = {1, 2, 5, 25, 26};
-inline constexpr int kTargetDisgust[] = {10, 16, 22, 25, 26};
 }  // namespace detail
 
 constexpr std::span<const int> composite_aus(Emotion e) noexcept {
@@ -93,21 +88,6 @@ constexpr std::span<const int> composite_aus(Emotion e) noexcept {
     case Emotion::Fear: return detail::kCompositeFear;
     case Emotion::Surprise: return detail::kCompositeSurprise;
     case Emotion::Disgust: return detail::kCompositeDisgust;
-    case Emotion::Neutral: break;
-  }
-  return {};
-}
-
-// The target gene components of an emotion: its AUs in Matsumoto & Ekman 2008
-// (the dissertation's Table 5), "or" alternatives all included. Empty for Neutral.
-constexpr std::span<const int> target_aus(Emotion e) noexcept {
-  switch (e) {
-    case Emotion::Happiness: return detail::kTargetHappiness;
-    case Emotion::Sadness: return detail::kTargetSadness;
-    case Emotion::Anger: return detail::kTargetAnger;
-    case Emotion::Fear: return detail::kTargetFear;
-    case Emotion::Surprise: return detail::kTargetSurprise;
-    case Emotion::Disgust: return detail::kTargetDisgust;
     case Emotion::Neutral: break;
   }
   return {};

@@ -1,4 +1,6 @@
-// mien/mien.hpp — everything a game needs from the runtime, in one include.
+// mien/mien.hpp — everything a game needs from the runtime, in one include. Tools-facing
+// headers (mien/tools/) and the CPU deformer (mien/deformer.hpp, target mien::deformer)
+// are included separately.
 #pragma once
 
 #include "mien/bank.hpp"
@@ -6,6 +8,5 @@
 #include "mien/expresser.hpp"
 #include "mien/facs.hpp"
 #include "mien/limits.hpp"
-#include "mien/preview.hpp"
 #include "mien/result.hpp"
 #include "mien/rig_map.hpp"

@@ -1,6 +1,7 @@
 // mien/result.hpp — how the runtime reports failure without exceptions: an error
-// code plus a human-readable message in a fixed buffer (no allocation), and
-// Result<T>, holding either a value or such an error.
+// code plus a human-readable message in a fixed buffer (no allocation), Result<T>,
+// holding either a value or such an error, and Status (Result<void>) for calls that
+// only succeed or fail.
 #pragma once
 
 #include <cstddef>
@@ -12,9 +13,10 @@
 
 namespace mien {
 
+// Every code is a failure (success is a Status or Result that is ok()). Values start
+// at 1 and never change meaning.
 enum class Errc : std::uint8_t {
-  Ok = 0,
-  Empty,               // the blob has no bytes
+  Empty = 1,           // the blob has no bytes
   Truncated,           // shorter than its own header says / than any bank can be
   Foreign,             // not a mien bank (wrong file identifier)
   Corrupt,             // FlatBuffers verification failed (offsets, sizes, alignment)
@@ -28,7 +30,7 @@ enum class Errc : std::uint8_t {
 std::string_view errc_name(Errc e) noexcept;
 
 struct Error {
-  Errc code = Errc::Ok;
+  Errc code = Errc::Invalid;  // set by make_error
   char message[192] = {};  // NUL-terminated, one line
 
   std::string_view what() const noexcept { return message; }
@@ -86,5 +88,26 @@ class [[nodiscard]] Result {
   } storage_;
   bool ok_;
 };
+
+// Success, or an Error: what a call that yields nothing else returns. A
+// default-constructed Status (`return {};`) is success; an Error converts to a failure.
+template <>
+class [[nodiscard]] Result<void> {
+ public:
+  Result() noexcept = default;
+  Result(Error error) noexcept : error_(error), ok_(false) {}  // NOLINT
+
+  bool ok() const noexcept { return ok_; }
+  explicit operator bool() const noexcept { return ok_; }
+
+  // Precondition: !ok().
+  const Error& error() const noexcept { return error_; }
+
+ private:
+  Error error_{};
+  bool ok_ = true;
+};
+
+using Status = Result<void>;
 
 }  // namespace mien

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <random>
 
+#include "mien/bank/facs_targets.hpp"
 #include "mien/facs.hpp"
 #include "mien/limits.hpp"
 

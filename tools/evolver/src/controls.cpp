@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "mien/bank/facs_targets.hpp"
 #include "mien/facs.hpp"
 
 namespace mien::evolver {
@@ -61,36 +62,30 @@ bool parse_emotion_name(std::string_view text, Emotion& out) {
   return e.has_value();
 }
 
-std::vector<float> effective_face(const std::vector<std::string>& controls, const float* face) {
-  // The composites' indices and the AUs they drive, remembered per thread for the last
-  // control list (the evolver sees thousands of faces of one rig per generation).
-  struct Composite {
-    int index;
-    std::vector<int> drives;
-  };
-  struct Memo {
-    std::vector<std::string> controls;
-    std::vector<Composite> composites;
-    bool valid = false;
-  };
-  thread_local Memo memo;
-  if (!memo.valid || memo.controls != controls) {
-    memo.controls = controls;
-    memo.composites.clear();
-    for (Emotion e : kBasicEmotions)
-      if (const int ci = composite_index(controls, e); ci >= 0) memo.composites.push_back({ci, prototype_indices(controls, e)});
-    memo.valid = true;
-  }
-  std::vector<float> eff(controls.size(), 0.0f);
-  for (std::size_t i = 0; i < controls.size(); ++i) eff[i] = face[i];
-  for (const auto& c : memo.composites) {
+CompositeFold::CompositeFold(const std::vector<std::string>& controls) : size_(controls.size()) {
+  for (Emotion e : kBasicEmotions)
+    if (const int ci = composite_index(controls, e); ci >= 0) composites_.push_back({ci, prototype_indices(controls, e)});
+}
+
+void CompositeFold::apply(const float* face, std::span<float> eff) const {
+  for (std::size_t i = 0; i < size_; ++i) eff[i] = face[i];
+  for (const auto& c : composites_) {
     eff[static_cast<std::size_t>(c.index)] = 0.0f;
     const float w = face[c.index];
     if (w <= 0.0f) continue;
     for (int i : c.drives) eff[static_cast<std::size_t>(i)] += w;
   }
-  for (float& v : eff) v = std::clamp(v, 0.0f, 1.0f);
+  for (std::size_t i = 0; i < size_; ++i) eff[i] = std::clamp(eff[i], 0.0f, 1.0f);
+}
+
+std::vector<float> CompositeFold::apply(const float* face) const {
+  std::vector<float> eff(size_);
+  apply(face, eff);
   return eff;
+}
+
+std::vector<float> effective_face(const std::vector<std::string>& controls, const float* face) {
+  return CompositeFold(controls).apply(face);
 }
 
 }  // namespace mien::evolver

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mien/bank/facs_targets.hpp"
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/face_facts.hpp"
 #include "mien/evolver/random.hpp"

@@ -3,6 +3,7 @@
 // AUs, EMFACS prototypes, composites) expressed as control indices.
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,6 +36,26 @@ bool parse_emotion_name(std::string_view text, Emotion& out);
 
 // The face as seen: every AU's activation with the composites folded in
 // (eff[au] = min(1, w[au] + sum of w[composite] driving it)); composites read 0.
+// A CompositeFold resolves one rig's composites by name once; code that sees many faces
+// of one rig (the evolver's breeding, a simulated user) keeps one and calls apply().
+class CompositeFold {
+ public:
+  explicit CompositeFold(const std::vector<std::string>& controls);
+  std::size_t size() const { return size_; }
+  // `face` has size() weights; `eff` receives size() weights.
+  void apply(const float* face, std::span<float> eff) const;
+  std::vector<float> apply(const float* face) const;
+
+ private:
+  struct Composite {
+    int index;                // the composite control
+    std::vector<int> drives;  // the control indices of the AUs it drives
+  };
+  std::size_t size_ = 0;
+  std::vector<Composite> composites_;
+};
+
+// effective_face() for one face of a rig seen once (resolves the composites each call).
 // `face` has one weight per control.
 std::vector<float> effective_face(const std::vector<std::string>& controls, const float* face);
 

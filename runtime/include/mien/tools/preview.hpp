@@ -1,9 +1,11 @@
-// mien/preview.hpp — how a keyframe list plays in time, for tools that show
+// mien/tools/preview.hpp — how a keyframe list plays in time, for tools that show
 // candidates (the evolver's studio, renderers, GIFs): the same timeline, easing and
 // hold as an Expresser started from neutral with AfterPlay::Loop and
 // transition_seconds <= 0 (a test holds the two together). Frame 0 is neutral,
 // key i is reached at frame (i+1) * frames_per_key, the last key is held
 // hold_frames, then the face eases back to neutral over one key interval and loops.
+// Tools-facing (not in mien/mien.hpp); it lives in mien::runtime because it shares the
+// Expresser's playback kernels.
 #pragma once
 
 #include <cstddef>

@@ -6,8 +6,8 @@
 
 namespace mien {
 
-Error validate_morph_targets(std::span<const MorphTargetView> targets,
-                             std::size_t vertex_count) noexcept {
+Status validate_morph_targets(std::span<const MorphTargetView> targets,
+                              std::size_t vertex_count) noexcept {
   for (std::size_t k = 0; k < targets.size(); ++k) {
     const MorphTargetView& t = targets[k];
     if (t.position_deltas.size() != t.indices.size())
@@ -24,10 +24,10 @@ Error validate_morph_targets(std::span<const MorphTargetView> targets,
                           "morph target %zu: vertex index %u out of range (%zu vertices)", k,
                           static_cast<unsigned>(t.indices[i]), vertex_count);
   }
-  return Error{};
+  return {};
 }
 
-Error deform(const DeformJob& job) noexcept {
+Status deform(const DeformJob& job) noexcept {
   const std::size_t n = job.base_positions.size();
   const bool with_normals = !job.out_normals.empty();
   if (job.out_positions.size() != n)
@@ -66,7 +66,7 @@ Error deform(const DeformJob& job) noexcept {
       for (std::size_t i = 0; i < m; ++i) nrm[idx[i]] += w * dn[i];
     }
   }
-  return Error{};
+  return {};
 }
 
 }  // namespace mien

@@ -1,7 +1,8 @@
-// mien/deformer.hpp — the runtime's optional CPU morph-target deformer: applies
-// control/target weights to a mesh's base positions and normals over sparse,
-// structure-of-arrays deltas (V = B + sum_k w_k * D_k). Spans in, spans out: the caller
-// owns every buffer; no allocation, no exceptions, no I/O, no globals. Needs only GLM.
+// mien/deformer.hpp — the optional CPU morph-target deformer (target mien::deformer, the
+// only part of the runtime that needs GLM): applies target weights to a mesh's base
+// positions and normals over sparse, structure-of-arrays deltas (V = B + sum_k w_k * D_k).
+// Spans in, spans out: the caller owns every buffer; no allocation, no exceptions, no
+// I/O, no globals.
 #pragma once
 
 #include <cstddef>
@@ -38,14 +39,14 @@ struct DeformJob {
 
 // Set-up check of a target set against a mesh of `vertex_count` vertices: span sizes
 // agree and every index is in range. O(total indices); call once, not per frame.
-// Returns an Error with code Errc::Ok when the targets are usable.
-Error validate_morph_targets(std::span<const MorphTargetView> targets,
-                             std::size_t vertex_count) noexcept;
+// Fails with Errc::InvalidArgument naming the first bad target.
+Status validate_morph_targets(std::span<const MorphTargetView> targets,
+                              std::size_t vertex_count) noexcept;
 
 // The per-frame call: out = base + sum of weights[k] * targets[k] (positions, and
 // normals when given; normals are not renormalised). Checks only span sizes (O(1) per
 // target): indices are trusted, so validate the targets once at set-up. Allocation-free.
-// Returns Errc::InvalidArgument (and leaves the outputs untouched) if sizes disagree.
-Error deform(const DeformJob& job) noexcept;
+// Fails with Errc::InvalidArgument (and leaves the outputs untouched) if sizes disagree.
+Status deform(const DeformJob& job) noexcept;
 
 }  // namespace mien

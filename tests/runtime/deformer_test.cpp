@@ -1,6 +1,7 @@
-// deformer_test.cpp — mien::deform (runtime/include/mien/deformer.hpp): results equal a
-// dense reference, zero weights cost nothing and change nothing, bad spans are refused,
-// and the per-frame call never touches the heap (global operator new is counted here).
+// tests/runtime/deformer_test.cpp — mien::deform (target mien::deformer, runtime/deformer/):
+// results equal a dense reference, zero weights cost nothing and change nothing, bad spans
+// are refused, and the per-frame call never touches the heap (global operator new is
+// counted here).
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -78,9 +79,9 @@ TEST(Deformer, MatchesDenseReference) {
   Fixture f(12);
   std::vector<float> w = {0.5f, 0, 1, 0.25f, 0, 0, 0.75f, 0.1f, 0, 0.9f, 0.3f, 0};
   std::vector<glm::vec3> p(f.nv), n(f.nv), rp, rn;
-  ASSERT_EQ(mien::validate_morph_targets(f.views, f.nv).code, mien::Errc::Ok);
-  const mien::Error e = mien::deform({f.base, f.nbase, f.views, w, p, n});
-  ASSERT_EQ(e.code, mien::Errc::Ok) << e.what();
+  ASSERT_TRUE(mien::validate_morph_targets(f.views, f.nv).ok());
+  const mien::Status s = mien::deform({f.base, f.nbase, f.views, w, p, n});
+  ASSERT_TRUE(s.ok()) << s.error().what();
   f.reference(w, rp, rn);
   for (std::size_t i = 0; i < f.nv; ++i) {
     EXPECT_NEAR(glm::length(p[i] - rp[i]), 0.0f, 1e-5f) << i;
@@ -92,7 +93,7 @@ TEST(Deformer, AllZeroWeightsGiveTheBaseMeshExactly) {
   Fixture f(5);
   std::vector<float> w(5, 0.0f);
   std::vector<glm::vec3> p(f.nv, glm::vec3(9)), n(f.nv, glm::vec3(9));
-  ASSERT_EQ(mien::deform({f.base, f.nbase, f.views, w, p, n}).code, mien::Errc::Ok);
+  ASSERT_TRUE(mien::deform({f.base, f.nbase, f.views, w, p, n}).ok());
   EXPECT_EQ(p, f.base);
   EXPECT_EQ(n, f.nbase);
 }
@@ -104,17 +105,17 @@ TEST(Deformer, ZeroWeightTargetIsNotRead) {
   std::vector<std::uint32_t> bad_idx = {static_cast<std::uint32_t>(f.nv + 1000)};
   std::vector<glm::vec3> bad_d = {glm::vec3(1)};
   f.views[1] = {bad_idx, bad_d, {}};
-  EXPECT_NE(mien::validate_morph_targets(f.views, f.nv).code, mien::Errc::Ok);
+  EXPECT_FALSE(mien::validate_morph_targets(f.views, f.nv).ok());
   std::vector<float> w = {1.0f, 0.0f};
   std::vector<glm::vec3> p(f.nv), n(f.nv);
-  EXPECT_EQ(mien::deform({f.base, f.nbase, f.views, w, p, n}).code, mien::Errc::Ok);
+  EXPECT_TRUE(mien::deform({f.base, f.nbase, f.views, w, p, n}).ok());
 }
 
 TEST(Deformer, PositionsOnlyWhenNormalsAreLeftOut) {
   Fixture f(3);
   std::vector<float> w = {1, 1, 1};
   std::vector<glm::vec3> p(f.nv), rp, rn;
-  ASSERT_EQ(mien::deform({f.base, {}, f.views, w, p, {}}).code, mien::Errc::Ok);
+  ASSERT_TRUE(mien::deform({f.base, {}, f.views, w, p, {}}).ok());
   f.reference(w, rp, rn);
   for (std::size_t i = 0; i < f.nv; ++i) EXPECT_NEAR(glm::length(p[i] - rp[i]), 0.0f, 1e-5f);
 }
@@ -123,24 +124,29 @@ TEST(Deformer, RefusesMismatchedSpansAndLeavesOutputUntouched) {
   Fixture f(3);
   std::vector<float> w = {1, 1};  // one short
   std::vector<glm::vec3> p(f.nv, glm::vec3(7)), n(f.nv, glm::vec3(7));
-  const mien::Error e = mien::deform({f.base, f.nbase, f.views, w, p, n});
-  EXPECT_EQ(e.code, mien::Errc::InvalidArgument);
-  EXPECT_FALSE(e.what().empty());
+  const mien::Status s = mien::deform({f.base, f.nbase, f.views, w, p, n});
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, mien::Errc::InvalidArgument);
+  EXPECT_FALSE(s.error().what().empty());
   EXPECT_EQ(p[0], glm::vec3(7));
   std::vector<float> w3 = {1, 1, 1};
   std::vector<glm::vec3> short_out(f.nv - 1);
-  EXPECT_EQ(mien::deform({f.base, f.nbase, f.views, w3, short_out, n}).code, mien::Errc::InvalidArgument);
-  EXPECT_EQ(mien::deform({f.base, f.nbase, f.views, w3, p, {}}).code, mien::Errc::InvalidArgument)
-      << "base normals given but no output normals";
+  const mien::Status short_positions = mien::deform({f.base, f.nbase, f.views, w3, short_out, n});
+  EXPECT_FALSE(short_positions.ok());
+  EXPECT_EQ(short_positions.error().code, mien::Errc::InvalidArgument);
+  const mien::Status no_out_normals = mien::deform({f.base, f.nbase, f.views, w3, p, {}});
+  EXPECT_FALSE(no_out_normals.ok()) << "base normals given but no output normals";
+  EXPECT_EQ(no_out_normals.error().code, mien::Errc::InvalidArgument);
 }
 
 TEST(Deformer, ValidateReportsDeltaCountMismatch) {
   Fixture f(1);
   std::vector<glm::vec3> fewer(f.dp[0].begin(), f.dp[0].end() - 1);
   f.views[0].position_deltas = fewer;
-  const mien::Error e = mien::validate_morph_targets(f.views, f.nv);
-  EXPECT_EQ(e.code, mien::Errc::InvalidArgument);
-  EXPECT_NE(e.what().find("position deltas"), std::string_view::npos) << e.what();
+  const mien::Status s = mien::validate_morph_targets(f.views, f.nv);
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, mien::Errc::InvalidArgument);
+  EXPECT_NE(s.error().what().find("position deltas"), std::string_view::npos) << s.error().what();
 }
 
 TEST(Deformer, PerFrameCallDoesNotAllocate) {
@@ -151,8 +157,8 @@ TEST(Deformer, PerFrameCallDoesNotAllocate) {
   const long before = g_news.load();
   for (int frame = 0; frame < 200; ++frame) {
     for (std::size_t k = 0; k < w.size(); ++k) w[k] = (k % 4 == 0) ? float((frame + k) % 10) / 10.0f : 0.0f;
-    const mien::Error e = mien::deform(job);
-    if (e.code != mien::Errc::Ok) FAIL() << e.what();
+    const mien::Status s = mien::deform(job);
+    if (!s) FAIL() << s.error().what();
   }
   EXPECT_EQ(g_news.load() - before, 0) << "deform() allocated on the heap";
   // The counter does see allocations (so the zero above means something).
