@@ -1,13 +1,11 @@
-# tests/rig — the rig toolkit (tools/rig) and the runtime's CPU deformer.
-# The deformer test is its own executable: it replaces global operator new to count
-# heap allocations in the per-frame call.
+# tests/rig — the rig toolkit (tools/rig). The CPU deformer's own test is in
+# tests/runtime/ (it needs only the runtime and GLM).
 mien_add_test(mien_rig_tests
   SOURCES head_test.cpp head_facs_test.cpp gltf_test.cpp assets_test.cpp broken_files_test.cpp render_test.cpp validator_test.cpp cli_test.cpp
-          arkit_rigs_test.cpp
+          arkit_rigs_test.cpp hostile_gltf_test.cpp
   LIBS mien::rig nlohmann_json::nlohmann_json)
 find_package(GIF REQUIRED)
 target_link_libraries(mien_rig_tests PRIVATE GIF::GIF)
 if(TARGET mien-evolver)
   add_dependencies(mien_rig_tests mien-evolver)  # cli_test runs `mien-evolver render`
 endif()
-mien_add_test(mien_deformer_tests SOURCES deformer_test.cpp LIBS mien::runtime)

@@ -67,6 +67,36 @@ TEST(Render, WrongWeightCountIsAnError) {
   EXPECT_THROW((void)render(default_rig(), w), RigError);
 }
 
+// A quad filling the frame, its two triangles drawn `copies` times over.
+Rig stacked_quads(int copies) {
+  Rig r;
+  r.name = "quads";
+  r.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  r.normals.assign(4, glm::vec3(0, 0, 1));
+  r.colors.assign(4, glm::vec3(0.3f));
+  for (int i = 0; i < copies; ++i) r.triangles.insert(r.triangles.end(), {0, 1, 2, 0, 2, 3});
+  return r;
+}
+
+TEST(Render, ManyLargeOverlappingTrianglesAreRefusedUpFront) {
+  RenderOptions o;
+  o.width = o.height = 32;
+  o.supersample = 1;
+  // each copy's two boxes cover the frame about twice: 20 copies ~40x renders ...
+  const Image img = render(stacked_quads(20), {}, o);
+  EXPECT_TRUE(not_background(img.at(16, 16)));
+  // ... 2000 copies (~4000x the frame, a fan across a face does the like) is refused
+  try {
+    (void)render(stacked_quads(2000), {}, o);
+    ADD_FAILURE() << "rendered";
+  } catch (const RigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("quads: render refused"), std::string::npos) << m;
+    EXPECT_NE(m.find("at most " + std::to_string(kMaxOverdraw)), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
 TEST(Sheet, LaysOutAGridWithLabels) {
   std::vector<Image> cells(7, Image(100, 80, 200, 10, 10));
   std::vector<std::string> labels = {"neutral", "happiness", "sadness", "anger", "fear", "surprise", "disgust"};

@@ -1,5 +1,6 @@
 // rig_test_util.hpp — helpers shared by the rig tests: dense deltas, landmark lookup
-// on the default head by colour and position, temp dirs, GLB container surgery.
+// on the default head by colour and position, temp dirs, GLB container surgery and
+// writing (a .glb from JSON text of any nesting).
 #pragma once
 
 #include <cstdint>
@@ -106,10 +107,9 @@ inline Glb split_glb(const std::vector<std::uint8_t>& b) {
   return g;
 }
 
-inline std::vector<std::uint8_t> join_glb(const Glb& g) {
-  std::string js = g.json.dump();
+// A .glb of JSON text as given (any nesting) and a binary chunk (none when empty).
+inline std::vector<std::uint8_t> join_glb_text(std::string js, std::vector<std::uint8_t> bin) {
   while (js.size() % 4) js.push_back(' ');
-  std::vector<std::uint8_t> bin = g.bin;
   while (bin.size() % 4) bin.push_back(0);
   std::vector<std::uint8_t> out = {'g', 'l', 'T', 'F'};
   put32(out, 2);
@@ -124,5 +124,7 @@ inline std::vector<std::uint8_t> join_glb(const Glb& g) {
   }
   return out;
 }
+
+inline std::vector<std::uint8_t> join_glb(const Glb& g) { return join_glb_text(g.json.dump(), g.bin); }
 
 }  // namespace mien::rig::test

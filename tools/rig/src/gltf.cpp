@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -32,6 +33,10 @@ using Bytes = std::vector<std::uint8_t>;
 Bytes read_all(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw RigError(path.string() + ": cannot open file");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw RigError(path.string() + ": not a regular file");
+  if (std::filesystem::file_size(path, ec) > gltf_limits::kFileBytes)
+    throw RigError(path.string() + ": larger than " + std::to_string(gltf_limits::kFileBytes) + " bytes");
   Bytes b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return b;
 }
@@ -39,6 +44,17 @@ Bytes read_all(const std::filesystem::path& path) {
 std::uint32_t le32(const std::uint8_t* p) {
   return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
          std::uint32_t(p[3]) << 24;
+}
+
+// A name as quoted in a message: long names are cut, so messages stay short and building
+// them costs nothing however long the names in a file are.
+std::string clip(const std::string& name) {
+  return name.size() <= 64 ? name : name.substr(0, 64) + "...";
+}
+
+std::string node_name(const tinygltf::Model& m, int node) {
+  const std::string& n = m.nodes[static_cast<std::size_t>(node)].name;
+  return "node " + std::to_string(node) + (n.empty() ? std::string() : " \"" + clip(n) + "\"");
 }
 
 // Extensions whose presence in extensionsRequired does not stop us reading geometry.
@@ -49,6 +65,30 @@ bool extension_supported(const std::string& e) {
       "KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_clearcoat",
       "KHR_materials_sheen", "KHR_materials_variants", "KHR_lights_punctual"};
   return ok.count(e) != 0;
+}
+
+// Refuses JSON nested deeper than gltf_limits::kJsonDepth: both JSON parsers recurse per
+// level, so a deep document (a few hundred KB of '[') would overflow the stack. The scan
+// is iterative and counts [ and { outside strings.
+void check_json_depth(std::string_view s, const std::string& what) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > gltf_limits::kJsonDepth)
+        fail(what, "the glTF JSON nests deeper than " + std::to_string(gltf_limits::kJsonDepth) +
+                       " levels of [ and { (at byte " + std::to_string(i) + ")");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
 }
 
 // Reads the JSON part ourselves first so that refusals (required extensions) and
@@ -69,6 +109,7 @@ void precheck(const Bytes& bytes, bool glb, const std::string& what) {
   } else {
     json_text.assign(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   }
+  check_json_depth(json_text, what);
   const nlohmann::json j = nlohmann::json::parse(json_text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) fail(what, "the glTF JSON is malformed (truncated file?)");
   if (auto it = j.find("extensionsRequired"); it != j.end() && it->is_array())
@@ -78,16 +119,81 @@ void precheck(const Bytes& bytes, bool glb, const std::string& what) {
                        " (decode the file first, e.g. gltfpack/gltf-transform without it)");
 }
 
+// The folder tinygltf may read buffers and images from, through these callbacks (every
+// file read tinygltf does goes through FsCallbacks). tinygltf joins each decoded URI to
+// the base directory (and then tries it relative to the working directory, which is
+// never allowed here); a URI must be relative, without "..", and resolve (symbolic links
+// followed) inside the folder, to a regular file of at most gltf_limits::kFileBytes.
+struct RigFolder {
+  std::string base;                // the base directory as handed to tinygltf
+  std::filesystem::path canonical; // the same, canonical
+  std::string refused;             // the first refusal, reported by load_gltf
+};
+
+bool refuse_uri(RigFolder& f, const std::string& uri, const std::string& why) {
+  if (f.refused.empty()) f.refused = "refused buffer/image URI \"" + clip(uri) + "\": " + why;
+  return false;
+}
+
+// True when tinygltf's `path` is a file inside the folder; records why not otherwise.
+bool confined(const std::string& path, RigFolder& f) {
+  namespace fs = std::filesystem;
+  const std::string prefix = f.base.empty() || f.base.back() == '/' ? f.base : f.base + "/";
+  if (path.compare(0, prefix.size(), prefix) != 0) return false;  // the working-directory fallback
+  const std::string uri = path.substr(prefix.size());
+  const fs::path u(uri);
+  if (uri.empty() || uri.front() == '/' || uri.front() == '\\' || u.has_root_name() || u.is_absolute())
+    return refuse_uri(f, uri, "an absolute path (only paths relative to the rig's folder are read)");
+  for (const auto& part : u)
+    if (part == "..") return refuse_uri(f, uri, "\"..\" leaves the rig's folder " + f.canonical.string());
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(fs::path(path), ec);
+  if (ec) return refuse_uri(f, uri, "cannot resolve it (" + ec.message() + ")");
+  const auto [r, _] = std::mismatch(f.canonical.begin(), f.canonical.end(), c.begin(), c.end());
+  if (r != f.canonical.end())
+    return refuse_uri(f, uri, "resolves to " + c.string() + ", outside the rig's folder " + f.canonical.string() +
+                                  " (symbolic link?)");
+  if (!fs::exists(c, ec)) return false;  // tinygltf reports the missing file by name
+  if (!fs::is_regular_file(c, ec)) return refuse_uri(f, uri, "not a regular file");
+  if (fs::file_size(c, ec) > gltf_limits::kFileBytes)
+    return refuse_uri(f, uri, "larger than " + std::to_string(gltf_limits::kFileBytes) + " bytes");
+  return true;
+}
+
+bool fs_exists(const std::string& path, void* user) { return confined(path, *static_cast<RigFolder*>(user)); }
+
+std::string fs_expand(const std::string& path, void*) { return path; }  // no ~ or $VAR expansion
+
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  RigFolder& f = *static_cast<RigFolder*>(user);
+  if (!confined(path, f)) {
+    if (err) *err += f.refused.empty() ? "cannot read " + path : f.refused;
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    if (err) *err += "cannot open " + path;
+    return false;
+  }
+  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return true;
+}
+
+bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "the loader writes no files";
+  return false;
+}
+
 bool skip_images(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                  const unsigned char*, int, void*) {
   return true;  // the rig needs geometry only; textures are not decoded
 }
 
-// Typed access to accessor data with full bounds checking.
+// Typed access to accessor data with full bounds checking: every byte range is checked
+// before anything is allocated. The caller charges each accessor (charge) before it
+// reads any of a primitive's, so the budgets hold before the memory is taken.
 class AccessorReader {
  public:
-  static constexpr std::size_t kMaxElements = std::size_t(1) << 27;  // far beyond any face rig
-
   AccessorReader(const tinygltf::Model& m, const std::string& what) : m_(m), what_(what) {}
 
   // Float components (normalised integers are mapped per the glTF rules) of an
@@ -98,30 +204,33 @@ class AccessorReader {
     if (nc != ncomp)
       fail(what_, role + ": accessor " + std::to_string(index) + " has " + std::to_string(nc) +
                       " components per element, expected " + std::to_string(ncomp));
-    if (a.count > kMaxElements)
-      fail(what_, role + ": accessor " + std::to_string(index) + " claims " + std::to_string(a.count) + " elements");
     if (a.sparse.isSparse && (a.sparse.count < 1 || static_cast<std::size_t>(a.sparse.count) > a.count))
       fail(what_, role + ": sparse count " + std::to_string(a.sparse.count) + " out of range (count " +
                       std::to_string(a.count) + ")");
+    const std::size_t sc = a.sparse.isSparse ? static_cast<std::size_t>(a.sparse.count) : 0;
+    // ranges first, then budgets, then memory
+    std::pair<const std::uint8_t*, std::size_t> data{nullptr, 0}, vals{nullptr, 0};
+    if (a.bufferView >= 0) data = span_of(a.bufferView, a.byteOffset, a.count, nc, a.componentType, role);
+    if (sc > 0) {
+      check_index_type(a.sparse.indices.componentType, role + " sparse indices");
+      (void)span_of(a.sparse.indices.bufferView, static_cast<std::size_t>(std::max(0, a.sparse.indices.byteOffset)),
+                    sc, 1, a.sparse.indices.componentType, role + " sparse indices");
+      vals = span_of(a.sparse.values.bufferView, static_cast<std::size_t>(std::max(0, a.sparse.values.byteOffset)),
+                     sc, nc, a.componentType, role + " sparse values");
+    }
     std::vector<float> out(a.count * static_cast<std::size_t>(nc), 0.0f);
-    if (a.bufferView >= 0) {
-      const auto [base, stride] = span_of(a.bufferView, a.byteOffset, a.count, nc, a.componentType, role);
+    if (data.first)
       for (std::size_t i = 0; i < a.count; ++i)
         for (int c = 0; c < nc; ++c)
-          out[i * nc + c] = component(base + i * stride, c, a.componentType, a.normalized);
-    }
-    if (a.sparse.isSparse) {
-      const std::size_t sc = a.sparse.count < 0 ? 0 : static_cast<std::size_t>(a.sparse.count);
+          out[i * nc + c] = component(data.first + i * data.second, c, a.componentType, a.normalized);
+    if (sc > 0) {
       const std::vector<std::uint32_t> idx = sparse_indices(a, sc, role);
-      const auto [vbase, vstride] = span_of(a.sparse.values.bufferView,
-                                            static_cast<std::size_t>(std::max(0, a.sparse.values.byteOffset)),
-                                            sc, nc, a.componentType, role + " sparse values");
       for (std::size_t s = 0; s < sc; ++s) {
         if (idx[s] >= a.count)
           fail(what_, role + ": sparse index " + std::to_string(idx[s]) + " out of range (count " +
                           std::to_string(a.count) + ")");
         for (int c = 0; c < nc; ++c)
-          out[idx[s] * nc + c] = component(vbase + s * vstride, c, a.componentType, a.normalized);
+          out[idx[s] * nc + c] = component(vals.first + s * vals.second, c, a.componentType, a.normalized);
       }
     }
     for (float f : out)
@@ -132,16 +241,42 @@ class AccessorReader {
   std::vector<std::uint32_t> indices(int index, const std::string& role) const {
     const tinygltf::Accessor& a = accessor(index, role);
     if (a.type != TINYGLTF_TYPE_SCALAR) fail(what_, role + ": index accessor is not SCALAR");
-    if (a.count > kMaxElements)
-      fail(what_, role + ": accessor " + std::to_string(index) + " claims " + std::to_string(a.count) + " elements");
+    check_index_type(a.componentType, role);
+    std::pair<const std::uint8_t*, std::size_t> data{nullptr, 0};
+    if (a.bufferView >= 0) data = span_of(a.bufferView, a.byteOffset, a.count, 1, a.componentType, role);
     std::vector<std::uint32_t> out(a.count);
-    if (a.bufferView < 0) return out;
-    const auto [base, stride] = span_of(a.bufferView, a.byteOffset, a.count, 1, a.componentType, role);
-    for (std::size_t i = 0; i < a.count; ++i) out[i] = uint_at(base + i * stride, a.componentType, role);
+    if (!data.first) return out;
+    for (std::size_t i = 0; i < a.count; ++i) out[i] = uint_at(data.first + i * data.second, a.componentType);
     return out;
   }
 
   std::size_t count(int index, const std::string& role) const { return accessor(index, role).count; }
+
+  // Checks that an accessor's own data lies inside its view, without reading it.
+  void check_range(int index, const std::string& role) const {
+    const tinygltf::Accessor& a = accessor(index, role);
+    const int nc = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+    if (a.bufferView >= 0 && nc > 0) (void)span_of(a.bufferView, a.byteOffset, a.count, nc, a.componentType, role);
+  }
+
+  // Charges an accessor's elements to the load's budgets (every read counts, so a mesh
+  // instanced by many nodes, or one accessor shared by many targets, is charged each time).
+  void charge(int index, const std::string& role) {
+    namespace L = gltf_limits;
+    const tinygltf::Accessor& a = accessor(index, role);
+    if (a.bufferView < 0) {
+      if (a.count > L::kZeroFilledElements - zero_filled_)
+        fail(what_, role + ": accessor " + std::to_string(index) + " (no bufferView, " + std::to_string(a.count) +
+                        " elements) exceeds the budget of " + std::to_string(L::kZeroFilledElements) +
+                        " zero-filled accessor elements per file");
+      zero_filled_ += a.count;
+    }
+    if (a.count > L::kAccessorElements - read_)
+      fail(what_, role + ": accessor " + std::to_string(index) + " (" + std::to_string(a.count) +
+                      " elements) exceeds the budget of " + std::to_string(L::kAccessorElements) +
+                      " accessor elements read per file (a mesh instanced or a target shared many times?)");
+    read_ += a.count;
+  }
 
  private:
   const tinygltf::Accessor& accessor(int index, const std::string& role) const {
@@ -219,7 +354,14 @@ class AccessorReader {
     }
   }
 
-  std::uint32_t uint_at(const std::uint8_t* p, int type, const std::string& role) const {
+  void check_index_type(int type, const std::string& role) const {
+    if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      fail(what_, role + ": indices must be unsigned byte, short or int");
+  }
+
+  // The component type was checked by check_index_type.
+  static std::uint32_t uint_at(const std::uint8_t* p, int type) {
     switch (type) {
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[0];
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
@@ -227,12 +369,11 @@ class AccessorReader {
         std::memcpy(&v, p, 2);
         return v;
       }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      default: {
         std::uint32_t v;
         std::memcpy(&v, p, 4);
         return v;
       }
-      default: fail(what_, role + ": indices must be unsigned byte, short or int");
     }
   }
 
@@ -243,13 +384,54 @@ class AccessorReader {
                                         static_cast<std::size_t>(std::max(0, a.sparse.indices.byteOffset)),
                                         sc, 1, t, role + " sparse indices");
     std::vector<std::uint32_t> out(sc);
-    for (std::size_t i = 0; i < sc; ++i) out[i] = uint_at(base + i * stride, t, role + " sparse indices");
+    for (std::size_t i = 0; i < sc; ++i) out[i] = uint_at(base + i * stride, t);
     return out;
   }
 
   const tinygltf::Model& m_;
   const std::string& what_;
+  std::size_t zero_filled_ = 0, read_ = 0;
 };
+
+// glTF's node hierarchy is a set of disjoint strict trees: every node has at most one
+// parent and no node is its own ancestor. Checked over all nodes in O(nodes + children)
+// before any walk, so a file cannot make the walk revisit (a DAG: 2^depth paths) or loop.
+void check_node_trees(const tinygltf::Model& m, const std::string& what) {
+  const std::size_t n = m.nodes.size();
+  std::vector<int> parent(n, -1);
+  for (std::size_t p = 0; p < n; ++p)
+    for (int c : m.nodes[p].children) {
+      if (c < 0 || static_cast<std::size_t>(c) >= n)
+        fail(what, node_name(m, static_cast<int>(p)) + ": child node index " + std::to_string(c) + " out of range");
+      const auto ci = static_cast<std::size_t>(c);
+      if (ci == p) fail(what, node_name(m, c) + " is its own child; glTF nodes form disjoint trees");
+      if (parent[ci] == static_cast<int>(p))
+        fail(what, node_name(m, c) + " is listed twice among the children of node " + std::to_string(p) +
+                       "; glTF nodes form disjoint trees");
+      if (parent[ci] >= 0)
+        fail(what, node_name(m, c) + " has two parents (" + std::to_string(parent[ci]) + " and " + std::to_string(p) +
+                       "); glTF nodes form disjoint trees");
+      parent[ci] = static_cast<int>(p);
+    }
+  // with one parent each, a cycle is a parent chain that comes back: 0 unseen, 1 on the
+  // chain being followed, 2 known to end at a root
+  std::vector<char> state(n, 0);
+  std::vector<std::size_t> chain;
+  for (std::size_t i = 0; i < n; ++i) {
+    chain.clear();
+    std::size_t k = i;
+    while (state[k] == 0) {
+      state[k] = 1;
+      chain.push_back(k);
+      if (parent[k] < 0) break;
+      k = static_cast<std::size_t>(parent[k]);
+    }
+    if (state[k] == 1 && parent[k] >= 0)
+      fail(what, node_name(m, static_cast<int>(k)) + " is its own ancestor (a cycle of parents); glTF nodes form " +
+                     "disjoint trees");
+    for (std::size_t c : chain) state[c] = 2;
+  }
+}
 
 glm::mat4 local_matrix(const tinygltf::Node& n) {
   if (n.matrix.size() == 16) {
@@ -280,10 +462,20 @@ struct Loader {
   std::map<std::string, std::size_t> target_by_name;
   bool any_normal_deltas = false;
 
+  std::vector<char> visited = std::vector<char>(m.nodes.size(), 0);
+
+  // Walks one tree (check_node_trees has made sure the nodes form disjoint trees, so
+  // each node is visited at most once however the scene lists its roots).
   void visit(int node, const glm::mat4& parent, int depth) {
     if (node < 0 || static_cast<std::size_t>(node) >= m.nodes.size())
       fail(what, "node index " + std::to_string(node) + " out of range");
-    if (depth > 256) fail(what, "node hierarchy deeper than 256 (cycle?)");
+    if (depth > gltf_limits::kNodeDepth)
+      fail(what, "node hierarchy deeper than " + std::to_string(gltf_limits::kNodeDepth) + " levels");
+    char& seen = visited[static_cast<std::size_t>(node)];
+    if (seen)
+      fail(what, node_name(m, node) + " is reached twice from the scene (listed twice in scene.nodes, or " +
+                     "also under another root); glTF nodes form disjoint trees");
+    seen = 1;
     const tinygltf::Node& n = m.nodes[static_cast<std::size_t>(node)];
     const glm::mat4 world = parent * local_matrix(n);
     if (n.mesh >= 0) add_mesh(n.mesh, world);
@@ -303,7 +495,8 @@ struct Loader {
     if (static_cast<std::size_t>(mesh_index) >= m.meshes.size())
       fail(what, "mesh index " + std::to_string(mesh_index) + " out of range");
     const tinygltf::Mesh& mesh = m.meshes[static_cast<std::size_t>(mesh_index)];
-    const std::string mname = mesh.name.empty() ? "mesh " + std::to_string(mesh_index) : "mesh '" + mesh.name + "'";
+    const std::string mname =
+        mesh.name.empty() ? "mesh " + std::to_string(mesh_index) : "mesh '" + clip(mesh.name) + "'";
     std::vector<std::string> names;
     if (mesh.extras.Has("targetNames")) {
       const auto& tn = mesh.extras.Get("targetNames");
@@ -347,8 +540,41 @@ struct Loader {
         continue;  // points and lines are no part of a face
       auto pit = prim.attributes.find("POSITION");
       if (pit == prim.attributes.end()) fail(what, pname + ": no POSITION attribute");
+      const std::size_t nv = rd.count(pit->second, pname + " POSITION");
+      rd.check_range(pit->second, pname + " POSITION");
+      if (nv > gltf_limits::kVertices - rig.positions.size())
+        fail(what, pname + ": POSITION has " + std::to_string(nv) + " vertices; the rig would exceed " +
+                       std::to_string(gltf_limits::kVertices) + " vertices");
+      // every other vertex attribute must match POSITION; checked before it is read
+      auto same_count = [&](int acc, const std::string& role) {
+        if (rd.count(acc, role) != nv)
+          fail(what, role + ": " + std::to_string(rd.count(acc, role)) + " elements for " + std::to_string(nv) +
+                         " vertices (counts differ from POSITION)");
+      };
+      if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end())
+        same_count(it->second, pname + " NORMAL");
+      if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end())
+        same_count(it->second, pname + " COLOR_0");
+      for (std::size_t k = 0; k < ntargets; ++k)
+        for (const auto& [attr, acc] : prim.targets[k])
+          if (attr == "POSITION" || attr == "NORMAL")
+            same_count(acc, pname + " target " + std::to_string(k) + " ('" + clip(names[k]) + "') " + attr);
+      const std::size_t nidx = prim.indices >= 0 ? rd.count(prim.indices, pname + " indices") : nv;
+      const std::size_t ntris = mode == TINYGLTF_MODE_TRIANGLES ? nidx / 3 : (nidx >= 2 ? nidx - 2 : 0);
+      if (ntris > gltf_limits::kTriangles - rig.triangles.size() / 3)
+        fail(what, pname + ": " + std::to_string(ntris) + " triangles; the rig would exceed " +
+                       std::to_string(gltf_limits::kTriangles) + " triangles");
+      // charge everything this primitive reads before reading any of it
+      rd.charge(pit->second, pname + " POSITION");
+      for (const char* attr : {"NORMAL", "COLOR_0"})
+        if (auto it = prim.attributes.find(attr); it != prim.attributes.end())
+          rd.charge(it->second, pname + " " + attr);
+      for (std::size_t k = 0; k < ntargets; ++k)
+        for (const auto& [attr, acc] : prim.targets[k])
+          if (attr == "POSITION" || attr == "NORMAL")
+            rd.charge(acc, pname + " target " + std::to_string(k) + " " + attr);
+      if (prim.indices >= 0) rd.charge(prim.indices, pname + " indices");
       const std::vector<float> pos = rd.floats(pit->second, 3, pname + " POSITION");
-      const std::size_t nv = pos.size() / 3;
       const std::uint32_t first = static_cast<std::uint32_t>(rig.positions.size());
 
       std::vector<std::uint32_t> idx;
@@ -415,7 +641,7 @@ struct Loader {
 
       for (std::size_t k = 0; k < ntargets; ++k) {
         const auto& tgt = prim.targets[k];
-        const std::string tname = pname + " target " + std::to_string(k) + " ('" + names[k] + "')";
+        const std::string tname = pname + " target " + std::to_string(k) + " ('" + clip(names[k]) + "')";
         std::vector<float> dp(pos.size(), 0.0f), dn;
         if (auto it = tgt.find("POSITION"); it != tgt.end()) {
           dp = rd.floats(it->second, 3, tname + " POSITION");
@@ -469,10 +695,18 @@ Rig load_gltf(const std::filesystem::path& path) {
   tinygltf::Model model;
   std::string err, warn;
   const std::string base_dir = path.has_parent_path() ? path.parent_path().string() : ".";
+  RigFolder folder{base_dir, {}, {}};
+  {
+    std::error_code ec;
+    folder.canonical = std::filesystem::weakly_canonical(base_dir, ec);
+    if (ec) fail(what, "cannot resolve the rig's folder (" + ec.message() + ")");
+  }
+  gltf.SetFsCallbacks(tinygltf::FsCallbacks{fs_exists, fs_expand, fs_read, fs_write, &folder});
   const bool ok = glb ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                                   static_cast<unsigned int>(bytes.size()), base_dir)
                       : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                                  static_cast<unsigned int>(bytes.size()), base_dir);
+  if (!folder.refused.empty()) fail(what, folder.refused);  // even where tinygltf only warned (images)
   if (!ok) {
     std::string e = err.empty() ? warn : err;
     std::replace(e.begin(), e.end(), '\n', ' ');
@@ -480,6 +714,7 @@ Rig load_gltf(const std::filesystem::path& path) {
     fail(what, "glTF load failed: " + (e.empty() ? std::string("unknown tinygltf error") : e));
   }
 
+  check_node_trees(model, what);
   Loader ld{model, what, AccessorReader{model, what}, {}, {}, false};
   std::vector<int> roots;
   if (!model.scenes.empty()) {

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -54,8 +56,8 @@ Image render(const Rig& rig, std::span<const float> weights, const RenderOptions
   } else {
     const std::vector<MorphTargetView> views = rig.views();
     const DeformJob job{rig.positions, rig.normals, views, weights, pos, nrm};
-    const Error e = deform(job);
-    if (e.code != Errc::Ok) throw RigError(rig.name + ": " + std::string(e.what()));
+    const Status deformed = deform(job);
+    if (!deformed) throw RigError(rig.name + ": " + std::string(deformed.error().what()));
     bool has_nd = false;
     for (const auto& t : rig.targets) has_nd = has_nd || !t.normal_deltas.empty();
     if (!has_nd) nrm = smooth_normals(pos, rig.triangles);
@@ -97,22 +99,61 @@ Image render_mesh(const Rig& rig, std::span<const glm::vec3> positions, std::spa
   const glm::vec3 fill = glm::normalize(-fwd * 0.8f + right * 0.7f + upv * 0.05f);
   const glm::vec3 bounce = glm::normalize(-fwd * 0.5f - upv * 1.0f);
 
+  // A triangle on screen: its vertices (x, y in samples, z in NDC), signed area and the
+  // sample box it covers; false when it is behind the camera, degenerate or off screen.
+  struct Screen {
+    glm::vec3 a, b, c;
+    float area;
+    int x0, x1, y0, y1;
+  };
+  auto to_screen = [&](const glm::vec4& c) {
+    return glm::vec3((c.x / c.w * 0.5f + 0.5f) * W, (0.5f - c.y / c.w * 0.5f) * H, c.z / c.w);
+  };
+  auto setup = [&](std::size_t t, Screen& s) {
+    const glm::vec4 ca = clip[rig.triangles[t]], cb = clip[rig.triangles[t + 1]], cc = clip[rig.triangles[t + 2]];
+    if (ca.w <= zn * 0.5f || cb.w <= zn * 0.5f || cc.w <= zn * 0.5f) return false;  // behind the camera
+    s.a = to_screen(ca), s.b = to_screen(cb), s.c = to_screen(cc);
+    const glm::vec3 &a = s.a, &b = s.b, &c = s.c;
+    s.area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if (!(std::abs(s.area) >= 1e-12f)) return false;  // degenerate (or NaN)
+    // clamped in float first: a vertex far off screen must not overflow the int
+    auto lo = [](float v, int n) { return static_cast<int>(std::floor(std::clamp(v, -1.0f, float(n)))); };
+    auto hi = [](float v, int n) { return static_cast<int>(std::ceil(std::clamp(v, -1.0f, float(n)))); };
+    s.x0 = std::max(0, lo(std::min({a.x, b.x, c.x}), W));
+    s.x1 = std::min(W - 1, hi(std::max({a.x, b.x, c.x}), W));
+    s.y0 = std::max(0, lo(std::min({a.y, b.y, c.y}), H));
+    s.y1 = std::min(H - 1, hi(std::max({a.y, b.y, c.y}), H));
+    return s.x0 <= s.x1 && s.y0 <= s.y1;
+  };
+
+  // Work cap: the samples the triangles' boxes cover, summed, at most kMaxOverdraw per
+  // sample of the frame plus kSamplesPerTriangle per triangle (a face, eyes, mouth and lids
+  // and all, covers its frame a few times; at thumbnail sizes each small triangle still
+  // costs a box of a few samples). A mesh of many large overlapping triangles (a fan
+  // across the face) is refused up front rather than drawn for minutes.
+  {
+    const std::uint64_t ntris = rig.triangles.size() / 3, frame = std::uint64_t(W) * std::uint64_t(H);
+    const std::uint64_t budget = std::uint64_t(kMaxOverdraw) * frame + std::uint64_t(kSamplesPerTriangle) * ntris;
+    std::uint64_t work = 0;
+    Screen s;
+    for (std::size_t t = 0; t + 2 < rig.triangles.size(); t += 3)
+      if (setup(t, s)) work += std::uint64_t(s.x1 - s.x0 + 1) * std::uint64_t(s.y1 - s.y0 + 1);
+    if (work > budget)
+      throw RigError(rig.name + ": render refused: its " + std::to_string(ntris) + " triangles cover " +
+                     std::to_string(work / frame) + " times the frame's " + std::to_string(frame) +
+                     " samples (at most " + std::to_string(kMaxOverdraw) + " times, plus " +
+                     std::to_string(kSamplesPerTriangle) + " per triangle); too many large overlapping triangles");
+  }
+
   for (std::size_t t = 0; t + 2 < rig.triangles.size(); t += 3) {
     const std::uint32_t ia = rig.triangles[t], ib = rig.triangles[t + 1], ic = rig.triangles[t + 2];
+    Screen sc;
+    if (!setup(t, sc)) continue;
     const glm::vec4 ca = clip[ia], cb = clip[ib], cc = clip[ic];
-    if (ca.w <= zn * 0.5f || cb.w <= zn * 0.5f || cc.w <= zn * 0.5f) continue;  // behind the camera
-    auto to_screen = [&](const glm::vec4& c) {
-      return glm::vec3((c.x / c.w * 0.5f + 0.5f) * W, (0.5f - c.y / c.w * 0.5f) * H, c.z / c.w);
-    };
-    const glm::vec3 a = to_screen(ca), b = to_screen(cb), c = to_screen(cc);
-    const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-    if (std::abs(area) < 1e-12f) continue;
+    const glm::vec3 a = sc.a, b = sc.b, c = sc.c;
+    const float area = sc.area;
     const bool back = area > 0;  // screen y points down: CCW front faces have negative area
-    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x, b.x, c.x}))));
-    const int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max({a.x, b.x, c.x}))));
-    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))));
-    const int y1 = std::min(H - 1, static_cast<int>(std::ceil(std::max({a.y, b.y, c.y}))));
-    if (x0 > x1 || y0 > y1) continue;
+    const int x0 = sc.x0, x1 = sc.x1, y0 = sc.y0, y1 = sc.y1;
     const float iwa = 1.0f / ca.w, iwb = 1.0f / cb.w, iwc = 1.0f / cc.w;
     const float inv_area = 1.0f / area;
     for (int y = y0; y <= y1; ++y) {

@@ -4,6 +4,7 @@
 // morph-target accessors. Every fault in a file is a RigError naming the file.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -12,11 +13,25 @@
 
 namespace mien::rig {
 
+// What load_gltf refuses beyond, so that no file, however small, costs unbounded stack,
+// time or memory (docs/rig.md, "What the loader refuses").
+namespace gltf_limits {
+inline constexpr int kJsonDepth = 64;                          // nesting of [ and { in the JSON
+inline constexpr int kNodeDepth = 256;                         // levels of the node trees
+inline constexpr std::size_t kVertices = std::size_t(1) << 22;   // of the whole rig
+inline constexpr std::size_t kTriangles = std::size_t(1) << 23;  // of the whole rig
+inline constexpr std::size_t kZeroFilledElements = std::size_t(1) << 24;  // accessors without a bufferView, in all
+inline constexpr std::size_t kAccessorElements = std::size_t(1) << 27;    // read in all, each mesh instance counted
+inline constexpr std::uintmax_t kFileBytes = std::uintmax_t(1) << 30;     // the file and each file it names
+}  // namespace gltf_limits
+
 // Loads every triangle primitive of the default scene (or of all root nodes when the
 // file has no scene) into one Rig in world space. Targets of different meshes are
 // merged by name; unnamed targets are called "target<k>". Files whose
 // extensionsRequired lists an extension mien cannot decode (e.g. EXT_meshopt_compression)
-// are refused with "unsupported required extension". Never crashes on bad input.
+// are refused with "unsupported required extension". Buffer and image URIs are read only
+// inside the file's folder (relative, no "..", no symbolic link out) or as data: URIs; the
+// node hierarchy must be disjoint trees; the limits above hold. Never crashes on bad input.
 Rig load_gltf(const std::filesystem::path& path);
 
 // The .glb bytes of a rig: one mesh, one primitive with POSITION, NORMAL, COLOR_0 and

@@ -34,6 +34,12 @@ struct RenderOptions {
 // from the top so that the face, not the torso, fills it.
 Camera frame_face(const Rig& rig, float yaw_deg = 0.0f);
 
+// The rasteriser's work cap: the triangles' screen boxes may cover, in all, at most
+// kMaxOverdraw times the frame's samples plus kSamplesPerTriangle per triangle; beyond it
+// render and render_mesh throw RigError before drawing anything.
+inline constexpr int kMaxOverdraw = 64;
+inline constexpr int kSamplesPerTriangle = 16;
+
 // Renders the rig with `weights` (one per target; empty = neutral).
 Image render(const Rig& rig, std::span<const float> weights, const RenderOptions& options = {});
 
