@@ -219,7 +219,7 @@ TEST(MienStrategy, ResumeKeepsTheDesignerModelAndEndsAsTheUninterruptedRun) {
     KeepRating rater(user, 0);
     whole = Session(settings, rater, &store, Surrogate(), 0).run();
   }
-  ASSERT_EQ(whole.status, "limit");
+  ASSERT_EQ(whole.status, RunStatus::Limit);
   // The same run, killed after generation 3 and resumed from the store.
   Store store(dir / "split.db");
   std::string run_id;

@@ -56,7 +56,7 @@ TEST(Session, SimulatedUsersConvergeAndTheBestGoesIntoAVerifiedBank) {
     ASSERT_TRUE(rec);
     EXPECT_EQ(rec->status, out.status);
     EXPECT_EQ(store.rating_count(out.run_id), out.generations * s.ga.shown);
-    if (out.status != "converged") continue;
+    if (out.status != RunStatus::Converged) continue;
     ++converged;
     ASSERT_TRUE(out.best);
     EXPECT_GE(out.best->rating, rater.threshold());
@@ -146,7 +146,7 @@ TEST(Session, FailedRaterLeavesTheRunResumableAndResumeEndsAsUninterrupted) {
     run_id = session.run_id();
     EXPECT_THROW(session.run(), RaterError);
   }
-  EXPECT_EQ(store.run(run_id)->status, "running");
+  EXPECT_EQ(store.run(run_id)->status, RunStatus::Running);
   EXPECT_EQ(store.rating_count(run_id), 3 * s.ga.shown) << "generations 1-3 were acknowledged";
   for (int g = 1; g <= 3; ++g) ASSERT_TRUE(store.reply(run_id, g)) << g;
   EXPECT_FALSE(store.reply(run_id, 4));
@@ -180,7 +180,7 @@ TEST(Session, SampleAdditionsAreStoredWithTheirSourceAndRetrainReplacesTheSurrog
   const auto out = session.run();
   const auto after = store.samples(e);
   ASSERT_EQ(after.size(), before + 2 * 3) << "one positive and one negative per generation";
-  EXPECT_EQ(out.status, "converged");
+  EXPECT_EQ(out.status, RunStatus::Converged);
   EXPECT_TRUE(after[before].positive);
   EXPECT_FALSE(after[before + 1].positive);
   EXPECT_EQ(after[before].w, out.rated.front().keyframes[0]) << "the added face is the candidate's key";
@@ -207,7 +207,7 @@ TEST(BankExport, RefusesABankWithOtherTimingAndLeavesItUntouched) {
   const auto before = bank::read_file(path);
 
   RunOutcome out;
-  out.status = "converged";
+  out.status = RunStatus::Converged;
   out.best = RatedCandidate{1, "c1", 8, 4.0f, std::vector<std::vector<float>>(5, std::vector<float>(39, 0.2f))};
   out.rated = {*out.best};
   EXPECT_THROW(export_to_bank(path, small_settings(Emotion::Happiness, 1), out, "sim"), bank::BankError);
@@ -263,7 +263,7 @@ TEST(Session, AReplyNamingARaterTrainedSurrogateSwitchesToItAndAnUnratedAbortSto
   SelfTrainingRater rater(store, e, 3);
   Session session(small_settings(e, 5), rater, &store, starter_net(e), id0);
   const auto out = session.run();
-  EXPECT_EQ(out.status, "aborted");
+  EXPECT_EQ(out.status, RunStatus::Aborted);
   ASSERT_EQ(out.history.size(), 3u);
   EXPECT_TRUE(out.history[0].retrained);
   EXPECT_FALSE(out.history[1].retrained);
@@ -280,7 +280,7 @@ TEST(BankExport, AlsoAddsExactlyTheChosenCandidatesAndManualAnimationsAreTaggedM
   const auto path = dir / "b.mienbank";
   RunOutcome out;
   out.run_id = "r9";
-  out.status = "converged";
+  out.status = RunStatus::Converged;
   auto keys = [](float w) { return std::vector<std::vector<float>>(3, std::vector<float>(39, w)); };
   out.rated = {{1, "c1", 4, 1.0f, keys(0.1f)}, {2, "c2", 9, 2.0f, keys(0.2f)}, {2, "c3", 3, 0.5f, keys(0.2f)}};
   out.best = out.rated[1];

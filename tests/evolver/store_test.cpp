@@ -148,12 +148,12 @@ TEST(Store, SigkillMidRunLosesNoAcknowledgedRatingAndResumes) {
   ASSERT_GE(acknowledged, 3);
   const auto rec = s.run(run_id);
   ASSERT_TRUE(rec);
-  EXPECT_EQ(rec->status, "running");
+  EXPECT_EQ(rec->status, RunStatus::Running);
 
   // Resume to the end, and compare with the same run never interrupted.
   SimRater rater(e, settings.controls, user);
   const auto resumed = Session::resume(s, run_id, rater).run();
-  EXPECT_EQ(s.run(run_id)->status, "limit");
+  EXPECT_EQ(s.run(run_id)->status, RunStatus::Limit);
   RunOutcome reference;
   {
     Store ref(dir / "ref.db");
@@ -215,4 +215,45 @@ TEST(Store, DraftsSettingsAndManualAnimationsRoundTripAcrossReopening) {
   EXPECT_TRUE(s.delete_manual(id));
   EXPECT_FALSE(s.delete_manual(id));
   EXPECT_TRUE(s.manual_animations().empty());
+}
+
+// Stored projects and the studio's browser read a run's status as these words, and a
+// sample taken from a run is named by where it came from.
+TEST(Store, RunStatusIsStoredAsItsWordAndRunSamplesNameTheirSource) {
+  const std::pair<RunStatus, const char*> words[] = {{RunStatus::Running, "running"},
+                                                     {RunStatus::Converged, "converged"},
+                                                     {RunStatus::Aborted, "aborted"},
+                                                     {RunStatus::Limit, "limit"},
+                                                     {RunStatus::Failed, "failed"}};
+  for (const auto& [status, word] : words) {
+    EXPECT_STREQ(to_string(status), word);
+    RunStatus back = status == RunStatus::Failed ? RunStatus::Running : RunStatus::Failed;
+    ASSERT_TRUE(parse_run_status(word, back)) << word;
+    EXPECT_EQ(back, status);
+  }
+  RunStatus untouched = RunStatus::Limit;
+  EXPECT_FALSE(parse_run_status("done", untouched));
+  EXPECT_FALSE(parse_run_status("Converged", untouched));
+  EXPECT_EQ(untouched, RunStatus::Limit);
+  EXPECT_EQ(run_sample_source("r3", 2, "c17", 1), "run:r3/g2/c17/k1");
+
+  TempDir dir;
+  std::string run;
+  {
+    Store s(dir / "p.db");
+    run = s.create_run(Emotion::Anger, small_settings(Emotion::Anger, 1).to_json(), "sim", 0);
+    EXPECT_EQ(s.run(run)->status, RunStatus::Running);
+    const std::vector<Candidate> shown{{"c5", {std::vector<float>(39, 0.1f), std::vector<float>(39, 0.7f)}, 0.5f}};
+    RateReply reply;
+    reply.ratings = {8};
+    reply.add_positive = {{"c5", 1}};
+    s.save_reply(run, Emotion::Anger, 2, shown, {0.5f}, reply);
+    s.finish_run(run, RunStatus::Aborted, nlohmann::json::object());
+  }
+  Store s(dir / "p.db");
+  EXPECT_EQ(s.run(run)->status, RunStatus::Aborted);
+  const auto samples = s.samples(Emotion::Anger);
+  ASSERT_EQ(samples.size(), 1u);
+  EXPECT_EQ(samples[0].source, "run:" + run + "/g2/c5/k1");
+  EXPECT_EQ(samples[0].w, std::vector<float>(39, 0.7f));
 }

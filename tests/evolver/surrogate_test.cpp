@@ -9,6 +9,8 @@
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/samples.hpp"
 #include "mien/evolver/surrogate.hpp"
+#include "mien/evolver/surrogate_for_run.hpp"
+#include "test_util.hpp"
 
 using namespace mien;
 using namespace mien::evolver;
@@ -112,4 +114,32 @@ TEST(Surrogate, RejectsUnusableTrainingSets) {
   EXPECT_THROW(Surrogate::train(Emotion::Anger, negatives, 39, {}, nullptr), std::invalid_argument);
   data[3].w.pop_back();
   EXPECT_THROW(Surrogate::train(Emotion::Anger, data, 39, {}, nullptr), std::invalid_argument);
+}
+
+// A new run's surrogate: trained on the starter set (added first) when the project has
+// none, the stored one reused while it was trained on every sample, retrained once
+// samples are added.
+TEST(SurrogateForRun, TrainsOnceThenReusesUntilSamplesAreAdded) {
+  test::TempDir dir;
+  Store store(dir / "p.db");
+  const auto& ctl = default_controls();
+  TrainOptions t;
+  t.max_epochs = 10;
+  SurrogateReport rep;
+  const auto first = surrogate_for_run(store, Emotion::Fear, ctl, t, &rep);
+  EXPECT_GT(first.id, 0);
+  EXPECT_EQ(store.samples(Emotion::Fear).size(), 1000u) << "the starter set is added first";
+  EXPECT_EQ(rep.train_samples + rep.test_samples, 1000);
+  EXPECT_EQ(store.latest_surrogate(Emotion::Fear)->id, first.id) << "the trained net is stored";
+
+  SurrogateReport untouched;
+  const auto again = surrogate_for_run(store, Emotion::Fear, ctl, t, &untouched);
+  EXPECT_EQ(again.id, first.id) << "a current surrogate is reused";
+  EXPECT_EQ(again.net.weights(), first.net.weights());
+  EXPECT_EQ(untouched.train_samples + untouched.test_samples, 0) << "`trained` is filled only when it trains";
+
+  store.add_sample(Emotion::Fear, {std::vector<float>(ctl.size(), 0.5f), true, "manual"});
+  const auto retrained = surrogate_for_run(store, Emotion::Fear, ctl, t);
+  EXPECT_GT(retrained.id, first.id) << "a sample added since retrains it";
+  EXPECT_EQ(retrained.report.value("train_samples", 0) + retrained.report.value("test_samples", 0), 1001);
 }

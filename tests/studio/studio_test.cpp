@@ -17,7 +17,7 @@
 #include "mien/evolver/params.hpp"
 #include "mien/evolver/store.hpp"
 #include "mien/facs.hpp"
-#include "mien/preview.hpp"
+#include "mien/tools/preview.hpp"
 #include "mien/studio/server.hpp"
 #include "mien/studio/studio.hpp"
 #include "../evolver/test_util.hpp"
@@ -210,7 +210,7 @@ TEST(StudioApi, AWholeRunEndsWithItsVariantsInTheBankFile) {
   mien::evolver::Store store(dir / "p.db");
   const auto runs = store.runs();
   ASSERT_EQ(runs.size(), 1u);
-  EXPECT_EQ(runs[0].status, "converged");
+  EXPECT_EQ(runs[0].status, mien::evolver::RunStatus::Converged);
   EXPECT_EQ(runs[0].rater, "studio");
   EXPECT_EQ(runs[0].surrogate_id, retrained_id);
   EXPECT_EQ(store.rating_count(runs[0].id), 16);
@@ -334,7 +334,7 @@ TEST(StudioApi, AbortEndsTheRunWithoutInventingRatings) {
   EXPECT_TRUE(st["run"].is_null());
   EXPECT_EQ(st["last_result"]["status"], "aborted");
   mien::evolver::Store store(dir / "p.db");
-  EXPECT_EQ(store.runs()[0].status, "aborted");
+  EXPECT_EQ(store.runs()[0].status, mien::evolver::RunStatus::Aborted);
   EXPECT_EQ(store.rating_count(store.runs()[0].id), 0);
   EXPECT_FALSE(fs::exists(dir / "p.mienbank"));
   s.ok("/api/run", kSmallRun);  // a new run can start
@@ -591,7 +591,7 @@ TEST(StudioApi, ARunThatCannotResumeIsMarkedFailedAndTheProjectStaysUsable) {
   EXPECT_NE(st["error"].get<std::string>().find(run), std::string::npos);
   EXPECT_NE(st["error"].get<std::string>().find("surrogate"), std::string::npos);
   mien::evolver::Store store(dir / "p.db");
-  EXPECT_EQ(store.run(run)->status, "failed");
+  EXPECT_EQ(store.run(run)->status, mien::evolver::RunStatus::Failed);
   EXPECT_FALSE(s.ok("/api/run", kSmallRun)["run"].is_null());
 }
 

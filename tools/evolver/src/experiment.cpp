@@ -110,7 +110,7 @@ StudyResult run_study(const StudyOptions& options, std::vector<StudyRow> rows) {
       sat += o.satisfaction;
       gens += o.generations;
       if (!o.history.empty()) best_sur += o.history.back().best_surrogate;
-      if (o.status == "converged") {
+      if (o.status == RunStatus::Converged) {
         ++rr.converged;
         ratings_conv += o.ratings;
         sat_conv += o.satisfaction;
@@ -292,7 +292,7 @@ ComparisonResult run_comparison(const ComparisonOptions& options) {
           min_d.push_back(g.min_distance);
           if (g.min_distance >= kDistinctApexDistance) ++distinct;
         }
-        if (o.status == "converged") {
+        if (o.status == RunStatus::Converged) {
           ++row.converged;
           to_conv.push_back(o.ratings);
         }

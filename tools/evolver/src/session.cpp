@@ -43,15 +43,29 @@ RunSettings RunSettings::from_json(const nlohmann::json& j) {
   return s;
 }
 
+void GenerationReport::set_subjective(const std::vector<int>& ratings) {
+  best_subjective = 0;
+  double sum = 0;
+  for (int r : ratings) {
+    best_subjective = std::max(best_subjective, r);
+    sum += r;
+  }
+  mean_subjective = ratings.empty() ? 0 : sum / static_cast<double>(ratings.size());
+}
+
+nlohmann::json GenerationReport::to_json() const {
+  const auto known = [this](const auto& v) { return ratings_only ? nlohmann::json() : nlohmann::json(v); };
+  return {{"generation", generation}, {"best_subjective", best_subjective},
+          {"mean_subjective", mean_subjective}, {"best_surrogate", known(best_surrogate)},
+          {"mean_surrogate", known(mean_surrogate)}, {"decision", known(to_string(decision))},
+          {"retrained", retrained}, {"min_distance", known(min_distance)},
+          {"rated_samples", known(rated_samples)}};
+}
+
 nlohmann::json RunOutcome::to_json() const {
   nlohmann::json h = nlohmann::json::array();
-  for (const auto& g : history)
-    h.push_back({{"generation", g.generation}, {"best_subjective", g.best_subjective},
-                 {"mean_subjective", g.mean_subjective}, {"best_surrogate", g.best_surrogate},
-                 {"mean_surrogate", g.mean_surrogate}, {"decision", to_string(g.decision)},
-                 {"retrained", g.retrained}, {"min_distance", g.min_distance},
-                 {"rated_samples", g.rated_samples}});
-  nlohmann::json j{{"run_id", run_id}, {"status", status}, {"generations", generations},
+  for (const auto& g : history) h.push_back(g.to_json());
+  nlohmann::json j{{"run_id", run_id}, {"status", to_string(status)}, {"generations", generations},
                    {"ratings", ratings}, {"satisfaction", satisfaction}, {"history", h}};
   if (best) j["best"] = {{"id", best->id}, {"generation", best->generation}, {"rating", best->rating},
                          {"surrogate", best->surrogate}, {"keyframes", best->keyframes}};
@@ -96,8 +110,8 @@ Session::Session(RunSettings settings, Rater& rater, Store* store, Surrogate sur
 Session Session::resume(Store& store, const std::string& run_id, Rater& rater) {
   auto rec = store.run(run_id);
   if (!rec) throw StoreError(store.path().string() + ": no run '" + run_id + "'");
-  if (rec->status != "running")
-    throw StoreError(store.path().string() + ": run " + run_id + " is already " + rec->status);
+  if (rec->status != RunStatus::Running)
+    throw StoreError(store.path().string() + ": run " + run_id + " is already " + to_string(rec->status));
   Session s(RunSettings::from_json(rec->params), rater, &store);
   s.run_id_ = run_id;
   s.surrogate_id_ = rec->surrogate_id;
@@ -134,16 +148,7 @@ void Session::add_rated_samples(const RateRequest& req, RateReply& reply) {
     const int r = reply.ratings[k];
     if ((r > kNegativeRating && r < kPositiveRating) || c.keyframes.empty()) continue;
     if (named(reply.add_positive, c.id) || named(reply.add_negative, c.id)) continue;
-    int apex = 0;
-    double most = -1;
-    for (std::size_t key = 0; key < c.keyframes.size(); ++key) {
-      double total = 0;
-      for (float v : c.keyframes[key]) total += v;
-      if (total > most) {
-        most = total;
-        apex = static_cast<int>(key);
-      }
-    }
+    const int apex = static_cast<int>(strongest_key(c.keyframes));
     (r >= kPositiveRating ? reply.add_positive : reply.add_negative).push_back({c.id, apex});
     ++rated_samples_;
   }
@@ -202,12 +207,7 @@ RunOutcome Session::run(const ProgressFn& progress) {
     }
     rep.rated_samples = rated_samples_;
     rated_samples_ = 0;
-    double sum = 0;
-    for (int r : reply.ratings) {
-      rep.best_subjective = std::max(rep.best_subjective, r);
-      sum += r;
-    }
-    rep.mean_subjective = reply.ratings.empty() ? 0 : sum / static_cast<double>(reply.ratings.size());
+    rep.set_subjective(reply.ratings);
     const auto st = pop.stats();
     rep.best_surrogate = st.best_surrogate;
     rep.mean_surrogate = st.mean_surrogate;
@@ -218,7 +218,7 @@ RunOutcome Session::run(const ProgressFn& progress) {
         for (const auto& c : req.candidates)
           if (c.id == ref.id)
             samples_.push_back({c.keyframes[static_cast<std::size_t>(ref.key)], list == &reply.add_positive,
-                                "run:" + run_id_ + "/g" + std::to_string(gen) + "/" + c.id + "/k" + std::to_string(ref.key)});
+                                run_sample_source(run_id_, gen, c.id, ref.key)});
       }
     }
     if (reply.surrogate_id > 0 && ga.use_surrogate) {
@@ -257,10 +257,10 @@ RunOutcome Session::run(const ProgressFn& progress) {
                                      req.candidates[best_k].keyframes};
     }
 
-    if (reply.decision == Decision::Satisfied) outcome_.status = "converged";
-    else if (reply.decision == Decision::Abort) outcome_.status = "aborted";
-    else if (gen >= ga.max_generations) outcome_.status = "limit";
-    if (!outcome_.status.empty()) break;
+    if (reply.decision == Decision::Satisfied) outcome_.status = RunStatus::Converged;
+    else if (reply.decision == Decision::Abort) outcome_.status = RunStatus::Aborted;
+    else if (gen >= ga.max_generations) outcome_.status = RunStatus::Limit;
+    if (outcome_.status != RunStatus::Running) break;
     pop.next_generation();
   }
 

@@ -308,8 +308,9 @@ std::string Store::create_run(Emotion e, const nlohmann::json& params, const std
   }
   std::string id = std::to_string(n + 1);
   id.insert(0, 1, 'r');  // (not "r" + s: GCC 12 -Wrestrict false positive)
-  Stmt ins(db_, "INSERT INTO runs(id, emotion, params, rater, status, surrogate_id, started_unix) VALUES(?1,?2,?3,?4,'running',?5,?6)", path_);
+  Stmt ins(db_, "INSERT INTO runs(id, emotion, params, rater, status, surrogate_id, started_unix) VALUES(?1,?2,?3,?4,?7,?5,?6)", path_);
   ins.bind(1, id).bind(2, std::string(name_of(e))).bind(3, params.dump()).bind(4, rater);
+  ins.bind(7, std::string(to_string(RunStatus::Running)));
   if (surrogate_id > 0) ins.bind(5, surrogate_id);
   else ins.null(5);
   ins.bind(6, now_unix());
@@ -330,7 +331,8 @@ RunRecord run_from(Stmt& q, const std::filesystem::path& path) {
     throw StoreError(path.string() + ": run " + r.id + ": " + e.what());
   }
   r.rater = q.text(3);
-  r.status = q.text(4);
+  if (!parse_run_status(q.text(4), r.status))
+    throw StoreError(path.string() + ": run " + r.id + " has an unknown status '" + q.text(4) + "'");
   r.surrogate_id = q.is_null(5) ? 0 : q.i64(5);
   return r;
 }
@@ -356,9 +358,9 @@ void Store::set_run_surrogate(const std::string& run_id, std::int64_t surrogate_
   u.run();
 }
 
-void Store::finish_run(const std::string& run_id, const std::string& status, const nlohmann::json& result) {
+void Store::finish_run(const std::string& run_id, RunStatus status, const nlohmann::json& result) {
   Stmt u(db_, "UPDATE runs SET status=?2, result=?3, ended_unix=?4 WHERE id=?1", path_);
-  u.bind(1, run_id).bind(2, status).bind(3, result.dump()).bind(4, now_unix());
+  u.bind(1, run_id).bind(2, std::string(to_string(status))).bind(3, result.dump()).bind(4, now_unix());
   u.run();
 }
 
@@ -474,7 +476,7 @@ void Store::save_reply(const std::string& run_id, Emotion e, int generation,
         if (c.id != ref.id) continue;
         Writer w;
         w.floats(c.keyframes.at(static_cast<std::size_t>(ref.key)));
-        const std::string src = "run:" + run_id + "/g" + std::to_string(generation) + "/" + c.id + "/k" + std::to_string(ref.key);
+        const std::string src = run_sample_source(run_id, generation, c.id, ref.key);
         ins.bind(1, std::string(name_of(e))).bind(2, positive ? 1 : 0).bind(3, w.b).bind(4, src).bind(5, run_id)
             .bind(6, generation).bind(7, c.id).bind(8, ref.key).bind(9, now);
         ins.run();
@@ -624,28 +626,6 @@ void Store::set_manual_exported(std::int64_t id, const std::string& bank_id) {
   Stmt u(db_, "UPDATE manual SET exported=?2 WHERE id=?1", path_);
   u.bind(1, id).bind(2, bank_id);
   u.run();
-}
-
-StoredSurrogate surrogate_for_run(Store& store, Emotion e, const std::vector<std::string>& controls,
-                                  const TrainOptions& train, SurrogateReport* trained) {
-  store.ensure_starter(e, controls);
-  auto stored = store.latest_surrogate(e);
-  auto samples = store.samples(e);
-  // The latest surrogate serves while it was trained on every sample the project has;
-  // samples added since (a rater's additions, a `mien` run's rated candidates) retrain it.
-  const auto trained_on = [](const nlohmann::json& r) {
-    return r.value("train_samples", 0) + r.value("test_samples", 0);
-  };
-  if (stored && stored->net.inputs() == static_cast<int>(controls.size()) &&
-      static_cast<std::size_t>(trained_on(stored->report)) >= samples.size())
-    return std::move(*stored);
-  SurrogateReport rep;
-  StoredSurrogate out;
-  out.net = Surrogate::train(e, samples, static_cast<int>(controls.size()), train, &rep);
-  out.report = rep.to_json();
-  out.id = store.save_surrogate(e, out.net, out.report);
-  if (trained) *trained = rep;
-  return out;
 }
 
 }  // namespace mien::evolver

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "mien/preview.hpp"
+#include "mien/tools/preview.hpp"
 
 namespace mien::studio {
 

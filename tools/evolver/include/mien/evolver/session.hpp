@@ -50,11 +50,18 @@ struct GenerationReport {
   // rated candidates became surrogate samples (`mien`: every rating is training data).
   double min_distance = 0;
   int rated_samples = 0;
+  // Made from a generation's stored ratings alone (a run still going, or failed): the
+  // surrogate's figures, the decision and the diversity are unknown and written null.
+  bool ratings_only = false;
+  // best_subjective and mean_subjective over `ratings` (0 and 0 when there are none).
+  void set_subjective(const std::vector<int>& ratings);
+  // The one JSON form of a report: a run's history, the studio's drafts and stats.
+  nlohmann::json to_json() const;
 };
 
 struct RunOutcome {
   std::string run_id;                  // "" without a store
-  std::string status;                  // converged | aborted | limit
+  RunStatus status = RunStatus::Running;  // at the end: Converged, Aborted or Limit
   int generations = 0;                 // generations shown
   int ratings = 0;                     // ratings given
   int satisfaction = 0;                // best rating of the last generation shown

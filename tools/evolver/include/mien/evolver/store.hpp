@@ -1,7 +1,7 @@
 // mien/evolver/store.hpp — the project store: one SQLite database per project
 // holding the positive/negative face samples of each emotion with their source, the
 // trained surrogates, and every run with its generations (population snapshots),
-// shown candidates, ratings and decisions. WAL journal, synchronous=FULL, and one
+// shown candidates, ratings and decisions (the record types: records.hpp). WAL journal, synchronous=FULL, and one
 // transaction per rater reply: a reply is durable before the run goes on, so killing
 // the process at any moment loses nothing acknowledged and a run can be resumed.
 // Schema: docs/evolver.md, "Project store".
@@ -17,8 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mien/emotion.hpp"
-#include "mien/evolver/genome.hpp"
-#include "mien/evolver/rater.hpp"
+#include "mien/evolver/records.hpp"
 #include "mien/evolver/samples.hpp"
 #include "mien/evolver/surrogate.hpp"
 
@@ -29,53 +28,6 @@ namespace mien::evolver {
 // A store operation failed; what() names the database file and the fault.
 struct StoreError : std::runtime_error {
   using std::runtime_error::runtime_error;
-};
-
-struct StoredSurrogate {
-  std::int64_t id = 0;
-  Surrogate net;
-  nlohmann::json report;
-};
-
-struct RunRecord {
-  std::string id;
-  Emotion emotion = Emotion::Neutral;
-  nlohmann::json params;   // GaParams::to_json() plus "controls", "train"
-  std::string rater;
-  std::string status;      // running | converged | aborted | limit | failed
-  std::int64_t surrogate_id = 0;
-  nlohmann::json result;
-};
-
-struct Snapshot {
-  int generation = 0;
-  std::uint64_t next_id = 1;
-  std::vector<Chromosome> members;
-  std::vector<Chromosome> archive;  // `mien`: rated members of earlier generations
-};
-
-struct StoredReply {
-  int generation = 0;
-  std::vector<std::string> ids;  // candidate ids in shown order
-  RateReply reply;
-};
-
-// A hand-made animation (the dissertation's manual baseline), kept in the project.
-struct ManualAnimation {
-  std::int64_t id = 0;                         // 0: not stored yet
-  Emotion emotion = Emotion::Neutral;
-  std::string name;
-  std::vector<std::vector<float>> keyframes;   // [key][control], the project's controls
-  std::int64_t created_unix = 0, updated_unix = 0;
-  std::string exported;                        // bank variant id once exported, else ""
-};
-
-struct RatedCandidate {
-  int generation = 0;
-  std::string id;
-  int rating = 0;
-  float surrogate = 0;
-  std::vector<std::vector<float>> keyframes;
 };
 
 class Store {
@@ -106,7 +58,7 @@ class Store {
   std::optional<RunRecord> run(const std::string& id);
   std::vector<RunRecord> runs();
   void set_run_surrogate(const std::string& run_id, std::int64_t surrogate_id);
-  void finish_run(const std::string& run_id, const std::string& status, const nlohmann::json& result);
+  void finish_run(const std::string& run_id, RunStatus status, const nlohmann::json& result);
 
   // The population of generation `s.generation`, before it is shown.
   void save_generation(const std::string& run_id, const Snapshot& s);
@@ -145,13 +97,5 @@ class Store {
   std::filesystem::path path_;
   sqlite3* db_ = nullptr;
 };
-
-// The surrogate a new run of `e` over `controls` starts with: the emotion's latest stored
-// network when it takes that many inputs, else one trained (with `train`) on the
-// project's samples and stored; the synthetic starter set is added first if the emotion
-// has none. `trained` is filled only when it trained. Throws StoreError, or
-// std::invalid_argument when the samples cannot train a network.
-StoredSurrogate surrogate_for_run(Store& store, Emotion e, const std::vector<std::string>& controls,
-                                  const TrainOptions& train, SurrogateReport* trained = nullptr);
 
 }  // namespace mien::evolver

@@ -1,0 +1,53 @@
+// context.hpp — what the studio's parts share: the options, the one mutex (mu) and
+// condition variable guarding everything below, the state version long polls wait on,
+// the handlers' store connection, and the rigs (rig_choice.cpp loads and picks them).
+// bank_mu serialises read-modify-writes of the bank file; lock order: mu before bank_mu.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mien/evolver/store.hpp"
+#include "mien/studio/frames.hpp"
+#include "mien/studio/studio.hpp"
+
+namespace mien::studio {
+
+struct Rig {
+  RigChoice choice;
+  std::vector<std::string> targets;
+  nlohmann::json eyes;  // eyeballs the page adds (mien::rig::find_eyes, once at set-up)
+};
+
+struct Context {
+  explicit Context(StudioOptions o) : options(std::move(o)), store(options.project) {}
+
+  StudioOptions options;
+  std::mutex mu;
+  std::condition_variable cv;
+  std::mutex bank_mu;
+  // --- guarded by mu
+  std::uint64_t version = 1;
+  bool stopping = false;
+  evolver::Store store;  // the handlers' connection
+  std::vector<Rig> rigs;
+  std::size_t rig = 0;  // the rig on show
+  std::vector<std::uint8_t> default_glb;
+
+  void changed_locked() {  // version++ and wake waiters
+    ++version;
+    cv.notify_all();
+  }
+  const Rig& rig_locked() const { return rigs[rig]; }
+  RigFrames rig_frames_locked(const std::vector<std::string>& controls) const {
+    return RigFrames(controls, rigs[rig].targets);
+  }
+};
+
+}  // namespace mien::studio

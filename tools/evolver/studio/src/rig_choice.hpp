@@ -1,0 +1,22 @@
+// rig_choice.hpp — the rigs the studio shows candidates on: loaded once at set-up, the
+// one on show picked by name (a run's "rig" or POST /api/rig) and kept as a project
+// setting, and the glTF the page loads.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "context.hpp"
+
+namespace mien::studio {
+
+// Loads ctx.options.rigs (none: the default head) and the project's chosen one. Throws
+// rig::RigError / std::runtime_error naming the file when a rig cannot be used.
+void load_rigs(Context& ctx);
+// Puts rig `name` on show and stores the choice; ApiError 404 when there is none.
+void select_rig_locked(Context& ctx, const std::string& name);
+// The rig on show as a .glb.
+std::vector<std::uint8_t> rig_glb_locked(const Context& ctx);
+
+}  // namespace mien::studio

@@ -1,0 +1,106 @@
+// run_controller.hpp — the studio's one active IGA run: a Session on a worker thread
+// whose rater (StudioRater) waits in wait_reply() for the person at the page, the
+// generation on show with its Draft (stored before any answer shows it), retraining on
+// a trainer thread, and a satisfied run's bank export. Methods named *_locked expect
+// ctx.mu held; each action refuses with ApiError (400/404/409) before it changes anything.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "context.hpp"
+#include "draft.hpp"
+#include "mien/evolver/rater.hpp"
+#include "mien/evolver/session.hpp"
+
+namespace mien::studio {
+
+class StudioRater;
+
+class RunController {
+ public:
+  explicit RunController(Context& ctx);
+  ~RunController();
+  RunController(const RunController&) = delete;
+  RunController& operator=(const RunController&) = delete;
+
+  // At set-up, before any handler runs: finishes bank exports a crash interrupted, then
+  // resumes the project's most recent active studio run (one that cannot go on is
+  // marked failed) and waits until its generation is on show.
+  void open();
+  // After ctx.stopping is set and waiters are woken: joins the worker and the trainer.
+  void join_threads();
+
+  // The run's part of the state: "busy", "training", "error", "last_result", "run".
+  void state_locked(nlohmann::json& out) const;
+
+  // POST /api/run (keys checked by check_run_keys): starts a run and waits until its
+  // first generation is on show.
+  void start_locked(const nlohmann::json& body, std::unique_lock<std::mutex>& lk);
+  void rate_locked(const nlohmann::json& body);
+  void add_sample_locked(const nlohmann::json& body);
+  void remove_sample_locked(const nlohmann::json& body);
+  void retrain_locked();
+  // Hands the run the reply (continue, or abort without requiring every rating) and
+  // waits until the next generation is on show or the run has ended; the wait in ms.
+  double submit_locked(evolver::Decision d, std::unique_lock<std::mutex>& lk);
+  // Satisfied, with the extra picks of body["also"]: stored (pending export), then submitted.
+  double satisfied_locked(const nlohmann::json& body, std::unique_lock<std::mutex>& lk);
+  // The rig on show changed: the candidates' frames are remade for it.
+  void rig_changed_locked();
+
+  // On the worker thread (StudioRater::rate): shows `req` and waits for the reply.
+  evolver::RateReply wait_reply(const evolver::RateRequest& req);
+
+ private:
+  struct Shown {  // the generation on show
+    evolver::RateRequest request;
+    nlohmann::json candidates_json;  // keyframes + frames + keys on the current rig
+  };
+
+  nlohmann::json run_json_locked() const;
+  const Shown& require_shown_locked(const char* action) const;
+  // The shown candidate `body` names by "id" (404 otherwise).
+  const evolver::Candidate& candidate_locked(const nlohmann::json& body) const;
+  // The shown candidate and keyframe a sample request names (400/404/409 otherwise).
+  std::pair<const evolver::Candidate*, int> sample_ref_locked(const nlohmann::json& body, const char* action) const;
+  void save_draft_locked(Draft d);
+  void build_candidates_locked();
+  evolver::RateReply reply_locked(evolver::Decision d, bool require_all) const;
+  void start_worker_locked(std::unique_ptr<evolver::Session> s, std::unique_ptr<evolver::Store> st,
+                           std::unique_ptr<StudioRater> r);
+  void worker(evolver::Session* s);
+  void refresh_surrogate_info_locked();  // surrogate_info_ from the run's stored surrogate
+  // Adds a converged run's best (and `also`) to the bank; takes ctx.bank_mu.
+  DraftExport export_run(const evolver::RunSettings& settings, const evolver::RunOutcome& out,
+                         const std::vector<std::string>& also, bool retry);
+
+  Context& ctx_;
+  // --- guarded by ctx_.mu
+  bool active_ = false;
+  std::string run_id_;
+  evolver::RunSettings settings_;
+  std::optional<Shown> shown_;
+  Draft draft_;  // of shown_'s generation
+  std::optional<evolver::RateReply> reply_;
+  bool breeding_ = false;  // a reply is given; the next generation is coming
+  bool training_ = false;  // the surrogate is retraining
+  int train_epoch_ = 0, train_max_ = 0;
+  std::string error_;
+  nlohmann::json last_result_;
+  std::optional<SurrogateSummary> surrogate_info_;  // the run's current surrogate
+  std::uint64_t generation_serial_ = 0;             // grows with every generation shown or run end
+  std::unique_ptr<evolver::Store> run_store_;       // the worker's connection
+  std::unique_ptr<StudioRater> rater_;
+  std::unique_ptr<evolver::Session> session_;
+  std::thread worker_;
+  std::thread trainer_;
+};
+
+}  // namespace mien::studio
