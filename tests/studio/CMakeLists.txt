@@ -1,6 +1,7 @@
 # tests/studio — the studio: its HTTP API in process (GoogleTest + the cpp-httplib
 # client) and the page in Debian's Chromium (Node's test runner + playwright-core).
 mien_add_test(mien_test_studio SOURCES studio_test.cpp LIBS mien::studio mien::bank_writer PkgConfig::HTTPLIB)
+mien_add_test(mien_test_studio_server SOURCES server_test.cpp LIBS mien::studio PkgConfig::HTTPLIB)
 
 find_program(MIEN_NODE node REQUIRED)
 add_test(NAME studio.browser

@@ -1,0 +1,324 @@
+// server_test.cpp — the studio's HTTP server under a hostile client: foreign Host headers
+// refused (DNS rebinding), idle and trickling connections and many long polls never
+// keeping a request with the token from its answer, the per-client connection cap, the
+// header timeout, and kept-alive and pipelined requests still served.
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "mien/studio/server.hpp"
+#include "mien/studio/studio.hpp"
+#include "../evolver/test_util.hpp"
+
+namespace {
+
+using nlohmann::json;
+using mien::evolver::test::TempDir;
+using namespace std::chrono_literals;
+
+// Far beyond any client timeout below: a server that let a worker wait on an idle
+// connection or a long poll would keep the request under test from its answer.
+constexpr auto kForever = std::chrono::milliseconds(600'000);
+// How long a test client waits for an answer before it counts as not answered.
+constexpr time_t kClientWaitS = 10;
+
+mien::studio::ServerOptions hostile_options() {
+  mien::studio::ServerOptions o;
+  o.port = 0;
+  o.header_timeout = kForever;
+  o.io_timeout = kForever;
+  o.long_poll = kForever;
+  o.api_threads = 2;
+  o.public_threads = 2;
+  return o;
+}
+
+// A studio and its server on a free port, serving on a thread.
+class Running {
+ public:
+  Running(const TempDir& dir, mien::studio::ServerOptions sv) {
+    mien::studio::StudioOptions so;
+    so.project = dir / "p.db";
+    so.bank = dir / "p.mienbank";
+    studio_ = std::make_unique<mien::studio::Studio>(so);
+    server_ = std::make_unique<mien::studio::Server>(*studio_, sv);
+    thread_ = std::thread([this] { server_->run(); });
+    while (!server_->running()) std::this_thread::sleep_for(1ms);
+  }
+  ~Running() {
+    studio_->shutdown();
+    server_->stop();
+    thread_.join();
+  }
+  int port() const { return server_->port(); }
+  const std::string& token() const { return server_->token(); }
+  std::string host() const { return "127.0.0.1:" + std::to_string(port()); }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port());
+    c.set_connection_timeout(kClientWaitS, 0);
+    c.set_read_timeout(kClientWaitS, 0);
+    return c;
+  }
+  httplib::Headers with_token(httplib::Headers h = {}) const {
+    h.emplace("X-Mien-Token", token());
+    return h;
+  }
+
+ private:
+  std::unique_ptr<mien::studio::Studio> studio_;
+  std::unique_ptr<mien::studio::Server> server_;
+  std::thread thread_;
+};
+
+// A raw TCP connection to the server, closed with the object.
+class Socket {
+ public:
+  explicit Socket(int port) : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connected_ = fd_ >= 0 && ::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  }
+  ~Socket() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Socket(const Socket&) = delete;
+  Socket& operator=(const Socket&) = delete;
+  bool connected() const { return connected_; }
+  bool send(const std::string& s) const {
+    return ::send(fd_, s.data(), s.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(s.size());
+  }
+  // Everything until the server closes, or until nothing came for kClientWaitS.
+  std::string read_to_end() const {
+    std::string out;
+    char buf[4096];
+    pollfd p{fd_, POLLIN, 0};
+    while (::poll(&p, 1, kClientWaitS * 1000) > 0) {
+      const auto n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      out.append(buf, static_cast<std::size_t>(n));
+    }
+    return out;
+  }
+  // One answer (headers and Content-Length bytes of body), or what came before a stall.
+  std::string read_answer() {
+    char buf[4096];
+    pollfd p{fd_, POLLIN, 0};
+    for (;;) {
+      const auto end = pending_.find("\r\n\r\n");
+      if (end != std::string::npos) {
+        const auto cl = pending_.find("Content-Length: ");
+        const std::size_t len = cl < end ? std::stoul(pending_.substr(cl + 16)) : 0;
+        if (pending_.size() >= end + 4 + len) {
+          std::string a = pending_.substr(0, end + 4 + len);
+          pending_.erase(0, end + 4 + len);
+          return a;
+        }
+      }
+      if (::poll(&p, 1, kClientWaitS * 1000) <= 0) return pending_;
+      const auto n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) return pending_;
+      pending_.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  // The server has closed this connection (or sent something unasked).
+  bool readable_now() const {
+    pollfd p{fd_, POLLIN, 0};
+    return ::poll(&p, 1, 0) > 0;
+  }
+
+ private:
+  int fd_;
+  bool connected_ = false;
+  std::string pending_;
+};
+
+int status_of(const std::string& answer) {
+  if (answer.rfind("HTTP/1.1 ", 0) != 0 || answer.size() < 12) return 0;
+  return std::stoi(answer.substr(9, 3));
+}
+
+json body_of(const std::string& answer) {
+  const auto end = answer.find("\r\n\r\n");
+  return end == std::string::npos ? json() : json::parse(answer.substr(end + 4), nullptr, false);
+}
+
+TEST(StudioServer, AForeignHostIsRefusedAndTheLoopbackNamesAreServed) {
+  TempDir dir;
+  Running s(dir, hostile_options());
+  auto c = s.client();
+  const std::string port = std::to_string(s.port());
+  const std::vector<std::string> foreign = {"evil.example", "evil.example:" + port, "localhost:1", "127.0.0.1",
+                                            "127.0.0.1.evil.example:" + port, "localhost.:" + port};
+  for (const auto& host : foreign) {
+    auto api = c.Get("/api/state", s.with_token({{"Host", host}}));
+    ASSERT_TRUE(api) << host;
+    EXPECT_EQ(api->status, 421) << host;
+    const auto j = json::parse(api->body, nullptr, false);
+    ASSERT_TRUE(j.contains("error")) << api->body;
+    EXPECT_NE(j["error"].get<std::string>().find("Host"), std::string::npos) << api->body;
+    auto page = c.Get("/", {{"Host", host}});
+    ASSERT_TRUE(page) << host;
+    EXPECT_EQ(page->status, 421) << host;
+  }
+  // A refused action does nothing.
+  const json run = {{"emotion", "anger"}, {"population", 30}, {"genes", 3}, {"max_generations", 4}};
+  auto post = c.Post("/api/run", s.with_token({{"Host", "evil.example"}}), run.dump(), "application/json");
+  ASSERT_TRUE(post);
+  EXPECT_EQ(post->status, 421);
+  auto st = c.Get("/api/state", s.with_token());
+  ASSERT_TRUE(st);
+  EXPECT_TRUE(json::parse(st->body)["run"].is_null());
+  // No Host at all (HTTP/1.0) is refused too.
+  Socket raw(s.port());
+  ASSERT_TRUE(raw.send("GET / HTTP/1.0\r\n\r\n"));
+  EXPECT_EQ(status_of(raw.read_to_end()), 421);
+
+  const std::vector<std::string> ours = {"localhost:" + port, "LocalHost:" + port, "127.0.0.1:" + port,
+                                         "[::1]:" + port};
+  for (const auto& host : ours) {
+    auto api = c.Get("/api/state", s.with_token({{"Host", host}}));
+    ASSERT_TRUE(api) << host;
+    EXPECT_EQ(api->status, 200) << host;
+    auto page = c.Get("/", {{"Host", host}});
+    ASSERT_TRUE(page) << host;
+    EXPECT_EQ(page->status, 200) << host;
+  }
+}
+
+TEST(StudioServer, IdleAndTricklingConnectionsBeyondThePoolDoNotDelayARequest) {
+  TempDir dir;
+  Running s(dir, hostile_options());  // 2 + 2 workers, headers may take 10 minutes
+  std::vector<std::unique_ptr<Socket>> idle;
+  for (int i = 0; i < 40; ++i) {
+    idle.push_back(std::make_unique<Socket>(s.port()));
+    ASSERT_TRUE(idle.back()->connected());
+    if (i % 2) {
+      ASSERT_TRUE(idle.back()->send("GET / HTTP/1.1\r\nHost: " + s.host() + "\r\n"));  // never ends
+    }
+  }
+  auto c = s.client();
+  auto api = c.Get("/api/state", s.with_token());
+  ASSERT_TRUE(api) << "a request with the token got no answer behind 40 idle connections";
+  EXPECT_EQ(api->status, 200);
+  EXPECT_TRUE(json::parse(api->body, nullptr, false).contains("version"));
+  auto page = c.Get("/");  // and the page itself (no token) is served as well
+  ASSERT_TRUE(page) << "the page got no answer behind 40 idle connections";
+  EXPECT_EQ(page->status, 200);
+  for (const auto& i : idle) {
+    EXPECT_FALSE(i->readable_now());  // still open, still waited for
+  }
+}
+
+TEST(StudioServer, ManyLongPollsDoNotDelayARequestAndAllFollowTheChange) {
+  TempDir dir;
+  Running s(dir, hostile_options());  // long polls may wait 10 minutes
+  auto c = s.client();
+  auto first = c.Get("/api/state", s.with_token());
+  ASSERT_TRUE(first);
+  const auto v = json::parse(first->body)["version"].get<std::uint64_t>();
+  std::vector<std::unique_ptr<Socket>> polls;
+  for (int i = 0; i < 40; ++i) {
+    polls.push_back(std::make_unique<Socket>(s.port()));
+    ASSERT_TRUE(polls.back()->connected());
+    ASSERT_TRUE(polls.back()->send("GET /api/state?since=" + std::to_string(v) + " HTTP/1.1\r\nHost: " + s.host() +
+                                   "\r\nX-Mien-Token: " + s.token() + "\r\n\r\n"));
+  }
+  auto api = c.Get("/api/stats", s.with_token());
+  ASSERT_TRUE(api) << "a request with the token got no answer behind 40 long polls";
+  EXPECT_EQ(api->status, 200);
+  for (const auto& p : polls) {
+    EXPECT_FALSE(p->readable_now());  // nothing new yet: they wait
+  }
+  // A change answers every one of them with the new state.
+  const json run = {{"emotion", "anger"}, {"population", 30}, {"genes", 3}, {"max_generations", 4}, {"seed", 7}};
+  auto started = c.Post("/api/run", s.with_token(), run.dump(), "application/json");
+  ASSERT_TRUE(started);
+  ASSERT_EQ(started->status, 200) << started->body;
+  for (const auto& p : polls) {
+    const auto a = p->read_answer();
+    ASSERT_EQ(status_of(a), 200) << a.substr(0, 200);
+    EXPECT_GT(body_of(a)["version"].get<std::uint64_t>(), v);
+  }
+}
+
+TEST(StudioServer, TheConnectionCapRefusesTheExtraConnections) {
+  TempDir dir;
+  auto o = hostile_options();
+  o.max_connections_per_client = 4;
+  Running s(dir, o);
+  std::vector<std::unique_ptr<Socket>> held;
+  for (int i = 0; i < 4; ++i) {
+    held.push_back(std::make_unique<Socket>(s.port()));
+    ASSERT_TRUE(held.back()->connected());
+  }
+  Socket extra(s.port());
+  const auto refused = extra.read_to_end();
+  EXPECT_EQ(status_of(refused), 503) << refused;
+  EXPECT_NE(body_of(refused)["error"].get<std::string>().find("too many connections"), std::string::npos);
+  auto c = s.client();
+  auto r = c.Get("/api/state", s.with_token());
+  EXPECT_TRUE(!r || r->status == 503);  // refused (or closed before its answer), never served
+  for (const auto& h : held) {
+    EXPECT_FALSE(h->readable_now());  // the four are kept
+  }
+
+  // A held connection still works, and once one closes a new one is let in.
+  ASSERT_TRUE(held[0]->send("GET /api/state HTTP/1.1\r\nHost: " + s.host() + "\r\nX-Mien-Token: " + s.token() +
+                            "\r\n\r\n"));
+  EXPECT_EQ(status_of(held[0]->read_answer()), 200);
+  held.pop_back();
+  int status = 0;
+  for (int i = 0; i < 500 && status != 200; ++i) {  // the server sees the close soon
+    auto again = c.Get("/api/state", s.with_token());
+    status = again ? again->status : 0;
+    if (status != 200) std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(status, 200);
+}
+
+TEST(StudioServer, HeadersThatDoNotArriveInTimeAreRefusedAndIdleConnectionsClosed) {
+  TempDir dir;
+  auto o = hostile_options();
+  o.header_timeout = 300ms;
+  Running s(dir, o);
+  Socket trickle(s.port());
+  ASSERT_TRUE(trickle.send("GET / HTTP/1.1\r\nHost: " + s.host() + "\r\n"));
+  const auto a = trickle.read_to_end();  // (kClientWaitS is far above the 300 ms)
+  EXPECT_EQ(status_of(a), 408) << a;
+  Socket idle(s.port());
+  EXPECT_EQ(idle.read_to_end(), "");  // closed without a word
+}
+
+TEST(StudioServer, KeptAliveAndPipelinedRequestsAreAllAnswered) {
+  TempDir dir;
+  Running s(dir, hostile_options());
+  Socket k(s.port());
+  const std::string get = "GET /api/state HTTP/1.1\r\nHost: " + s.host() + "\r\nX-Mien-Token: " + s.token() + "\r\n\r\n";
+  ASSERT_TRUE(k.send(get));
+  EXPECT_EQ(status_of(k.read_answer()), 200);
+  ASSERT_TRUE(k.send(get + "GET / HTTP/1.1\r\nHost: " + s.host() + "\r\n\r\n" + get));
+  EXPECT_EQ(status_of(k.read_answer()), 200);
+  EXPECT_EQ(status_of(k.read_answer()), 200);
+  const auto last = k.read_answer();
+  EXPECT_EQ(status_of(last), 200);
+  EXPECT_TRUE(body_of(last).contains("version"));
+  // An error answer closes the connection (a refused body may still be unread).
+  ASSERT_TRUE(k.send("GET /api/state HTTP/1.1\r\nHost: " + s.host() + "\r\n\r\n"));
+  const auto denied = k.read_to_end();
+  EXPECT_EQ(status_of(denied), 403);
+}
+
+}  // namespace
