@@ -6,6 +6,7 @@ project(mien VERSION 0.1.0 DESCRIPTION "Evolved facial-expression variants" LANG
 option(MIEN_BUILD_TOOLS "Build the evolver, rig toolkit and the ECA sample" ON)
 option(MIEN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MIEN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MIEN_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; the fuzz preset)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -42,9 +43,7 @@ if(MIEN_BUILD_TOOLS)
   pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
   pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)   # the studio's server
   add_subdirectory(tools)
-  if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/samples/eca_demo/CMakeLists.txt")
-    add_subdirectory(samples/eca_demo)
-  endif()
+  add_subdirectory(samples/eca_demo)
 endif()
 
 if(MIEN_BUILD_TESTS)
@@ -56,4 +55,9 @@ endif()
 if(MIEN_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(MIEN_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,7 +1,4 @@
-# Offline tools: the rig toolkit (tools/rig) and the evolver (tools/evolver).
-# Each subfolder that exists is one library plus its programs.
-foreach(_part rig evolver)  # tools/bank is added by the top level
-  if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/${_part}/CMakeLists.txt")
-    add_subdirectory(${_part})
-  endif()
-endforeach()
+# Offline tools: the rig toolkit (tools/rig) and the evolver (tools/evolver), each one
+# library plus its programs (tools/bank is added by the top level).
+add_subdirectory(rig)
+add_subdirectory(evolver)

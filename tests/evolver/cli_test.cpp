@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "mien/bank/writer.hpp"
 #include "test_util.hpp"
@@ -87,6 +88,45 @@ TEST(Cli, BadInputGivesOneLineErrors) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("exited with status 4"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("--resume r1"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ParameterLimitsAndHugeRaterNumbersAreOneLineErrors) {
+  TempDir dir;
+  const auto db = (dir / "p.db").string();
+  auto r = run("run --emotion anger --rater sim --population 4294967296 --project " + db);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--population 4294967296 is out of range"), std::string::npos) << r.out;
+  r = run("run --emotion anger --rater sim --population 100001 --project " + db);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("population 100001 is not in 2..100000"), std::string::npos) << r.out;
+  r = run("run --emotion anger --strategy seed --rater sim --tournament 101 --project " + db);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("tournament size 101 is not in 1..100"), std::string::npos) << r.out;
+  // A reply number a double cannot hold: the generation and the --resume hint survive.
+  r = run("run --emotion anger --strategy seed --population 20 --genes 2 --project " + db +
+          " --rater-cmd 'read l; echo {\\\"ratings\\\":[1e400],\\\"decision\\\":\\\"continue\\\"}; read l'");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("rater reply for generation 1: a number is out of range"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(continue it with --resume r1)"), std::string::npos) << r.out;
+}
+
+TEST(Cli, DemoEvolvesABankAndPlaysItThroughTheRuntime) {
+  // README's quick start: the demo's output shape (runs as `run` prints them, then the
+  // runtime playing anger three times without repeating a variant back to back).
+  TempDir dir;
+  const auto r = run("demo --out " + (dir / "demo.mienbank").string() + " --project " + (dir / "demo.db").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* s : {"== evolving variants with the mien strategy (population 2000", "run r1: anger, strategy mien",
+                        "gen  1  subjective best", "result: converged", "added anger-r", "added happiness-r",
+                        "added sadness-r", "== playing", "express(happiness, 0.80): variant",
+                        "express(sadness, 0.50): variant", "express(neutral): relaxing to neutral"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  std::vector<std::string> anger;
+  for (std::size_t at = 0; (at = r.out.find("express(anger, 0.80): variant ", at)) != std::string::npos; ++at)
+    anger.push_back(r.out.substr(at, r.out.find('\n', at) - at));
+  ASSERT_EQ(anger.size(), 3u) << r.out;
+  EXPECT_NE(anger[0], anger[1]);
+  EXPECT_NE(anger[1], anger[2]);
 }
 
 TEST(Cli, BankMergeAndRemove) {

@@ -106,6 +106,36 @@ TEST(CommandRater, ParsesGoodRepliesAndNamesEveryFault) {
   EXPECT_NE(error_of("{}").find("generation 3"), std::string::npos) << "errors name the generation";
 }
 
+TEST(CommandRater, IntegerFieldsAreRangeCheckedNotWrapped) {
+  // get<int>() would turn 4294967296 into key 0, a valid reference.
+  const auto big = error_of(R"({"ratings":[7,3],"decision":"continue","add_positive":[{"id":"c1","key":4294967296}]})");
+  EXPECT_NE(big.find("rater reply for generation 3: \"add_positive\" key 4294967296 is not in 0..1"), std::string::npos)
+      << big;
+  const auto negative = error_of(R"({"ratings":[7,3],"decision":"continue","add_negative":[{"id":"c2","key":-1}]})");
+  EXPECT_NE(negative.find("\"add_negative\" key -1 is not in 0..1"), std::string::npos) << negative;
+  const auto huge = error_of(R"({"ratings":[7,3],"decision":"continue","add_positive":[{"id":"c1","key":18446744073709551615}]})");
+  EXPECT_NE(huge.find("key 18446744073709551615 is not in 0..1"), std::string::npos) << huge;
+  EXPECT_NE(error_of(R"({"ratings":[7,4294967303],"decision":"continue"})").find("rating 4294967303 is not in 1..10"),
+            std::string::npos);
+}
+
+TEST(CommandRater, NumbersJsonCannotHoldAreARaterErrorNamingTheGeneration) {
+  // 1e400 overflows a double: the JSON library raises out_of_range, which must come out
+  // as the rater's error (so the CLI adds the --resume hint), not as a stray exception.
+  for (const std::string reply : {R"({"ratings":[1e400,3],"decision":"continue"})",
+                                  R"({"ratings":[7,3],"decision":"continue","add_positive":[{"id":"c1","key":-1e400}]})"}) {
+    try {
+      CommandRater::parse_reply(reply, two_candidates());
+      ADD_FAILURE() << "accepted " << reply;
+    } catch (const RaterError& e) {
+      EXPECT_NE(std::string(e.what()).find("rater reply for generation 3: a number is out of range"), std::string::npos)
+          << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not a RaterError: " << e.what();
+    }
+  }
+}
+
 TEST(CommandRater, DrivesARunToTheEndAndGetsTheDoneLine) {
   Fixture f;
   const auto done = f.dir / "done.json";
@@ -113,7 +143,7 @@ TEST(CommandRater, DrivesARunToTheEndAndGetsTheDoneLine) {
       "    echo '{\"ratings\":[9,5,5,5,5,5,5,5],\"decision\":\"satisfied\"}'", done.string())));
   Session session(f.settings, rater, &f.store, std::move(f.net), 0);
   const auto out = session.run();
-  EXPECT_EQ(out.status, "converged");
+  EXPECT_EQ(out.status, RunStatus::Converged);
   EXPECT_EQ(out.generations, 3);
   EXPECT_EQ(out.satisfaction, 9);
   EXPECT_EQ(f.store.rating_count(out.run_id), 24);
@@ -141,7 +171,7 @@ std::string fails_after_one(const std::string& bad, double timeout = 0) {
   }
   EXPECT_FALSE(what.empty()) << "the bad reply was accepted";
   EXPECT_EQ(f.store.rating_count(session.run_id()), 8) << "generation 1 was lost";
-  EXPECT_EQ(f.store.run(session.run_id())->status, "running");
+  EXPECT_EQ(f.store.run(session.run_id())->status, RunStatus::Running);
   EXPECT_TRUE(f.store.last_generation(session.run_id()));
   return what;
 }
@@ -169,6 +199,35 @@ TEST(CommandRater, DyingRaterIsAnError) {
 
 TEST(CommandRater, SilentRaterTimesOut) {
   EXPECT_NE(fails_after_one("    sleep 5", 0.3).find("did not reply to generation 2"), std::string::npos);
+}
+
+TEST(CommandRater, HugeNumberInARunIsARaterErrorAndTheRunStaysSaved) {
+  const auto what = fails_after_one("    echo '{\"ratings\":[5,5,5,5,5,5,5,1e400],\"decision\":\"continue\"}'");
+  EXPECT_NE(what.find("rater reply for generation 2: a number is out of range"), std::string::npos) << what;
+}
+
+TEST(CommandRater, ARaterThatNeverReadsTimesOutOnTheWrite) {
+  // A request far larger than a pipe holds (64 keys of 39 controls for 8 candidates,
+  // ~170 KB, as `run --genes 64` sends) to a program that never reads its stdin: the
+  // write must give up at the deadline. A blocking write would hang here until the
+  // program's 30 s are up (and ctest's own timeout), so returning at all is the test.
+  RateRequest big;
+  big.emotion = Emotion::Anger;
+  big.generation = 1;
+  big.controls = default_controls();
+  for (int c = 0; c < 8; ++c)
+    big.candidates.push_back({"c" + std::to_string(c), std::vector<std::vector<float>>(
+                                  64, std::vector<float>(big.controls.size(), 0.123456f))});
+  ASSERT_GT(CommandRater::request_line(big).size(), 150'000u);
+  CommandRater rater("sleep 30", 0.3);
+  try {
+    rater.rate(big);
+    FAIL() << "a rater that never read its request replied";
+  } catch (const RaterError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("the rater did not reply to generation 1 within 0.3 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("stopped reading its input"), std::string::npos) << what;
+  }
 }
 
 TEST(CommandRater, ProgramThatCannotStartIsAnError) {

@@ -224,6 +224,48 @@ TEST(Tournament, LargerTournamentsSelectBetterOnAverage) {
   EXPECT_EQ(mean_winner(100), pop.back().surrogate) << "a tournament of everyone picks the best";
 }
 
+namespace {
+// The tournament as it was before selections became O(k): Floyd's draws with a linear
+// "already drawn?" search, then the first drawn of the best wins.
+std::size_t quadratic_tournament(std::span<const Chromosome> pop, int size, FitnessScale scale, Rng& rng) {
+  const int n = static_cast<int>(pop.size());
+  const int k = std::clamp(size, 1, n);
+  std::vector<int> picked;
+  for (int j = n - k; j < n; ++j) {
+    const int t = uniform_int(rng, 0, j);
+    picked.push_back(std::find(picked.begin(), picked.end(), t) == picked.end() ? t : j);
+  }
+  std::size_t best = static_cast<std::size_t>(picked[0]);
+  for (std::size_t i = 1; i < picked.size(); ++i)
+    if (beats(pop[static_cast<std::size_t>(picked[i])], pop[best], scale)) best = static_cast<std::size_t>(picked[i]);
+  return best;
+}
+}  // namespace
+
+TEST(Tournament, SameWinnersAsTheQuadraticSearchForEverySeed) {
+  // Exact equivalence: for a fixed seed the O(k) selection draws the same contestants
+  // and picks the same winner, ties included (few distinct fitnesses, some rated), so
+  // stored runs and the Table 29 replay do not move.
+  std::vector<Chromosome> pop;
+  for (int i = 0; i < 300; ++i) {
+    pop.push_back(filled(static_cast<std::uint64_t>(i), 2, 3, 0.0f));
+    pop.back().surrogate = static_cast<float>(i % 7);
+    if (i % 11 == 0) pop.back().rating = 1 + i % 10;
+  }
+  TournamentScratch scratch;
+  for (int size : {1, 2, 8, 37, 150, 299, 300, 1000}) {
+    for (FitnessScale scale : {FitnessScale::Raw, FitnessScale::Normalized, FitnessScale::RatedFirst}) {
+      Rng a(static_cast<std::uint64_t>(size) * 31 + static_cast<std::uint64_t>(scale)), b = a, c = a;
+      for (int k = 0; k < 200; ++k) {
+        const auto want = quadratic_tournament(pop, size, scale, a);
+        ASSERT_EQ(tournament(pop, size, scale, b, scratch), want) << "size " << size << ", selection " << k;
+        ASSERT_EQ(tournament(pop, size, scale, c), want) << "size " << size << ", selection " << k;
+      }
+      EXPECT_EQ(a(), b()) << "the same number of draws";
+    }
+  }
+}
+
 TEST(Population, ElitesKeepRatingsAndNewChildrenHaveNone) {
   GaParams p;
   p.emotion = Emotion::Happiness;
@@ -385,4 +427,35 @@ TEST(Params, JsonRoundTripAndValidation) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
   EXPECT_THROW(GaParams::from_json(nlohmann::json{{"population", "many"}}), std::invalid_argument);
   EXPECT_THROW(GaParams::from_json(nlohmann::json{{"emotion", "boredom"}}), std::invalid_argument);
+}
+
+TEST(Params, LimitsAreRefusedWithTheValueAndTheRange) {
+  auto error_of = [](auto change) {
+    GaParams p;
+    change(p);
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of([](GaParams& p) { p.population = kMaxPopulation; p.genes = 5; }), "");
+  EXPECT_NE(error_of([](GaParams& p) { p.population = kMaxPopulation + 1; }).find("population 100001 is not in 2..100000"),
+            std::string::npos);
+  EXPECT_NE(error_of([](GaParams& p) { p.genes = 65; }).find("genes 65 is not in 1..64"), std::string::npos);
+  EXPECT_NE(error_of([](GaParams& p) { p.population = 40'000; p.genes = 64; }).find("population x genes 2560000"),
+            std::string::npos);
+  EXPECT_EQ(error_of([](GaParams& p) { p.tournament = kMaxTournament; }), "");
+  EXPECT_NE(error_of([](GaParams& p) { p.tournament = 101; }).find("tournament size 101 is not in 1..100"),
+            std::string::npos);
+  EXPECT_NE(error_of([](GaParams& p) { p.max_generations = 1001; }).find("max generations 1001 is not in 1..1000"),
+            std::string::npos);
+  // A stored or sent value an int cannot hold is refused, not wrapped (4294967296 -> 0).
+  try {
+    GaParams::from_json(nlohmann::json{{"population", 4294967296LL + 100}});
+    FAIL() << "population 4294967396 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("population 4294967396 is out of range"), std::string::npos) << e.what();
+  }
 }

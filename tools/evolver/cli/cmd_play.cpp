@@ -1,26 +1,20 @@
-// cli/cmd_play.cpp — `mien-evolver play` and `mien-evolver demo`: drive the runtime
-// exactly as a game does (bank opened zero-copy, one Expresser, update(dt) per frame)
-// and print what the face does, so a designer can check a bank without a renderer.
+// cli/cmd_play.cpp — `mien-evolver play`: drive the runtime exactly as a game does
+// (bank opened zero-copy, one Expresser, update(dt) per frame) and print what the face
+// does, so a designer can check a bank without a renderer (play.hpp; `demo` uses it too).
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "play.hpp"
 #include "mien/bank/writer.hpp"
-#include "mien/evolver/params.hpp"
 #include "mien/mien.hpp"
 
 namespace mien::cli {
-namespace {
 
-struct Step {
-  Emotion emotion;
-  float intensity;
-};
-
-std::vector<Step> parse_steps(const std::string& list, float intensity) {
-  std::vector<Step> steps;
+std::vector<PlayStep> parse_steps(const std::string& list, float intensity) {
+  std::vector<PlayStep> steps;
   std::stringstream ss(list);
   std::string item;
   while (std::getline(ss, item, ',')) {
@@ -41,8 +35,7 @@ std::vector<Step> parse_steps(const std::string& list, float intensity) {
   return steps;
 }
 
-// Prints, every `print_every` frames, the strongest few weights.
-int play(const std::string& path, const std::vector<Step>& steps, float seconds, float fps, int print_every,
+int play(const std::string& path, const std::vector<PlayStep>& steps, float seconds, float fps, int print_every,
          std::uint64_t seed) {
   std::vector<std::uint8_t> bytes;
   try {
@@ -60,7 +53,7 @@ int play(const std::string& path, const std::vector<Step>& steps, float seconds,
   Expresser face = made.value();
   const float dt = 1.0f / fps;
   const int frames = std::max(1, static_cast<int>(seconds * fps + 0.5f));
-  for (const Step& s : steps) {
+  for (const PlayStep& s : steps) {
     const ExpressResult r = face.express(s.emotion, s.intensity);
     const std::string ename(name_of(s.emotion));
     if (r.status == ExpressStatus::NoVariant) {
@@ -96,8 +89,6 @@ int play(const std::string& path, const std::vector<Step>& steps, float seconds,
   return 0;
 }
 
-}  // namespace
-
 int cmd_play(std::vector<std::string> words) {
   const Args a(words, {"help"});
   if (a.has("help") || a.positional().size() != 1) {
@@ -118,39 +109,6 @@ int cmd_play(std::vector<std::string> words) {
   return play(a.positional()[0], steps, static_cast<float>(a.number("seconds").value_or(1.5)),
               static_cast<float>(fps), static_cast<int>(every),
               static_cast<std::uint64_t>(a.integer("seed").value_or(1)));
-}
-
-int cmd_demo(std::vector<std::string> words) {
-  const Args a(words);
-  a.allow_only({"out", "project", "seed"});
-  const std::string out = a.get_or("out", "mien-demo.mienbank");
-  const std::string project = a.get_or("project", "mien-demo.db");
-  const long long seed0 = a.integer("seed").value_or(1);
-  // A fresh demo each time: the project database and the bank are the demo's own.
-  for (const std::string& f : {out, project, project + "-wal", project + "-shm"}) std::remove(f.c_str());
-  std::printf("== evolving variants with the mien strategy (population %d, surrogate-screened, a model of each\n"
-              "   designer's ratings choosing the eight shown), rated by simulated discerning designers\n",
-              evolver::kMienDefaultPopulation);
-  for (const char* emotion : {"anger", "happiness", "sadness"}) {
-    std::size_t have = 0;
-    for (long long seed = seed0; have < 3 && seed < seed0 + 20; ++seed) {
-      const std::string s = std::to_string(seed);
-      cmd_run({"--emotion", emotion, "--strategy", "mien", "--rater", "discerning:seed=" + s, "--seed", s, "--lock",
-               "AU51,AU52,AU61,AU62,AU63,AU64", "--project", project, "--bank", out, "--top-k", "3", "--min-rating", "6"});
-      std::vector<std::uint8_t> bytes;
-      try {
-        bytes = bank::read_file(out);
-      } catch (const bank::BankError&) {
-        continue;  // nothing converged yet
-      }
-      const auto b = Bank::open(bytes.data(), bytes.size());
-      if (b) have = b.value().variant_count(*parse_emotion(emotion));
-    }
-    if (have < 2) throw Failure(std::string("the simulated users accepted fewer than 2 ") + emotion + " variants");
-  }
-  std::printf("\n== playing %s through the runtime, as a game would (anger asked three times)\n", out.c_str());
-  return play(out, parse_steps("happiness,anger,anger,anger,sadness:0.5,neutral", 0.8f), 1.2f, 30.0f, 9,
-              static_cast<std::uint64_t>(seed0));
 }
 
 }  // namespace mien::cli

@@ -3,12 +3,13 @@
 // store as it goes, with one progress line per generation and, when it converges,
 // its best variant(s) added to a bank. `--resume RUN` continues an interrupted run.
 #include <cstdio>
-#include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "run_one.hpp"
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/bank_export.hpp"
 #include "mien/evolver/command_rater.hpp"
@@ -18,6 +19,7 @@
 #include "mien/evolver/start_faces.hpp"
 #include "mien/evolver/sim_rater.hpp"
 #include "mien/evolver/store.hpp"
+#include "mien/evolver/surrogate_for_run.hpp"
 
 namespace mien::cli {
 
@@ -43,7 +45,8 @@ rater:
   --rater sim[:k=v,...]  the dissertation-replay simulated user; keys: seed, threshold (own: 6..8),
                          patience (5), noise, tolerance (1.0), samples (0/1), retrain (0/1)
   --rater-cmd 'PROGRAM'  external program speaking JSON lines on stdin/stdout
-  --rater-timeout S      seconds to wait for each reply of a command rater (default: no limit)
+  --rater-timeout S      seconds a command rater has to take each request and reply
+                         (default: no limit)
 parameters (defaults are the dissertation's; mien ignores the seed-only ones marked *):
   --population N (mien 2000, seed 100)  --genes N (5)  --random-controls N (5)*  --shown N (8)
   --tournament N (8)*  --p-crossover X (0.8)*  --p-mutation X (0.001)*  --elites N (2)*
@@ -66,8 +69,12 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
+// An int option; a value an int cannot hold is refused, not wrapped (the parameters'
+// own limits are GaParams::validate's).
 int int_opt(const Args& a, const char* name, int fallback) {
   auto v = a.integer(name);
+  if (v && (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max()))
+    throw UsageError(std::string("--") + name + " " + std::to_string(*v) + " is out of range");
   return v ? static_cast<int>(*v) : fallback;
 }
 
@@ -88,15 +95,17 @@ int cmd_run(std::vector<std::string> words) {
   if (a.has("rater") == a.has("rater-cmd")) throw UsageError("give exactly one of --rater and --rater-cmd");
 
   evolver::Store store(*project);
-  evolver::RunSettings settings;
-  std::unique_ptr<evolver::Session> session;
-  std::unique_ptr<evolver::Rater> rater;
-  const int top_k = int_opt(a, "top-k", 1);
-  if (top_k < 1) throw UsageError("--top-k must be >= 1");
-  const int min_rating = int_opt(a, "min-rating", 1);
-  if (min_rating < 1 || min_rating > 10) throw UsageError("--min-rating must be 1..10");
+  RunOutput output;
+  output.bank = a.get_or("bank", "");
+  output.json = a.get_or("json", "");
+  output.export_options.top_k = int_opt(a, "top-k", 1);
+  if (output.export_options.top_k < 1) throw UsageError("--top-k must be >= 1");
+  output.export_options.min_rating = int_opt(a, "min-rating", 1);
+  if (output.export_options.min_rating < 1 || output.export_options.min_rating > 10)
+    throw UsageError("--min-rating must be 1..10");
 
-  auto make_rater = [&](Emotion e, const std::vector<std::string>& controls) -> std::unique_ptr<evolver::Rater> {
+  const RaterFactory make_rater = [&](Emotion e, const std::vector<std::string>& controls)
+      -> std::unique_ptr<evolver::Rater> {
     if (auto spec = a.get("rater")) {
       try {
         if (spec->rfind("discerning", 0) == 0)
@@ -110,114 +119,46 @@ int cmd_run(std::vector<std::string> words) {
   };
 
   if (auto resume = a.get("resume")) {
-    auto rec = store.run(*resume);
-    if (!rec) throw Failure(*project + ": no run '" + *resume + "'");
-    settings = evolver::RunSettings::from_json(rec->params);
-    rater = make_rater(settings.ga.emotion, settings.controls);
-    session = std::make_unique<evolver::Session>(evolver::Session::resume(store, *resume, *rater));
-    std::printf("resuming run %s (%s) in %s\n", resume->c_str(), std::string(name_of(settings.ga.emotion)).c_str(),
-                project->c_str());
-  } else {
-    auto& g = settings.ga;
-    const std::string em = a.get_or("emotion", "");
-    if (em.empty()) throw UsageError("--emotion is required");
-    if (!evolver::parse_emotion_name(em, g.emotion) || g.emotion == Emotion::Neutral)
-      throw UsageError("unknown emotion '" + em + "'");
-    if (auto v = a.get("strategy"); v && !evolver::parse_strategy(*v, g.strategy))
-      throw UsageError("--strategy is mien or seed");
-    if (!a.has("strategy")) g.strategy = evolver::Strategy::Mien;
-    g.population = int_opt(a, "population", g.strategy == evolver::Strategy::Mien ? evolver::kMienDefaultPopulation
-                                                                                   : g.population);
-    g.genes = int_opt(a, "genes", g.genes);
-    g.random_controls = int_opt(a, "random-controls", g.random_controls);
-    g.shown = int_opt(a, "shown", g.shown);
-    g.tournament = int_opt(a, "tournament", g.tournament);
-    g.elites = int_opt(a, "elites", g.elites);
-    g.max_generations = int_opt(a, "generations", g.max_generations);
-    if (auto v = a.number("p-crossover")) g.p_crossover = *v;
-    if (auto v = a.number("p-mutation")) g.p_mutation = *v;
-    if (auto v = a.integer("seed")) g.seed = static_cast<std::uint64_t>(*v);
-    if (auto v = a.get("evolve")) g.evolve = split_list(*v);
-    if (auto v = a.get("lock")) g.lock = split_list(*v);
-    g.use_surrogate = !a.has("no-surrogate");
-    g.mutation_same_value = a.has("mutation-same-value");
-    g.clones_keep_rating = !a.has("no-clone-ratings");
-    if (auto v = a.get("fitness-scale"); v && !evolver::parse_fitness_scale(*v, g.scale))
-      throw UsageError("--fitness-scale is raw, normalized or rated-first");
-    if (auto v = a.get("surrogate-score"); v && !evolver::parse_surrogate_score(*v, g.surrogate_score))
-      throw UsageError("--surrogate-score is sum or count");
-    try {
-      g.validate();
-      (void)evolver::choose_evolving_set(g, evolver::default_controls());
-    } catch (const std::invalid_argument& ex) {
-      throw UsageError(ex.what());
-    }
-    settings.controls = evolver::default_controls();
-
-    evolver::Surrogate net;
-    std::int64_t net_id = 0;
-    if (g.use_surrogate) {
-      evolver::SurrogateReport rep;
-      auto s = evolver::surrogate_for_run(store, g.emotion, settings.controls, settings.train, &rep);
-      net = std::move(s.net);
-      net_id = s.id;
-      if (rep.test_samples > 0)
-        std::printf("trained the %s surrogate: TPR %.3f FPR %.3f AUC %.3f (held-out %d)\n",
-                    em.c_str(), rep.test.confusion.tpr(), rep.test.confusion.fpr(), rep.test.auc, rep.test_samples);
-    }
-    if (g.strategy == evolver::Strategy::Mien) {
-      try {
-        settings.start = evolver::start_faces(g.emotion, settings.controls, a.get_or("bank", ""), store.samples(g.emotion));
-      } catch (const std::exception& ex) {
-        throw Failure(ex.what());
-      }
-    }
-    rater = make_rater(g.emotion, settings.controls);
-    session = std::make_unique<evolver::Session>(settings, *rater, &store, std::move(net), net_id);
-    if (g.strategy == evolver::Strategy::Mien)
-      std::printf("run %s: %s, strategy mien, population %d, genes %d, %zu start faces from bank and samples, rater %s\n",
-                  session->run_id().c_str(), em.c_str(), g.population, g.genes, settings.start.size(),
-                  rater->name().c_str());
-    else
-      std::printf("run %s: %s, strategy seed, population %d, genes %d, n_r %d, tournament %d, rater %s\n",
-                  session->run_id().c_str(), em.c_str(), g.population, g.genes, g.random_controls,
-                  g.tournament, rater->name().c_str());
+    run_resumed(store, *project, *resume, make_rater, output);
+    return 0;
   }
-  std::fflush(stdout);
-
-  evolver::RunOutcome out;
+  evolver::RunSettings settings;
+  auto& g = settings.ga;
+  const std::string em = a.get_or("emotion", "");
+  if (em.empty()) throw UsageError("--emotion is required");
+  if (!evolver::parse_emotion_name(em, g.emotion) || g.emotion == Emotion::Neutral)
+    throw UsageError("unknown emotion '" + em + "'");
+  if (auto v = a.get("strategy"); v && !evolver::parse_strategy(*v, g.strategy))
+    throw UsageError("--strategy is mien or seed");
+  if (!a.has("strategy")) g.strategy = evolver::Strategy::Mien;
+  g.population = int_opt(a, "population", g.strategy == evolver::Strategy::Mien ? evolver::kMienDefaultPopulation
+                                                                                 : g.population);
+  g.genes = int_opt(a, "genes", g.genes);
+  g.random_controls = int_opt(a, "random-controls", g.random_controls);
+  g.shown = int_opt(a, "shown", g.shown);
+  g.tournament = int_opt(a, "tournament", g.tournament);
+  g.elites = int_opt(a, "elites", g.elites);
+  g.max_generations = int_opt(a, "generations", g.max_generations);
+  if (auto v = a.number("p-crossover")) g.p_crossover = *v;
+  if (auto v = a.number("p-mutation")) g.p_mutation = *v;
+  if (auto v = a.integer("seed")) g.seed = static_cast<std::uint64_t>(*v);
+  if (auto v = a.get("evolve")) g.evolve = split_list(*v);
+  if (auto v = a.get("lock")) g.lock = split_list(*v);
+  g.use_surrogate = !a.has("no-surrogate");
+  g.mutation_same_value = a.has("mutation-same-value");
+  g.clones_keep_rating = !a.has("no-clone-ratings");
+  if (auto v = a.get("fitness-scale"); v && !evolver::parse_fitness_scale(*v, g.scale))
+    throw UsageError("--fitness-scale is raw, normalized or rated-first");
+  if (auto v = a.get("surrogate-score"); v && !evolver::parse_surrogate_score(*v, g.surrogate_score))
+    throw UsageError("--surrogate-score is sum or count");
   try {
-    out = session->run([](const evolver::GenerationReport& r) {
-      std::printf("gen %2d  subjective best %2d mean %5.2f  |  surrogate best %5.2f mean %5.2f  |  distinct %.2f  %s%s\n",
-                  r.generation, r.best_subjective, r.mean_subjective, r.best_surrogate, r.mean_surrogate,
-                  r.min_distance, evolver::to_string(r.decision), r.retrained ? " (retrained)" : "");
-      std::fflush(stdout);
-    });
-  } catch (const evolver::RaterError& ex) {
-    throw Failure(std::string(ex.what()) + "; run " + session->run_id() + " is saved in " + *project +
-                  " (continue it with --resume " + session->run_id() + ")");
+    g.validate();
+    (void)evolver::choose_evolving_set(g, evolver::default_controls());
+  } catch (const std::invalid_argument& ex) {
+    throw UsageError(ex.what());
   }
-
-  std::printf("result: %s after %d generation%s, %d ratings, satisfaction %d", out.status.c_str(),
-              out.generations, out.generations == 1 ? "" : "s", out.ratings, out.satisfaction);
-  if (out.best) std::printf(", best %s (generation %d, rated %d)", out.best->id.c_str(), out.best->generation, out.best->rating);
-  std::printf("\n");
-
-  if (auto bank = a.get("bank")) {
-    if (out.status == "converged") {
-      evolver::ExportOptions eo;
-      eo.top_k = top_k;
-      eo.min_rating = min_rating;
-      const auto ids = evolver::export_to_bank(*bank, settings, out, rater->name(), eo);
-      for (const auto& id : ids) std::printf("added %s to %s\n", id.c_str(), bank->c_str());
-    } else {
-      std::printf("not converged: nothing added to %s\n", bank->c_str());
-    }
-  }
-  if (auto path = a.get("json")) {
-    std::ofstream f(*path);
-    if (!(f << out.to_json().dump(2) << '\n')) throw Failure(*path + ": cannot write the result");
-  }
+  settings.controls = evolver::default_controls();
+  run_new(store, *project, std::move(settings), make_rater, output);
   return 0;
 }
 

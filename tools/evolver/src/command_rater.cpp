@@ -7,9 +7,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 
@@ -47,6 +50,8 @@ CommandRater::CommandRater(std::string command, double timeout_seconds)
   from_child_ = out[0];
   fcntl(to_child_, F_SETFD, FD_CLOEXEC);
   fcntl(from_child_, F_SETFD, FD_CLOEXEC);
+  // Writes wait with poll() under the reply deadline instead of blocking on a full pipe.
+  fcntl(to_child_, F_SETFL, fcntl(to_child_, F_GETFL) | O_NONBLOCK);
 }
 
 CommandRater::~CommandRater() { close_and_reap(); }
@@ -100,72 +105,147 @@ std::string CommandRater::request_line(const RateRequest& r) {
   return j.dump();
 }
 
-RateReply CommandRater::parse_reply(const std::string& line, const RateRequest& request) {
-  const std::string where = "rater reply for generation " + std::to_string(request.generation);
+RaterError CommandRater::reply_error(int generation, const std::string& problem) {
+  return RaterError("rater reply for generation " + std::to_string(generation) + ": " + problem);
+}
+
+namespace {
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", s);
+  return buf;
+}
+
+// A JSON integer in lo..hi, else a refusal naming the field, the value and the range
+// (get<int>() alone would wrap 4294967296 to 0).
+int integer_in(const nlohmann::json& v, const std::string& field, long long lo, long long hi, int generation) {
+  const auto refuse = [&] {
+    return CommandRater::reply_error(generation, field + " " + v.dump() + " is not in " + std::to_string(lo) + ".." +
+                                                     std::to_string(hi));
+  };
+  if (v.is_number_unsigned()) {
+    if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)) throw refuse();
+    return static_cast<int>(v.get<std::uint64_t>());
+  }
+  const auto n = v.get<std::int64_t>();
+  if (n < lo || n > hi) throw refuse();
+  return static_cast<int>(n);
+}
+
+RateReply parse_reply_json(const std::string& line, const RateRequest& request) {
+  const int gen = request.generation;
+  const auto refuse = [&](const std::string& problem) { return CommandRater::reply_error(gen, problem); };
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(line);
   } catch (const nlohmann::json::parse_error& e) {
-    throw RaterError(where + " is not JSON: " + e.what());
+    throw refuse(std::string("not JSON (") + e.what() + ")");
+  } catch (const nlohmann::json::out_of_range& e) {
+    throw refuse(std::string("a number is out of range (") + e.what() + ")");
   }
-  if (!j.is_object()) throw RaterError(where + " is not a JSON object");
+  if (!j.is_object()) throw refuse("not a JSON object");
   RateReply reply;
-  if (!j.contains("ratings") || !j["ratings"].is_array()) throw RaterError(where + " has no \"ratings\" array");
+  if (!j.contains("ratings") || !j["ratings"].is_array()) throw refuse("no \"ratings\" array");
   for (const auto& v : j["ratings"]) {
-    if (!v.is_number()) throw RaterError(where + ": rating " + v.dump() + " is not a number");
+    if (!v.is_number()) throw refuse("rating " + v.dump() + " is not a number");
     const double d = v.get<double>();
-    if (d != std::floor(d)) throw RaterError(where + ": rating " + v.dump() + " is not a whole number");
-    if (d < 1 || d > 10) throw RaterError(where + ": rating " + v.dump() + " is not in 1..10");
+    if (d != std::floor(d)) throw refuse("rating " + v.dump() + " is not a whole number");
+    if (d < 1 || d > 10) throw refuse("rating " + v.dump() + " is not in 1..10");
     reply.ratings.push_back(static_cast<int>(d));
   }
-  if (!j.contains("decision") || !j["decision"].is_string()) throw RaterError(where + " has no \"decision\" string");
+  if (!j.contains("decision") || !j["decision"].is_string()) throw refuse("no \"decision\" string");
   const auto d = j["decision"].get<std::string>();
   if (d == "continue") reply.decision = Decision::Continue;
   else if (d == "satisfied") reply.decision = Decision::Satisfied;
   else if (d == "abort") reply.decision = Decision::Abort;
-  else throw RaterError(where + ": decision \"" + d + "\" is not continue, satisfied or abort");
+  else throw refuse("decision \"" + d + "\" is not continue, satisfied or abort");
+  // A key is range-checked against the most keys a candidate of this request has (which
+  // candidate's keys it may name is check_reply's).
+  std::size_t max_keys = 0;
+  for (const auto& c : request.candidates) max_keys = std::max(max_keys, c.keyframes.size());
   auto refs = [&](const char* key, std::vector<SampleRef>& out) {
     if (!j.contains(key) || j[key].is_null()) return;
-    if (!j[key].is_array()) throw RaterError(where + ": \"" + key + "\" is not an array");
+    if (!j[key].is_array()) throw refuse(std::string("\"") + key + "\" is not an array");
     for (const auto& r : j[key]) {
       if (!r.is_object() || !r.contains("id") || !r["id"].is_string() || !r.contains("key") ||
           !r["key"].is_number_integer())
-        throw RaterError(where + ": \"" + key + "\" entries need a string \"id\" and an integer \"key\"");
-      out.push_back({r["id"].get<std::string>(), r["key"].get<int>()});
+        throw refuse(std::string("\"") + key + "\" entries need a string \"id\" and an integer \"key\"");
+      const std::string field = std::string("\"") + key + "\" key";
+      out.push_back({r["id"].get<std::string>(),
+                     integer_in(r["key"], field, 0, static_cast<long long>(max_keys) - 1, gen)});
     }
   };
   refs("add_positive", reply.add_positive);
   refs("add_negative", reply.add_negative);
   if (j.contains("retrain")) {
-    if (!j["retrain"].is_boolean()) throw RaterError(where + ": \"retrain\" is not true/false");
+    if (!j["retrain"].is_boolean()) throw refuse("\"retrain\" is not true/false");
     reply.retrain = j["retrain"].get<bool>();
   }
   try {
     check_reply(request, reply);
   } catch (const RaterError& e) {
-    throw RaterError(where + ": " + e.what());
+    throw refuse(e.what());
   }
   return reply;
 }
 
-void CommandRater::write_line(const std::string& line) {
+}  // namespace
+
+RateReply CommandRater::parse_reply(const std::string& line, const RateRequest& request) {
+  try {
+    return parse_reply_json(line, request);
+  } catch (const RaterError&) {
+    throw;
+  } catch (const std::exception& e) {  // anything else the JSON library raises: still one path
+    throw reply_error(request.generation, e.what());
+  }
+}
+
+int CommandRater::wait_ms(Deadline deadline) const {
+  if (timeout_ <= 0) return -1;
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+  return left <= 0 ? 0 : static_cast<int>(std::min<long long>(left + 1, 1'000'000'000));
+}
+
+CommandRater::Deadline CommandRater::deadline_from_now() const {
+  // (capped at 10^7 s, ~4 months, so that a huge --rater-timeout cannot overflow the clock)
+  const double s = timeout_ > 0 ? std::min(timeout_, 1e7) : 0.0;
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+bool CommandRater::past(Deadline deadline) const { return timeout_ > 0 && Clock::now() >= deadline; }
+
+std::string CommandRater::timeout_text(int generation) const {
+  return "the rater did not reply to generation " + std::to_string(generation) + " within " +
+         seconds_text(timeout_) + " s";
+}
+
+bool CommandRater::write_line(const std::string& line, Deadline deadline) {
   if (to_child_ < 0) throw RaterError("the rater's input is closed");
   std::string s = line + "\n";
   const char* p = s.data();
   std::size_t left = s.size();
   while (left > 0) {
     const ssize_t n = ::write(to_child_, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw RaterError("cannot write to the rater (" + exit_description() + ")");
+    if (n >= 0) {
+      p += n;
+      left -= static_cast<std::size_t>(n);
+      continue;
     }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+    if (errno == EINTR) continue;
+    if (errno != EAGAIN && errno != EWOULDBLOCK)
+      throw RaterError("cannot write to the rater (" + exit_description() + ")");
+    // The pipe is full: the rater is not reading. Wait for room, no longer than the deadline.
+    if (past(deadline)) return false;
+    pollfd pfd{to_child_, POLLOUT, 0};
+    if (poll(&pfd, 1, wait_ms(deadline)) < 0 && errno != EINTR)
+      throw RaterError("cannot wait for the rater: " + std::string(std::strerror(errno)));
   }
+  return true;
 }
 
-std::string CommandRater::read_line(int generation) {
-  const auto start = std::chrono::steady_clock::now();
+std::string CommandRater::read_line(int generation, Deadline deadline) {
   for (;;) {
     const auto nl = buffer_.find('\n');
     if (nl != std::string::npos) {
@@ -175,16 +255,9 @@ std::string CommandRater::read_line(int generation) {
       if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines are skipped
       return line;
     }
-    int wait_ms = -1;
-    if (timeout_ > 0) {
-      const double left = timeout_ - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (left <= 0)
-        throw RaterError("the rater did not reply to generation " + std::to_string(generation) + " within " +
-                         std::to_string(static_cast<int>(timeout_)) + " s");
-      wait_ms = static_cast<int>(left * 1000) + 1;
-    }
+    if (past(deadline)) throw RaterError(timeout_text(generation));
     pollfd pfd{from_child_, POLLIN, 0};
-    const int pr = poll(&pfd, 1, wait_ms);
+    const int pr = poll(&pfd, 1, wait_ms(deadline));
     if (pr < 0 && errno == EINTR) continue;
     if (pr == 0) continue;  // the deadline check above reports it
     char buf[65536];
@@ -197,15 +270,20 @@ std::string CommandRater::read_line(int generation) {
 }
 
 RateReply CommandRater::rate(const RateRequest& request) {
-  write_line(request_line(request));
-  return parse_reply(read_line(request.generation), request);
+  // One deadline for the whole exchange: writing the request (a rater that never reads
+  // fills the pipe) and reading the reply.
+  const Deadline deadline = deadline_from_now();
+  if (!write_line(request_line(request), deadline))
+    throw RaterError(timeout_text(request.generation) + " (it stopped reading its input)");
+  return parse_reply(read_line(request.generation, deadline), request);
 }
 
 void CommandRater::done(const nlohmann::json& result) {
   nlohmann::json j = result;
   j["type"] = "done";
+  const Deadline deadline = deadline_from_now();
   try {
-    write_line(j.dump());
+    (void)write_line(j.dump(), deadline);  // a rater that stopped reading misses it
   } catch (const RaterError&) {
     // The run is complete and saved; a rater that already left misses only the summary.
   }

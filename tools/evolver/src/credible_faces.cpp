@@ -9,13 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "mien/evolver/controls.hpp"
+#include "mien/evolver/data/credible_faces_data.hpp"  // generated from data/credible_faces.json
 #include "mien/facs.hpp"
 
 namespace mien::evolver {
-
-namespace data {
-extern const char kCredibleFacesJson[];  // generated from data/credible_faces.json
-}  // namespace data
 
 namespace {
 

@@ -23,23 +23,41 @@ bool beats(const Chromosome& a, const Chromosome& b, FitnessScale scale) {
   return fa > fb;
 }
 
-std::size_t tournament(std::span<const Chromosome> pop, int size, FitnessScale scale, Rng& rng) {
+void TournamentScratch::reset(std::size_t population) {
+  if (stamp_.size() != population) {
+    stamp_.assign(population, 0);
+    epoch_ = 0;
+  }
+  if (++epoch_ == 0) {  // wrapped after 2^32 selections: start the stamps again
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    epoch_ = 1;
+  }
+}
+
+std::size_t tournament(std::span<const Chromosome> pop, int size, FitnessScale scale, Rng& rng,
+                       TournamentScratch& scratch) {
   const int n = static_cast<int>(pop.size());
   const int k = std::clamp(size, 1, n);
-  // Draw k distinct indices (Floyd's algorithm keeps it O(k) without a shuffle of all).
-  std::vector<int> picked;
-  picked.reserve(static_cast<std::size_t>(k));
+  // Floyd's algorithm: k distinct indices from k draws. "Already drawn?" is one look at
+  // the scratch's stamp for this selection, so a selection is O(k), and the indices (and
+  // so the winner) are exactly those of the linear search this replaces.
+  scratch.reset(pop.size());
+  std::size_t best = 0;
+  bool first = true;
   for (int j = n - k; j < n; ++j) {
     const int t = uniform_int(rng, 0, j);
-    if (std::find(picked.begin(), picked.end(), t) == picked.end()) picked.push_back(t);
-    else picked.push_back(j);
-  }
-  std::size_t best = static_cast<std::size_t>(picked[0]);
-  for (std::size_t i = 1; i < picked.size(); ++i) {
-    const auto c = static_cast<std::size_t>(picked[i]);
-    if (beats(pop[c], pop[best], scale)) best = c;
+    const auto c = static_cast<std::size_t>(scratch.drawn(t) ? j : t);
+    scratch.mark(static_cast<int>(c));
+    // Contestants are compared in the order drawn: among equals the first drawn wins.
+    if (first || beats(pop[c], pop[best], scale)) best = c;
+    first = false;
   }
   return best;
+}
+
+std::size_t tournament(std::span<const Chromosome> pop, int size, FitnessScale scale, Rng& rng) {
+  TournamentScratch scratch;
+  return tournament(pop, size, scale, rng, scratch);
 }
 
 bool crossover_two_point(Chromosome& x, Chromosome& y, Rng& rng) {

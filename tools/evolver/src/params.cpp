@@ -1,7 +1,9 @@
 // params.cpp — validation and JSON form of GaParams (see params.hpp).
 #include "mien/evolver/params.hpp"
 
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "mien/evolver/controls.hpp"
 
@@ -42,16 +44,24 @@ bool parse_surrogate_score(const std::string& s, SurrogateScore& out) {
 
 void GaParams::validate() const {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  auto range = [&](const char* what, long long v, long long lo, long long hi, const char* why = "") {
+    if (v < lo || v > hi)
+      bad(std::string(what) + " " + std::to_string(v) + " is not in " + std::to_string(lo) + ".." +
+          std::to_string(hi) + why);
+  };
   if (emotion == Emotion::Neutral) bad("emotion must be one of the six basic emotions");
-  if (population < 2) bad("population must be >= 2");
-  if (genes < 1 || genes > 64) bad("genes must be in 1..64");
+  range("population", population, 2, kMaxPopulation, " (docs/evolver.md, \"Limits\")");
+  range("genes", genes, 1, kMaxGenes, " (a bank variant has at most 64 keys)");
+  if (static_cast<long long>(population) * genes > kMaxPopulationGenes)
+    bad("population x genes " + std::to_string(static_cast<long long>(population) * genes) + " is over " +
+        std::to_string(kMaxPopulationGenes) + " (each generation is stored whole)");
   if (random_controls < 0) bad("random controls (n_r) must be >= 0");
-  if (shown < 1 || shown > population) bad("shown (n_s) must be in 1..population");
-  if (tournament < 1) bad("tournament size must be >= 1");
+  range("shown (n_s)", shown, 1, population);
+  range("tournament size", tournament, 1, kMaxTournament, " (docs/evolver.md, \"Limits\")");
   if (!(p_crossover >= 0.0 && p_crossover <= 1.0)) bad("p_crossover must be in [0,1]");
   if (!(p_mutation >= 0.0 && p_mutation <= 1.0)) bad("p_mutation must be in [0,1]");
-  if (elites < 0 || elites >= population) bad("elites must be in 0..population-1");
-  if (max_generations < 1) bad("max generations must be >= 1");
+  range("elites", elites, 0, population - 1);
+  range("max generations", max_generations, 1, kMaxGenerations, " (docs/evolver.md, \"Limits\")");
 }
 
 nlohmann::json GaParams::to_json() const {
@@ -89,7 +99,16 @@ GaParams GaParams::from_json(const nlohmann::json& j) {
     if (j.contains("strategy") && !parse_strategy(j.at("strategy").get<std::string>(), p.strategy))
       throw std::invalid_argument("unknown strategy '" + j.at("strategy").get<std::string>() + "'");
     auto get = [&](const char* k, auto& field) {
-      if (j.contains(k)) field = j.at(k).get<std::decay_t<decltype(field)>>();
+      if (!j.contains(k)) return;
+      using T = std::decay_t<decltype(field)>;
+      if constexpr (std::is_same_v<T, int>) {  // get<int>() would wrap 4294967296 to 0
+        const auto v = j.at(k).get<long long>();
+        if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+          throw std::invalid_argument(std::string(k) + " " + std::to_string(v) + " is out of range");
+        field = static_cast<int>(v);
+      } else {
+        field = j.at(k).get<T>();
+      }
     };
     get("population", p.population);
     get("genes", p.genes);

@@ -76,9 +76,10 @@ void Population::next_generation() {
   const auto order = rank(members_, params_.scale, rank_rng);
   for (int e = 0; e < params_.elites && next.size() < n; ++e) next.push_back(members_[order[static_cast<std::size_t>(e)]]);
 
+  TournamentScratch drawn;  // O(tournament) per selection, not O(tournament^2)
   while (next.size() < n) {
-    Chromosome a = members_[tournament(members_, params_.tournament, params_.scale, rng)];
-    Chromosome b = members_[tournament(members_, params_.tournament, params_.scale, rng)];
+    Chromosome a = members_[tournament(members_, params_.tournament, params_.scale, rng, drawn)];
+    Chromosome b = members_[tournament(members_, params_.tournament, params_.scale, rng, drawn)];
     bool crossed = false;
     if (uniform01(rng) < params_.p_crossover) crossed = crossover_two_point(a, b, rng);
     for (Chromosome* child : {&a, &b}) {

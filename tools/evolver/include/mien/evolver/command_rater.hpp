@@ -3,9 +3,11 @@
 // Each generation one {"type":"rate",...} line goes out and one reply line comes
 // back; at the end a {"type":"done",...} line is written and the pipe is closed.
 // A malformed reply, a wrong count, a rating outside 1..10, an unknown candidate or
-// key, a timeout, or the program dying raise RaterError naming the problem.
+// key, a timeout (writing the request or reading the reply), or the program dying raise
+// RaterError naming the problem and the generation.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <sys/types.h>
 
@@ -15,7 +17,8 @@ namespace mien::evolver {
 
 class CommandRater final : public Rater {
  public:
-  // Starts `command` with /bin/sh -c. timeout_seconds <= 0: wait for ever.
+  // Starts `command` with /bin/sh -c. timeout_seconds <= 0: wait for ever; else each
+  // generation's exchange (writing the request, reading the reply) must end within it.
   explicit CommandRater(std::string command, double timeout_seconds = 0);
   ~CommandRater() override;
   CommandRater(const CommandRater&) = delete;
@@ -27,12 +30,22 @@ class CommandRater final : public Rater {
 
   // The request line the evolver writes (no newline); public for tests and docs.
   static std::string request_line(const RateRequest& request);
-  // Parses one reply line against its request; throws RaterError.
+  // Parses one reply line against its request; throws RaterError (and nothing else:
+  // every fault, including a number JSON cannot hold, goes through reply_error).
   static RateReply parse_reply(const std::string& line, const RateRequest& request);
+  // The one form of a refused reply: "rater reply for generation G: <problem>".
+  static RaterError reply_error(int generation, const std::string& problem);
 
  private:
-  void write_line(const std::string& line);
-  std::string read_line(int generation);
+  using Clock = std::chrono::steady_clock;
+  using Deadline = Clock::time_point;
+  // False when the deadline passed before the whole line was written.
+  bool write_line(const std::string& line, Deadline deadline);
+  std::string read_line(int generation, Deadline deadline);
+  Deadline deadline_from_now() const;     // one generation's exchange starts
+  int wait_ms(Deadline deadline) const;  // for poll(): -1 without a timeout
+  bool past(Deadline deadline) const;
+  std::string timeout_text(int generation) const;
   std::string exit_description();
   void close_and_reap();
 

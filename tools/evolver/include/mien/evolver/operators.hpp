@@ -4,6 +4,7 @@
 // "one control re-drawn in all genes" mutation.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
@@ -23,9 +24,26 @@ double fitness(const Chromosome& c, FitnessScale scale);
 // chromosome beats any unrated one, then fitness decides.
 bool beats(const Chromosome& a, const Chromosome& b, FitnessScale scale);
 
+// Which contestants a selection has drawn: one stamp per member, renewed per selection,
+// so repeated tournaments over one population draw in O(size) without allocating.
+class TournamentScratch {
+ public:
+  void reset(std::size_t population);  // a new selection (O(population) only on a new size)
+  bool drawn(int i) const { return stamp_[static_cast<std::size_t>(i)] == epoch_; }
+  void mark(int i) { stamp_[static_cast<std::size_t>(i)] = epoch_; }
+
+ private:
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t epoch_ = 0;
+};
+
 // Tournament selection: `size` distinct contestants drawn uniformly (all of them when
-// size >= population); returns the index of the winner under beats(). Among
-// contestants that compare equal the first drawn wins, which is a random one.
+// size >= population; Floyd's algorithm, O(size) per selection); returns the index of
+// the winner under beats(). Among contestants that compare equal the first drawn wins,
+// which is a random one. Without a scratch one is made (O(population)); breeding passes
+// its own.
+std::size_t tournament(std::span<const Chromosome> pop, int size, FitnessScale scale, Rng& rng,
+                       TournamentScratch& scratch);
 std::size_t tournament(std::span<const Chromosome> pop, int size, FitnessScale scale, Rng& rng);
 
 // Two-point crossover with cut points between genes only: cuts a < b are drawn from

@@ -42,6 +42,16 @@ enum class Strategy { Seed, Mien };
 // and the per-run model see it (one generation at 10,000 is benchmarked).
 inline constexpr int kMienDefaultPopulation = 2000;
 
+// Upper limits of a run's parameters, set by what one generation costs at them (the
+// figures and the command that measured them: docs/evolver.md, "Limits"). validate()
+// refuses anything beyond; the CLI and the studio both call it.
+inline constexpr int kMaxPopulation = 100'000;
+inline constexpr int kMaxGenes = 64;             // = the bank's kMaxKeys
+inline constexpr long long kMaxPopulationGenes = 2'000'000;  // population x genes: each
+                                                              // generation is stored whole
+inline constexpr int kMaxTournament = 100;        // draws per generation: population x tournament
+inline constexpr int kMaxGenerations = 1'000;
+
 struct GaParams {
   Strategy strategy = Strategy::Seed;
   Emotion emotion = Emotion::Anger;
@@ -68,7 +78,8 @@ struct GaParams {
   SurrogateScore surrogate_score = SurrogateScore::Sum;
   std::uint64_t seed = 1;      // the run's seed: the run is reproducible from it
 
-  // Throws std::invalid_argument naming the first bad parameter.
+  // Throws std::invalid_argument naming the first bad parameter, its value and the
+  // allowed range (the limits above).
   void validate() const;
   nlohmann::json to_json() const;
   // Missing keys keep their defaults; throws std::invalid_argument on bad values.

@@ -1,0 +1,106 @@
+// cli/run_one.cpp — one evolver run as the CLI shows it (see run_one.hpp).
+#include "run_one.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+#include "args.hpp"
+#include "mien/evolver/start_faces.hpp"
+#include "mien/evolver/surrogate_for_run.hpp"
+
+namespace mien::cli {
+namespace {
+
+// The one form of a run stopped mid-way (a rater's refusal, timeout or death, or any
+// other failure after the run was stored): what happened, and how to go on.
+Failure stopped(const std::string& what, const evolver::Session& session, const std::string& project) {
+  return Failure(what + "; run " + session.run_id() + " is saved in " + project + " (continue it with --resume " +
+                 session.run_id() + ")");
+}
+
+evolver::RunOutcome finish(evolver::Session& session, evolver::Rater& rater, const evolver::RunSettings& settings,
+                           const std::string& project, const RunOutput& output) {
+  evolver::RunOutcome out;
+  try {
+    out = session.run([](const evolver::GenerationReport& r) {
+      std::printf("gen %2d  subjective best %2d mean %5.2f  |  surrogate best %5.2f mean %5.2f  |  distinct %.2f  %s%s\n",
+                  r.generation, r.best_subjective, r.mean_subjective, r.best_surrogate, r.mean_surrogate,
+                  r.min_distance, evolver::to_string(r.decision), r.retrained ? " (retrained)" : "");
+      std::fflush(stdout);
+    });
+  } catch (const std::exception& ex) {
+    throw stopped(ex.what(), session, project);
+  }
+
+  std::printf("result: %s after %d generation%s, %d ratings, satisfaction %d", evolver::to_string(out.status),
+              out.generations, out.generations == 1 ? "" : "s", out.ratings, out.satisfaction);
+  if (out.best) std::printf(", best %s (generation %d, rated %d)", out.best->id.c_str(), out.best->generation, out.best->rating);
+  std::printf("\n");
+
+  if (!output.bank.empty()) {
+    if (out.status == evolver::RunStatus::Converged) {
+      const auto ids = evolver::export_to_bank(output.bank, settings, out, rater.name(), output.export_options);
+      for (const auto& id : ids) std::printf("added %s to %s\n", id.c_str(), output.bank.c_str());
+    } else {
+      std::printf("not converged: nothing added to %s\n", output.bank.c_str());
+    }
+  }
+  if (!output.json.empty()) {
+    std::ofstream f(output.json);
+    if (!(f << out.to_json().dump(2) << '\n')) throw Failure(output.json + ": cannot write the result");
+  }
+  return out;
+}
+
+}  // namespace
+
+evolver::RunOutcome run_new(evolver::Store& store, const std::string& project, evolver::RunSettings settings,
+                            const RaterFactory& make_rater, const RunOutput& output) {
+  const auto& g = settings.ga;
+  const std::string em(name_of(g.emotion));
+  evolver::Surrogate net;
+  std::int64_t net_id = 0;
+  if (g.use_surrogate) {
+    evolver::SurrogateReport rep;
+    auto s = evolver::surrogate_for_run(store, g.emotion, settings.controls, settings.train, &rep);
+    net = std::move(s.net);
+    net_id = s.id;
+    if (rep.test_samples > 0)
+      std::printf("trained the %s surrogate: TPR %.3f FPR %.3f AUC %.3f (held-out %d)\n",
+                  em.c_str(), rep.test.confusion.tpr(), rep.test.confusion.fpr(), rep.test.auc, rep.test_samples);
+  }
+  if (g.strategy == evolver::Strategy::Mien) {
+    try {
+      settings.start = evolver::start_faces(g.emotion, settings.controls, output.bank, store.samples(g.emotion));
+    } catch (const std::exception& ex) {
+      throw Failure(ex.what());
+    }
+  }
+  const auto rater = make_rater(g.emotion, settings.controls);
+  evolver::Session session(settings, *rater, &store, std::move(net), net_id);
+  if (g.strategy == evolver::Strategy::Mien)
+    std::printf("run %s: %s, strategy mien, population %d, genes %d, %zu start faces from bank and samples, rater %s\n",
+                session.run_id().c_str(), em.c_str(), g.population, g.genes, settings.start.size(),
+                rater->name().c_str());
+  else
+    std::printf("run %s: %s, strategy seed, population %d, genes %d, n_r %d, tournament %d, rater %s\n",
+                session.run_id().c_str(), em.c_str(), g.population, g.genes, g.random_controls,
+                g.tournament, rater->name().c_str());
+  std::fflush(stdout);
+  return finish(session, *rater, settings, project, output);
+}
+
+evolver::RunOutcome run_resumed(evolver::Store& store, const std::string& project, const std::string& run_id,
+                                const RaterFactory& make_rater, const RunOutput& output) {
+  auto rec = store.run(run_id);
+  if (!rec) throw Failure(project + ": no run '" + run_id + "'");
+  const auto settings = evolver::RunSettings::from_json(rec->params);
+  const auto rater = make_rater(settings.ga.emotion, settings.controls);
+  auto session = evolver::Session::resume(store, run_id, *rater);
+  std::printf("resuming run %s (%s) in %s\n", run_id.c_str(), std::string(name_of(settings.ga.emotion)).c_str(),
+              project.c_str());
+  std::fflush(stdout);
+  return finish(session, *rater, settings, project, output);
+}
+
+}  // namespace mien::cli
