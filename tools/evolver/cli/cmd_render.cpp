@@ -19,8 +19,9 @@
 #include "commands.hpp"
 #include "mien/bank/writer.hpp"
 #include "mien/emotion.hpp"
+#include "mien/evolver/apex.hpp"
 #include "mien/facs.hpp"
-#include "mien/preview.hpp"
+#include "mien/tools/preview.hpp"
 #include "mien/rig/eyes.hpp"
 #include "mien/rig/gif.hpp"
 #include "mien/rig/gltf.hpp"
@@ -251,18 +252,8 @@ int cmd_render(std::vector<std::string> words) {
       controls = spec.controls;
       for (const auto& [emo, vars] : spec.emotions)
         for (std::size_t i = 0; i < vars.size(); ++i) {
-          std::size_t apex = 0;
-          double most = -1;
-          for (std::size_t k = 0; k < vars[i].keyframes.size(); ++k) {
-            double t = 0;
-            for (float w : vars[i].keyframes[k]) t += w;
-            if (t > most) {
-              most = t;
-              apex = k;
-            }
-          }
           if (vars[i].keyframes.empty()) continue;
-          keys.push_back(vars[i].keyframes[apex]);
+          keys.push_back(vars[i].keyframes[evolver::strongest_key(vars[i].keyframes)]);
           key_labels.push_back(std::string(name_of(emo)) + " " + std::to_string(i) + " (" +
                                std::to_string(static_cast<int>(vars[i].rating)) + ")");
         }

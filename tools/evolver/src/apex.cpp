@@ -10,15 +10,33 @@
 
 namespace mien::evolver {
 
-std::vector<float> apex_pose(const std::vector<std::string>& controls,
-                             const std::vector<std::vector<float>>& keyframes) {
-  std::vector<float> apex(controls.size(), 0.0f);
+std::vector<float> apex_pose(const CompositeFold& fold, const std::vector<std::vector<float>>& keyframes) {
+  std::vector<float> apex(fold.size(), 0.0f), eff(fold.size());
   for (const auto& key : keyframes) {
-    if (key.size() != controls.size()) throw std::invalid_argument("apex_pose: a keyframe has the wrong size");
-    const auto eff = effective_face(controls, key.data());
+    if (key.size() != fold.size()) throw std::invalid_argument("apex_pose: a keyframe has the wrong size");
+    fold.apply(key.data(), eff);
     for (std::size_t i = 0; i < apex.size(); ++i) apex[i] = std::max(apex[i], eff[i]);
   }
   return apex;
+}
+
+std::vector<float> apex_pose(const std::vector<std::string>& controls,
+                             const std::vector<std::vector<float>>& keyframes) {
+  return apex_pose(CompositeFold(controls), keyframes);
+}
+
+std::size_t strongest_key(const std::vector<std::vector<float>>& keyframes) {
+  std::size_t best = 0;
+  double best_sum = -1;
+  for (std::size_t k = 0; k < keyframes.size(); ++k) {
+    double sum = 0;
+    for (float w : keyframes[k]) sum += w;
+    if (sum > best_sum) {
+      best_sum = sum;
+      best = k;
+    }
+  }
+  return best;
 }
 
 double pose_distance(const std::vector<float>& a, const std::vector<float>& b) {

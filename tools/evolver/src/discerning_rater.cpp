@@ -107,7 +107,7 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 DiscerningRater::DiscerningRater(Emotion emotion, std::vector<std::string> controls, DiscerningOptions options)
-    : emotion_(emotion), controls_(std::move(controls)), opt_(options) {
+    : emotion_(emotion), controls_(std::move(controls)), checker_(controls_, emotion_), opt_(options) {
   const std::size_t n = controls_.size();
   wanted_.assign(n, 0.0f);
   care_.assign(n, static_cast<float>(kOtherAuCare));
@@ -140,7 +140,7 @@ DiscerningRater::DiscerningRater(Emotion emotion, std::vector<std::string> contr
   noise_sd_ = opt_.noise >= 0 ? opt_.noise : own_noise;
   // The credible faces are clean by construction; at the user's own levels they stay
   // so, but should a level push one over a threshold the face is repaired around its AUs.
-  repair(controls_, wanted_, emotion_, keep);
+  checker_.repair(wanted_, keep);
   // The personal extra: one of the AUs that plausibly accompany the emotion, among those
   // not in the face already and breaking no plausibility rule with it.
   if (extra) {
@@ -150,7 +150,7 @@ DiscerningRater::DiscerningRater(Emotion emotion, std::vector<std::string> contr
       if (i < 0 || wanted_[static_cast<std::size_t>(i)] > 0.0f) continue;
       auto with = wanted_;
       with[static_cast<std::size_t>(i)] = extra_level;
-      if (violations(controls_, with, emotion_).empty()) fits.push_back(static_cast<std::size_t>(i));
+      if (checker_.violations(with).empty()) fits.push_back(static_cast<std::size_t>(i));
     }
     if (!fits.empty()) {
       const auto i = fits[std::min(fits.size() - 1, static_cast<std::size_t>(extra_pick * static_cast<double>(fits.size())))];
@@ -166,7 +166,7 @@ double DiscerningRater::quality(const std::vector<std::vector<float>>& keyframes
   if (keyframes.empty()) return 0.0;
   const std::size_t n = controls_.size();
   // 1. Shape of the apex.
-  const auto apex = apex_pose(controls_, keyframes);  // throws on a wrongly sized key
+  const auto apex = apex_pose(checker_.fold(), keyframes);  // throws on a wrongly sized key
   double d = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double diff = static_cast<double>(apex[i]) - wanted_[i];
@@ -177,12 +177,12 @@ double DiscerningRater::quality(const std::vector<std::vector<float>>& keyframes
   // The face as seen, key by key, after the neutral start.
   std::vector<std::vector<float>> eff;
   eff.reserve(keyframes.size());
-  for (const auto& key : keyframes) eff.push_back(effective_face(controls_, key.data()));
+  for (const auto& key : keyframes) eff.push_back(checker_.fold().apply(key.data()));
 
   // 2. Realism: each broken rule once, whichever keys break it.
   std::set<const PlausibilityRule*> broken;
   for (const auto& key : keyframes)
-    for (const auto& v : violations(controls_, key, emotion_)) broken.insert(v.rule);
+    for (const auto& v : checker_.violations(key)) broken.insert(v.rule);
   double realism = 1.0;
   for (const auto* r : broken)
     realism *= r->kind == PlausibilityRule::Kind::Pair ? kPairViolation : kEmotionViolation;
@@ -229,7 +229,7 @@ RateReply DiscerningRater::rate(const RateRequest& request) {
   double q_max = 0;
   for (std::size_t j = 0; j < m; ++j) {
     q[j] = quality(request.candidates[j].keyframes);
-    apex[j] = apex_pose(controls_, request.candidates[j].keyframes);
+    apex[j] = apex_pose(checker_.fold(), request.candidates[j].keyframes);
     q_max = std::max(q_max, q[j]);
   }
   bool complained = false;

@@ -25,19 +25,30 @@ bool is_composite(const std::vector<std::string>& controls, int i) {
 }
 }  // namespace
 
-std::vector<int> choose_evolving_set(const GaParams& params, const std::vector<std::string>& controls) {
-  auto lookup = [&](const std::string& name) {
+std::vector<int> control_indices(const std::vector<std::string>& names, const std::vector<std::string>& controls) {
+  std::vector<int> out;
+  for (const auto& name : names) {
     const int i = control_index(controls, name);
     if (i < 0) throw std::invalid_argument("unknown control '" + name + "'");
-    return i;
-  };
-  std::vector<int> locked;
-  for (const auto& n : params.lock) locked.push_back(lookup(n));
+    out.push_back(i);
+  }
+  return out;
+}
+
+void finish_evolving_set(std::vector<int>& set, const GaParams& params, const std::vector<std::string>& controls) {
+  for (int i : control_indices(params.lock, controls)) std::erase(set, i);
+  std::sort(set.begin(), set.end());
+  set.erase(std::unique(set.begin(), set.end()), set.end());
+  if (set.empty()) throw std::invalid_argument("the evolving set is empty");
+}
+
+std::vector<int> choose_evolving_set(const GaParams& params, const std::vector<std::string>& controls) {
+  const std::vector<int> locked = control_indices(params.lock, controls);
   auto is_locked = [&](int i) { return std::find(locked.begin(), locked.end(), i) != locked.end(); };
 
   std::vector<int> set;
   if (!params.evolve.empty()) {
-    for (const auto& n : params.evolve) set.push_back(lookup(n));
+    set = control_indices(params.evolve, controls);
   } else {
     set = target_indices(controls, params.emotion);
     std::vector<int> rest;
@@ -53,10 +64,7 @@ std::vector<int> choose_evolving_set(const GaParams& params, const std::vector<s
       set.push_back(rest[static_cast<std::size_t>(k)]);
     }
   }
-  std::erase_if(set, is_locked);
-  std::sort(set.begin(), set.end());
-  set.erase(std::unique(set.begin(), set.end()), set.end());
-  if (set.empty()) throw std::invalid_argument("the evolving set is empty");
+  finish_evolving_set(set, params, controls);
   return set;
 }
 

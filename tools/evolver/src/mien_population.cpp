@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "mien/bank/facs_targets.hpp"
 #include "mien/evolver/apex.hpp"
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/credible_faces.hpp"
@@ -41,14 +42,9 @@ bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.
 
 std::vector<int> mien_evolving_set(const GaParams& p, const std::vector<std::string>& controls,
                                    const std::vector<StartFace>& start) {
-  auto lookup = [&](const std::string& name) {
-    const int i = control_index(controls, name);
-    if (i < 0) throw std::invalid_argument("unknown control '" + name + "'");
-    return i;
-  };
   std::vector<int> set;
   if (!p.evolve.empty()) {
-    for (const auto& n : p.evolve) set.push_back(lookup(n));
+    set = control_indices(p.evolve, controls);
   } else {
     set = target_indices(controls, p.emotion);
     for (const auto* f : credible_faces(p.emotion))
@@ -61,12 +57,9 @@ std::vector<int> mien_evolving_set(const GaParams& p, const std::vector<std::str
       for (std::size_t i = 0; i < f.w.size() && i < controls.size(); ++i)
         if (f.w[i] > 0.05f) set.push_back(static_cast<int>(i));
   }
-  for (const auto& n : p.lock) std::erase(set, lookup(n));
   // Composites never evolve under mien: they move a whole prototype at once.
   std::erase_if(set, [&](int i) { return facs::parse_composite(controls[static_cast<std::size_t>(i)]).has_value(); });
-  std::sort(set.begin(), set.end());
-  set.erase(std::unique(set.begin(), set.end()), set.end());
-  if (set.empty()) throw std::invalid_argument("the evolving set is empty");
+  finish_evolving_set(set, p, controls);
   return set;
 }
 
@@ -85,7 +78,10 @@ void MienPopulation::set_up() {
 }
 
 MienPopulation::MienPopulation(GaParams params, std::vector<std::string> controls, std::vector<StartFace> start)
-    : params_(std::move(params)), controls_(std::move(controls)), start_(std::move(start)) {
+    : params_(std::move(params)),
+      controls_(std::move(controls)),
+      start_(std::move(start)),
+      checker_(controls_, params_.emotion) {
   set_up();
   for (const auto& s : start_)
     if (s.w.size() != controls_.size()) throw std::invalid_argument("a start face has the wrong number of weights");
@@ -101,12 +97,16 @@ MienPopulation::MienPopulation(GaParams params, std::vector<std::string> control
   }
   plain_ = members_.size();
   while (members_.size() < static_cast<std::size_t>(params_.population)) members_.push_back(fresh(rng));
+  members_changed();
 }
 
 MienPopulation::MienPopulation(GaParams params, std::vector<std::string> controls, std::vector<StartFace> start,
                                int generation, std::vector<Chromosome> members, std::vector<Chromosome> archive,
                                std::uint64_t next_id)
-    : params_(std::move(params)), controls_(std::move(controls)), start_(std::move(start)) {
+    : params_(std::move(params)),
+      controls_(std::move(controls)),
+      start_(std::move(start)),
+      checker_(controls_, params_.emotion) {
   set_up();
   generation_ = generation;
   next_id_ = next_id;
@@ -121,6 +121,24 @@ MienPopulation::MienPopulation(GaParams params, std::vector<std::string> control
       if (m.genes != params_.genes || m.controls != static_cast<int>(controls_.size()) ||
           m.w.size() != static_cast<std::size_t>(m.genes) * controls_.size() || m.motion.size() != flat)
         throw std::invalid_argument("restored mien population does not match the run's genes/controls");
+  members_changed();
+  for (const auto& c : archive_) archive_feats_.push_back(features(c));
+  archive_changed();
+}
+
+void MienPopulation::members_changed() {
+  feats_.clear();
+  feats_.reserve(members_.size());
+  for (const auto& c : members_) feats_.push_back(features(c));
+}
+
+void MienPopulation::archive_changed() {
+  ranked_.resize(archive_.size());
+  std::iota(ranked_.begin(), ranked_.end(), std::size_t{0});
+  std::stable_sort(ranked_.begin(), ranked_.end(), [&](std::size_t a, std::size_t b) {
+    const Chromosome &ca = archive_[a], &cb = archive_[b];
+    return ca.rating != cb.rating ? ca.rating > cb.rating : ca.id > cb.id;
+  });
 }
 
 Chromosome MienPopulation::child_of(const Motion& src) {
@@ -128,7 +146,7 @@ Chromosome MienPopulation::child_of(const Motion& src) {
   for (std::size_t i = 0; i < m.apex.size(); ++i)
     if (!contains(evolving_, static_cast<int>(i))) m.apex[i] = 0.0f;
   m.clamp();
-  repair(controls_, m.apex, params_.emotion, keep_aus_);
+  checker_.repair(m.apex, keep_aus_);
   Chromosome c;
   c.id = next_id_++;
   c.genes = params_.genes;
@@ -234,7 +252,8 @@ float MienPopulation::prior(const Chromosome& c) const {
 void MienPopulation::score(GeneScorer* scorer) {
   const bool use = params_.use_surrogate && scorer != nullptr;
   std::vector<float> apex(controls_.size());
-  for (auto& c : members_) {
+  for (std::size_t m = 0; m < members_.size(); ++m) {
+    auto& c = members_[m];
     if (c.surrogate >= 0.0f) continue;
     if (!use) {
       c.surrogate = 0.0f;
@@ -243,10 +262,8 @@ void MienPopulation::score(GeneScorer* scorer) {
     // The classifier judges the apex (the face at its strongest); on the seed
     // strategy's 0..n scale so figures compare.
     std::fill(apex.begin(), apex.end(), 0.0f);
-    for (int g = 0; g < c.genes; ++g) {
-      const auto key = c.gene(g);
-      for (int i : evolving_) apex[static_cast<std::size_t>(i)] = std::max(apex[static_cast<std::size_t>(i)], key[static_cast<std::size_t>(i)]);
-    }
+    for (std::size_t k = 0; k < evolving_.size(); ++k)
+      apex[static_cast<std::size_t>(evolving_[k])] = feats_[m].apex[k];
     c.surrogate = scorer->score(apex) * static_cast<float>(c.genes);
   }
   shown_.reset();
@@ -256,13 +273,13 @@ void MienPopulation::fit(bool with_current) const {
   const int want = with_current ? 1 : 0;
   if (model_state_ == want) return;
   std::vector<Observation> obs;
-  auto add = [&](const Chromosome& c) {
+  auto add = [&](const Chromosome& c, const Features& f) {
     if (!c.rated()) return;
-    obs.push_back({features(c).x, prior(c), static_cast<float>(c.rating), c.rated_in > 0 ? c.rated_in : generation_});
+    obs.push_back({f.x, prior(c), static_cast<float>(c.rating), c.rated_in > 0 ? c.rated_in : generation_});
   };
-  for (const auto& c : archive_) add(c);
+  for (std::size_t i = 0; i < archive_.size(); ++i) add(archive_[i], archive_feats_[i]);
   if (with_current)
-    for (const auto& c : members_) add(c);
+    for (std::size_t i = 0; i < members_.size(); ++i) add(members_[i], feats_[i]);
   model_.fit(std::move(obs));
   model_state_ = want;
 }
@@ -281,11 +298,10 @@ std::vector<std::size_t> MienPopulation::shown() const {
   if (shown_) return *shown_;
   fit(false);  // what the model knew before this generation was rated
   const std::size_t n = members_.size();
-  std::vector<Features> feats(n);
+  const std::vector<Features>& feats = feats_;
   std::vector<double> mean(n), ei(n);
   const double best = model_.size() > 0 ? model_.best_rating() : 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    feats[i] = features(members_[i]);
     const auto p = model_.predict(feats[i].x, prior(members_[i]));
     mean[i] = p.mean;
     ei[i] = DesignerModel::expected_improvement(p, best);
@@ -294,22 +310,16 @@ std::vector<std::size_t> MienPopulation::shown() const {
   // trust_radius() of the best-rated faces so far (the designer's variant lies near
   // what they liked, not anywhere the model is merely uncertain); the rest only when
   // the region cannot supply eight distinct faces.
-  std::vector<Features> anchors;
-  {
-    std::vector<const Chromosome*> rated;
-    for (const auto& c : archive_) rated.push_back(&c);
-    std::stable_sort(rated.begin(), rated.end(), [](const Chromosome* a, const Chromosome* b) {
-      return a->rating != b->rating ? a->rating > b->rating : a->id > b->id;
-    });
-    // The best-rated faces: the top kParents, as long as they are within a point of the best.
-    for (std::size_t i = 0; i < rated.size() && i < static_cast<std::size_t>(kParents); ++i)
-      if (rated[i]->rating + 1 >= rated.front()->rating) anchors.push_back(features(*rated[i]));
-  }
+  // The best-rated faces: the top kParents, as long as they are within a point of the best.
+  std::vector<const Features*> anchors;
+  for (std::size_t r = 0; r < ranked_.size() && r < static_cast<std::size_t>(kParents); ++r)
+    if (archive_[ranked_[r]].rating + 1 >= archive_[ranked_.front()].rating)
+      anchors.push_back(&archive_feats_[ranked_[r]]);
   const double radius = trust_radius(model_.best_rating());
   std::vector<bool> inside(n, anchors.empty());
   for (std::size_t i = 0; i < n && !anchors.empty(); ++i)
-    for (const auto& a : anchors)
-      if (pose_distance(feats[i].apex, a.apex) <= radius) {
+    for (const Features* a : anchors)
+      if (pose_distance(feats[i].apex, a->apex) <= radius) {
         inside[i] = true;
         break;
       }
@@ -371,22 +381,19 @@ void MienPopulation::rate(std::size_t index, int rating) {
 }
 
 void MienPopulation::next_generation() {
-  for (auto& c : members_)
-    if (c.rated()) {
-      archive_.push_back(c);
+  for (std::size_t i = 0; i < members_.size(); ++i)
+    if (members_[i].rated()) {
+      archive_.push_back(members_[i]);
       archive_.back().rated_in = generation_;
+      archive_feats_.push_back(feats_[i]);
     }
+  archive_changed();
   model_state_ = -1;
   // Parents: the best-rated motions so far, newest first among equals.
-  std::vector<const Chromosome*> ranked;
-  for (const auto& c : archive_) ranked.push_back(&c);
-  std::stable_sort(ranked.begin(), ranked.end(), [](const Chromosome* a, const Chromosome* b) {
-    return a->rating != b->rating ? a->rating > b->rating : a->id > b->id;
-  });
   std::vector<Motion> parents;
-  for (std::size_t i = 0; i < ranked.size() && parents.size() < static_cast<std::size_t>(kParents); ++i)
-    parents.push_back(Motion::unflatten(ranked[i]->motion, controls_.size()));
-  const double best = ranked.empty() ? 1.0 : ranked.front()->rating;
+  for (std::size_t r = 0; r < ranked_.size() && parents.size() < static_cast<std::size_t>(kParents); ++r)
+    parents.push_back(Motion::unflatten(archive_[ranked_[r]].motion, controls_.size()));
+  const double best = ranked_.empty() ? 1.0 : archive_[ranked_.front()].rating;
   // Mutation step: wide while the ratings are poor, fine once the designer is close.
   const double sigma = kSigmaMin + kSigmaSpan * (10.0 - best) / 9.0;
 
@@ -440,6 +447,7 @@ void MienPopulation::next_generation() {
     next.push_back(child_of(m));
   }
   members_ = std::move(next);
+  members_changed();
   shown_.reset();
   ++generation_;
 }

@@ -13,13 +13,10 @@
 #include <nlohmann/json.hpp>
 
 #include "mien/evolver/controls.hpp"
+#include "mien/evolver/data/plausibility_data.hpp"  // generated from data/plausibility.json
 #include "mien/facs.hpp"
 
 namespace mien::evolver {
-
-namespace data {
-extern const char kPlausibilityJson[];  // generated from data/plausibility.json
-}  // namespace data
 
 namespace {
 
@@ -64,90 +61,6 @@ std::string au_label(int au, float level) {
   std::string s = "AU" + std::to_string(au);
   if (c) s += " " + std::string(c->facs_name);
   return s + " " + num;
-}
-
-// A rule's AUs as control indices in one rig (-1 where the rig lacks the AU).
-struct Bound {
-  const PlausibilityRule* rule;
-  int ia, ib;
-  std::size_t rule_index;  // the rule's position in its table
-};
-
-bool same_rules(const std::vector<PlausibilityRule>& a, std::span<const PlausibilityRule> b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a[i].kind != b[i].kind || a[i].a != b[i].a || a[i].b != b[i].b || a[i].emotion != b[i].emotion ||
-        a[i].threshold != b[i].threshold)
-      return false;
-  return true;
-}
-
-std::vector<Bound> bind_uncached(const std::vector<std::string>& controls, std::span<const PlausibilityRule> rules,
-                                 Emotion emotion);
-
-// The rules resolved to control indices, remembered per thread for the last (controls,
-// rules, emotion): the evolver repairs thousands of faces of one rig per generation, and
-// resolving 46 rules by name for each was half of a `mien` generation's time.
-std::vector<Bound> bind(const std::vector<std::string>& controls, std::span<const PlausibilityRule> rules,
-                        Emotion emotion) {
-  struct Memo {
-    std::vector<std::string> controls;
-    std::vector<PlausibilityRule> rules;  // kind, AUs, emotion and threshold compared
-    Emotion emotion = Emotion::Neutral;
-    std::vector<Bound> bound;
-    bool valid = false;
-  };
-  thread_local Memo memo;
-  if (!(memo.valid && memo.emotion == emotion && memo.controls == controls && same_rules(memo.rules, rules))) {
-    memo.controls = controls;
-    memo.rules.assign(rules.begin(), rules.end());
-    memo.emotion = emotion;
-    memo.bound = bind_uncached(controls, rules, emotion);
-    memo.valid = true;
-  }
-  // The bound rows point at the caller's rules (the memo holds only a copy to compare).
-  std::vector<Bound> out = memo.bound;
-  for (std::size_t i = 0, k = 0; i < rules.size() && k < out.size(); ++i)
-    if (out[k].rule_index == i) out[k++].rule = &rules[i];
-  return out;
-}
-
-std::vector<Bound> bind_uncached(const std::vector<std::string>& controls, std::span<const PlausibilityRule> rules,
-                                 Emotion emotion) {
-  std::vector<Bound> out;
-  for (const auto& r : rules) {
-    if (r.kind == PlausibilityRule::Kind::Emotion && (emotion == Emotion::Neutral || r.emotion != emotion)) continue;
-    const int ia = au_index(controls, r.a);
-    if (ia < 0) continue;
-    int ib = -1;
-    if (r.kind == PlausibilityRule::Kind::Pair) {
-      ib = au_index(controls, r.b);
-      if (ib < 0) continue;
-    }
-    out.push_back({&r, ia, ib, static_cast<std::size_t>(&r - rules.data())});
-  }
-  return out;
-}
-
-void check_size(const std::vector<std::string>& controls, std::size_t n) {
-  if (n != controls.size())
-    throw std::invalid_argument("plausibility: face has " + std::to_string(n) + " weights for " +
-                                std::to_string(controls.size()) + " controls");
-}
-
-std::vector<Violation> find(const std::vector<Bound>& bound, const std::vector<float>& eff) {
-  std::vector<Violation> out;
-  for (const auto& b : bound) {
-    const float va = eff[static_cast<std::size_t>(b.ia)];
-    if (!(va > b.rule->threshold)) continue;
-    if (b.rule->kind == PlausibilityRule::Kind::Emotion) {
-      out.push_back({b.rule, va, 0.0f});
-      continue;
-    }
-    const float vb = eff[static_cast<std::size_t>(b.ib)];
-    if (vb > b.rule->threshold) out.push_back({b.rule, va, vb});
-  }
-  return out;
 }
 
 }  // namespace
@@ -233,48 +146,87 @@ std::span<const PlausibilityRule> plausibility_rules() {
   return rules;
 }
 
-std::vector<Violation> violations(const std::vector<std::string>& controls, std::span<const float> face,
-                                  Emotion emotion, std::span<const PlausibilityRule> rules) {
-  check_size(controls, face.size());
-  return find(bind(controls, rules, emotion), effective_face(controls, face.data()));
+PlausibilityChecker::PlausibilityChecker(std::vector<std::string> controls, Emotion emotion,
+                                         std::span<const PlausibilityRule> rules)
+    : controls_(std::move(controls)), emotion_(emotion), fold_(controls_) {
+  for (const auto& r : rules) {
+    if (r.kind == PlausibilityRule::Kind::Emotion && (emotion == Emotion::Neutral || r.emotion != emotion)) continue;
+    const int ia = au_index(controls_, r.a);
+    if (ia < 0) continue;
+    int ib = -1;
+    if (r.kind == PlausibilityRule::Kind::Pair) {
+      ib = au_index(controls_, r.b);
+      if (ib < 0) continue;
+    }
+    bound_.push_back({&r, ia, ib});
+  }
 }
 
-int repair(const std::vector<std::string>& controls, std::span<float> face, Emotion emotion,
-           std::span<const int> keep, std::span<const PlausibilityRule> rules) {
-  check_size(controls, face.size());
-  const auto bound = bind(controls, rules, emotion);
+void PlausibilityChecker::check_size(std::size_t n) const {
+  if (n != controls_.size())
+    throw std::invalid_argument("plausibility: face has " + std::to_string(n) + " weights for " +
+                                std::to_string(controls_.size()) + " controls");
+}
+
+std::vector<PlausibilityChecker::Found> PlausibilityChecker::find(std::span<const float> eff) const {
+  std::vector<Found> out;
+  for (const auto& b : bound_) {
+    const float va = eff[static_cast<std::size_t>(b.ia)];
+    if (!(va > b.rule->threshold)) continue;
+    if (b.rule->kind == PlausibilityRule::Kind::Emotion) {
+      out.push_back({&b, va, 0.0f});
+      continue;
+    }
+    const float vb = eff[static_cast<std::size_t>(b.ib)];
+    if (vb > b.rule->threshold) out.push_back({&b, va, vb});
+  }
+  return out;
+}
+
+std::vector<Violation> PlausibilityChecker::violations(std::span<const float> face) const {
+  check_size(face.size());
+  std::vector<Violation> out;
+  for (const auto& f : find(fold_.apply(face.data()))) out.push_back({f.bound->rule, f.a, f.b});
+  return out;
+}
+
+int PlausibilityChecker::repair(std::span<float> face, std::span<const int> keep) const {
+  check_size(face.size());
   const auto kept = [&](int au) { return std::find(keep.begin(), keep.end(), au) != keep.end(); };
+  std::vector<float> eff(controls_.size());
   // What composites alone drive into control i: zeroing the AU's own weight leaves this.
   const auto composite_part = [&](int i) {
     const float own = face[static_cast<std::size_t>(i)];
     face[static_cast<std::size_t>(i)] = 0.0f;
-    const float rest = effective_face(controls, face.data())[static_cast<std::size_t>(i)];
+    std::vector<float> rest(controls_.size());
+    fold_.apply(face.data(), rest);
     face[static_cast<std::size_t>(i)] = own;
-    return rest;
+    return rest[static_cast<std::size_t>(i)];
   };
   int changed = 0;
   // Each pass zeroes one weight, so a face needs at most one pass per control (a
   // zeroed weight never makes another rule fire); the bound is only a safety net.
-  for (std::size_t pass = 0; pass <= controls.size(); ++pass) {
-    const auto found = find(bound, effective_face(controls, face.data()));
+  for (std::size_t pass = 0; pass <= controls_.size(); ++pass) {
+    fold_.apply(face.data(), eff);
+    const auto found = find(eff);
     if (found.empty()) break;
     // Emotion rows first: zeroing a contradicting AU may settle a pair as well.
-    std::vector<const Violation*> order;
+    std::vector<const Found*> order;
     for (const auto& v : found)
-      if (v.rule->kind == PlausibilityRule::Kind::Emotion) order.push_back(&v);
+      if (v.bound->rule->kind == PlausibilityRule::Kind::Emotion) order.push_back(&v);
     for (const auto& v : found)
-      if (v.rule->kind == PlausibilityRule::Kind::Pair) order.push_back(&v);
+      if (v.bound->rule->kind == PlausibilityRule::Kind::Pair) order.push_back(&v);
     std::optional<int> target;
-    for (const Violation* v : order) {
-      const PlausibilityRule& r = *v->rule;
-      const int ia = au_index(controls, r.a);
+    for (const Found* v : order) {
+      const PlausibilityRule& r = *v->bound->rule;
+      const int ia = v->bound->ia;
       const auto fixable = [&](int i) {
         return face[static_cast<std::size_t>(i)] > 0.0f && !(composite_part(i) > r.threshold);
       };
       if (r.kind == PlausibilityRule::Kind::Emotion) {
         if (fixable(ia)) target = ia;
       } else {
-        const int ib = au_index(controls, r.b);
+        const int ib = v->bound->ib;
         // Preference: the AU not kept when exactly one is kept, else the weaker (b on a tie).
         int first = v->a < v->b ? ia : ib, second = first == ia ? ib : ia;
         if (kept(r.a) != kept(r.b)) {
@@ -293,6 +245,16 @@ int repair(const std::vector<std::string>& controls, std::span<float> face, Emot
     ++changed;
   }
   return changed;
+}
+
+std::vector<Violation> violations(const std::vector<std::string>& controls, std::span<const float> face,
+                                  Emotion emotion, std::span<const PlausibilityRule> rules) {
+  return PlausibilityChecker(controls, emotion, rules).violations(face);
+}
+
+int repair(const std::vector<std::string>& controls, std::span<float> face, Emotion emotion,
+           std::span<const int> keep, std::span<const PlausibilityRule> rules) {
+  return PlausibilityChecker(controls, emotion, rules).repair(face, keep);
 }
 
 }  // namespace mien::evolver

@@ -6,8 +6,11 @@
 // diversity figure.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
+
+#include "mien/evolver/controls.hpp"
 
 namespace mien::evolver {
 
@@ -20,6 +23,13 @@ inline constexpr double kDistinctApexDistance = 0.25;
 // Per control, the maximum over `keyframes` of the effective face (effective_face()).
 std::vector<float> apex_pose(const std::vector<std::string>& controls,
                              const std::vector<std::vector<float>>& keyframes);
+// The same with the rig's composites resolved once (for code that sees many animations).
+std::vector<float> apex_pose(const CompositeFold& fold, const std::vector<std::vector<float>>& keyframes);
+
+// The index of the strongest of `keyframes` (the largest sum of weights; the first on a
+// tie), or 0 for none: the key a rated animation contributes as a sample, and the one a
+// contact sheet shows.
+std::size_t strongest_key(const std::vector<std::vector<float>>& keyframes);
 
 // L2 distance between two poses of equal size.
 double pose_distance(const std::vector<float>& a, const std::vector<float>& b);

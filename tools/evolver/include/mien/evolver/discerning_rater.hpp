@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "mien/evolver/plausibility.hpp"
 #include "mien/evolver/rater.hpp"
 
 namespace mien::evolver {
@@ -52,6 +53,7 @@ class DiscerningRater final : public Rater {
  private:
   Emotion emotion_;
   std::vector<std::string> controls_;
+  PlausibilityChecker checker_;  // the table bound to this rig and emotion
   DiscerningOptions opt_;
   std::vector<float> wanted_;
   std::vector<float> care_;    // per control: 1 for the wanted face's AUs, 0.6 other AUs, 0 composites

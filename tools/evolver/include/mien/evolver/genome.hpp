@@ -40,6 +40,14 @@ struct Chromosome {
 // Throws std::invalid_argument for unknown control names or an empty set.
 std::vector<int> choose_evolving_set(const GaParams& params, const std::vector<std::string>& controls);
 
+// The indices of the control `names` in `controls`, in order; throws
+// std::invalid_argument("unknown control 'X'") for a name the rig lacks.
+std::vector<int> control_indices(const std::vector<std::string>& names, const std::vector<std::string>& controls);
+
+// The last step of every strategy's evolving set: removes params.lock, sorts, drops
+// duplicates; throws std::invalid_argument for an unknown locked control or an empty set.
+void finish_evolving_set(std::vector<int>& set, const GaParams& params, const std::vector<std::string>& controls);
+
 // A chromosome with the evolving controls of every gene drawn uniformly in [0,1] and
 // every other control neutral (0).
 Chromosome random_chromosome(std::uint64_t id, int genes, int controls,

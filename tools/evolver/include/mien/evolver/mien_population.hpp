@@ -22,6 +22,7 @@
 
 #include "mien/evolver/designer_model.hpp"
 #include "mien/evolver/motion.hpp"
+#include "mien/evolver/plausibility.hpp"
 #include "mien/evolver/strategy.hpp"
 
 namespace mien::evolver {
@@ -62,6 +63,8 @@ class MienPopulation final : public RunPopulation {
   };
   void set_up();  // what both constructors derive from params, controls and start
   Features features(const Chromosome& c) const;
+  void members_changed();  // recomputes feats_ after members_ was replaced
+  void archive_changed();  // recomputes ranked_ after archive_ grew
   float prior(const Chromosome& c) const;
   Chromosome fresh(Rng& rng);
   Chromosome child_of(const Motion& m);
@@ -71,6 +74,7 @@ class MienPopulation final : public RunPopulation {
   GaParams params_;
   std::vector<std::string> controls_;
   std::vector<StartFace> start_;
+  PlausibilityChecker checker_;        // the table bound to this rig and emotion
   std::vector<int> evolving_;
   std::vector<int> keep_aus_;          // the emotion's Table-5 and prototype AUs
   std::vector<Region> regions_;
@@ -80,6 +84,12 @@ class MienPopulation final : public RunPopulation {
   std::size_t plain_ = 0;              // generation 1: members [0, plain_) are the credible faces as tabled
   std::vector<Chromosome> members_;
   std::vector<Chromosome> archive_;
+  // Derived state, computed once per chromosome: the model's features of members_[i]
+  // and archive_[i] (from their weights, which nothing outside changes — a Session only
+  // resets surrogate scores), and archive_ ranked best first (rating, then newest).
+  std::vector<Features> feats_;
+  std::vector<Features> archive_feats_;
+  std::vector<std::size_t> ranked_;
   mutable DesignerModel model_;
   mutable int model_state_ = -1;       // -1 stale, 0 fitted on archive, 1 with current ratings
   mutable std::optional<std::vector<std::size_t>> shown_;

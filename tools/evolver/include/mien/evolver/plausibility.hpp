@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mien/emotion.hpp"
+#include "mien/evolver/controls.hpp"
 
 namespace mien::evolver {
 
@@ -44,18 +45,54 @@ std::span<const PlausibilityRule> plausibility_rules();
 // row and field on bad input (unknown AU, emotion or kind, threshold outside (0,1]).
 std::vector<PlausibilityRule> parse_plausibility(std::string_view json_text);
 
-// Violations of `face` (one weight per control, composites folded in first, i.e. the
-// face as seen: effective_face()) for an expression of `emotion` (Neutral: pair rows
-// only). Controls the rig lacks never violate.
+// The table bound to one rig and one emotion: the rules' AUs resolved to control
+// indices once (rules naming an AU the rig lacks drop out; emotion rows of other
+// emotions too; Neutral keeps pair rows only). The evolver repairs thousands of faces
+// of one rig per generation, so it keeps one checker per run. `rules` must outlive it.
+class PlausibilityChecker {
+ public:
+  PlausibilityChecker(std::vector<std::string> controls, Emotion emotion,
+                      std::span<const PlausibilityRule> rules = plausibility_rules());
+
+  const std::vector<std::string>& controls() const { return controls_; }
+  Emotion emotion() const { return emotion_; }
+  const CompositeFold& fold() const { return fold_; }
+
+  // Violations of `face` (one weight per control, composites folded in first, i.e. the
+  // face as seen). Throws std::invalid_argument for a face of the wrong size.
+  std::vector<Violation> violations(std::span<const float> face) const;
+
+  // Repairs `face` in place so that violations() is empty: an emotion-contradicting AU
+  // is set to 0; of a contradictory pair the weaker AU is set to 0, or the one not in
+  // `keep` (AU numbers the face is built around, e.g. its prototype) when exactly one of
+  // them is. Composite controls are left alone (the evolver never evolves them).
+  // Returns the number of weights changed.
+  int repair(std::span<float> face, std::span<const int> keep = {}) const;
+
+ private:
+  struct Bound {
+    const PlausibilityRule* rule;
+    int ia, ib;  // the rule's AUs as control indices (ib = -1 for emotion rows)
+  };
+  struct Found {
+    const Bound* bound;
+    float a, b;
+  };
+  void check_size(std::size_t n) const;
+  std::vector<Found> find(std::span<const float> eff) const;
+
+  std::vector<std::string> controls_;
+  Emotion emotion_;
+  CompositeFold fold_;
+  std::vector<Bound> bound_;
+};
+
+// One face checked once: PlausibilityChecker(controls, emotion, rules).violations(face).
 std::vector<Violation> violations(const std::vector<std::string>& controls, std::span<const float> face,
                                   Emotion emotion,
                                   std::span<const PlausibilityRule> rules = plausibility_rules());
 
-// Repairs `face` in place so that violations() is empty: an emotion-contradicting AU
-// is set to 0; of a contradictory pair the weaker AU is set to 0, or the one not in
-// `keep` (AU numbers the face is built around, e.g. its prototype) when exactly one of
-// them is. Composite controls are left alone (the evolver never evolves them).
-// Returns the number of weights changed.
+// One face repaired once: PlausibilityChecker(controls, emotion, rules).repair(face, keep).
 int repair(const std::vector<std::string>& controls, std::span<float> face, Emotion emotion,
            std::span<const int> keep = {}, std::span<const PlausibilityRule> rules = plausibility_rules());
 
