@@ -66,8 +66,21 @@ TEST(Rules, ErrorsNameFileAndLine) {
       {"[rule]\nmatch = a\nreply = b\nemotion = anger\n", "r.txt:4: emotion wants 'EMOTION LEVEL'"},
       {"[event x]\n[event x]\n", "r.txt:2: event 'x' is defined twice"},
       {"[settings]\n", "r.txt: no [rule] sections"},
+      {"[settings]\nhalf_life = 2\rthreshold = 0.1\n", "r.txt:2: a carriage return inside the line"},
   };
   for (const Case& c : cases) EXPECT_NE(error_of(c.text).find(c.want), std::string::npos) << error_of(c.text);
+  // Every error is one line: nothing of the input's line breaks is quoted back.
+  for (const Case& c : cases) EXPECT_EQ(error_of(c.text).find_first_of("\r\n"), std::string::npos) << c.want;
+}
+
+TEST(Rules, CrlfLineEndsReadLikeLf) {
+  const std::string lf = "[settings]\nhalf_life = 2\n[rule]\nmatch = hi\nreply = hello\n";
+  std::string crlf;
+  for (char ch : lf) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+  const Rules a = parse_rules(lf, "r.txt"), b = parse_rules(crlf, "r.txt");
+  EXPECT_EQ(a.settings.half_life, b.settings.half_life);
+  ASSERT_EQ(b.rules.size(), 1u);
+  EXPECT_EQ(b.rules[0].reply, "hello");
 }
 
 }  // namespace

@@ -247,6 +247,16 @@ TEST(StudioApi, BadInputGetsA4xxWithAMessageAndTheServerGoesOn) {
     EXPECT_EQ(code, 400) << bad.dump();
     EXPECT_TRUE(j["error"].is_string()) << bad.dump();
   }
+  // A number past the signed range is quoted as sent, not wrapped round (2^63).
+  const auto huge = s.raw_post("/api/run", R"({"emotion": "anger", "population": 9223372036854775808})", 400);
+  EXPECT_NE(huge["error"].get<std::string>().find("not 9223372036854775808"), std::string::npos) << huge.dump();
+  // A caller's text with line breaks is escaped: the message stays one line.
+  for (const json& bad : {json{{"emotion", "anger"}, {"colour\nred", 3}}, json{{"emotion", "an\rger"}},
+                          json{{"emotion", "anger"}, {"strategy", "mien\nseed"}}}) {
+    auto [code, j] = s.call("/api/run", &bad);
+    EXPECT_EQ(code, 400) << bad.dump();
+    EXPECT_EQ(j["error"].get<std::string>().find_first_of("\r\n"), std::string::npos) << j.dump();
+  }
   s.ok("/api/run", kSmallRun);
   const auto id = s.state()["run"]["candidates"][0]["id"].get<std::string>();
   for (const json& bad : {json{{"id", id}, {"rating", 0}}, json{{"id", id}, {"rating", 11}},

@@ -80,6 +80,11 @@ Rules parse_rules(std::string_view text, const std::string& source) {
     pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
     ++line_no;
     const std::string where = source + ":" + std::to_string(line_no);
+    // LF or CRLF line ends; a carriage return anywhere else would be quoted back into a
+    // message as a line break of its own.
+    const std::size_t cr = raw.find('\r');
+    if (cr != std::string_view::npos && cr + 1 != raw.size())
+      throw RulesError(where + ": a carriage return inside the line (save the file with LF or CRLF line ends)");
     const std::string_view line = trim(raw);
     if (line.empty() || line[0] == '#') continue;
     last_line = line_no;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <stdexcept>
 
@@ -14,6 +15,25 @@ namespace mien::studio {
 using nlohmann::json;
 
 namespace {
+// A caller's text as it goes into a one-line message: control characters escaped
+// (a newline in a key must not break the line), long text cut at 64 characters.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < 64; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else out += static_cast<char>(c);
+  }
+  if (text.size() > 64) out += "...";
+  return out;
+}
+
 constexpr long long kMaxGenesPerGeneration = 2'000'000;  // ~312 MB of stored population
 
 // "strategy": "mien" (the studio's default) or "seed"; missing or null: mien.
@@ -22,7 +42,8 @@ evolver::Strategy strategy_field(const json& body) {
   const auto& v = body.at("strategy");
   evolver::Strategy s = evolver::Strategy::Mien;
   if (!v.is_string() || !evolver::parse_strategy(v.get<std::string>(), s))
-    bad("unknown strategy " + (v.is_string() ? "'" + v.get<std::string>() + "'" : v.dump()) + " (mien or seed)");
+    bad("unknown strategy " + (v.is_string() ? "'" + printable(v.get<std::string>()) + "'" : printable(v.dump())) +
+        " (mien or seed)");
   return s;
 }
 }  // namespace
@@ -38,6 +59,9 @@ std::optional<long long> int_field(const json& body, const char* key, long long 
   const auto& v = body.at(key);
   if (!v.is_number_integer() && !v.is_number_unsigned())
     bad(std::string(key) + " must be an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+  if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+    bad(std::string(key) + " must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", not " +
+        std::to_string(v.get<unsigned long long>()));
   const long long x = v.is_number_unsigned() ? static_cast<long long>(v.get<unsigned long long>()) : v.get<long long>();
   if (x < lo || x > hi)
     bad(std::string(key) + " must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", not " +
@@ -75,7 +99,7 @@ Emotion emotion_field(const json& body, const char* key) {
   const auto name = string_field(body, key);
   Emotion e = Emotion::Neutral;
   if (!evolver::parse_emotion_name(name, e) || e == Emotion::Neutral)
-    bad("unknown emotion '" + name + "' (anger, disgust, fear, happiness, sadness or surprise)");
+    bad("unknown emotion '" + printable(name) + "' (anger, disgust, fear, happiness, sadness or surprise)");
   return e;
 }
 
@@ -119,7 +143,7 @@ void check_run_keys(const json& body) {
                                 "seed",       "evolve",      "lock",       "use_surrogate", "rig"};
   for (const auto& [k, v] : body.items())
     if (std::none_of(std::begin(kKeys), std::end(kKeys), [&k = k](const char* x) { return k == x; }))
-      bad("unknown run parameter '" + k + "'");
+      bad("unknown run parameter '" + printable(k) + "'");
 }
 
 evolver::RunSettings run_settings_field(const json& body) {
