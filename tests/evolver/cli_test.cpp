@@ -12,10 +12,14 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
 #include "mien/bank/writer.hpp"
+#include "mien/evolver/store.hpp"
 #include "test_util.hpp"
 
 using mien::evolver::test::TempDir;
@@ -60,6 +64,66 @@ TEST(Cli, RunWithSimRaterConvergesAndWritesAVerifiedBank) {
   const auto spec = mien::bank::load_bank(bank);
   ASSERT_TRUE(spec.emotions.count(mien::Emotion::Happiness));
   EXPECT_GE(spec.emotions.at(mien::Emotion::Happiness).size(), 1u);
+}
+
+// D10: a kill between "converged" and the bank write (the CLI's test seam ends the
+// process there) must not lose the export: `--resume` finishes it, exactly once, and
+// removes the temporary file an interrupted save left next to the bank.
+TEST(Cli, AnExportAKillInterruptedIsFinishedByResumeExactlyOnce) {
+  TempDir dir;
+  const auto db = (dir / "p.db").string(), bank = (dir / "out.mienbank").string();
+  std::string run_id;
+  ::setenv("MIEN_EVOLVER_TEST_KILL_AT_EXPORT", "before", 1);
+  for (int user = 1; user <= 10 && run_id.empty(); ++user) {
+    const auto r = run("run --emotion happiness --rater sim:seed=" + std::to_string(user) + " --seed " +
+                       std::to_string(user) + " --project " + db + " --bank " + bank + " --top-k 2");
+    if (r.out.find("result: converged") == std::string::npos) {
+      EXPECT_EQ(r.code, 0) << r.out;
+      continue;
+    }
+    EXPECT_EQ(r.code, 137) << r.out;
+    EXPECT_EQ(r.out.find("added "), std::string::npos) << r.out;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.out, m, std::regex("run (r[0-9]+):"))) << r.out;
+    run_id = m[1];
+  }
+  ::unsetenv("MIEN_EVOLVER_TEST_KILL_AT_EXPORT");
+  ASSERT_FALSE(run_id.empty()) << "no simulated user was satisfied in 10 runs";
+  ASSERT_FALSE(std::filesystem::exists(bank)) << "the kill came before the bank write";
+  const auto stale = dir / ".out.mienbank.Xa1b2C";
+  std::ofstream(stale) << "half a bank";
+
+  auto count = [&] {
+    std::size_t n = 0;
+    for (const auto& [e, vs] : mien::bank::load_bank(bank).emotions) n += vs.size();
+    return n;
+  };
+  auto r = run("run --resume " + run_id + " --project " + db + " --rater sim");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("finishing its export"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("added happiness-" + run_id + "-g"), std::string::npos) << r.out;
+  const auto added = count();
+  EXPECT_GE(added, 1u);
+  std::size_t lines = 0;
+  for (auto p = r.out.find("added "); p != std::string::npos; p = r.out.find("added ", p + 1)) ++lines;
+  EXPECT_EQ(added, lines) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(stale));
+
+  // Done: the run is converged with nothing pending, so --resume refuses again.
+  r = run("run --resume " + run_id + " --project " + db + " --rater sim");
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("already converged"), std::string::npos) << r.out;
+
+  // Killed after the bank write but before the pending mark was cleared: finishing it
+  // again adds nothing twice.
+  {
+    mien::evolver::Store store(db);
+    store.set_pending_export(run_id, {{"bank", bank}, {"top_k", 2}});
+  }
+  r = run("run --resume " + run_id + " --project " + db + " --rater sim");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("added happiness-" + run_id + "-g"), std::string::npos) << r.out;
+  EXPECT_EQ(count(), added);
 }
 
 TEST(Cli, TrainPrintsTheTableStyleReport) {

@@ -49,6 +49,27 @@ TEST(Store, SamplesSurrogatesAndRunsRoundTrip) {
   EXPECT_TRUE(s.samples(Emotion::Anger).empty());
 }
 
+// A promised bank export outlives the process until it is cleared, one per run.
+TEST(Store, APendingExportSurvivesReopeningUntilCleared) {
+  TempDir dir;
+  std::string a, b;
+  {
+    Store st(dir / "p.db");
+    a = st.create_run(Emotion::Anger, small_settings(Emotion::Anger, 1).to_json(), "sim", 0);
+    b = st.create_run(Emotion::Fear, small_settings(Emotion::Fear, 1).to_json(), "sim", 0);
+    st.set_pending_export(a, {{"bank", "x.mienbank"}, {"top_k", 1}});
+    st.set_pending_export(a, {{"bank", "y.mienbank"}, {"top_k", 2}});
+  }
+  Store st(dir / "p.db");
+  const auto p = st.pending_export(a);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ((*p)["bank"], "y.mienbank") << "the latest promise replaces the earlier one";
+  EXPECT_EQ((*p)["top_k"], 2);
+  EXPECT_FALSE(st.pending_export(b).has_value());
+  st.clear_pending_export(a);
+  EXPECT_FALSE(st.pending_export(a).has_value());
+}
+
 TEST(Store, NotADatabaseIsAClearError) {
   TempDir dir;
   { std::ofstream(dir / "junk.db") << "this is not sqlite, just text that is long enough to matter............"; }

@@ -2,7 +2,10 @@
 #include "run_one.hpp"
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <string_view>
 
 #include "args.hpp"
 #include "mien/evolver/start_faces.hpp"
@@ -18,8 +21,61 @@ Failure stopped(const std::string& what, const evolver::Session& session, const 
                  session.run_id() + ")");
 }
 
-evolver::RunOutcome finish(evolver::Session& session, evolver::Rater& rater, const evolver::RunSettings& settings,
-                           const std::string& project, const RunOutput& output) {
+// The bank export a `run --bank` promises, as stored in the project before the run can
+// converge (Store::set_pending_export): a kill between convergence and the bank write
+// leaves it there, and `--resume` finishes it.
+nlohmann::json pending_spec(const RunOutput& output) {
+  return {{"bank", std::filesystem::absolute(output.bank).string()},
+          {"top_k", output.export_options.top_k},
+          {"min_rating", output.export_options.min_rating},
+          {"min_distance", output.export_options.min_distance},
+          {"bank_name", output.export_options.bank_name}};
+}
+
+RunOutput with_pending(RunOutput output, const nlohmann::json& spec) {
+  output.bank = spec.value("bank", std::string());
+  output.export_options.top_k = spec.value("top_k", 1);
+  output.export_options.min_rating = spec.value("min_rating", 1);
+  output.export_options.min_distance = spec.value("min_distance", 0.05);
+  output.export_options.bank_name = spec.value("bank_name", std::string());
+  return output;
+}
+
+// Test seam: MIEN_EVOLVER_TEST_KILL_AT_EXPORT=before ends the process as a kill would,
+// after the run is stored converged and just before the bank write.
+void test_kill_at(std::string_view when) {
+  const char* v = std::getenv("MIEN_EVOLVER_TEST_KILL_AT_EXPORT");
+  if (v && when == v) std::_Exit(137);
+}
+
+// Adds a converged run's variants to output.bank (skipping ids an interrupted export
+// already wrote), then clears the run's pending export.
+void export_run(evolver::Store& store, const std::string& project, const std::string& run_id,
+                const evolver::RunSettings& settings, const evolver::RunOutcome& out, const std::string& rater,
+                const RunOutput& output) {
+  auto options = output.export_options;
+  options.skip_existing = true;  // ids name the run: only an interrupted export of it has them
+  std::vector<std::string> ids;
+  test_kill_at("before");
+  try {
+    ids = evolver::export_to_bank(output.bank, settings, out, rater, options);
+  } catch (const std::exception& ex) {
+    throw Failure(std::string(ex.what()) + "; run " + run_id + " is converged in " + project +
+                  " (finish the export with --resume " + run_id + ")");
+  }
+  store.clear_pending_export(run_id);
+  for (const auto& id : ids) std::printf("added %s to %s\n", id.c_str(), output.bank.c_str());
+}
+
+void write_json(const RunOutput& output, const evolver::RunOutcome& out) {
+  if (output.json.empty()) return;
+  std::ofstream f(output.json);
+  if (!(f << out.to_json().dump(2) << '\n')) throw Failure(output.json + ": cannot write the result");
+}
+
+evolver::RunOutcome finish(evolver::Session& session, evolver::Store& store, evolver::Rater& rater,
+                           const evolver::RunSettings& settings, const std::string& project,
+                           const RunOutput& output) {
   evolver::RunOutcome out;
   try {
     out = session.run([](const evolver::GenerationReport& r) {
@@ -39,16 +95,14 @@ evolver::RunOutcome finish(evolver::Session& session, evolver::Rater& rater, con
 
   if (!output.bank.empty()) {
     if (out.status == evolver::RunStatus::Converged) {
-      const auto ids = evolver::export_to_bank(output.bank, settings, out, rater.name(), output.export_options);
-      for (const auto& id : ids) std::printf("added %s to %s\n", id.c_str(), output.bank.c_str());
+      std::fflush(stdout);
+      export_run(store, project, session.run_id(), settings, out, rater.name(), output);
     } else {
+      store.clear_pending_export(session.run_id());
       std::printf("not converged: nothing added to %s\n", output.bank.c_str());
     }
   }
-  if (!output.json.empty()) {
-    std::ofstream f(output.json);
-    if (!(f << out.to_json().dump(2) << '\n')) throw Failure(output.json + ": cannot write the result");
-  }
+  write_json(output, out);
   return out;
 }
 
@@ -87,7 +141,8 @@ evolver::RunOutcome run_new(evolver::Store& store, const std::string& project, e
                 session.run_id().c_str(), em.c_str(), g.population, g.genes, g.random_controls,
                 g.tournament, rater->name().c_str());
   std::fflush(stdout);
-  return finish(session, *rater, settings, project, output);
+  if (!output.bank.empty()) store.set_pending_export(session.run_id(), pending_spec(output));
+  return finish(session, store, *rater, settings, project, output);
 }
 
 evolver::RunOutcome run_resumed(evolver::Store& store, const std::string& project, const std::string& run_id,
@@ -95,12 +150,29 @@ evolver::RunOutcome run_resumed(evolver::Store& store, const std::string& projec
   auto rec = store.run(run_id);
   if (!rec) throw Failure(project + ": no run '" + run_id + "'");
   const auto settings = evolver::RunSettings::from_json(rec->params);
+  const auto pending = store.pending_export(run_id);
+  if (rec->status == evolver::RunStatus::Converged && pending) {
+    // Killed between convergence and the bank write: finish that export, nothing else.
+    const auto out = evolver::RunOutcome::from_stored(*rec, store.rated(run_id));
+    const auto promised = with_pending(output, *pending);
+    std::printf("run %s converged; finishing its export to %s\n", run_id.c_str(), promised.bank.c_str());
+    export_run(store, project, run_id, settings, out, rec->rater, promised);
+    write_json(output, out);
+    return out;
+  }
+  // The bank given now replaces the one promised before; without one, the promise holds.
+  RunOutput effective = output;
+  if (!output.bank.empty()) {
+    if (rec->status == evolver::RunStatus::Running) store.set_pending_export(run_id, pending_spec(output));
+  } else if (pending) {
+    effective = with_pending(output, *pending);
+  }
   const auto rater = make_rater(settings.ga.emotion, settings.controls);
   auto session = evolver::Session::resume(store, run_id, *rater);
   std::printf("resuming run %s (%s) in %s\n", run_id.c_str(), std::string(name_of(settings.ga.emotion)).c_str(),
               project.c_str());
   std::fflush(stdout);
-  return finish(session, *rater, settings, project, output);
+  return finish(session, store, *rater, settings, project, effective);
 }
 
 }  // namespace mien::cli

@@ -36,7 +36,10 @@ struct RunOutput {
 evolver::RunOutcome run_new(evolver::Store& store, const std::string& project, evolver::RunSettings settings,
                             const RaterFactory& make_rater, const RunOutput& output);
 
-// Continues stored run `run_id` to its end, as run_new does.
+// Continues stored run `run_id` to its end, as run_new does. A bank given to run_new is
+// recorded in the project before the run can converge and cleared once written, so a
+// converged run whose export a kill interrupted is not refused: its export is finished
+// (variants already in the bank are not added again).
 evolver::RunOutcome run_resumed(evolver::Store& store, const std::string& project, const std::string& run_id,
                                 const RaterFactory& make_rater, const RunOutput& output);
 

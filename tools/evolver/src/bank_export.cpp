@@ -119,6 +119,20 @@ std::string unique_id(const std::vector<bank::VariantSpec>& variants, const std:
   return id;
 }
 
+// Removes the temporary files an interrupted save of `bank` left behind: the bank
+// writer names them `.<file name>.XXXXXX` (mkstemp) next to the bank.
+void remove_stale_temp_files(const std::filesystem::path& bank) {
+  const std::filesystem::path dir = bank.has_parent_path() ? bank.parent_path() : std::filesystem::path(".");
+  const std::string prefix = "." + bank.filename().string() + ".";
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() != prefix.size() + 6 || name.compare(0, prefix.size(), prefix) != 0) continue;
+    if (!entry.is_regular_file(ec)) continue;
+    std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 std::int64_t now_unix() {
   return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -160,6 +174,7 @@ std::vector<std::string> export_to_bank(const std::filesystem::path& bank, const
     added.push_back(v.id);
     variants.push_back(std::move(v));
   }
+  remove_stale_temp_files(bank);
   bank::save_bank(bank, spec);
   return added;
 }
@@ -183,6 +198,7 @@ std::string export_manual(const std::filesystem::path& bank, const RunSettings& 
   v.provenance.created_unix = now_unix();
   const std::string id = v.id;
   variants.push_back(std::move(v));
+  remove_stale_temp_files(bank);
   bank::save_bank(bank, spec);
   return id;
 }

@@ -48,6 +48,8 @@ CREATE TABLE IF NOT EXISTS drafts(
 CREATE TABLE IF NOT EXISTS manual(
   id INTEGER PRIMARY KEY, emotion TEXT NOT NULL, name TEXT NOT NULL, keyframes BLOB NOT NULL,
   created_unix INTEGER NOT NULL, updated_unix INTEGER NOT NULL, exported TEXT);
+CREATE TABLE IF NOT EXISTS pending_exports(
+  run_id TEXT PRIMARY KEY REFERENCES runs(id), spec TEXT NOT NULL, recorded_unix INTEGER NOT NULL);
 INSERT OR IGNORE INTO meta(key, value) VALUES('schema_version', '1');
 )SQL";
 
@@ -555,6 +557,29 @@ std::optional<nlohmann::json> Store::draft(const std::string& run_id, int genera
     throw StoreError(path_.string() + ": draft of run " + run_id + " generation " + std::to_string(generation) +
                      ": " + e.what());
   }
+}
+
+void Store::set_pending_export(const std::string& run_id, const nlohmann::json& spec) {
+  Stmt u(db_, "INSERT OR REPLACE INTO pending_exports(run_id, spec, recorded_unix) VALUES(?1,?2,?3)", path_);
+  u.bind(1, run_id).bind(2, spec.dump()).bind(3, now_unix());
+  u.run();
+}
+
+std::optional<nlohmann::json> Store::pending_export(const std::string& run_id) {
+  Stmt q(db_, "SELECT spec FROM pending_exports WHERE run_id=?1", path_);
+  q.bind(1, run_id);
+  if (!q.step()) return std::nullopt;
+  try {
+    return nlohmann::json::parse(q.text(0));
+  } catch (const std::exception& e) {
+    throw StoreError(path_.string() + ": pending export of run " + run_id + ": " + e.what());
+  }
+}
+
+void Store::clear_pending_export(const std::string& run_id) {
+  Stmt u(db_, "DELETE FROM pending_exports WHERE run_id=?1", path_);
+  u.bind(1, run_id);
+  u.run();
 }
 
 void Store::set_setting(const std::string& key, const std::string& value) {

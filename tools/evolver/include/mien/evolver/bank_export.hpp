@@ -27,7 +27,8 @@ struct ExportOptions {
 // if missing; an existing bank's control list is kept and the variant is mapped onto
 // it by name; a bank with another timing is refused). Returns the ids added. Throws
 // mien::bank::BankError / std::runtime_error naming the file and the fault; the
-// existing file is untouched on failure.
+// existing file is untouched on failure. Temporary files an interrupted save of this
+// bank left next to it (`.<file name>.XXXXXX`) are removed before it is written.
 std::vector<std::string> export_to_bank(const std::filesystem::path& bank, const RunSettings& settings,
                                         const RunOutcome& outcome, const std::string& rater,
                                         const ExportOptions& options = {});

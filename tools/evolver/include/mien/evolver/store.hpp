@@ -79,6 +79,13 @@ class Store {
   void save_draft(const std::string& run_id, int generation, const nlohmann::json& state);
   std::optional<nlohmann::json> draft(const std::string& run_id, int generation);
 
+  // --- a bank export promised for a run (the CLI's `run --bank`): recorded before the
+  // run can converge and cleared once the bank is written, so `run --resume` can finish
+  // an export a kill interrupted. `spec` is the caller's (bank path and options).
+  void set_pending_export(const std::string& run_id, const nlohmann::json& spec);
+  std::optional<nlohmann::json> pending_export(const std::string& run_id);
+  void clear_pending_export(const std::string& run_id);
+
   // --- project settings (key/value text, e.g. the studio's chosen rig)
   void set_setting(const std::string& key, const std::string& value);
   std::optional<std::string> setting(const std::string& key);
