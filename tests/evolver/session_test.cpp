@@ -160,7 +160,15 @@ TEST(Session, FailedRaterLeavesTheRunResumableAndResumeEndsAsUninterrupted) {
   ASSERT_TRUE(out.best && reference.best);
   EXPECT_EQ(out.best->keyframes, reference.best->keyframes);
   EXPECT_EQ(out.best->rating, reference.best->rating);
-  ASSERT_EQ(out.history.size() + 3, reference.history.size());
+  // Every generation stays in the history: the three rated before the failure with the
+  // figures their stored ratings give, the rest as the uninterrupted run reported them.
+  ASSERT_EQ(out.history.size(), reference.history.size());
+  for (std::size_t g = 0; g < out.history.size(); ++g) {
+    EXPECT_EQ(out.history[g].generation, reference.history[g].generation);
+    EXPECT_EQ(out.history[g].best_subjective, reference.history[g].best_subjective) << g;
+    EXPECT_DOUBLE_EQ(out.history[g].mean_subjective, reference.history[g].mean_subjective) << g;
+    EXPECT_EQ(out.history[g].ratings_only, g < 3) << g;
+  }
   EXPECT_THROW(Session::resume(store, run_id, rater), StoreError) << "a finished run is not resumed";
   EXPECT_THROW(Session::resume(store, "r999", rater), StoreError);
 }

@@ -320,6 +320,34 @@ TEST(StudioApi, ARestartResumesTheSameGenerationWithItsRatingsSamplesAndSurrogat
   EXPECT_EQ(store.runs()[0].surrogate_id, sur["id"].get<std::int64_t>());
 }
 
+// Rate generation 1, go on, stop the studio, start it again and finish the run: the
+// stats keep every generation's figures, not only those rated after the restart.
+TEST(StudioApi, StatsKeepEveryGenerationOfARunFinishedAfterARestart) {
+  TempDir dir;
+  {
+    Running s(dir);
+    s.ok("/api/run", kSmallRun);
+    rate_all(s, 4);
+    EXPECT_EQ(s.ok("/api/next", json::object())["run"]["generation"], 2);
+  }  // the server stops here, on generation 2
+  Running s(dir);
+  ASSERT_EQ(s.state()["run"]["generation"], 2);
+  rate_all(s, 6);
+  s.ok("/api/satisfied", json::object());
+  const auto stats = s.call("/api/stats").second;
+  ASSERT_EQ(stats["runs"].size(), 1u);
+  const auto& run = stats["runs"][0];
+  EXPECT_EQ(run["status"], "converged");
+  EXPECT_EQ(run["generations"], 2);
+  EXPECT_EQ(run["ratings"], 16);
+  ASSERT_EQ(run["history"].size(), 2u) << run["history"].dump();
+  EXPECT_EQ(run["history"][0]["generation"], 1);
+  EXPECT_EQ(run["history"][0]["best_subjective"], 4);
+  EXPECT_GT(run["history"][0]["best_surrogate"].get<double>(), 0.0) << "generation 1's full report";
+  EXPECT_EQ(run["history"][1]["generation"], 2);
+  EXPECT_EQ(run["history"][1]["best_subjective"], 6);
+}
+
 TEST(StudioApi, ASecondClientSeesTheFirstOnesRatingByLongPoll) {
   TempDir dir;
   Running s(dir);

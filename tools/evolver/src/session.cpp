@@ -2,6 +2,7 @@
 #include "mien/evolver/session.hpp"
 
 #include <algorithm>
+#include <map>
 
 #include "mien/evolver/apex.hpp"
 #include "mien/evolver/controls.hpp"
@@ -130,6 +131,20 @@ Session Session::resume(Store& store, const std::string& run_id, Rater& rater) {
   }
   s.outcome_.rated = store.rated(run_id);
   for (const auto& r : s.outcome_.rated) s.outcome_.generations = std::max(s.outcome_.generations, r.generation);
+  // The generations rated before the restart stay in the run's history, with the figures
+  // the stored ratings give (their surrogate figures were not stored with the run).
+  if (snap) {
+    std::map<int, std::vector<int>> earlier;
+    for (const auto& r : s.outcome_.rated)
+      if (r.generation < snap->generation) earlier[r.generation].push_back(r.rating);
+    for (const auto& [gen, ratings] : earlier) {
+      GenerationReport rep;
+      rep.generation = gen;
+      rep.ratings_only = true;
+      rep.set_subjective(ratings);
+      s.outcome_.history.push_back(rep);
+    }
+  }
   return s;
 }
 

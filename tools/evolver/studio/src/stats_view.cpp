@@ -17,33 +17,44 @@ json stats_view_locked(Context& ctx) {
   auto& store = ctx.store;
   json runs = json::array();
   for (const auto& r : store.runs()) {
-    json history = json::array();
+    // Each generation's report: from the run's result once it ended, else (still running,
+    // failed, or rated before a restart and so missing from the resumed session's result)
+    // from the generation's draft (the studio's runs), else the subjective figures from
+    // the stored ratings.
+    std::map<int, json> by_generation;
     int satisfaction = 0, generations = 0;
-    if (r.result.is_object() && r.result.contains("history")) {
-      history = r.result["history"];
+    const bool ended = r.result.is_object() && r.result.contains("history");
+    if (ended) {
+      // (A generation known to the result only from its ratings — rated before a restart —
+      // is taken from its draft below when the studio kept one.)
+      for (const auto& h : r.result["history"])
+        if (h.is_object() && !(h.contains("best_surrogate") && h["best_surrogate"].is_null()))
+          by_generation[h.value("generation", 0)] = h;
       satisfaction = r.result.value("satisfaction", 0);
       generations = r.result.value("generations", 0);
-    } else {
-      // Still running (or failed): each rated generation's report from its draft (the
-      // studio's runs), else the subjective figures from the stored ratings.
-      std::map<int, std::vector<int>> by_gen;
-      for (const auto& c : store.rated(r.id)) by_gen[c.generation].push_back(c.rating);
-      for (const auto& [gen, ratings] : by_gen) {
-        const auto stored = store.draft(r.id, gen);
-        const auto d = stored ? Draft::from_json(*stored) : Draft{};
-        if (!d.report.is_null()) {
-          history.push_back(d.report);
-        } else {
-          evolver::GenerationReport rep;
-          rep.generation = gen;
-          rep.ratings_only = true;
-          rep.set_subjective(ratings);
-          history.push_back(rep.to_json());
-        }
+    }
+    std::map<int, std::vector<int>> by_gen;
+    for (const auto& c : store.rated(r.id)) by_gen[c.generation].push_back(c.rating);
+    for (const auto& [gen, ratings] : by_gen) {
+      if (!ended) {
         satisfaction = *std::max_element(ratings.begin(), ratings.end());
         generations = gen;
       }
+      if (by_generation.count(gen)) continue;
+      const auto stored = store.draft(r.id, gen);
+      const auto d = stored ? Draft::from_json(*stored) : Draft{};
+      if (!d.report.is_null()) {
+        by_generation[gen] = d.report;
+      } else {
+        evolver::GenerationReport rep;
+        rep.generation = gen;
+        rep.ratings_only = true;
+        rep.set_subjective(ratings);
+        by_generation[gen] = rep.to_json();
+      }
     }
+    json history = json::array();
+    for (auto& [gen, h] : by_generation) history.push_back(std::move(h));
     // A run stored without a strategy is a seed run (GaParams' default).
     const json& p = r.params;
     const std::string strategy = p.is_object() && p.contains("strategy") && p["strategy"].is_string()
