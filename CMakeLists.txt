@@ -1,7 +1,7 @@
 # mien — evolved facial-expression variety for games and conversational agents.
 # Top level: the runtime (always), the offline tools, sample, tests and benchmarks.
 cmake_minimum_required(VERSION 3.25)
-project(mien VERSION 0.1.0 DESCRIPTION "Evolved facial-expression variants" LANGUAGES CXX)
+project(mien VERSION 0.1.0 DESCRIPTION "Evolved facial-expression variants" LANGUAGES C CXX)
 
 option(MIEN_BUILD_TOOLS "Build the evolver, rig toolkit and the ECA sample" ON)
 option(MIEN_BUILD_TESTS "Build the GoogleTest suites" ON)
@@ -28,6 +28,8 @@ add_library(mien::warnings ALIAS mien_warnings)
 # The runtime needs only FlatBuffers and GLM; it is usable on its own through
 # add_subdirectory(runtime) or find_package(mien).
 add_subdirectory(runtime)
+# The C API's smallest consumer (C99 over mien::c; samples/minimal_c/README.md).
+add_subdirectory(samples/minimal_c)
 
 # The bank writer (tools side, FlatBuffers only): used by every tool and by the
 # runtime's tests and benchmarks to make banks, so it builds whenever they do.

@@ -7,7 +7,7 @@ function(mien_add_bench name)
   target_compile_definitions(${name} PRIVATE MIEN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 endfunction()
 
-mien_add_bench(mien_bench_runtime SOURCES runtime_bench.cpp LIBS mien::runtime mien::bank_writer)
+mien_add_bench(mien_bench_runtime SOURCES runtime_bench.cpp LIBS mien::runtime mien::c mien::bank_writer)
 if(MIEN_BUILD_TOOLS)
   include("${CMAKE_CURRENT_LIST_DIR}/rig_bench.cmake")
   include("${CMAKE_CURRENT_LIST_DIR}/evolver_bench.cmake")

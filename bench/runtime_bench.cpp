@@ -5,8 +5,11 @@
 // figure can be stated as a ratio to it.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <array>
 #include <cstring>
 
+#include "mien/mien.h"
 #include "mien/mien.hpp"
 #include "mien/bank/prototypes.hpp"
 #include "mien/bank/writer.hpp"
@@ -37,7 +40,7 @@ const Setup& setup() {
 void all_layers_on(mien::Expresser& x, std::size_t i) {
   x.blend(mien::kBasicEmotions[(i + 1) % 6], 0.5f, 0.4f);
   x.blend(mien::kBasicEmotions[(i + 3) % 6], 0.3f, 0.4f);
-  x.drive(static_cast<std::size_t>(setup().bank.find_control("AU26")), 0.4f, 0.3f);
+  (void)x.drive(static_cast<std::size_t>(setup().bank.find_control("AU26")), 0.4f, 0.3f);
   x.set_region_gain(mien::Region::Mouth, 0.6f, 0.3f);
   x.look_at(25.0f - static_cast<float>(i % 50), 4.0f);
 }
@@ -207,6 +210,48 @@ void BM_CrowdAgentBytesFloor(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(kCrowd));
 }
 BENCHMARK(BM_CrowdAgentBytesFloor)->Unit(benchmark::kMicrosecond);
+
+// The C API's cost over the C++ call it wraps: one mid-transition update plus copying
+// the weights into the game's buffer, through the C++ API and through mien.h (an
+// out-of-line call per function; from the shared library in the release preset).
+void BM_AgentUpdateCopy(benchmark::State& state) {
+  auto x = mien::Expresser::create(setup().bank, {.seed = 1}).value();
+  x.express(mien::Emotion::Anger, 0.8f);
+  x.update(0.1f);
+  std::array<float, mien::kMaxControls> out{};
+  for (auto _ : state) {
+    x.update(0.0f);
+    std::copy(x.weights().begin(), x.weights().end(), out.begin());
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AgentUpdateCopy);
+
+void BM_CApiUpdateCopy(benchmark::State& state) {
+  mien_bank* bank = nullptr;
+  const auto blob = setup().bank.blob();
+  if (mien_bank_open(blob.data(), blob.size(), &bank, nullptr) != MIEN_OK) return state.SkipWithError("bank");
+  mien_expresser_options o;
+  mien_expresser_options_init(&o);
+  o.seed = 1;
+  mien_expresser* x = nullptr;
+  if (mien_expresser_create(bank, &o, &x, nullptr) != MIEN_OK) return state.SkipWithError("expresser");
+  mien_express(x, MIEN_ANGER, 0.8f);
+  mien_update(x, 0.1f);
+  std::array<float, mien::kMaxControls> out{};
+  for (auto _ : state) {
+    mien_update(x, 0.0f);
+    mien_weights(x, out.data(), out.size());
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+  mien_expresser_destroy(x);
+  mien_bank_close(bank);
+}
+BENCHMARK(BM_CApiUpdateCopy);
 
 void BM_RigMapApply(benchmark::State& state) {
   const std::vector<std::string_view> rig = {

@@ -63,6 +63,37 @@ else()
   target_compile_options(mien_deformer PRIVATE -Wall -Wextra -Wpedantic)
 endif()
 
+# --- the C API (capi/): mien/mien.h over the runtime, for engines that reach a library
+# through a C ABI. Static by default; MIEN_SHARED=ON makes it libmien.so.<ABI version>
+# exporting only the mien_* functions (hidden visibility, the static runtime's symbols
+# excluded from the dynamic table). docs/runtime.md, "The C API".
+option(MIEN_SHARED "Build the C API (mien::c) as a shared library" OFF)
+# The shared library's SONAME follows the ABI version the header declares.
+file(STRINGS "${CMAKE_CURRENT_LIST_DIR}/capi/include/mien/mien.h" _abi REGEX "^#define MIEN_ABI_VERSION [0-9]+$")
+string(REGEX REPLACE ".* " "" MIEN_ABI_VERSION "${_abi}")
+if(MIEN_SHARED)
+  add_library(mien_c SHARED "${CMAKE_CURRENT_LIST_DIR}/capi/src/mien_c.cpp")
+  target_compile_definitions(mien_c PRIVATE MIEN_C_BUILDING_SHARED INTERFACE MIEN_C_SHARED)
+  target_link_options(mien_c PRIVATE "LINKER:--exclude-libs,ALL")
+  set_target_properties(mien_c PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${MIEN_ABI_VERSION})
+else()
+  add_library(mien_c STATIC "${CMAKE_CURRENT_LIST_DIR}/capi/src/mien_c.cpp")
+endif()
+add_library(mien::c ALIAS mien_c)
+set_property(TARGET mien_c PROPERTY MIEN_ABI_VERSION ${MIEN_ABI_VERSION})  # for tests and samples
+set_target_properties(mien_c PROPERTIES OUTPUT_NAME mien EXPORT_NAME c POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(mien_c PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_LIST_DIR}/capi/include>" "$<INSTALL_INTERFACE:include>")
+target_compile_definitions(mien_c PRIVATE MIEN_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(mien_c PRIVATE mien_runtime)
+target_compile_options(mien_c PRIVATE -fno-exceptions -fno-rtti)
+if(TARGET mien::warnings)
+  target_link_libraries(mien_c PRIVATE $<BUILD_INTERFACE:mien::warnings>)
+else()
+  target_compile_options(mien_c PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
 # --- data: the built-in AU -> ARKit table (runtime/data/arkit_map.tsv) ---------------------
 # Embedded as one string constant in a generated private header (mien_embed_text); rig_map.cpp
 # parses it at compile time into a constexpr table (a malformed row fails the build), so the
@@ -87,11 +118,12 @@ endif()
 # --- install + package config: find_package(mien) ---------------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS mien_runtime mien_deformer mien_schema EXPORT mienTargets
+install(TARGETS mien_runtime mien_deformer mien_schema mien_c EXPORT mienTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY "${CMAKE_CURRENT_LIST_DIR}/include/mien"
-  "${CMAKE_CURRENT_LIST_DIR}/deformer/include/mien" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  "${CMAKE_CURRENT_LIST_DIR}/deformer/include/mien" "${CMAKE_CURRENT_LIST_DIR}/capi/include/mien" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES "${_gen_hdr}" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mien/schema)
 install(FILES "${MIEN_BANK_FBS}" DESTINATION ${CMAKE_INSTALL_DATADIR}/mien)
 install(EXPORT mienTargets NAMESPACE mien:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mien)

@@ -18,6 +18,7 @@ endfunction()
 
 add_subdirectory(runtime)
 add_subdirectory(bank)
+add_subdirectory(capi)
 if(MIEN_BUILD_TOOLS)
   foreach(_part rig evolver studio eca_demo)
     add_subdirectory(${_part})
@@ -36,6 +37,7 @@ foreach(_mode subdirectory package)
     "-DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer/${_mode}" "-DBANK=${_cbank}"
     "-DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/prefix" "-DMIEN_BUILD=${PROJECT_BINARY_DIR}"
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLD_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    "-DC_TYPE=$<IF:$<BOOL:${MIEN_SHARED}>,SHARED_LIBRARY,STATIC_LIBRARY>"
     -P "${CMAKE_CURRENT_LIST_DIR}/consumer/consume.cmake")
   set_tests_properties(consumer.${_mode} PROPERTIES FIXTURES_REQUIRED consumer_bank TIMEOUT 600)
 endforeach()

@@ -1,0 +1,269 @@
+/* mien/mien.h — the runtime's C API (C99): what an engine reaches through a C ABI
+ * (C# P/Invoke, Godot GDExtension, Python ctypes, Rust, Lua). It wraps the C++ runtime
+ * (mien/mien.hpp) one to one and keeps its promises: after set-up (mien_bank_open,
+ * mien_expresser_create, mien_crowd_create, mien_rig_map_build) no call allocates,
+ * throws, does I/O or touches global state; every buffer is the caller's.
+ *
+ * Handles are opaque pointers. Lifetimes: the bank's bytes outlive the mien_bank; the
+ * mien_bank outlives every expresser, crowd and rig map made from it. A handle may be
+ * used from one thread at a time; a mien_bank (immutable) from any number at once.
+ *
+ * Errors: a call that can fail returns mien_status (MIEN_OK = 0) and, when `error` is
+ * not NULL, fills it with the code and a one-line message in a fixed buffer. Bad
+ * handles (NULL) are MIEN_ERR_INVALID_ARGUMENT for those calls and no-ops elsewhere.
+ *
+ * ABI: MIEN_ABI_VERSION changes whenever a struct layout, an enum value or a
+ * signature here changes meaning; compare it with mien_abi_version() at start-up when
+ * loading the shared library (libmien.so.<MIEN_ABI_VERSION>). docs/runtime.md, "The C API". */
+#ifndef MIEN_MIEN_H
+#define MIEN_MIEN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define MIEN_ABI_VERSION 1
+
+#if defined(_WIN32)
+#if defined(MIEN_C_BUILDING_SHARED)
+#define MIEN_API __declspec(dllexport)
+#elif defined(MIEN_C_SHARED)
+#define MIEN_API __declspec(dllimport)
+#else
+#define MIEN_API
+#endif
+#elif defined(__GNUC__)
+#define MIEN_API __attribute__((visibility("default")))
+#else
+#define MIEN_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- values ----------------------------------------------------------------------- */
+
+/* MIEN_OK, or what went wrong. Codes 1..9 are the C++ runtime's mien::Errc, same
+ * values (docs/runtime.md lists when each comes). */
+typedef enum mien_status {
+  MIEN_OK = 0,
+  MIEN_ERR_EMPTY = 1,               /* the blob has no bytes */
+  MIEN_ERR_TRUNCATED = 2,           /* shorter than its header says */
+  MIEN_ERR_FOREIGN = 3,             /* not a mien bank */
+  MIEN_ERR_CORRUPT = 4,             /* FlatBuffers verification failed */
+  MIEN_ERR_CHECKSUM_MISMATCH = 5,   /* the bytes changed since the bank was written */
+  MIEN_ERR_UNSUPPORTED_VERSION = 6, /* a format version this runtime does not read */
+  MIEN_ERR_INVALID = 7,             /* well-formed but breaks a bank rule */
+  MIEN_ERR_CAPACITY_EXCEEDED = 8,   /* beyond a fixed capacity (limits.hpp) */
+  MIEN_ERR_INVALID_ARGUMENT = 9,    /* an unusable argument (NULL, bad index, short buffer) */
+  MIEN_ERR_OUT_OF_MEMORY = 64       /* set-up could not allocate its handle (C API only) */
+} mien_status;
+
+enum { MIEN_ERROR_MESSAGE_SIZE = 192 };
+
+typedef struct mien_error {
+  mien_status code;
+  char message[MIEN_ERROR_MESSAGE_SIZE]; /* NUL-terminated, one line */
+} mien_error;
+
+/* Values are the bank format's (schemas/bank.fbs); they never change. */
+typedef enum mien_emotion {
+  MIEN_NEUTRAL = 0,
+  MIEN_HAPPINESS = 1,
+  MIEN_SADNESS = 2,
+  MIEN_ANGER = 3,
+  MIEN_FEAR = 4,
+  MIEN_SURPRISE = 5,
+  MIEN_DISGUST = 6
+} mien_emotion;
+
+/* Face regions (mien/regions.hpp): per-region gains and ownership. */
+typedef enum mien_region {
+  MIEN_REGION_BROWS = 0,
+  MIEN_REGION_LIDS = 1,
+  MIEN_REGION_MID_FACE = 2,
+  MIEN_REGION_MOUTH = 3,
+  MIEN_REGION_TURNS = 4
+} mien_region;
+
+/* What happens after a variant has played (mien::AfterPlay). */
+typedef enum mien_after_play {
+  MIEN_AFTER_PLAY_HOLD = 0,
+  MIEN_AFTER_PLAY_LOOP = 1,
+  MIEN_AFTER_PLAY_RELAX = 2
+} mien_after_play;
+
+typedef enum mien_express_status {
+  MIEN_EXPRESS_OK = 0,
+  MIEN_EXPRESS_NO_VARIANT = 1,        /* the bank lacks the emotion: the face relaxes */
+  MIEN_EXPRESS_INTENSITY_CLAMPED = 2, /* intensity outside [0,1] or NaN was clamped */
+  MIEN_EXPRESS_NO_FREE_SLOT = 3       /* mien_blend: two emotions already mixed in */
+} mien_express_status;
+
+typedef enum mien_phase {
+  MIEN_PHASE_REST = 0,
+  MIEN_PHASE_PLAY = 1,
+  MIEN_PHASE_HOLD = 2,
+  MIEN_PHASE_RELAX = 3
+} mien_phase;
+
+typedef struct mien_express_result {
+  mien_express_status status;
+  mien_emotion emotion; /* what the face now shows */
+  int32_t variant;      /* index within the emotion's variants, -1 if none */
+} mien_express_result;
+
+typedef struct mien_timing {
+  float fps;
+  uint16_t frames_per_key;
+  uint16_t hold_frames;
+} mien_timing;
+
+/* The living-face dials (mien::LivelinessOptions). The blink and gaze statistics keep
+ * the C++ defaults with their sources (mien/liveliness.hpp); the four calibration
+ * angles fit a rig's turn controls (degrees a control shows at weight 1). */
+typedef struct mien_liveliness_options {
+  int32_t enabled;          /* 0: the face shows the expression only */
+  float blink;              /* dials in [0,1] */
+  float gaze;
+  float breathing;
+  float head_motion;
+  float stillness;          /* 0 alive .. 1 still */
+  float breaths_per_minute;
+  float eye_yaw_degrees;
+  float eye_pitch_degrees;
+  float head_yaw_degrees;
+  float head_pitch_degrees;
+} mien_liveliness_options;
+
+typedef struct mien_expresser_options {
+  uint64_t seed;               /* same seed + same calls = same weights */
+  float transition_seconds;
+  mien_after_play after_play;
+  float relax_seconds;
+  float max_gain;
+  float rating_preference;
+  float intensity_width;
+  mien_liveliness_options liveliness;
+} mien_expresser_options;
+
+typedef struct mien_liveliness_status {
+  uint32_t blinks;       /* blinks started since creation */
+  int32_t blinking;
+  int32_t eye_contact;
+  float eye_yaw, eye_pitch;   /* degrees, eyes relative to the head */
+  float head_yaw, head_pitch; /* degrees */
+} mien_liveliness_status;
+
+/* One user mapping row: control `from` drives rig target `to` at `weight`. */
+typedef struct mien_mapping_row {
+  const char* from;
+  const char* to;
+  float weight;
+} mien_mapping_row;
+
+typedef struct mien_rig_map_options {
+  int32_t arkit;             /* use the built-in AU -> ARKit-52 table */
+  int32_t expand_composites; /* a composite without its own shape drives its AUs */
+  const mien_mapping_row* user_rows; /* rows replace every built-in rule for their controls */
+  size_t user_row_count;
+} mien_rig_map_options;
+
+typedef struct mien_bank mien_bank;
+typedef struct mien_expresser mien_expresser;
+typedef struct mien_crowd mien_crowd;
+typedef struct mien_rig_map mien_rig_map;
+
+/* ---- versions ----------------------------------------------------------------------- */
+
+MIEN_API uint32_t mien_abi_version(void);         /* MIEN_ABI_VERSION of the library */
+MIEN_API const char* mien_version(void);          /* "0.1.0" */
+MIEN_API uint32_t mien_bank_format_version(void); /* the bank format this runtime reads */
+MIEN_API const char* mien_status_name(mien_status status); /* "corrupt", ...; "ok" for 0 */
+
+/* ---- banks -------------------------------------------------------------------------- */
+
+/* Verifies and opens `size` bytes at `data` (8-byte aligned), which stay the caller's
+ * and must outlive the bank. Never crashes on bad input. */
+MIEN_API mien_status mien_bank_open(const void* data, size_t size, mien_bank** out, mien_error* error);
+MIEN_API void mien_bank_close(mien_bank* bank);
+MIEN_API size_t mien_bank_control_count(const mien_bank* bank);
+/* Copies control `index`'s name NUL-terminated into `buffer` (truncated to `capacity`)
+ * and returns its full length; 0 when out of range. */
+MIEN_API size_t mien_bank_control_name(const mien_bank* bank, size_t index, char* buffer, size_t capacity);
+MIEN_API int32_t mien_bank_find_control(const mien_bank* bank, const char* name); /* -1 if none */
+MIEN_API size_t mien_bank_variant_count(const mien_bank* bank, mien_emotion emotion);
+MIEN_API mien_timing mien_bank_timing(const mien_bank* bank);
+
+/* ---- one agent ------------------------------------------------------------------------ */
+
+/* Fills `options` with the C++ runtime's defaults. */
+MIEN_API void mien_expresser_options_init(mien_expresser_options* options);
+/* options NULL: the defaults. Fails only on bad options (the message names the field). */
+MIEN_API mien_status mien_expresser_create(const mien_bank* bank, const mien_expresser_options* options,
+                                           mien_expresser** out, mien_error* error);
+MIEN_API void mien_expresser_destroy(mien_expresser* expresser);
+
+MIEN_API mien_express_result mien_express(mien_expresser* e, mien_emotion emotion, float intensity);
+MIEN_API mien_express_result mien_blend(mien_expresser* e, mien_emotion emotion, float intensity,
+                                        float fade_seconds);
+MIEN_API float mien_blend_amount(const mien_expresser* e, mien_emotion emotion);
+MIEN_API mien_status mien_drive(mien_expresser* e, size_t control, float amount, float seconds,
+                                mien_error* error);
+MIEN_API void mien_set_region_gain(mien_expresser* e, mien_region region, float gain, float seconds);
+MIEN_API float mien_region_gain(const mien_expresser* e, mien_region region);
+MIEN_API void mien_give_region(mien_expresser* e, mien_region region);
+MIEN_API void mien_claim_region(mien_expresser* e, mien_region region);
+MIEN_API int32_t mien_owns_region(const mien_expresser* e, mien_region region);
+MIEN_API void mien_look_at(mien_expresser* e, float yaw_degrees, float pitch_degrees);
+MIEN_API void mien_look_ahead(mien_expresser* e);
+MIEN_API void mien_set_speaking(mien_expresser* e, int32_t speaking);
+MIEN_API mien_status mien_set_liveliness(mien_expresser* e, const mien_liveliness_options* options,
+                                         mien_error* error);
+MIEN_API mien_liveliness_status mien_liveliness(const mien_expresser* e);
+
+/* Advances time by dt seconds and recomputes the weights. */
+MIEN_API void mien_update(mien_expresser* e, float dt);
+/* Copies the current weights (one per bank control, in [0,1]) into `out` and returns
+ * the control count. When `capacity` is smaller than it, nothing is written. */
+MIEN_API size_t mien_weights(const mien_expresser* e, float* out, size_t capacity);
+/* Like mien_weights for the controls of owned regions only; the others stay untouched. */
+MIEN_API size_t mien_write_to(const mien_expresser* e, float* controls, size_t capacity);
+MIEN_API mien_emotion mien_expresser_emotion(const mien_expresser* e);
+MIEN_API int32_t mien_expresser_variant(const mien_expresser* e);
+MIEN_API mien_phase mien_expresser_phase(const mien_expresser* e);
+
+/* ---- crowds: many agents in one array ----------------------------------------------- */
+
+/* `count` agents with `options` (NULL: defaults), agent i seeded options.seed + i. */
+MIEN_API mien_status mien_crowd_create(const mien_bank* bank, size_t count, const mien_expresser_options* options,
+                                       mien_crowd** out, mien_error* error);
+MIEN_API void mien_crowd_destroy(mien_crowd* crowd);
+MIEN_API size_t mien_crowd_size(const mien_crowd* crowd);
+/* Agent `index` (owned by the crowd; NULL when out of range): every agent call works on it. */
+MIEN_API mien_expresser* mien_crowd_agent(mien_crowd* crowd, size_t index);
+/* Updates agents [first, first + count) by dt (clamped to the crowd). Disjoint ranges
+ * may be updated from different threads at once. */
+MIEN_API void mien_crowd_update(mien_crowd* crowd, size_t first, size_t count, float dt);
+
+/* ---- rig maps: bank controls -> a rig's morph targets ------------------------------ */
+
+MIEN_API void mien_rig_map_options_init(mien_rig_map_options* options);
+/* `target_names`: the rig's morph-target names in its order. options NULL: defaults. */
+MIEN_API mien_status mien_rig_map_build(const mien_bank* bank, const char* const* target_names, size_t target_count,
+                                        const mien_rig_map_options* options, mien_rig_map** out,
+                                        mien_error* error);
+MIEN_API void mien_rig_map_destroy(mien_rig_map* map);
+MIEN_API size_t mien_rig_map_target_count(const mien_rig_map* map);
+/* Bank controls that drive no target: copies up to `capacity` indices, returns how many there are. */
+MIEN_API size_t mien_rig_map_unmapped_controls(const mien_rig_map* map, uint16_t* out, size_t capacity);
+/* target_weights[t] = clamp(sum of weight x control_weights[c], 0, 1). Buffers shorter
+ * than the map's control or target count: MIEN_ERR_INVALID_ARGUMENT, nothing written. */
+MIEN_API mien_status mien_rig_map_apply(const mien_rig_map* map, const float* control_weights, size_t control_count,
+                                        float* target_weights, size_t target_count);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MIEN_MIEN_H */

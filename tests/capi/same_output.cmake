@@ -1,0 +1,25 @@
+# tests/capi/same_output.cmake — ctest driver: runs REF (the C++ API) and RUN (a C API
+# consumer, after the '|'-separated arguments PRE) on BANK with SEED, and fails unless
+# their stdout is identical text in which anger moves at least three controls.
+#   cmake -DREF=exe -DRUN=exe [-DPRE=a|b] -DBANK=file -DSEED=n -P same_output.cmake
+string(REPLACE "|" ";" pre "${PRE}")
+execute_process(COMMAND "${REF}" "${BANK}" ${SEED} RESULT_VARIABLE rc OUTPUT_VARIABLE want ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "reference failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND "${RUN}" ${pre} "${BANK}" ${SEED} RESULT_VARIABLE rc OUTPUT_VARIABLE got ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "consumer failed (${rc}): ${err}")
+endif()
+if(NOT want MATCHES "anger #3: variant [0-9]+")
+  message(FATAL_ERROR "the reference printed no third take:\n${want}")
+endif()
+if(NOT got STREQUAL want)
+  message(FATAL_ERROR "the C API consumer differs from the C++ API.\n--- C++:\n${want}\n--- consumer:\n${got}")
+endif()
+string(REGEX MATCHALL "\n  [A-Za-z0-9_]+ 0\\.[0-9]+" moving "${got}")
+list(LENGTH moving n)
+if(n LESS 3)
+  message(FATAL_ERROR "fewer than 3 controls moved under anger:\n${got}")
+endif()
+message(STATUS "identical (${n} non-zero weights):\n${got}")
