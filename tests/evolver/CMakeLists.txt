@@ -13,3 +13,4 @@ mien_add_test(mien_test_evolver_sim_rater SOURCES sim_rater_test.cpp LIBS mien::
 mien_add_test(mien_test_evolver_discerning SOURCES discerning_rater_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_plausibility SOURCES plausibility_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_mien SOURCES mien_strategy_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_evaluation SOURCES evaluation_test.cpp LIBS mien::evolver_core)

@@ -16,6 +16,13 @@ mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/pl
   HEADER mien/evolver/data/plausibility_data.hpp NAMESPACE mien::evolver::data NAME kPlausibilityJson)
 mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/credible_faces.json"
   HEADER mien/evolver/data/credible_faces_data.hpp NAMESPACE mien::evolver::data NAME kCredibleFacesJson)
+# The dissertation's participant-evaluation figures, printed beside mien's (evaluation_stats).
+mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/evaluation_dissertation.json"
+  HEADER mien/evolver/data/evaluation_dissertation_data.hpp NAMESPACE mien::evolver::data
+  NAME kEvaluationDissertationJson)
+# Student's t and the binomial distribution for the evaluation's statistics (header-only).
+find_package(Boost 1.74 REQUIRED)
+target_link_libraries(mien_evolver_core PRIVATE Boost::headers)
 
 add_subdirectory(studio)
 
