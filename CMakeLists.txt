@@ -53,6 +53,7 @@ if(MIEN_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+add_subdirectory(samples/minimal_game)
 
 if(MIEN_BUILD_BENCH)
   find_package(benchmark REQUIRED)

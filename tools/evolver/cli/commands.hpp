@@ -26,5 +26,10 @@ int cmd_run(std::vector<std::string> args);
 int cmd_train(std::vector<std::string> args);
 int cmd_experiment(std::vector<std::string> args);
 int cmd_studio(std::vector<std::string> args);
+int cmd_export(std::vector<std::string> args);
+
+// The `export` formats, one file each (cmd_export_<format>.cpp); cmd_export dispatches.
+int export_gltf(std::vector<std::string> args);
+int export_livelink(std::vector<std::string> args);
 
 }  // namespace mien::cli

@@ -21,6 +21,8 @@ constexpr Command kCommands[] = {
      mien::cli::cmd_bank},
     {"play", "play a bank's emotions through the runtime and print the weights",
      mien::cli::cmd_play},
+    {"export", "gltf | livelink: a bank's variants as glTF animations on a rig, or one as a Live Link Face CSV",
+     mien::cli::cmd_export},
     {"render", "draw a rig posed by FACS controls: PNG, contact sheet of prototypes, or animated GIF",
      mien::cli::cmd_render},
     {"run", "evolve variants of one emotion with the IGA and a rater (sim or external command)",

@@ -803,12 +803,49 @@ struct GlbBuilder {
     m.accessors.push_back(a);
     return static_cast<int>(m.accessors.size() - 1);
   }
+
+  // A SCALAR float accessor (animation sampler input or output: no bufferView target);
+  // `minmax` for the input, where glTF requires the bounds.
+  int scalar_accessor(const std::vector<float>& v, bool minmax) {
+    tinygltf::Accessor a;
+    a.bufferView = view(v.data(), v.size() * sizeof(float), 0);
+    a.byteOffset = 0;
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.type = TINYGLTF_TYPE_SCALAR;
+    a.count = v.size();
+    if (minmax) {
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      a.minValues = {*lo};
+      a.maxValues = {*hi};
+    }
+    m.accessors.push_back(a);
+    return static_cast<int>(m.accessors.size() - 1);
+  }
 };
+
+// Throws RigError unless `a` is a playable weights animation of a rig with `targets` targets.
+void check_animation(const MorphAnimation& a, std::size_t targets, const std::string& what) {
+  const std::string name = what + ": animation \"" + clip(a.name) + "\"";
+  if (targets == 0) fail(name, "the rig has no morph targets to animate");
+  if (a.times.empty()) fail(name, "no keyframe times");
+  for (std::size_t i = 0; i < a.times.size(); ++i) {
+    if (!std::isfinite(a.times[i]) || a.times[i] < 0.0f)
+      fail(name, "keyframe time " + std::to_string(i) + " is negative or not finite");
+    if (i > 0 && !(a.times[i] > a.times[i - 1]))
+      fail(name, "keyframe times do not strictly increase at " + std::to_string(i));
+  }
+  if (a.weights.size() != a.times.size() * targets)
+    fail(name, std::to_string(a.weights.size()) + " weights for " + std::to_string(a.times.size()) + " times x " +
+                   std::to_string(targets) + " targets");
+  for (float w : a.weights)
+    if (!std::isfinite(w)) fail(name, "a weight is NaN or infinite");
+}
 
 }  // namespace
 
-std::vector<std::uint8_t> glb_bytes(const Rig& rig) {
+std::vector<std::uint8_t> glb_bytes(const Rig& rig, std::span<const MorphAnimation> animations) {
   check_rig(rig, rig.name);
+  for (const auto& a : animations) check_animation(a, rig.targets.size(), rig.name);
   GlbBuilder b;
   b.m.asset.version = "2.0";
   b.m.asset.generator = "mien rig toolkit";
@@ -863,6 +900,21 @@ std::vector<std::uint8_t> glb_bytes(const Rig& rig) {
   scene.nodes = {0};
   b.m.scenes.push_back(scene);
   b.m.defaultScene = 0;
+  for (const auto& a : animations) {
+    tinygltf::AnimationSampler sampler;
+    sampler.input = b.scalar_accessor(a.times, true);
+    sampler.output = b.scalar_accessor(a.weights, false);
+    sampler.interpolation = "LINEAR";
+    tinygltf::AnimationChannel channel;
+    channel.sampler = 0;
+    channel.target_node = 0;
+    channel.target_path = "weights";
+    tinygltf::Animation anim;
+    anim.name = a.name;
+    anim.samplers.push_back(sampler);
+    anim.channels.push_back(channel);
+    b.m.animations.push_back(anim);
+  }
   b.buf.name = "geometry";
   while (b.buf.data.size() % 4) b.buf.data.push_back(0);
   b.m.buffers.push_back(b.buf);
@@ -874,8 +926,8 @@ std::vector<std::uint8_t> glb_bytes(const Rig& rig) {
   return std::vector<std::uint8_t>(s.begin(), s.end());
 }
 
-void write_glb(const Rig& rig, const std::filesystem::path& path) {
-  const auto bytes = glb_bytes(rig);
+void write_glb(const Rig& rig, const std::filesystem::path& path, std::span<const MorphAnimation> animations) {
+  const auto bytes = glb_bytes(rig, animations);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw RigError(path.string() + ": cannot open for writing");
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));

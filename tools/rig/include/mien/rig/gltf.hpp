@@ -1,12 +1,15 @@
 // mien/rig/gltf.hpp — glTF 2.0 in and out for rigs (through tinygltf): load any
 // .gltf/.glb with morph targets as a Rig (node transforms applied, sparse accessors
 // expanded, names from mesh.extras.targetNames), and write a Rig as a .glb with sparse
-// morph-target accessors. Every fault in a file is a RigError naming the file.
+// morph-target accessors and, optionally, morph-weight animations. Every fault in a file
+// is a RigError naming the file.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "mien/rig/rig.hpp"
@@ -34,12 +37,29 @@ inline constexpr std::uintmax_t kFileBytes = std::uintmax_t(1) << 30;     // the
 // node hierarchy must be disjoint trees; the limits above hold. Never crashes on bad input.
 Rig load_gltf(const std::filesystem::path& path);
 
+// One glTF animation of the rig's morph-target weights: a LINEAR sampler whose keys are
+// `times` (seconds, >= 0, strictly increasing) and whose values are `weights`, frame-major:
+// frame f's weight of rig target t at f * rig.targets.size() + t (glTF 2.0 spec, 3.11
+// "Animations": a "weights" channel's output holds input count x morph target count
+// values, https://registry.khronos.org/glTF/specs/2.0/glTF-2.0.html#animations).
+struct MorphAnimation {
+  std::string name;
+  std::vector<float> times;
+  std::vector<float> weights;
+};
+
 // The .glb bytes of a rig: one mesh, one primitive with POSITION, NORMAL, COLOR_0 and
 // one sparse morph target (POSITION and, where present, NORMAL deltas) per rig target,
-// names in mesh.extras.targetNames. Deterministic: the same rig gives the same bytes.
-std::vector<std::uint8_t> glb_bytes(const Rig& rig);
+// names in mesh.extras.targetNames, and one glTF animation per entry of `animations`, in
+// order, each a "weights" channel on the mesh's node (none: the file has no "animations").
+// Deterministic: the same rig and animations give the same bytes. Throws RigError (naming
+// the animation) for animations on a rig without targets, empty, negative, non-finite or
+// not strictly increasing times, a weights count other than times x targets, or
+// non-finite weights.
+std::vector<std::uint8_t> glb_bytes(const Rig& rig, std::span<const MorphAnimation> animations = {});
 
-// Writes glb_bytes(rig) to `path`; throws RigError when the file cannot be written.
-void write_glb(const Rig& rig, const std::filesystem::path& path);
+// Writes glb_bytes(rig, animations) to `path`; throws RigError when the file cannot be
+// written.
+void write_glb(const Rig& rig, const std::filesystem::path& path, std::span<const MorphAnimation> animations = {});
 
 }  // namespace mien::rig
