@@ -119,9 +119,11 @@ TEST(MienStrategy, TheFirstGenerationStartsAroundCredibleFacesNotUniformNoise) {
     const auto apex = apex_pose(controls, c.keyframes());
     if (apex[static_cast<std::size_t>(au12)] > 0.3f && apex[static_cast<std::size_t>(au6)] > 0.2f) ++smiles;
     // Every control outside the evolving set is neutral.
-    for (std::size_t i = 0; i < controls.size(); ++i)
-      if (std::find(pop.evolving().begin(), pop.evolving().end(), static_cast<int>(i)) == pop.evolving().end())
+    for (std::size_t i = 0; i < controls.size(); ++i) {
+      if (std::find(pop.evolving().begin(), pop.evolving().end(), static_cast<int>(i)) == pop.evolving().end()) {
         ASSERT_EQ(apex[i], 0.0f) << controls[i];
+      }
+    }
   }
   EXPECT_GE(smiles, 450) << "a happiness run starts from smiles (6+12), not random faces";
 }

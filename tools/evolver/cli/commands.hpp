@@ -27,6 +27,7 @@ int cmd_train(std::vector<std::string> args);
 int cmd_experiment(std::vector<std::string> args);
 int cmd_studio(std::vector<std::string> args);
 int cmd_export(std::vector<std::string> args);
+int cmd_study(std::vector<std::string> args);
 
 // The `export` formats, one file each (cmd_export_<format>.cpp); cmd_export dispatches.
 int export_gltf(std::vector<std::string> args);

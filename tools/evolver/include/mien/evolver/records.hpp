@@ -1,7 +1,7 @@
 // mien/evolver/records.hpp — the records a project store keeps and hands back: a run
 // (with its RunStatus, the same strings on disk and on the wire), a generation's
 // population snapshot, a stored reply, a rated candidate, a stored surrogate, a manual
-// animation, and the source id of a face sample taken from a run.
+// animation, a participant study, and the source id of a face sample taken from a run.
 #pragma once
 
 #include <cstdint>
@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mien/emotion.hpp"
+#include "mien/evolver/evaluation.hpp"
 #include "mien/evolver/genome.hpp"
 #include "mien/evolver/rater.hpp"
 #include "mien/evolver/surrogate.hpp"
@@ -68,6 +69,19 @@ struct ManualAnimation {
   std::vector<std::vector<float>> keyframes;  // [key][control], the project's controls
   std::int64_t created_unix = 0, updated_unix = 0;
   std::string exported;  // bank variant id once exported, else ""
+};
+
+// A participant evaluation (evaluation.hpp): its design, drawn from `bank` (a copy of
+// the bank's bytes when the study was made, so the study's animations never change).
+struct StudyRecord {
+  std::int64_t id = 0;  // 0: not stored yet
+  std::string name;
+  std::uint64_t seed = 1;     // present(design, seed, participant) gives each one's order
+  int participants = 8;       // planned
+  bool training = false;      // answers may become surrogate training samples (opt-in)
+  evaluation::Design design;
+  std::vector<std::uint8_t> bank;
+  std::int64_t created_unix = 0;
 };
 
 struct RatedCandidate {

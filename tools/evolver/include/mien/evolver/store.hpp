@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mien/emotion.hpp"
+#include "mien/evolver/evaluation.hpp"
 #include "mien/evolver/records.hpp"
 #include "mien/evolver/samples.hpp"
 #include "mien/evolver/stop.hpp"
@@ -100,6 +101,19 @@ class Store {
   std::optional<ManualAnimation> manual_animation(std::int64_t id);
   bool delete_manual(std::int64_t id);
   void set_manual_exported(std::int64_t id, const std::string& bank_id);
+
+  // --- participant evaluations (evaluation.hpp; store_studies.cpp). A study keeps a copy
+  // of the bank it was drawn from, so later edits of the bank change nothing in it.
+  std::int64_t create_study(const StudyRecord& s);
+  std::vector<StudyRecord> studies();
+  std::optional<StudyRecord> study(std::int64_t id);
+  // An answer as it is given, durably; a second answer to the same animation or pair by
+  // the same participant replaces the first. Throws StoreError for an unknown study and
+  // std::invalid_argument (evaluation::check) for an answer outside its design.
+  void save_rating(std::int64_t study, const evaluation::Rating& r);
+  void save_preference(std::int64_t study, const evaluation::Preference& p);
+  std::vector<evaluation::Rating> study_ratings(std::int64_t study);
+  std::vector<evaluation::Preference> study_preferences(std::int64_t study);
 
  private:
   void exec(const char* sql);

@@ -1,0 +1,185 @@
+// study_test.cpp — participant studies kept in a project: the store keeps a study's
+// design, its bank copy and every answer as it is given (across reopening), and
+// `mien-evolver study create|list|report|answers` work as a designer calls them.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "mien/bank/writer.hpp"
+#include "mien/evolver/store.hpp"
+#include "test_util.hpp"
+
+namespace ev = mien::evolver::evaluation;
+using mien::Emotion;
+using mien::evolver::Store;
+using mien::evolver::StudyRecord;
+using mien::evolver::test::TempDir;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out;
+};
+
+Run run(const std::string& args) {
+  const std::string cmd = std::string(MIEN_EVOLVER_EXE) + " " + args + " 2>&1";
+  Run r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+// A bank with `evolved` evolved and `manual` manual variants of every basic emotion.
+mien::bank::BankSpec bank_spec(int evolved, int manual) {
+  mien::bank::BankSpec spec;
+  spec.name = "study-test";
+  spec.controls = mien::bank::default_controls();
+  for (Emotion e : mien::kBasicEmotions)
+    for (int i = 0; i < evolved + manual; ++i) {
+      mien::bank::VariantSpec v;
+      const bool is_manual = i >= evolved;
+      v.id = std::string(mien::name_of(e)) + (is_manual ? "-hand-" : "-evo-") + std::to_string(i);
+      v.provenance.manual = is_manual;
+      v.provenance.strategy = is_manual ? "manual" : "mien";
+      for (int k = 0; k < 3; ++k) v.keyframes.push_back(std::vector<float>(spec.controls.size(), 0.1f * k));
+      spec.emotions[e].push_back(v);
+    }
+  return spec;
+}
+
+StudyRecord small_study() {
+  StudyRecord s;
+  s.name = "pilot";
+  s.seed = 3;
+  s.participants = 2;
+  s.design.rated = {{Emotion::Anger, ev::Source::Evolved, "a1"}, {Emotion::Anger, ev::Source::Manual, "a2"}};
+  s.design.pairs = {{Emotion::Anger, "a1", "a2"}};
+  s.bank = {1, 2, 3, 4};
+  return s;
+}
+
+TEST(StudyStore, AStudyAndItsAnswersSurviveReopeningAndALaterAnswerReplaces) {
+  TempDir dir;
+  const auto db = dir / "p.db";
+  std::int64_t id = 0;
+  {
+    Store store(db);
+    id = store.create_study(small_study());
+    store.save_rating(id, {"p1", 0, Emotion::Disgust, {5, 4, 3, 2}, 1.5});
+    store.save_rating(id, {"p1", 0, Emotion::Anger, {6, 4, 3, 2}, 2.5});  // replaces the first
+    store.save_rating(id, {"p1", 1, std::nullopt, {1, 1, 1, 1}, 0.75});
+    store.save_preference(id, {"p1", 0, ev::Source::Manual});
+  }
+  Store store(db);
+  const auto s = store.study(id);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->name, "pilot");
+  EXPECT_EQ(s->seed, 3u);
+  EXPECT_EQ(s->participants, 2);
+  EXPECT_EQ(s->bank, (std::vector<std::uint8_t>{1, 2, 3, 4}));
+  ASSERT_EQ(s->design.rated.size(), 2u);
+  EXPECT_EQ(s->design.rated[1].source, ev::Source::Manual);
+  EXPECT_EQ(s->design.pairs[0].manual_id, "a2");
+  const auto ratings = store.study_ratings(id);
+  ASSERT_EQ(ratings.size(), 2u);
+  EXPECT_EQ(ratings[0].identified, Emotion::Anger);
+  EXPECT_EQ(ratings[0].scale[0], 6);
+  EXPECT_DOUBLE_EQ(ratings[0].reaction_seconds, 2.5);
+  EXPECT_FALSE(ratings[1].identified.has_value());  // None of the above
+  const auto prefs = store.study_preferences(id);
+  ASSERT_EQ(prefs.size(), 1u);
+  EXPECT_EQ(prefs[0].chosen, ev::Source::Manual);
+  EXPECT_EQ(store.studies().size(), 1u);
+}
+
+TEST(StudyStore, AnswersOutsideTheDesignOrForNoStudyAreRefused) {
+  TempDir dir;
+  Store store(dir / "p.db");
+  const auto id = store.create_study(small_study());
+  EXPECT_THROW(store.save_rating(id, {"p1", 2, Emotion::Anger, {5, 4, 3, 2}, 1.0}), std::invalid_argument);
+  EXPECT_THROW(store.save_rating(id, {"p1", 0, Emotion::Anger, {0, 4, 3, 2}, 1.0}), std::invalid_argument);
+  EXPECT_THROW(store.save_preference(id, {"p1", 1, ev::Source::Manual}), std::invalid_argument);
+  EXPECT_THROW(store.save_rating(id + 1, {"p1", 0, Emotion::Anger, {5, 4, 3, 2}, 1.0}), mien::evolver::StoreError);
+  EXPECT_TRUE(store.study_ratings(id).empty());
+}
+
+TEST(StudyCli, CreateListReportAndAnswersAsADesignerRunsThem) {
+  TempDir dir;
+  const auto bank = (dir / "b.mienbank").string(), db = (dir / "p.db").string();
+  mien::bank::save_bank(bank, bank_spec(3, 3));
+  auto r = run("study create --project " + db + " --bank " + bank + " --name first --seed 5");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("study 1 'first'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("24 animations to rate and 12 pairs"), std::string::npos) << r.out;
+
+  // The study drew evolved variants as evolved and manual ones as manual.
+  {
+    Store store(db);
+    const auto s = store.study(1);
+    ASSERT_TRUE(s);
+    for (const auto& st : s->design.rated)
+      EXPECT_EQ(st.variant_id.find(st.source == ev::Source::Manual ? "-hand-" : "-evo-") != std::string::npos, true)
+          << st.variant_id;
+    // Two participants answer everything: identify the intended emotion, rate 5, prefer evolved.
+    for (const char* who : {"1", "2"}) {
+      for (int i = 0; i < 24; ++i)
+        store.save_rating(1, {who, i, s->design.rated[static_cast<std::size_t>(i)].emotion, {5, 5, 5, 5}, 2.0});
+      for (int i = 0; i < 12; ++i) store.save_preference(1, {who, i, ev::Source::Evolved});
+    }
+  }
+  r = run("study list --project " + db);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("48 ratings and 24 choices so far"), std::string::npos) << r.out;
+
+  r = run("study report --project " + db);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("2 participants, 48 ratings, 24 preference choices"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  all        evolved        24/24  (100%)     51/96  ( 53%)"), std::string::npos) << r.out;
+  // 24 of 24 for evolved: p = 2 / 2^24.
+  EXPECT_NE(r.out.find("  all          24/24   (100%)  p = 1.19e-07"), std::string::npos) << r.out;
+
+  const auto csv = (dir / "answers.csv").string();
+  r = run("study answers --project " + db + " --study 1 -o " + csv);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(csv);
+  std::string line;
+  int rows = 0, ratings = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("kind,participant,index,emotion,source,variant,identified", 0), 0u) << line;
+  while (std::getline(in, line)) {
+    ++rows;
+    ratings += line.rfind("rating,", 0) == 0;
+  }
+  EXPECT_EQ(rows, 72);
+  EXPECT_EQ(ratings, 48);
+}
+
+TEST(StudyCli, TooFewManualVariantsAndBadCallsSayWhat) {
+  TempDir dir;
+  const auto bank = (dir / "b.mienbank").string(), db = (dir / "p.db").string();
+  mien::bank::save_bank(bank, bank_spec(3, 1));
+  auto r = run("study create --project " + db + " --bank " + bank);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("the study needs 2 manual anger variants; there are 1"), std::string::npos) << r.out;
+  r = run("study create --bank " + bank);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("no project"), std::string::npos) << r.out;
+  r = run("study report --project " + db);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("no study yet"), std::string::npos) << r.out;
+  r = run("study frobnicate --project " + db);
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
+}  // namespace

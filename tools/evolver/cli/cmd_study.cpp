@@ -1,0 +1,192 @@
+// cli/cmd_study.cpp — `mien-evolver study`: the dissertation's participant evaluation
+// kept in a project (evaluation.hpp, Store's studies): compose a study from a bank's
+// evolved and manual variants, list studies, print the report beside the dissertation's
+// figures, and write every answer as CSV. docs/evaluation.md.
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "open_bank.hpp"
+#include "mien/evolver/evaluation.hpp"
+#include "mien/evolver/evaluation_stats.hpp"
+#include "mien/evolver/store.hpp"
+
+namespace mien::cli {
+namespace {
+
+namespace ev = mien::evolver::evaluation;
+using mien::evolver::Store;
+using mien::evolver::StudyRecord;
+
+constexpr const char* kUsage =
+    "usage: mien-evolver study create --project P --bank B [--name N] [--participants 8] [--seed 1]\n"
+    "                                 [--rated 2] [--pairs 2] [--training]\n"
+    "           a study drawn from the bank: per basic emotion --rated evolved and --rated manual\n"
+    "           variants to rate (manual = provenance.manual, e.g. the studio's exported manual\n"
+    "           animations) and --pairs evolved/manual pairs; the defaults are the dissertation's\n"
+    "           24 + 12. The bank is copied into the study. --training: its answers may become\n"
+    "           surrogate training samples.\n"
+    "       mien-evolver study list --project P\n"
+    "       mien-evolver study report --project P [--study ID]\n"
+    "           identification and confusion, the four 1-7 scales with 95% CIs, reaction times and\n"
+    "           preferences with binomial tests, beside the dissertation's Tables 23-28 (default:\n"
+    "           the latest study)\n"
+    "       mien-evolver study answers --project P [--study ID] [-o FILE.csv]\n"
+    "           every answer as CSV (stdout without -o)\n";
+
+std::string project_of(const Args& a) {
+  const auto p = a.get("project");
+  if (!p) throw UsageError("no project (--project FILE.db)");
+  return *p;
+}
+
+StudyRecord study_of(Store& store, const Args& a) {
+  if (const auto id = a.integer("study")) {
+    auto s = store.study(*id);
+    if (!s) throw Failure(store.path().string() + ": no study " + std::to_string(*id) + " (mien-evolver study list)");
+    return *s;
+  }
+  auto all = store.studies();
+  if (all.empty()) throw Failure(store.path().string() + ": no study yet (mien-evolver study create)");
+  return all.back();
+}
+
+int create(const Args& a) {
+  a.allow_only({"project", "bank", "name", "participants", "seed", "rated", "pairs", "training"});
+  const std::string project = project_of(a);
+  const auto bank_path = a.get("bank");
+  if (!bank_path) throw UsageError("no bank (--bank FILE)");
+  const OpenedBank ob = open_bank(*bank_path);
+  ev::Candidates c;
+  for (Emotion e : kBasicEmotions)
+    for (std::size_t i = 0; i < ob.bank.variant_count(e); ++i) {
+      const VariantView v = ob.bank.variant(e, i);
+      (v.provenance.manual ? c.manual : c.evolved)[e].emplace_back(v.id);
+    }
+  ev::DesignOptions o;
+  o.seed = static_cast<std::uint64_t>(a.integer("seed").value_or(1));
+  o.rated_per_emotion_and_source = static_cast<int>(a.integer("rated").value_or(2));
+  o.pairs_per_emotion = static_cast<int>(a.integer("pairs").value_or(2));
+  const long long participants = a.integer("participants").value_or(8);
+  if (participants < 1 || participants > 100000) throw UsageError("--participants must be 1..100000");
+  StudyRecord s;
+  try {
+    s.design = ev::compose(c, o);
+  } catch (const std::invalid_argument& e) {
+    throw Failure(*bank_path + ": " + e.what());
+  }
+  s.name = a.get_or("name", "study of " + std::filesystem::path(*bank_path).filename().string());
+  s.seed = o.seed;
+  s.participants = static_cast<int>(participants);
+  s.training = a.has("training");
+  s.bank = ob.bytes;
+  Store store(project);
+  s.id = store.create_study(s);
+  std::printf("study %lld '%s' in %s: %zu animations to rate and %zu pairs from %s, %d participants planned%s\n",
+              static_cast<long long>(s.id), s.name.c_str(), project.c_str(), s.design.rated.size(),
+              s.design.pairs.size(), bank_path->c_str(), s.participants,
+              s.training ? ", answers may train the surrogate" : "");
+  return 0;
+}
+
+int list(const Args& a) {
+  a.allow_only({"project"});
+  Store store(project_of(a));
+  const auto all = store.studies();
+  if (all.empty()) std::printf("%s: no study yet\n", store.path().c_str());
+  for (const StudyRecord& s : all) {
+    const auto ratings = store.study_ratings(s.id);
+    const auto prefs = store.study_preferences(s.id);
+    std::printf("study %lld '%s': %zu + %zu pairs, %d planned, %zu ratings and %zu choices so far\n",
+                static_cast<long long>(s.id), s.name.c_str(), s.design.rated.size(), s.design.pairs.size(),
+                s.participants, ratings.size(), prefs.size());
+  }
+  return 0;
+}
+
+int report(const Args& a) {
+  a.allow_only({"project", "study"});
+  Store store(project_of(a));
+  const StudyRecord s = study_of(store, a);
+  const auto ratings = store.study_ratings(s.id);
+  const auto prefs = store.study_preferences(s.id);
+  std::printf("study %lld '%s'\n", static_cast<long long>(s.id), s.name.c_str());
+  std::fputs(ev::format_report(ev::analyse(s.design, ratings, prefs)).c_str(), stdout);
+  return 0;
+}
+
+// A CSV field, quoted when it holds a separator, a quote or a line break (RFC 4180).
+std::string field(const std::string& v) {
+  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string answers_csv(const StudyRecord& s, const std::vector<ev::Rating>& ratings,
+                        const std::vector<ev::Preference>& prefs) {
+  std::ostringstream out;
+  out << "kind,participant,index,emotion,source,variant,identified,intensity,naturalness,sincerity,credibility,"
+         "reaction_seconds,evolved,manual,chosen\n";
+  for (const ev::Rating& r : ratings) {
+    const ev::Stimulus& st = s.design.rated[static_cast<std::size_t>(r.stimulus)];
+    out << "rating," << field(r.participant) << ',' << r.stimulus << ',' << name_of(st.emotion) << ','
+        << ev::name_of(st.source) << ',' << field(st.variant_id) << ','
+        << (r.identified ? std::string(name_of(*r.identified)) : std::string("none"));
+    for (int v : r.scale) out << ',' << v;
+    char rt[32];
+    std::snprintf(rt, sizeof rt, "%.3f", r.reaction_seconds);
+    out << ',' << rt << ",,,\n";
+  }
+  for (const ev::Preference& p : prefs) {
+    const ev::Pair& pr = s.design.pairs[static_cast<std::size_t>(p.pair)];
+    out << "preference," << field(p.participant) << ',' << p.pair << ',' << name_of(pr.emotion) << ",,,,,,,,,"
+        << field(pr.evolved_id) << ',' << field(pr.manual_id) << ',' << ev::name_of(p.chosen) << '\n';
+  }
+  return out.str();
+}
+
+int answers(std::vector<std::string> words) {
+  for (auto& w : words)
+    if (w == "-o") w = "--out";
+  const Args a(words);
+  a.allow_only({"project", "study", "out"});
+  Store store(project_of(a));
+  const StudyRecord s = study_of(store, a);
+  const std::string csv = answers_csv(s, store.study_ratings(s.id), store.study_preferences(s.id));
+  if (const auto out = a.get("out")) {
+    std::ofstream f(*out, std::ios::binary);
+    f << csv;
+    f.close();
+    if (!f) throw Failure(*out + ": cannot write");
+    std::fprintf(stderr, "wrote %s\n", out->c_str());
+  } else {
+    std::fputs(csv.c_str(), stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int cmd_study(std::vector<std::string> args) {
+  if (args.empty()) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const std::string what = args.front();
+  args.erase(args.begin());
+  if (what == "--help" || what == "-h" || what == "help") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (what == "answers") return answers(std::move(args));
+  const Args a(args, {"training"});
+  if (what == "create") return create(a);
+  if (what == "list") return list(a);
+  if (what == "report") return report(a);
+  throw UsageError("unknown study command '" + what + "' (create, list, report, answers)");
+}
+
+}  // namespace mien::cli

@@ -1,0 +1,179 @@
+// store_studies.cpp — the project store's participant evaluations (store.hpp, "participant
+// evaluations"): studies with their design and a copy of their bank, and every answer
+// as it is given. The design is kept as JSON text in the studies table.
+#include <chrono>
+#include <stdexcept>
+
+#include "mien/evolver/store.hpp"
+#include "sqlite_stmt.hpp"
+
+namespace mien::evolver {
+
+namespace {
+
+using evaluation::Design;
+using evaluation::Preference;
+using evaluation::Rating;
+using evaluation::Source;
+
+std::int64_t now_unix() {
+  return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+Source source_from(const std::string& s, const std::string& what) {
+  if (s == "evolved") return Source::Evolved;
+  if (s == "manual") return Source::Manual;
+  throw StoreError(what + ": unknown source '" + s + "'");
+}
+
+Emotion emotion_from(const std::string& s, const std::string& what) {
+  const auto e = parse_emotion(s);
+  if (!e) throw StoreError(what + ": unknown emotion '" + s + "'");
+  return *e;
+}
+
+std::string design_text(const Design& d) {
+  nlohmann::json j;
+  j["rated"] = nlohmann::json::array();
+  for (const auto& s : d.rated)
+    j["rated"].push_back({{"emotion", name_of(s.emotion)}, {"source", evaluation::name_of(s.source)}, {"variant", s.variant_id}});
+  j["pairs"] = nlohmann::json::array();
+  for (const auto& p : d.pairs)
+    j["pairs"].push_back({{"emotion", name_of(p.emotion)}, {"evolved", p.evolved_id}, {"manual", p.manual_id}});
+  return j.dump();
+}
+
+Design design_from(const std::string& text, const std::string& what) {
+  try {
+    const auto j = nlohmann::json::parse(text);
+    Design d;
+    for (const auto& s : j.at("rated"))
+      d.rated.push_back({emotion_from(s.at("emotion").get<std::string>(), what),
+                         source_from(s.at("source").get<std::string>(), what), s.at("variant").get<std::string>()});
+    for (const auto& p : j.at("pairs"))
+      d.pairs.push_back({emotion_from(p.at("emotion").get<std::string>(), what), p.at("evolved").get<std::string>(),
+                         p.at("manual").get<std::string>()});
+    return d;
+  } catch (const nlohmann::json::exception& e) {
+    throw StoreError(what + ": malformed study design: " + e.what());
+  }
+}
+
+constexpr const char* kStudyColumns =
+    "SELECT id, name, seed, participants, training, design, bank, created_unix FROM studies";
+
+StudyRecord study_from(Stmt& q, const std::filesystem::path& path) {
+  StudyRecord s;
+  s.id = q.i64(0);
+  const std::string what = path.string() + ": study " + std::to_string(s.id);
+  s.name = q.text(1);
+  s.seed = static_cast<std::uint64_t>(q.i64(2));
+  s.participants = static_cast<int>(q.i64(3));
+  s.training = q.i64(4) != 0;
+  s.design = design_from(q.text(5), what);
+  const auto* b = static_cast<const std::uint8_t*>(q.blob(6));
+  s.bank.assign(b, b + q.bytes(6));
+  s.created_unix = q.i64(7);
+  return s;
+}
+
+}  // namespace
+
+std::int64_t Store::create_study(const StudyRecord& s) {
+  if (s.design.rated.empty() && s.design.pairs.empty()) throw StoreError(path_.string() + ": a study needs animations");
+  if (s.bank.empty()) throw StoreError(path_.string() + ": a study needs its bank");
+  Stmt ins(db_,
+           "INSERT INTO studies(name, seed, participants, training, design, bank, created_unix) "
+           "VALUES(?1,?2,?3,?4,?5,?6,?7)",
+           path_);
+  ins.bind(1, s.name)
+      .bind(2, static_cast<std::int64_t>(s.seed))
+      .bind(3, s.participants)
+      .bind(4, s.training ? 1 : 0)
+      .bind(5, design_text(s.design))
+      .bind(6, std::vector<unsigned char>(s.bank.begin(), s.bank.end()))
+      .bind(7, s.created_unix ? s.created_unix : now_unix());
+  ins.run();
+  return sqlite3_last_insert_rowid(db_);
+}
+
+std::vector<StudyRecord> Store::studies() {
+  Stmt q(db_, (std::string(kStudyColumns) + " ORDER BY id").c_str(), path_);
+  std::vector<StudyRecord> out;
+  while (q.step()) out.push_back(study_from(q, path_));
+  return out;
+}
+
+std::optional<StudyRecord> Store::study(std::int64_t id) {
+  Stmt q(db_, (std::string(kStudyColumns) + " WHERE id=?1").c_str(), path_);
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return study_from(q, path_);
+}
+
+void Store::save_rating(std::int64_t study_id, const Rating& r) {
+  const auto s = study(study_id);
+  if (!s) throw StoreError(path_.string() + ": no study " + std::to_string(study_id));
+  evaluation::check(s->design, r);
+  Stmt ins(db_,
+           "INSERT OR REPLACE INTO study_ratings(study, participant, stimulus, identified, intensity, naturalness, "
+           "sincerity, credibility, reaction_seconds, answered_unix) VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10)",
+           path_);
+  ins.bind(1, study_id)
+      .bind(2, r.participant)
+      .bind(3, r.stimulus)
+      .bind(4, r.identified ? std::string(name_of(*r.identified)) : std::string("none"))
+      .bind(5, r.scale[0])
+      .bind(6, r.scale[1])
+      .bind(7, r.scale[2])
+      .bind(8, r.scale[3])
+      .bind(9, r.reaction_seconds)
+      .bind(10, now_unix());
+  ins.run();
+}
+
+void Store::save_preference(std::int64_t study_id, const Preference& p) {
+  const auto s = study(study_id);
+  if (!s) throw StoreError(path_.string() + ": no study " + std::to_string(study_id));
+  evaluation::check(s->design, p);
+  Stmt ins(db_,
+           "INSERT OR REPLACE INTO study_preferences(study, participant, pair, chosen, answered_unix) "
+           "VALUES(?1,?2,?3,?4,?5)",
+           path_);
+  ins.bind(1, study_id).bind(2, p.participant).bind(3, p.pair).bind(4, std::string(evaluation::name_of(p.chosen)));
+  ins.bind(5, now_unix());
+  ins.run();
+}
+
+std::vector<Rating> Store::study_ratings(std::int64_t study_id) {
+  Stmt q(db_,
+         "SELECT participant, stimulus, identified, intensity, naturalness, sincerity, credibility, reaction_seconds "
+         "FROM study_ratings WHERE study=?1 ORDER BY participant, stimulus",
+         path_);
+  q.bind(1, study_id);
+  std::vector<Rating> out;
+  const std::string what = path_.string() + ": study " + std::to_string(study_id);
+  while (q.step()) {
+    Rating r;
+    r.participant = q.text(0);
+    r.stimulus = static_cast<int>(q.i64(1));
+    const std::string id = q.text(2);
+    if (id != "none") r.identified = emotion_from(id, what);
+    for (int k = 0; k < 4; ++k) r.scale[static_cast<std::size_t>(k)] = static_cast<int>(q.i64(3 + k));
+    r.reaction_seconds = q.dbl(7);
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<Preference> Store::study_preferences(std::int64_t study_id) {
+  Stmt q(db_, "SELECT participant, pair, chosen FROM study_preferences WHERE study=?1 ORDER BY participant, pair",
+         path_);
+  q.bind(1, study_id);
+  std::vector<Preference> out;
+  const std::string what = path_.string() + ": study " + std::to_string(study_id);
+  while (q.step()) out.push_back({q.text(0), static_cast<int>(q.i64(1)), source_from(q.text(2), what)});
+  return out;
+}
+
+}  // namespace mien::evolver
