@@ -153,6 +153,27 @@ TEST(EvaluationStats, ASmallStudyAnalysedAsComputedByHand) {
   EXPECT_NE(text.find("dissertation 4.88"), std::string::npos) << text;  // IGA anger credibility 78/16
 }
 
+TEST(EvaluationTraining, RightAndCredibleIsPositiveWrongIsNegativeRightButNotCredibleTeachesNothing) {
+  Design d;
+  d.rated = {{Emotion::Anger, Source::Evolved, "a1"}, {Emotion::Fear, Source::Manual, "f1"}};
+  const std::vector<Rating> ratings = {
+      {"p1", 0, Emotion::Anger, {4, 4, 4, 5}, 1.0},    // right, credibility 5: positive
+      {"p2", 0, Emotion::Anger, {4, 4, 4, 4}, 1.0},    // right, credibility 4: nothing
+      {"p3", 0, Emotion::Disgust, {4, 4, 4, 7}, 1.0},  // wrong: negative for anger
+      {"p1", 1, std::nullopt, {4, 4, 4, 6}, 1.0},      // None of the above: negative for fear
+  };
+  const auto labels = training_labels(d, ratings);
+  ASSERT_EQ(labels.size(), 3u);
+  EXPECT_EQ(labels[0].participant, "p1");
+  EXPECT_TRUE(labels[0].positive);
+  EXPECT_EQ(labels[0].emotion, Emotion::Anger);
+  EXPECT_EQ(labels[1].participant, "p3");
+  EXPECT_FALSE(labels[1].positive);
+  EXPECT_EQ(labels[1].emotion, Emotion::Anger);
+  EXPECT_EQ(labels[2].emotion, Emotion::Fear);
+  EXPECT_FALSE(labels[2].positive);
+}
+
 TEST(EvaluationStats, AnswersOutsideTheDesignAreRefused) {
   Design d;
   d.rated = {{Emotion::Anger, Source::Evolved, "a1"}};

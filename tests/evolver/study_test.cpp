@@ -165,6 +165,45 @@ TEST(StudyCli, CreateListReportAndAnswersAsADesignerRunsThem) {
   EXPECT_EQ(ratings, 48);
 }
 
+TEST(StudyCli, ATrainingStudysAnswersBecomeSamplesOnceAndOnlyWhenOptedIn) {
+  TempDir dir;
+  const auto bank = (dir / "b.mienbank").string(), db = (dir / "p.db").string();
+  mien::bank::save_bank(bank, bank_spec(2, 2));
+  ASSERT_EQ(run("study create --project " + db + " --bank " + bank + " --name closed").code, 0);
+  ASSERT_EQ(run("study create --project " + db + " --bank " + bank + " --name open --training").code, 0);
+  {
+    Store store(db);
+    const auto s = store.study(2);
+    ASSERT_TRUE(s && s->training);
+    const Emotion first = s->design.rated[0].emotion;
+    store.save_rating(2, {"1", 0, first, {5, 5, 5, 6}, 1.0});               // positive
+    store.save_rating(2, {"1", 1, std::nullopt, {5, 5, 5, 6}, 1.0});        // negative
+    store.save_rating(2, {"2", 0, first, {5, 5, 5, 3}, 1.0});               // not credible: nothing
+    store.save_rating(1, {"1", 0, s->design.rated[0].emotion, {5, 5, 5, 6}, 1.0});
+  }
+  auto r = run("study samples --project " + db + " --study 1");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("was not created with --training"), std::string::npos) << r.out;
+  r = run("study samples --project " + db);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("added 2 training samples (1 positive, 1 negative)"), std::string::npos) << r.out;
+  r = run("study samples --project " + db);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("added 0 training samples (0 positive, 0 negative) to " + db + "; 2 already there"),
+            std::string::npos) << r.out;
+  Store store(db);
+  const auto s = store.study(2);
+  int from_study = 0;
+  for (Emotion e : mien::kBasicEmotions)
+    for (const auto& f : store.samples(e))
+      if (f.source.rfind("study:2/", 0) == 0) {
+        ++from_study;
+        EXPECT_EQ(f.w.size(), 39u);
+        EXPECT_EQ(f.positive, f.source == "study:2/1/a0") << f.source;
+      }
+  EXPECT_EQ(from_study, 2);
+}
+
 TEST(StudyCli, TooFewManualVariantsAndBadCallsSayWhat) {
   TempDir dir;
   const auto bank = (dir / "b.mienbank").string(), db = (dir / "p.db").string();

@@ -1,8 +1,12 @@
 // cli/cmd_study.cpp — `mien-evolver study`: the dissertation's participant evaluation
 // kept in a project (evaluation.hpp, Store's studies): compose a study from a bank's
 // evolved and manual variants, list studies, print the report beside the dissertation's
-// figures, and write every answer as CSV. docs/evaluation.md.
+// figures, write every answer as CSV, and turn a study's answers into surrogate training
+// samples (opt-in). docs/evaluation.md.
 #include <cstdio>
+#include <cstring>
+#include <map>
+#include <set>
 #include <fstream>
 #include <sstream>
 
@@ -10,6 +14,8 @@
 #include "commands.hpp"
 #include "open_bank.hpp"
 #include "mien/evolver/evaluation.hpp"
+#include "mien/evolver/apex.hpp"
+#include "mien/evolver/controls.hpp"
 #include "mien/evolver/evaluation_stats.hpp"
 #include "mien/evolver/store.hpp"
 
@@ -34,7 +40,11 @@ constexpr const char* kUsage =
     "           preferences with binomial tests, beside the dissertation's Tables 23-28 (default:\n"
     "           the latest study)\n"
     "       mien-evolver study answers --project P [--study ID] [-o FILE.csv]\n"
-    "           every answer as CSV (stdout without -o)\n";
+    "           every answer as CSV (stdout without -o)\n"
+    "       mien-evolver study samples --project P [--study ID]\n"
+    "           a --training study's answers as surrogate training samples of the project: the\n"
+    "           intended emotion identified and credibility >= 5 a positive, a wrong identification\n"
+    "           a negative (the animation's strongest key); answers already added are skipped\n";
 
 std::string project_of(const Args& a) {
   const auto p = a.get("project");
@@ -168,6 +178,57 @@ int answers(std::vector<std::string> words) {
   return 0;
 }
 
+// The keyframes of variant `id` of `e` in `bank`, or a Failure.
+std::vector<std::vector<float>> keyframes_of(const Bank& bank, Emotion e, const std::string& id) {
+  for (std::size_t i = 0; i < bank.variant_count(e); ++i) {
+    const VariantView v = bank.variant(e, i);
+    if (v.id != id) continue;
+    std::vector<std::vector<float>> keys(v.key_count, std::vector<float>(bank.control_count()));
+    for (std::size_t k = 0; k < v.key_count; ++k)
+      for (std::size_t c = 0; c < bank.control_count(); ++c) keys[k][c] = v.weight(k, c, bank.control_count());
+    return keys;
+  }
+  throw Failure("the study's bank has no " + std::string(name_of(e)) + " variant '" + id + "'");
+}
+
+int samples(const Args& a) {
+  a.allow_only({"project", "study"});
+  Store store(project_of(a));
+  const StudyRecord s = study_of(store, a);
+  const std::string label = "study " + std::to_string(s.id) + " '" + s.name + "'";
+  if (!s.training)
+    throw Failure(label + " was not created with --training: its answers do not become training samples");
+  // Project samples are faces over the evolver's controls; the study's bank must use them.
+  std::vector<std::uint64_t> words((s.bank.size() + 7) / 8);
+  std::memcpy(words.data(), s.bank.data(), s.bank.size());
+  auto bank = Bank::open(words.data(), s.bank.size());
+  if (!bank) throw Failure(label + ": its bank copy does not open: " + std::string(bank.error().what()));
+  const auto& controls = evolver::default_controls();
+  bool same = bank->control_count() == controls.size();
+  for (std::size_t c = 0; same && c < controls.size(); ++c) same = bank->control(c) == controls[c];
+  if (!same) throw Failure(label + ": its bank's controls are not the evolver's 39, so its faces cannot train the surrogate");
+  int added = 0, skipped = 0, positives = 0;
+  std::map<Emotion, std::set<std::string>> known;
+  for (const ev::TrainingLabel& l : ev::training_labels(s.design, store.study_ratings(s.id))) {
+    auto& sources = known[l.emotion];
+    if (sources.empty())
+      for (const auto& f : store.samples(l.emotion)) sources.insert(f.source);
+    const std::string source = "study:" + std::to_string(s.id) + "/" + l.participant + "/a" + std::to_string(l.stimulus);
+    if (!sources.insert(source).second) {
+      ++skipped;
+      continue;
+    }
+    const ev::Stimulus& st = s.design.rated[static_cast<std::size_t>(l.stimulus)];
+    const auto keys = keyframes_of(bank.value(), st.emotion, st.variant_id);
+    store.add_sample(l.emotion, {keys[evolver::strongest_key(keys)], l.positive, source});
+    ++added;
+    positives += l.positive;
+  }
+  std::printf("%s: added %d training samples (%d positive, %d negative) to %s; %d already there\n", label.c_str(),
+              added, positives, added - positives, store.path().c_str(), skipped);
+  return 0;
+}
+
 }  // namespace
 
 int cmd_study(std::vector<std::string> args) {
@@ -186,7 +247,8 @@ int cmd_study(std::vector<std::string> args) {
   if (what == "create") return create(a);
   if (what == "list") return list(a);
   if (what == "report") return report(a);
-  throw UsageError("unknown study command '" + what + "' (create, list, report, answers)");
+  if (what == "samples") return samples(a);
+  throw UsageError("unknown study command '" + what + "' (create, list, report, answers, samples)");
 }
 
 }  // namespace mien::cli

@@ -114,6 +114,18 @@ void check(const Design& design, const Rating& r) {
   if (r.identified == Emotion::Neutral) throw std::invalid_argument("neutral is not one of the choices");
 }
 
+std::vector<TrainingLabel> training_labels(const Design& design, const std::vector<Rating>& ratings) {
+  std::vector<TrainingLabel> out;
+  for (const Rating& r : ratings) {
+    check(design, r);
+    const Emotion intended = design.rated[static_cast<std::size_t>(r.stimulus)].emotion;
+    const bool right = r.identified == intended;
+    if (right && r.scale[static_cast<std::size_t>(Scale::Credibility)] < kCredibleForTraining) continue;
+    out.push_back({r.participant, r.stimulus, intended, right});
+  }
+  return out;
+}
+
 void check(const Design& design, const Preference& p) {
   if (p.pair < 0 || p.pair >= static_cast<int>(design.pairs.size()))
     throw std::invalid_argument("choice in pair " + std::to_string(p.pair) + ": the study has " +

@@ -106,6 +106,20 @@ struct Preference {
   Source chosen = Source::Evolved;
 };
 
+// What a study's answers teach the surrogate of the animation's intended emotion (opt-in
+// per study, StudyRecord::training): an identification of the intended emotion rated
+// credible (credibility >= kCredibleForTraining) is a positive, a wrong identification
+// (another emotion or "None of the above") a negative; a right identification rated
+// less credible teaches nothing. One label per answer, in answer order.
+inline constexpr int kCredibleForTraining = 5;
+struct TrainingLabel {
+  std::string participant;
+  int stimulus = 0;  // index into Design::rated
+  Emotion emotion = Emotion::Happiness;  // the intended emotion: whose surrogate learns
+  bool positive = false;
+};
+std::vector<TrainingLabel> training_labels(const Design& design, const std::vector<Rating>& ratings);
+
 // Throws std::invalid_argument saying what is wrong with an answer (an index outside
 // the design, a scale outside 1..7, a negative or non-finite reaction time).
 void check(const Design& design, const Rating& r);
