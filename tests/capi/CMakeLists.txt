@@ -3,9 +3,12 @@
 # ctypes) print what the C++ API prints; the shared library exports mien.h and nothing else.
 mien_add_test(mien_test_capi SOURCES c_api_test.cpp LIBS mien::c mien::runtime mien::bank_writer)
 target_include_directories(mien_test_capi PRIVATE "${CMAKE_CURRENT_LIST_DIR}/../runtime")
-# Its own executable: it replaces the global operator new to count allocations.
-mien_add_test(mien_test_capi_alloc SOURCES c_api_alloc_test.cpp LIBS mien::c mien::runtime mien::bank_writer)
-target_include_directories(mien_test_capi_alloc PRIVATE "${CMAKE_CURRENT_LIST_DIR}/../runtime")
+# Its own executable: it replaces the global operator new to count allocations
+# (tests/support/counting_new.cpp).
+mien_add_test(mien_test_capi_alloc SOURCES c_api_alloc_test.cpp ../support/counting_new.cpp
+  LIBS mien::c mien::runtime mien::bank_writer)
+target_include_directories(mien_test_capi_alloc PRIVATE "${CMAKE_CURRENT_LIST_DIR}/../runtime"
+  "${CMAKE_CURRENT_LIST_DIR}/../support")
 
 get_target_property(_abi mien_c MIEN_ABI_VERSION)
 add_executable(mien_capi_reference reference.cpp)

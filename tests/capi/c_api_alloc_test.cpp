@@ -1,45 +1,21 @@
 // tests/capi/c_api_alloc_test.cpp — the C API keeps the runtime's promise: set-up
 // (bank, expresser, crowd, rig map) may allocate, nothing after it does. Its own
-// executable: it replaces the global operator new to count (the shared libmien sees
-// the replacement too, as every ELF library does).
+// executable: it links the counting operator new (tests/support/counting_new.cpp),
+// which the shared libmien sees too, as every ELF library does.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include "mien/mien.h"
+#include "counting_new.hpp"
 #include "test_banks.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
 TEST(CApiAllocation, SetUpAllocatesTheGameLoopDoesNot) {
   const mien::test::Blob blob = mien::test::prototype_blob(5, 6);
   // --- set-up ---------------------------------------------------------------------
-  const long before_setup = g_allocations.load();
+  const long before_setup = mien::test::allocations();
   mien_bank* bank = nullptr;
   ASSERT_EQ(mien_bank_open(blob.data(), blob.size(), &bank, nullptr), MIEN_OK);
   mien_expresser_options o;
@@ -52,11 +28,11 @@ TEST(CApiAllocation, SetUpAllocatesTheGameLoopDoesNot) {
   const char* rig[] = {"browDown_L", "browDown_R", "mouthSmile_L", "mouthSmile_R", "jawOpen", "eyeBlink_L"};
   mien_rig_map* map = nullptr;
   ASSERT_EQ(mien_rig_map_build(bank, rig, 6, nullptr, &map, nullptr), MIEN_OK);
-  EXPECT_GE(g_allocations.load() - before_setup, 4) << "the counter must see the handles' allocations";
+  EXPECT_GE(mien::test::allocations() - before_setup, 4) << "the counter must see the handles' allocations";
   std::vector<float> weights(64), targets(6);
 
   // --- the game loop ----------------------------------------------------------------
-  const long before = g_allocations.load();
+  const long before = mien::test::allocations();
   long calls = 0;
   for (int frame = 0; frame < 3000; ++frame) {
     if (frame % 7 == 0) mien_express(face, static_cast<mien_emotion>(frame % 7), 0.6f), ++calls;
@@ -80,7 +56,7 @@ TEST(CApiAllocation, SetUpAllocatesTheGameLoopDoesNot) {
   mien_error err;
   mien_bank* none = nullptr;
   EXPECT_NE(mien_bank_open(blob.data(), 3, &none, &err), MIEN_OK);  // a failed open allocates nothing
-  EXPECT_EQ(g_allocations.load() - before, 0) << "allocations over " << calls << " calls";
+  EXPECT_EQ(mien::test::allocations() - before, 0) << "allocations over " << calls << " calls";
   EXPECT_GT(calls, 15000);
   mien_rig_map_destroy(map);
   mien_crowd_destroy(crowd);

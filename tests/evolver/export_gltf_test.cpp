@@ -23,6 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../bank/run_command.hpp"
 #include "../rig/rig_test_util.hpp"
 #include "mien/bank.hpp"
 #include "mien/bank/prototypes.hpp"
@@ -53,19 +54,10 @@ std::string text(const fs::path& p) {
   return {b.begin(), b.end()};
 }
 
-// Runs mien-evolver with `args`; stderr goes through a file in `dir`.
-CliRun run(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string(MIEN_EVOLVER_EXE) + " " + args + " 2> \"" + err.string() + "\"";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.err = text(err);
-  return r;
+// Runs mien-evolver with `args`.
+CliRun run(const std::string& args) {
+  const auto r = mien::test::run_command(std::string(MIEN_EVOLVER_EXE) + " " + args);
+  return {r.exit_code, r.out, r.err};
 }
 
 std::size_t lines(const std::string& s) {
@@ -156,7 +148,7 @@ class ExportGltf : public ::testing::Test {
   void SetUp() override {
     dir_ = mien::rig::test::temp_dir("export_gltf");
     bank_ = dir_ / "protos.mienbank";
-    const CliRun r = run("bank prototypes -o \"" + bank_.string() + "\" --seed 3 --variants 2", dir_);
+    const CliRun r = run("bank prototypes -o \"" + bank_.string() + "\" --seed 3 --variants 2");
     ASSERT_EQ(r.code, 0) << r.out << r.err;
   }
   void TearDown() override {
@@ -164,7 +156,7 @@ class ExportGltf : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
   CliRun export_to(const std::string& extra, const fs::path& out) const {
-    return run("export gltf --bank \"" + bank_.string() + "\" " + extra + " -o \"" + out.string() + "\"", dir_);
+    return run("export gltf --bank \"" + bank_.string() + "\" " + extra + " -o \"" + out.string() + "\"");
   }
   fs::path dir_, bank_;
 };
@@ -309,7 +301,7 @@ TEST_F(ExportGltf, BadInputIsRefusedWithOneLineNamingTheFile) {
        (dir_ / "slow.mienbank").string() + ": the animations would take more than 1073741824 bytes"},
   };
   for (const auto& c : cases) {
-    const CliRun r = run(c.args, dir_);
+    const CliRun r = run(c.args);
     EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.out << r.err;
     EXPECT_EQ(r.out, "") << c.args;
     EXPECT_EQ(lines(r.err), 1u) << c.args << "\n" << r.err;

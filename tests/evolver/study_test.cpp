@@ -3,14 +3,11 @@
 // `mien-evolver study create|list|report|answers` work as a designer calls them.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "../bank/run_command.hpp"
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/store.hpp"
 #include "test_util.hpp"
@@ -23,21 +20,14 @@ using mien::evolver::test::TempDir;
 
 namespace {
 
+// mien-evolver with `args`; what it printed on stdout and stderr together in `out`.
 struct Run {
   int code = -1;
   std::string out;
 };
-
 Run run(const std::string& args) {
-  const std::string cmd = std::string(MIEN_EVOLVER_EXE) + " " + args + " 2>&1";
-  Run r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const auto r = mien::test::run_command(std::string(MIEN_EVOLVER_EXE) + " " + args);
+  return {r.exit_code, r.out + r.err};
 }
 
 // A bank with `evolved` evolved and `manual` manual variants of every basic emotion.

@@ -11,10 +11,13 @@ target_include_directories(mien_runtime_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}
 find_package(Threads REQUIRED)
 target_link_libraries(mien_runtime_tests PRIVATE Threads::Threads)
 
-# Its own executable: it replaces the global operator new to count allocations.
-mien_add_test(mien_runtime_alloc_tests SOURCES alloc_test.cpp LIBS mien::runtime mien::bank_writer)
-target_include_directories(mien_runtime_alloc_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}")
+# Its own executable: it replaces the global operator new to count allocations
+# (tests/support/counting_new.cpp).
+mien_add_test(mien_runtime_alloc_tests SOURCES alloc_test.cpp ../support/counting_new.cpp
+  LIBS mien::runtime mien::bank_writer)
+target_include_directories(mien_runtime_alloc_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}" "${CMAKE_CURRENT_LIST_DIR}/../support")
 
 # The deformer alone (mien::deformer, the only runtime target with GLM); its own
 # executable because it too counts the global operator new.
-mien_add_test(mien_deformer_tests SOURCES deformer_test.cpp LIBS mien::deformer)
+mien_add_test(mien_deformer_tests SOURCES deformer_test.cpp ../support/counting_new.cpp LIBS mien::deformer)
+target_include_directories(mien_deformer_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}/../support")

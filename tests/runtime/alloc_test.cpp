@@ -1,47 +1,22 @@
 // tests/runtime/alloc_test.cpp — the runtime's promise to games: after set-up, no
-// heap allocation. This executable replaces the global operator new/delete with
-// counting versions and asserts zero allocations over thousands of express/update
+// heap allocation. This executable links the counting operator new/delete
+// (tests/support/counting_new.cpp) and asserts zero allocations over thousands of express/update
 // calls, RigMap::apply, crowd updates and even failed Bank::open calls.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "mien/mien.hpp"
+#include "counting_new.hpp"
 #include "test_banks.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// GCC warns that free() meets memory from "operator new"; here both are ours (malloc).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mien {
 namespace {
 
 TEST(Allocation, CounterSeesAllocations) {
-  const long before = g_allocations.load();
-  auto* v = new std::vector<int>(100);
-  delete v;
-  EXPECT_GE(g_allocations.load() - before, 2) << "the counting operator new must be in use";
+  // A direct call (a new-expression's allocation may be elided by the optimiser).
+  const long before = mien::test::allocations();
+  void* p = ::operator new(64);
+  ::operator delete(p);
+  EXPECT_EQ(mien::test::allocations() - before, 1) << "the counting operator new must be in use";
 }
 
 TEST(Allocation, NoneAfterSetUp) {
@@ -65,7 +40,7 @@ TEST(Allocation, NoneAfterSetUp) {
   }();
 
   // --- the game loop: must not allocate ---------------------------------------------
-  const long before = g_allocations.load();
+  const long before = mien::test::allocations();
   auto map = RigMap::build(bank, rig);  // RigMap building is allocation-free too
   ASSERT_TRUE(map.ok());
   Expresser face = Expresser::create(bank, {.seed = 9}).value();
@@ -95,7 +70,7 @@ TEST(Allocation, NoneAfterSetUp) {
   }
   EXPECT_FALSE(broken.open().ok());  // failing verification allocates nothing either
   EXPECT_FALSE(Bank::open(nullptr, 0).ok());
-  const long during = g_allocations.load() - before;
+  const long during = mien::test::allocations() - before;
   EXPECT_TRUE(alive_ok);
   EXPECT_EQ(during, 0) << "allocations over " << calls << " express/update/apply calls";
   EXPECT_GT(calls, 10000);

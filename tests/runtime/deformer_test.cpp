@@ -1,37 +1,15 @@
 // tests/runtime/deformer_test.cpp — mien::deform (target mien::deformer, runtime/deformer/):
 // results equal a dense reference, zero weights cost nothing and change nothing, bad spans
 // are refused, and the per-frame call never touches the heap (global operator new is
-// counted here).
-#include <atomic>
-#include <cstdlib>
-#include <new>
+// counted: tests/support/counting_new.cpp).
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "counting_new.hpp"
 #include "mien/deformer.hpp"
-
-namespace {
-std::atomic<long> g_news{0};
-}
-
-// The replacements pair malloc with free on purpose; GCC cannot see that once inlined.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-void* operator new(std::size_t n) {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -154,18 +132,18 @@ TEST(Deformer, PerFrameCallDoesNotAllocate) {
   std::vector<float> w(39, 0.0f);
   std::vector<glm::vec3> p(f.nv), n(f.nv);
   const mien::DeformJob job{f.base, f.nbase, f.views, w, p, n};
-  const long before = g_news.load();
+  const long before = mien::test::allocations();
   for (int frame = 0; frame < 200; ++frame) {
     for (std::size_t k = 0; k < w.size(); ++k) w[k] = (k % 4 == 0) ? float((frame + k) % 10) / 10.0f : 0.0f;
     const mien::Status s = mien::deform(job);
     if (!s) FAIL() << s.error().what();
   }
-  EXPECT_EQ(g_news.load() - before, 0) << "deform() allocated on the heap";
+  EXPECT_EQ(mien::test::allocations() - before, 0) << "deform() allocated on the heap";
   // The counter does see allocations (so the zero above means something).
-  const long probe = g_news.load();
+  const long probe = mien::test::allocations();
   void* q = ::operator new(64);  // a direct call: never elided
   ::operator delete(q);
-  EXPECT_GE(g_news.load() - probe, 1);
+  EXPECT_GE(mien::test::allocations() - probe, 1);
 }
 
 }  // namespace

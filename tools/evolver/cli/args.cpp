@@ -7,6 +7,12 @@
 
 namespace mien::cli {
 
+std::vector<std::string> with_short_out(std::vector<std::string> words) {
+  for (auto& w : words)
+    if (w == "-o") w = "--out";
+  return words;
+}
+
 Args::Args(std::vector<std::string> words, std::initializer_list<std::string_view> switches) {
   for (std::size_t i = 0; i < words.size(); ++i) {
     const std::string& w = words[i];

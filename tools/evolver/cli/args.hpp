@@ -23,6 +23,9 @@ struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The words with each "-o" spelled "--out", for commands whose output file is --out.
+std::vector<std::string> with_short_out(std::vector<std::string> words);
+
 class Args {
  public:
   // `words` are the arguments after the subcommand name. `switches` lists the flags

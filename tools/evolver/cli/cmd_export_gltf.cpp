@@ -50,9 +50,7 @@ struct Selected {
 }  // namespace
 
 int export_gltf(std::vector<std::string> words) {
-  for (auto& w : words)
-    if (w == "-o") w = "--out";
-  const Args args(words, {"help"});
+  const Args args(with_short_out(std::move(words)), {"help"});
   if (args.has("help")) {
     std::fputs(kUsage, stdout);
     return 0;

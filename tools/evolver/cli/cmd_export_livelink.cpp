@@ -32,9 +32,7 @@ constexpr const char* kUsage =
 }  // namespace
 
 int export_livelink(std::vector<std::string> words) {
-  for (auto& w : words)
-    if (w == "-o") w = "--out";
-  const Args args(words, {"help"});
+  const Args args(with_short_out(std::move(words)), {"help"});
   if (args.has("help")) {
     std::fputs(kUsage, stdout);
     return 0;

@@ -159,9 +159,7 @@ std::string answers_csv(const StudyRecord& s, const std::vector<ev::Rating>& rat
 }
 
 int answers(std::vector<std::string> words) {
-  for (auto& w : words)
-    if (w == "-o") w = "--out";
-  const Args a(words);
+  const Args a(with_short_out(std::move(words)));
   a.allow_only({"project", "study", "out"});
   Store store(project_of(a));
   const StudyRecord s = study_of(store, a);
