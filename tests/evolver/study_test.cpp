@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "../bank/run_command.hpp"
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/store.hpp"
@@ -192,6 +194,47 @@ TEST(StudyCli, ATrainingStudysAnswersBecomeSamplesOnceAndOnlyWhenOptedIn) {
         EXPECT_EQ(f.positive, f.source == "study:2/1/a0") << f.source;
       }
   EXPECT_EQ(from_study, 2);
+}
+
+TEST(StudyCli, ExportWritesTheExperimentAndImportStoresItsCsvAllOrNothing) {
+  TempDir dir;
+  const auto bank = (dir / "b.mienbank").string(), db = (dir / "p.db").string(), out = (dir / "web").string();
+  mien::bank::save_bank(bank, bank_spec(2, 2));
+  ASSERT_EQ(run("study create --project " + db + " --bank " + bank + " --participants 3 --seed 4").code, 0);
+  auto r = run("study export --project " + db + " -o " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("48 animations"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3 participant orders"), std::string::npos) << r.out;
+  for (const char* f : {"index.html", "study.js", "study.json", "face.glb"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "web" / f)) << f;
+  r = run("study export --project " + db + " -o " + out);
+  EXPECT_EQ(r.code, 1) << "a non-empty directory is refused: " << r.out;
+
+  // Participant 0's first rated animation, answered in the page's CSV format.
+  std::ifstream js(dir / "web" / "study.json");
+  const auto study = nlohmann::json::parse(js);
+  const std::string first = study["orders"][0]["rated"][0];
+  const std::string header =
+      "\"trial_type\",\"mien_task\",\"mien_participant\",\"mien_participant_id\",\"mien_position\","
+      "\"mien_animation\",\"identification\",\"intensity\",\"naturalness\",\"sincerity\",\"credibility\","
+      "\"mien_first_answer_ms\",\"response\"\r\n";
+  const std::string row = "\"survey-html-form\",\"rate\",\"0\",\"p-7\",\"0\",\"" + first +
+                          "\",\"Fear\",\"4\",\"5\",\"6\",\"7\",\"1500\",\"{}\"\r\n";
+  const auto good = dir / "good.csv", bad = dir / "bad.csv";
+  std::ofstream(good) << header << row;
+  std::ofstream(bad) << header << "\"survey-html-form\",\"rate\"\r\n";
+  r = run("study import --project " + db + " " + good.string() + " " + bad.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("bad.csv: line 2: 2 fields; the header has 13"), std::string::npos) << r.out;
+  EXPECT_TRUE(Store(db).study_ratings(1).empty()) << "a bad file stores nothing, not even the good one";
+  r = run("study import --project " + db + " " + good.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("imported 1 ratings and 0 preference choices from 1 file"), std::string::npos) << r.out;
+  const auto stored = Store(db).study_ratings(1);
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored[0].participant, "p-7");
+  EXPECT_EQ(stored[0].identified, Emotion::Fear);
+  EXPECT_DOUBLE_EQ(stored[0].reaction_seconds, 1.5);
 }
 
 TEST(StudyCli, TooFewManualVariantsAndBadCallsSayWhat) {

@@ -23,6 +23,7 @@ mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/ev
 # Student's t and the binomial distribution for the evaluation's statistics (header-only).
 find_package(Boost 1.74 REQUIRED)
 target_link_libraries(mien_evolver_core PRIVATE Boost::headers)
+target_link_libraries(mien_evolver_core PRIVATE mien::rig)  # the jsPsych export's face.glb (evaluation_jspsych)
 
 add_subdirectory(studio)
 
@@ -31,3 +32,5 @@ add_executable(mien-evolver ${_cli_sources})
 target_include_directories(mien-evolver PRIVATE "${CMAKE_CURRENT_LIST_DIR}/cli")
 target_link_libraries(mien-evolver PRIVATE mien::evolver_core mien::rig mien::studio mien::runtime
   mien::bank_writer nlohmann_json::nlohmann_json mien::warnings)
+# `study export` copies jsPsych and three.js from the source tree's node_modules (npm ci).
+target_compile_definitions(mien-evolver PRIVATE MIEN_NODE_MODULES_DIR="${PROJECT_SOURCE_DIR}/node_modules")

@@ -1,12 +1,14 @@
 // cli/cmd_study.cpp — `mien-evolver study`: the dissertation's participant evaluation
 // kept in a project (evaluation.hpp, Store's studies): compose a study from a bank's
 // evolved and manual variants, list studies, print the report beside the dissertation's
-// figures, write every answer as CSV, and turn a study's answers into surrogate training
-// samples (opt-in). docs/evaluation.md.
+// figures, write every answer as CSV, export the study as a jsPsych experiment and import
+// its participants' CSV files, and turn a study's answers into surrogate training samples
+// (opt-in). docs/evaluation.md.
 #include <cstdio>
 #include <cstring>
 #include <map>
 #include <set>
+#include <span>
 #include <fstream>
 #include <sstream>
 
@@ -14,6 +16,7 @@
 #include "commands.hpp"
 #include "open_bank.hpp"
 #include "mien/evolver/evaluation.hpp"
+#include "mien/evolver/evaluation_jspsych.hpp"
 #include "mien/evolver/apex.hpp"
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/evaluation_stats.hpp"
@@ -41,6 +44,12 @@ constexpr const char* kUsage =
     "           the latest study)\n"
     "       mien-evolver study answers --project P [--study ID] [-o FILE.csv]\n"
     "           every answer as CSV (stdout without -o)\n"
+    "       mien-evolver study export --project P [--study ID] -o DIR [--participants N]\n"
+    "                                 [--node-modules DIR]\n"
+    "           the study as a self-contained jsPsych experiment for any static host or Pavlovia\n"
+    "           (participant N opens DIR/index.html?participant=N; docs/evaluation.md)\n"
+    "       mien-evolver study import --project P [--study ID] FILE.csv...\n"
+    "           the CSV files the experiment's participants saved, into the study's answers\n"
     "       mien-evolver study samples --project P [--study ID]\n"
     "           a --training study's answers as surrogate training samples of the project: the\n"
     "           intended emotion identified and credibility >= 5 a positive, a wrong identification\n"
@@ -189,18 +198,92 @@ std::vector<std::vector<float>> keyframes_of(const Bank& bank, Emotion e, const 
   throw Failure("the study's bank has no " + std::string(name_of(e)) + " variant '" + id + "'");
 }
 
+// The study's copy of its bank, opened (8-byte aligned, as Bank::open wants).
+struct StudyBank {
+  std::vector<std::uint64_t> words;  // a move keeps the buffer the Bank views; a copy would not
+  Bank bank;
+  StudyBank() = default;
+  StudyBank(const StudyBank&) = delete;
+  StudyBank(StudyBank&&) = default;
+};
+StudyBank open_study_bank(const StudyRecord& s, const std::string& label) {
+  StudyBank b;
+  b.words.resize((s.bank.size() + 7) / 8);
+  std::memcpy(b.words.data(), s.bank.data(), s.bank.size());
+  auto opened = Bank::open(b.words.data(), s.bank.size());
+  if (!opened) throw Failure(label + ": its bank copy does not open: " + std::string(opened.error().what()));
+  b.bank = opened.value();
+  return b;
+}
+
+std::string label_of(const StudyRecord& s) { return "study " + std::to_string(s.id) + " '" + s.name + "'"; }
+
+int export_study(std::vector<std::string> words) {
+  const Args a(with_short_out(std::move(words)));
+  a.allow_only({"project", "study", "out", "participants", "node-modules"});
+  Store store(project_of(a));
+  const StudyRecord s = study_of(store, a);
+  const auto dir = a.get("out");
+  if (!dir) throw UsageError("no output directory (-o DIR)");
+  const StudyBank b = open_study_bank(s, label_of(s));
+  ev::JspsychOptions o;
+  o.seed = s.seed;
+  o.participants = static_cast<int>(a.integer("participants").value_or(s.participants));
+  if (o.participants < 1 || o.participants > 100000) throw UsageError("--participants must be 1..100000");
+  o.node_modules = a.get_or("node-modules", MIEN_NODE_MODULES_DIR);
+  ev::JspsychExport done;
+  try {
+    done = ev::export_jspsych(*dir, std::span<const Bank>(&b.bank, 1), s.design, o);
+  } catch (const std::invalid_argument& e) {
+    throw Failure(label_of(s) + ": " + e.what());
+  }
+  std::printf("wrote %s: %s as a jsPsych experiment, %zu animations, %zu files, %d participant orders; "
+              "participant N opens index.html?participant=N\n",
+              dir->c_str(), label_of(s).c_str(), done.animations, done.files.size(), o.participants);
+  return 0;
+}
+
+int import_study(const Args& a) {
+  a.allow_only({"project", "study", "participants"});
+  if (a.positional().empty()) throw UsageError("no CSV file (study import --project P FILE.csv...)");
+  Store store(project_of(a));
+  const StudyRecord s = study_of(store, a);
+  const int participants = static_cast<int>(a.integer("participants").value_or(s.participants));
+  // Every file is read and checked before anything is stored: a bad file stores nothing.
+  std::vector<ev::JspsychAnswers> all;
+  for (const std::string& file : a.positional()) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw Failure(file + ": cannot read");
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+      all.push_back(ev::import_jspsych_csv(text.str(), s.design, s.seed, participants));
+    } catch (const std::invalid_argument& e) {
+      throw Failure(file + ": " + e.what());
+    }
+  }
+  std::size_t ratings = 0, prefs = 0;
+  for (const ev::JspsychAnswers& ans : all) {
+    for (const ev::Rating& r : ans.ratings) store.save_rating(s.id, r);
+    for (const ev::Preference& p : ans.preferences) store.save_preference(s.id, p);
+    ratings += ans.ratings.size();
+    prefs += ans.preferences.size();
+  }
+  std::printf("%s: imported %zu ratings and %zu preference choices from %zu file%s\n", label_of(s).c_str(), ratings,
+              prefs, a.positional().size(), a.positional().size() == 1 ? "" : "s");
+  return 0;
+}
+
 int samples(const Args& a) {
   a.allow_only({"project", "study"});
   Store store(project_of(a));
   const StudyRecord s = study_of(store, a);
-  const std::string label = "study " + std::to_string(s.id) + " '" + s.name + "'";
+  const std::string label = label_of(s);
   if (!s.training)
     throw Failure(label + " was not created with --training: its answers do not become training samples");
   // Project samples are faces over the evolver's controls; the study's bank must use them.
-  std::vector<std::uint64_t> words((s.bank.size() + 7) / 8);
-  std::memcpy(words.data(), s.bank.data(), s.bank.size());
-  auto bank = Bank::open(words.data(), s.bank.size());
-  if (!bank) throw Failure(label + ": its bank copy does not open: " + std::string(bank.error().what()));
+  const StudyBank sb = open_study_bank(s, label);
+  const Bank* bank = &sb.bank;
   const auto& controls = evolver::default_controls();
   bool same = bank->control_count() == controls.size();
   for (std::size_t c = 0; same && c < controls.size(); ++c) same = bank->control(c) == controls[c];
@@ -217,7 +300,7 @@ int samples(const Args& a) {
       continue;
     }
     const ev::Stimulus& st = s.design.rated[static_cast<std::size_t>(l.stimulus)];
-    const auto keys = keyframes_of(bank.value(), st.emotion, st.variant_id);
+    const auto keys = keyframes_of(*bank, st.emotion, st.variant_id);
     store.add_sample(l.emotion, {keys[evolver::strongest_key(keys)], l.positive, source});
     ++added;
     positives += l.positive;
@@ -241,12 +324,14 @@ int cmd_study(std::vector<std::string> args) {
     return 0;
   }
   if (what == "answers") return answers(std::move(args));
+  if (what == "export") return export_study(std::move(args));
   const Args a(args, {"training"});
   if (what == "create") return create(a);
   if (what == "list") return list(a);
   if (what == "report") return report(a);
   if (what == "samples") return samples(a);
-  throw UsageError("unknown study command '" + what + "' (create, list, report, answers, samples)");
+  if (what == "import") return import_study(a);
+  throw UsageError("unknown study command '" + what + "' (create, list, report, answers, export, import, samples)");
 }
 
 }  // namespace mien::cli

@@ -1,0 +1,218 @@
+// evaluation_jspsych.test.mjs — the jsPsych experiment that export_jspsych writes, run as a
+// participant runs it: a tiny static HTTP server (node:http) serves the exported directory
+// as is, Debian's Chromium opens index.html?participant=N and goes through the whole study
+// by mouse (participant 0) and keyboard (participant 1) with scripted answers, and the CSV
+// the page keeps in window.mienStudyCsv (and downloads) is written back for the C++ import.
+//
+// Fed by the GoogleTest EvaluationJspsych.ChromiumRunsTheStudyAndItsCsvImportsAsAnswered
+// (tests/evolver/evaluation_jspsych_test.cpp), which writes DIR/study (the export) and
+// DIR/script.json (the answers to give, the words no page may show), then runs
+//
+//   MIEN_JSPSYCH_DIR=DIR node --test tests/evolver/browser/evaluation_jspsych.test.mjs
+//
+// and imports DIR/participant-N.csv. MIEN_WRITE_DOCS=1 writes docs/evaluation_trial.png
+// and docs/evaluation_pair.png (else they go to DIR).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import http from 'node:http';
+import path from 'node:path';
+import { launchBrowser, readPngInfo, REPO_ROOT, TEST_TIMEOUT_MS } from '../../studio/browser/harness.mjs';
+
+const DIR = process.env.MIEN_JSPSYCH_DIR;
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.json': 'application/json', '.glb': 'model/gltf-binary' };
+
+// Serves `root` read-only on 127.0.0.1; records every path asked for and which were missing.
+function serve(root) {
+  const asked = [];
+  const missing = [];
+  const server = http.createServer((req, res) => {
+    const p = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+    asked.push(p);
+    const file = path.join(root, path.normalize(p === '/' ? '/index.html' : p));
+    if (!file.startsWith(root) || !fs.existsSync(file) || !fs.statSync(file).isFile()) {
+      missing.push(p);
+      res.writeHead(404, { 'Content-Type': 'text/plain', Connection: 'close' }).end(`not found: ${p}`);
+      return;
+    }
+    res.writeHead(200, { 'Content-Type': TYPES[path.extname(file)] || 'application/octet-stream', Connection: 'close' });
+    res.end(fs.readFileSync(file));
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve({
+    origin: `http://127.0.0.1:${server.address().port}`, asked, missing,
+    close: () => new Promise((r) => { server.closeAllConnections(); server.close(r); }),
+  })));
+}
+
+const trialIs = (page, task, position) => page.waitForFunction(([t, k]) => {
+  const m = window.mienTrial;
+  return m && m.task === t && m.position === k && m.frames > 3;
+}, [task, position]);
+
+// Share of the face canvas's pixels (per view) that differ from its clear colour: the head is drawn.
+const coverage = (page) => page.evaluate(() => {
+  const gl = document.querySelector('canvas.mien-face');
+  const c = document.createElement('canvas');
+  c.width = gl.width; c.height = gl.height;
+  const ctx = c.getContext('2d');
+  ctx.drawImage(gl, 0, 0);
+  const views = Math.round(gl.width / gl.height);
+  return [...Array(views).keys()].map((v) => {
+    const d = ctx.getImageData(v * gl.height, 0, gl.height, gl.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0xf2) + Math.abs(d[i + 1] - 0xf2) + Math.abs(d[i + 2] - 0xf2) > 30) n++;
+    return n / (d.length / 4);
+  });
+});
+
+// Every face shown is near the strongest weight of its animation (in the hold).
+const atPeak = () => window.mienTrial.now.every((w, i) => w > 0.8 * window.mienTrial.strongest[i]);
+
+// Share of each face's pixels that differ between the pause (neutral) and the peak: the
+// morphs are drawn, not just set.
+async function morphsDrawn(page) {
+  const grab = () => {
+    const gl = document.querySelector('canvas.mien-face');
+    const c = document.createElement('canvas');
+    c.width = gl.width; c.height = gl.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(gl, 0, 0);
+    return ctx.getImageData(0, 0, c.width, c.height).data;
+  };
+  await page.waitForFunction(() => window.mienTrial.now.every((w) => w < 0.01));
+  await page.evaluate(`window.mienNeutral = (${grab})()`);
+  await page.waitForFunction(atPeak);
+  return page.evaluate(`(() => {
+    const a = window.mienNeutral, b = (${grab})();
+    const w = document.querySelector('canvas.mien-face').width, h = document.querySelector('canvas.mien-face').height;
+    return [...Array(Math.round(w / h)).keys()].map((v) => {
+      let n = 0;
+      for (let y = 0; y < h; y++) for (let x = v * h; x < (v + 1) * h; x++) {
+        const i = 4 * (y * w + x);
+        if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 24) n++;
+      }
+      return n / (h * h);
+    });
+  })()`);
+}
+
+async function pageText(page) { return page.evaluate(() => document.body.innerText); }
+
+function assertBlind(text, forbidden, where) {
+  for (const w of forbidden) assert.ok(!text.toLowerCase().includes(w.toLowerCase()), `${where}: the page shows "${w}"`);
+  assert.ok(!/\b(evolved|manual|iga)\b/i.test(text), `${where}: the page names a source: ${text}`);
+}
+
+// Checks radio `value` of group `name` by keyboard: focus the group's first radio, Space
+// checks it, each ArrowRight checks the next one.
+async function radioByKeyboard(page, name, values, value) {
+  await page.focus(`input[name="${name}"][value="${values[0]}"]`);
+  await page.keyboard.press('Space');
+  for (let i = 0; i < values.indexOf(value); i++) await page.keyboard.press('ArrowRight');
+  assert.equal(await page.$eval(`input[name="${name}"]:checked`, (e) => e.value), String(value), `${name} checked by keyboard`);
+}
+
+// A screenshot with the faces held at their peak: performance.now() is frozen (the face
+// player draws by it) from the first animation frame at the peak until the shot is taken.
+async function shotAtPeak(page, name) {
+  await page.evaluate(`new Promise((resolve) => {
+    const peak = ${atPeak};
+    const check = () => {
+      if (!peak()) { requestAnimationFrame(check); return; }
+      const t = performance.now();
+      performance.now = () => t;
+      resolve();
+    };
+    check();
+  })`);
+  await page.screenshot({ path: shotPath(name) });
+  await page.evaluate(() => { delete performance.now; });
+  assert.ok(readPngInfo(shotPath(name)).bytes > 20_000);
+}
+
+const shotPath = (name) => (process.env.MIEN_WRITE_DOCS === '1' ? path.join(REPO_ROOT, 'docs', name) : path.join(DIR, name));
+
+test('a participant goes through the whole jsPsych study by mouse and keyboard', { timeout: TEST_TIMEOUT_MS, skip: !DIR && 'MIEN_JSPSYCH_DIR is not set (run by the GoogleTest EvaluationJspsych.ChromiumRunsTheStudyAndItsCsvImportsAsAnswered)' }, async (t) => {
+  const script = JSON.parse(fs.readFileSync(path.join(DIR, 'script.json'), 'utf8'));
+  const study = JSON.parse(fs.readFileSync(path.join(DIR, 'study', 'study.json'), 'utf8'));
+  const choices = study.questions.identification.choices;
+  const server = await serve(path.join(DIR, 'study'));
+  t.after(() => server.close());
+  const browser = await launchBrowser();
+  t.after(() => browser.close());
+  const page = await browser.newPage();
+  await page.setViewportSize({ width: 1000, height: 1250 });
+  const foreign = [];
+  page.on('request', (r) => { if (!r.url().startsWith(server.origin)) foreign.push(r.url()); });
+
+  for (const run of script.runs) {
+    await t.test(`participant ${run.participant} by ${run.input}`, async () => {
+      const order = study.orders[run.participant];
+      await page.goto(`${server.origin}/index.html?participant=${run.participant}`);
+      await page.click('#jspsych-html-button-response-btngroup button');  // Start
+      for (let k = 0; k < order.rated.length; k++) {
+        await trialIs(page, 'rate', k);
+        const a = run.rated[k];
+        if (run.input === 'mouse') {
+          await page.click(`input[name="identification"][value="${a.identification}"]`);
+          for (const s of study.questions.scales) await page.click(`input[name="${s.name}"][value="${a[s.name]}"]`);
+        } else {
+          await radioByKeyboard(page, 'identification', choices, a.identification);
+          for (const s of study.questions.scales) await radioByKeyboard(page, s.name, [1, 2, 3, 4, 5, 6, 7], a[s.name]);
+        }
+        if (k === 0) {
+          const text = await pageText(page);
+          assertBlind(text, script.forbidden, `rated trial ${k}`);
+          assert.ok(text.includes(study.questions.identification.prompt), 'the identification question is shown');
+          for (const s of study.questions.scales) assert.ok(text.includes(s.prompt), `the ${s.name} question is shown`);
+          assert.ok((await coverage(page))[0] > 0.05, 'the face is drawn');
+          // the face moves: back to neutral in the pause, then its strongest again on the next loop
+          await page.waitForFunction(() => window.mienTrial.strongest[0] > 0.1 && window.mienTrial.now[0] < 0.01);
+          await page.waitForFunction(atPeak);
+          if (run.participant === 0) await shotAtPeak(page, 'evaluation_trial.png');
+        }
+        if (k === order.rated.length - 1) {
+          const moved = await morphsDrawn(page);
+          assert.ok(moved[0] > 0.003, `the last rated face is drawn with its morphs: ${moved}`);
+        }
+        if (run.input === 'mouse') await page.click('#jspsych-survey-html-form-next');
+        else { await page.focus('#jspsych-survey-html-form-next'); await page.keyboard.press('Enter'); }
+      }
+      await page.click('#jspsych-html-button-response-btngroup button');  // Start part 2
+      let download = null;
+      for (let k = 0; k < order.pairs.length; k++) {
+        await trialIs(page, 'pair', k);
+        if (k === 0) {
+          const text = await pageText(page);
+          assertBlind(text, script.forbidden, `pair ${k}`);
+          assert.ok(text.includes(study.questions.pair), 'the pair question is shown');
+          assert.ok(text.includes(order.pairs[k].emotion), 'the pair names its emotion');
+          const cov = await coverage(page);
+          assert.equal(cov.length, 2, 'two faces side by side');
+          assert.ok(cov.every((c) => c > 0.05), `both faces are drawn: ${cov}`);
+        }
+        // the picture: the first surprise pair (a strong expression), both faces at their peak
+        if (run.participant === 0 && k === order.pairs.findIndex((p) => p.emotion === 'Surprise')) {
+          const moved = await morphsDrawn(page);
+          assert.ok(moved.every((m) => m > 0.003), `both faces are drawn with their morphs: ${moved}`);
+          await shotAtPeak(page, 'evaluation_pair.png');
+        }
+        if (k === order.pairs.length - 1) download = page.waitForEvent('download');
+        const button = `#jspsych-html-button-response-btngroup button[data-choice="${run.pairs[k] === 'left' ? 0 : 1}"]`;
+        if (run.input === 'mouse') await page.click(button);
+        else { await page.focus(button); await page.keyboard.press('Enter'); }
+      }
+      await page.waitForFunction(() => typeof window.mienStudyCsv === 'string');
+      const csv = await page.evaluate(() => window.mienStudyCsv);
+      const saved = await download;
+      assert.match(saved.suggestedFilename(), new RegExp(`^mien-study-participant-${run.participant}-`));
+      assert.equal(fs.readFileSync(await saved.path(), 'utf8'), csv, 'the download is the CSV');
+      assertBlind(await pageText(page), script.forbidden, 'the last page');
+      fs.writeFileSync(path.join(DIR, `participant-${run.participant}.csv`), csv);
+    });
+  }
+  assert.deepEqual(server.missing, [], 'every file the page asked for is in the directory');
+  assert.ok(server.asked.includes('/face.glb') && server.asked.includes('/vendor/three/three.core.js'), `the page loaded its files: ${server.asked}`);
+  assert.deepEqual(foreign, [], 'the page asks nothing of any other host');
+  assert.deepEqual(browser.errors, [], 'no uncaught page errors');
+});
