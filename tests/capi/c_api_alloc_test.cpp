@@ -35,8 +35,8 @@ TEST(CApiAllocation, SetUpAllocatesTheGameLoopDoesNot) {
   const long before = mien::test::allocations();
   long calls = 0;
   for (int frame = 0; frame < 3000; ++frame) {
-    if (frame % 7 == 0) mien_express(face, static_cast<mien_emotion>(frame % 7), 0.6f), ++calls;
-    if (frame % 11 == 0) mien_blend(face, static_cast<mien_emotion>(1 + frame % 6), 0.4f, 0.2f), ++calls;
+    if (frame % 7 == 0) mien_express(face, frame % 7, 0.6f), ++calls;
+    if (frame % 11 == 0) mien_blend(face, 1 + frame % 6, 0.4f, 0.2f), ++calls;
     if (frame % 13 == 0) mien_drive(face, static_cast<size_t>(frame) % 20, 0.5f, 0.2f, nullptr), ++calls;
     if (frame % 17 == 0) mien_set_region_gain(face, MIEN_REGION_MOUTH, frame % 2 ? 0.3f : 1.0f, 0.2f), ++calls;
     if (frame % 19 == 0) mien_look_at(face, static_cast<float>(frame % 40) - 20.0f, 3.0f), ++calls;

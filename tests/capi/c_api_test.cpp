@@ -43,7 +43,7 @@ TEST(CApi, VersionsAndNames) {
   EXPECT_STREQ(mien_status_name(MIEN_OK), "ok");
   EXPECT_STREQ(mien_status_name(MIEN_ERR_CHECKSUM_MISMATCH), "checksum mismatch");
   EXPECT_STREQ(mien_status_name(MIEN_ERR_OUT_OF_MEMORY), "out of memory");
-  EXPECT_STREQ(mien_status_name(static_cast<mien_status>(42)), "unknown");
+  EXPECT_STREQ(mien_status_name(42), "unknown");
 }
 
 TEST(CApi, BankQueriesMatchTheCppBank) {
@@ -65,7 +65,8 @@ TEST(CApi, BankQueriesMatchTheCppBank) {
   EXPECT_EQ(mien_bank_find_control(b.c, "no such control"), -1);
   for (Emotion e : kAllEmotions)
     EXPECT_EQ(mien_bank_variant_count(b.c, static_cast<mien_emotion>(e)), b.cpp.variant_count(e));
-  EXPECT_EQ(mien_bank_variant_count(b.c, static_cast<mien_emotion>(7)), 0u);
+  EXPECT_EQ(mien_bank_variant_count(b.c, 7), 0u);
+  EXPECT_EQ(mien_bank_variant_count(b.c, -1), 0u);
   const mien_timing t = mien_bank_timing(b.c);
   EXPECT_EQ(t.fps, b.cpp.timing().fps);
   EXPECT_EQ(t.frames_per_key, b.cpp.timing().frames_per_key);
@@ -96,7 +97,7 @@ TEST(CApi, DefaultOptionsAreTheCppDefaults) {
   const ExpresserOptions d;
   EXPECT_EQ(o.seed, d.seed);
   EXPECT_EQ(o.transition_seconds, d.transition_seconds);
-  EXPECT_EQ(o.after_play, static_cast<mien_after_play>(d.after_play));
+  EXPECT_EQ(o.after_play, static_cast<int32_t>(d.after_play));
   EXPECT_EQ(o.relax_seconds, d.relax_seconds);
   EXPECT_EQ(o.max_gain, d.max_gain);
   EXPECT_EQ(o.rating_preference, d.rating_preference);
@@ -118,7 +119,7 @@ TEST(CApi, BadOptionsAreRefusedWithTheCppMessage) {
   EXPECT_EQ(e, nullptr);
   EXPECT_STREQ(err.message, "max_gain must be >= 1");
   mien_expresser_options_init(&o);
-  o.after_play = static_cast<mien_after_play>(9);
+  o.after_play = 9;
   EXPECT_EQ(mien_expresser_create(b.c, &o, &e, &err), MIEN_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(mien_expresser_create(nullptr, nullptr, &e, &err), MIEN_ERR_INVALID_ARGUMENT);
   EXPECT_STREQ(err.message, "bank is NULL");
@@ -255,13 +256,15 @@ TEST(CApi, NullHandlesAndOutOfRangeEnumsAreHarmless) {
   Both b;
   mien_expresser* c = nullptr;
   ASSERT_EQ(mien_expresser_create(b.c, nullptr, &c, nullptr), MIEN_OK);
-  const mien_express_result r = mien_express(c, static_cast<mien_emotion>(200), 0.5f);
+  const mien_express_result r = mien_express(c, 200, 0.5f);
   EXPECT_EQ(r.variant, -1);
-  EXPECT_EQ(mien_blend(c, static_cast<mien_emotion>(-1), 0.5f, 0.2f).status, MIEN_EXPRESS_NO_VARIANT);
-  mien_set_region_gain(c, static_cast<mien_region>(9), 0.0f, 0.1f);
-  mien_give_region(c, static_cast<mien_region>(9));
-  EXPECT_EQ(mien_owns_region(c, static_cast<mien_region>(9)), 0);
-  for (int r2 = 0; r2 < 5; ++r2) EXPECT_EQ(mien_owns_region(c, static_cast<mien_region>(r2)), 1);
+  EXPECT_EQ(mien_blend(c, -1, 0.5f, 0.2f).status, MIEN_EXPRESS_NO_VARIANT);
+  mien_set_region_gain(c, 9, 0.0f, 0.1f);
+  mien_give_region(c, 9);
+  mien_claim_region(c, -3);
+  EXPECT_EQ(mien_owns_region(c, 9), 0);
+  EXPECT_EQ(mien_region_gain(c, -1), 0.0f);
+  for (int r2 = 0; r2 < 5; ++r2) EXPECT_EQ(mien_owns_region(c, r2), 1);
   float w[64];
   EXPECT_EQ(mien_weights(c, w, 1), b.cpp.control_count());  // too small: count, nothing written
   mien_update(nullptr, 0.1f);

@@ -13,7 +13,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <cctype>
 #include <regex>
+#include <string_view>
 #include <set>
 #include <sstream>
 #include <string>
@@ -115,6 +117,37 @@ std::vector<float> floats(const mien::rig::test::Glb& g, int accessor) {
   return v;
 }
 
+// The module an import or re-export statement on one line names: the specifier after
+// "from" ("import ... from '...'", "export ... from '...'", "} from '...'") or of a bare
+// "import '...'"; "" for any other line (comments, code). Not a std::regex: three's
+// module has an import line of thousands of characters, and libstdc++'s recursive
+// matcher overflows the stack on it under AddressSanitizer.
+std::string import_of(const std::string& line) {
+  const auto b = line.find_first_not_of(" \t");
+  if (b == std::string::npos) return {};
+  const std::string_view l = std::string_view(line).substr(b);
+  const auto keyword = [&](std::string_view w) {
+    return l.starts_with(w) && (l.size() == w.size() || !(std::isalnum(static_cast<unsigned char>(l[w.size()])) ||
+                                                          l[w.size()] == '_' || l[w.size()] == '$'));
+  };
+  // The quoted specifier at the start of `r` after blanks, or "".
+  const auto quoted = [](std::string_view r) -> std::string {
+    r.remove_prefix(std::min(r.find_first_not_of(" \t"), r.size()));
+    if (!r.starts_with('\'')) return {};
+    const auto e = r.find('\'', 1);
+    return e == std::string_view::npos ? std::string() : std::string(r.substr(1, e - 1));
+  };
+  if (keyword("import"))
+    if (auto bare = quoted(l.substr(6)); !bare.empty()) return bare;
+  if (!keyword("import") && !keyword("export") && !l.starts_with('}')) return {};
+  for (auto p = l.rfind("from"); p != std::string_view::npos; p = p == 0 ? std::string_view::npos : l.rfind("from", p - 1)) {
+    const bool word_start = p == 0 || !(std::isalnum(static_cast<unsigned char>(l[p - 1])) || l[p - 1] == '_');
+    if (!word_start) continue;
+    if (auto spec = quoted(l.substr(p + 4)); !spec.empty()) return spec;
+  }
+  return {};
+}
+
 TEST_F(EvaluationJspsych, TheDirectoryHoldsEveryFileThePageLoads) {
   const fs::path d = dir_ / "study";
   for (const auto& f : exported_.files) EXPECT_TRUE(fs::is_regular_file(d / f)) << f;
@@ -141,16 +174,14 @@ TEST_F(EvaluationJspsych, TheDirectoryHoldsEveryFileThePageLoads) {
   // 'three/addons/...' go through the import map).
   // (the import and re-export statements: lines beginning "import", "export" or "} from",
   // not the examples in comments)
-  const std::regex import(R"re(^\s*(?:(?:import|export)\b.*|\}\s*)\bfrom\s*'([^']+)'|^\s*import\s*'([^']+)')re");
   std::size_t imports = 0;
   for (const auto& f : exported_.files) {
     if (f.extension() != ".js" || f.filename() == "jspsych.js" || f.filename().string().rfind("plugin-", 0) == 0) continue;
     std::istringstream js(text(d / f));
     for (std::string line; std::getline(js, line);) {
-      std::smatch it;
-      if (!std::regex_search(line, it, import)) continue;
+      const std::string spec = import_of(line);
+      if (spec.empty()) continue;
       ++imports;
-      const std::string spec = it[1].matched ? it[1].str() : it[2].str();
       fs::path target;
       if (spec == "three") target = d / "vendor/three/three.module.js";
       else if (spec.rfind("three/addons/", 0) == 0) target = d / "vendor/three/addons" / spec.substr(13);

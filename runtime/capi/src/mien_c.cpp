@@ -72,10 +72,10 @@ mien_status ok(mien_error* error) {
 }
 
 // A C emotion or region value outside its enum is treated as "no such emotion/region".
-bool valid(mien_emotion e) { return static_cast<unsigned>(e) < mien::kEmotionCount; }
-bool valid(mien_region r) { return static_cast<unsigned>(r) < mien::kRegionCount; }
-Emotion to_cpp(mien_emotion e) { return static_cast<Emotion>(e); }
-Region to_cpp(mien_region r) { return static_cast<Region>(r); }
+bool valid_emotion(int32_t e) { return e >= 0 && static_cast<std::size_t>(e) < mien::kEmotionCount; }
+bool valid_region(int32_t r) { return r >= 0 && static_cast<std::size_t>(r) < mien::kRegionCount; }
+Emotion emotion_of(int32_t e) { return static_cast<Emotion>(e); }
+Region region_of(int32_t r) { return static_cast<Region>(r); }
 
 mien_express_result to_c(const mien::ExpressResult& r) {
   return {static_cast<mien_express_status>(r.status), static_cast<mien_emotion>(r.emotion),
@@ -130,7 +130,7 @@ mien::ExpresserOptions to_cpp(const mien_expresser_options* c) {
 }
 
 bool valid_after_play(const mien_expresser_options* c) {
-  return !c || static_cast<unsigned>(c->after_play) <= MIEN_AFTER_PLAY_RELAX;
+  return !c || (c->after_play >= MIEN_AFTER_PLAY_HOLD && c->after_play <= MIEN_AFTER_PLAY_RELAX);
 }
 
 }  // namespace
@@ -141,7 +141,7 @@ uint32_t mien_abi_version(void) { return MIEN_ABI_VERSION; }
 const char* mien_version(void) { return MIEN_VERSION_STRING; }
 uint32_t mien_bank_format_version(void) { return mien::kBankFormatVersion; }
 
-const char* mien_status_name(mien_status status) {
+const char* mien_status_name(int32_t status) {
   if (status == MIEN_OK) return "ok";
   if (status == MIEN_ERR_OUT_OF_MEMORY) return "out of memory";
   if (status < MIEN_ERR_EMPTY || status > MIEN_ERR_INVALID_ARGUMENT) return "unknown";
@@ -185,9 +185,9 @@ int32_t mien_bank_find_control(const mien_bank* bank, const char* name) {
   return cpp(bank)->find_control(name);
 }
 
-size_t mien_bank_variant_count(const mien_bank* bank, mien_emotion emotion) {
-  if (!bank || !valid(emotion)) return 0;
-  return cpp(bank)->variant_count(to_cpp(emotion));
+size_t mien_bank_variant_count(const mien_bank* bank, int32_t emotion) {
+  if (!bank || !valid_emotion(emotion)) return 0;
+  return cpp(bank)->variant_count(emotion_of(emotion));
 }
 
 mien_timing mien_bank_timing(const mien_bank* bank) {
@@ -203,7 +203,7 @@ void mien_expresser_options_init(mien_expresser_options* options) {
   *options = {};
   options->seed = o.seed;
   options->transition_seconds = o.transition_seconds;
-  options->after_play = static_cast<mien_after_play>(o.after_play);
+  options->after_play = static_cast<int32_t>(o.after_play);
   options->relax_seconds = o.relax_seconds;
   options->max_gain = o.max_gain;
   options->rating_preference = o.rating_preference;
@@ -227,19 +227,19 @@ mien_status mien_expresser_create(const mien_bank* bank, const mien_expresser_op
 
 void mien_expresser_destroy(mien_expresser* e) { delete cpp(e); }
 
-mien_express_result mien_express(mien_expresser* e, mien_emotion emotion, float intensity) {
+mien_express_result mien_express(mien_expresser* e, int32_t emotion, float intensity) {
   if (!e) return {MIEN_EXPRESS_NO_VARIANT, MIEN_NEUTRAL, -1};
   // An out-of-range emotion is no emotion the bank has: the face relaxes, as for a missing one.
-  return to_c(cpp(e)->express(valid(emotion) ? to_cpp(emotion) : Emotion::Neutral, intensity));
+  return to_c(cpp(e)->express(valid_emotion(emotion) ? emotion_of(emotion) : Emotion::Neutral, intensity));
 }
 
-mien_express_result mien_blend(mien_expresser* e, mien_emotion emotion, float intensity, float fade_seconds) {
-  if (!e || !valid(emotion)) return {MIEN_EXPRESS_NO_VARIANT, MIEN_NEUTRAL, -1};
-  return to_c(cpp(e)->blend(to_cpp(emotion), intensity, fade_seconds));
+mien_express_result mien_blend(mien_expresser* e, int32_t emotion, float intensity, float fade_seconds) {
+  if (!e || !valid_emotion(emotion)) return {MIEN_EXPRESS_NO_VARIANT, MIEN_NEUTRAL, -1};
+  return to_c(cpp(e)->blend(emotion_of(emotion), intensity, fade_seconds));
 }
 
-float mien_blend_amount(const mien_expresser* e, mien_emotion emotion) {
-  return e && valid(emotion) ? cpp(e)->blend_amount(to_cpp(emotion)) : 0.0f;
+float mien_blend_amount(const mien_expresser* e, int32_t emotion) {
+  return e && valid_emotion(emotion) ? cpp(e)->blend_amount(emotion_of(emotion)) : 0.0f;
 }
 
 mien_status mien_drive(mien_expresser* e, size_t control, float amount, float seconds, mien_error* error) {
@@ -248,24 +248,24 @@ mien_status mien_drive(mien_expresser* e, size_t control, float amount, float se
   return ok(error);
 }
 
-void mien_set_region_gain(mien_expresser* e, mien_region region, float gain, float seconds) {
-  if (e && valid(region)) cpp(e)->set_region_gain(to_cpp(region), gain, seconds);
+void mien_set_region_gain(mien_expresser* e, int32_t region, float gain, float seconds) {
+  if (e && valid_region(region)) cpp(e)->set_region_gain(region_of(region), gain, seconds);
 }
 
-float mien_region_gain(const mien_expresser* e, mien_region region) {
-  return e && valid(region) ? cpp(e)->region_gain(to_cpp(region)) : 0.0f;
+float mien_region_gain(const mien_expresser* e, int32_t region) {
+  return e && valid_region(region) ? cpp(e)->region_gain(region_of(region)) : 0.0f;
 }
 
-void mien_give_region(mien_expresser* e, mien_region region) {
-  if (e && valid(region)) cpp(e)->give_region(to_cpp(region));
+void mien_give_region(mien_expresser* e, int32_t region) {
+  if (e && valid_region(region)) cpp(e)->give_region(region_of(region));
 }
 
-void mien_claim_region(mien_expresser* e, mien_region region) {
-  if (e && valid(region)) cpp(e)->claim_region(to_cpp(region));
+void mien_claim_region(mien_expresser* e, int32_t region) {
+  if (e && valid_region(region)) cpp(e)->claim_region(region_of(region));
 }
 
-int32_t mien_owns_region(const mien_expresser* e, mien_region region) {
-  return e && valid(region) && cpp(e)->owns(to_cpp(region)) ? 1 : 0;
+int32_t mien_owns_region(const mien_expresser* e, int32_t region) {
+  return e && valid_region(region) && cpp(e)->owns(region_of(region)) ? 1 : 0;
 }
 
 void mien_look_at(mien_expresser* e, float yaw_degrees, float pitch_degrees) {

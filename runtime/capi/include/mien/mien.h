@@ -11,6 +11,9 @@
  * Errors: a call that can fail returns mien_status (MIEN_OK = 0) and, when `error` is
  * not NULL, fills it with the code and a one-line message in a fixed buffer. Bad
  * handles (NULL) are MIEN_ERR_INVALID_ARGUMENT for those calls and no-ops elsewhere.
+ * Emotions, regions and statuses go in as int32_t holding an enum value below, so any
+ * value a caller passes is defined behaviour: one outside its enum is no such emotion
+ * or region.
  *
  * ABI: MIEN_ABI_VERSION changes whenever a struct layout, an enum value or a
  * signature here changes meaning; compare it with mien_abi_version() at start-up when
@@ -139,7 +142,7 @@ typedef struct mien_liveliness_options {
 typedef struct mien_expresser_options {
   uint64_t seed;               /* same seed + same calls = same weights */
   float transition_seconds;
-  mien_after_play after_play;
+  int32_t after_play;          /* a mien_after_play */
   float relax_seconds;
   float max_gain;
   float rating_preference;
@@ -179,7 +182,7 @@ typedef struct mien_rig_map mien_rig_map;
 MIEN_API uint32_t mien_abi_version(void);         /* MIEN_ABI_VERSION of the library */
 MIEN_API const char* mien_version(void);          /* "0.1.0" */
 MIEN_API uint32_t mien_bank_format_version(void); /* the bank format this runtime reads */
-MIEN_API const char* mien_status_name(mien_status status); /* "corrupt", ...; "ok" for 0 */
+MIEN_API const char* mien_status_name(int32_t status); /* "corrupt", ...; "ok" for 0 */
 
 /* ---- banks -------------------------------------------------------------------------- */
 
@@ -192,7 +195,7 @@ MIEN_API size_t mien_bank_control_count(const mien_bank* bank);
  * and returns its full length; 0 when out of range. */
 MIEN_API size_t mien_bank_control_name(const mien_bank* bank, size_t index, char* buffer, size_t capacity);
 MIEN_API int32_t mien_bank_find_control(const mien_bank* bank, const char* name); /* -1 if none */
-MIEN_API size_t mien_bank_variant_count(const mien_bank* bank, mien_emotion emotion);
+MIEN_API size_t mien_bank_variant_count(const mien_bank* bank, int32_t emotion);
 MIEN_API mien_timing mien_bank_timing(const mien_bank* bank);
 
 /* ---- one agent ------------------------------------------------------------------------ */
@@ -204,17 +207,17 @@ MIEN_API mien_status mien_expresser_create(const mien_bank* bank, const mien_exp
                                            mien_expresser** out, mien_error* error);
 MIEN_API void mien_expresser_destroy(mien_expresser* expresser);
 
-MIEN_API mien_express_result mien_express(mien_expresser* e, mien_emotion emotion, float intensity);
-MIEN_API mien_express_result mien_blend(mien_expresser* e, mien_emotion emotion, float intensity,
+MIEN_API mien_express_result mien_express(mien_expresser* e, int32_t emotion, float intensity);
+MIEN_API mien_express_result mien_blend(mien_expresser* e, int32_t emotion, float intensity,
                                         float fade_seconds);
-MIEN_API float mien_blend_amount(const mien_expresser* e, mien_emotion emotion);
+MIEN_API float mien_blend_amount(const mien_expresser* e, int32_t emotion);
 MIEN_API mien_status mien_drive(mien_expresser* e, size_t control, float amount, float seconds,
                                 mien_error* error);
-MIEN_API void mien_set_region_gain(mien_expresser* e, mien_region region, float gain, float seconds);
-MIEN_API float mien_region_gain(const mien_expresser* e, mien_region region);
-MIEN_API void mien_give_region(mien_expresser* e, mien_region region);
-MIEN_API void mien_claim_region(mien_expresser* e, mien_region region);
-MIEN_API int32_t mien_owns_region(const mien_expresser* e, mien_region region);
+MIEN_API void mien_set_region_gain(mien_expresser* e, int32_t region, float gain, float seconds);
+MIEN_API float mien_region_gain(const mien_expresser* e, int32_t region);
+MIEN_API void mien_give_region(mien_expresser* e, int32_t region);
+MIEN_API void mien_claim_region(mien_expresser* e, int32_t region);
+MIEN_API int32_t mien_owns_region(const mien_expresser* e, int32_t region);
 MIEN_API void mien_look_at(mien_expresser* e, float yaw_degrees, float pitch_degrees);
 MIEN_API void mien_look_ahead(mien_expresser* e);
 MIEN_API void mien_set_speaking(mien_expresser* e, int32_t speaking);
