@@ -58,6 +58,12 @@ Status check_rules(const fb::Bank& b) {
   for (flatbuffers::uoffset_t i = 0; i < controls->size(); ++i) {
     const auto* n = controls->Get(i);
     if (n->size() == 0) return make_error(Errc::Invalid, "control %u has an empty name", i);
+    // A name is matched against rig targets and quoted in messages: no control characters
+    // (a line break would split a message, a NUL end it early).
+    for (const char ch : n->string_view())
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+        return make_error(Errc::Invalid, "control %u's name holds a control character (byte 0x%02x)", i,
+                          static_cast<unsigned>(static_cast<unsigned char>(ch)));
     for (flatbuffers::uoffset_t j = 0; j < i; ++j)
       if (n->string_view() == controls->Get(j)->string_view())
         return make_error(Errc::Invalid, "control '%s' appears twice", n->c_str());

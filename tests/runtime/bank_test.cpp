@@ -3,6 +3,8 @@
 // length, any single bit flipped, foreign, unknown version, broken rules).
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 
 #include "mien/bank.hpp"
@@ -191,6 +193,23 @@ TEST(Bank, BrokenRulesAreRefusedEvenWithAGoodChecksum) {
     EXPECT_EQ(b.open().error().code, Errc::Invalid);
     EXPECT_NE(b.open().error().what().find("fps"), std::string_view::npos) << b.open().error().what();
   }
+  {  // a control name with a line break in it (found by fuzz.bank): refused, and no
+     // message quotes it, so every message stays one line
+    Blob b(bank::write_bank(small_spec()));
+    auto* controls = fb::GetMutableBank(b.data())->mutable_controls();
+    ASSERT_GE(controls->size(), 2u);
+    auto* first = const_cast<char*>(controls->GetAsString(0)->c_str());
+    auto* second = const_cast<char*>(controls->GetAsString(1)->c_str());
+    ASSERT_EQ(controls->GetAsString(0)->size(), controls->GetAsString(1)->size());
+    first[0] = '\n';
+    std::memcpy(second, first, controls->GetAsString(0)->size());  // and a duplicate of it
+    reseal(b);
+    ASSERT_FALSE(b.open());
+    EXPECT_EQ(b.open().error().code, Errc::Invalid);
+    const std::string_view what = b.open().error().what();
+    EXPECT_EQ(what.find_first_of("\r\n"), std::string_view::npos) << what;
+    EXPECT_NE(what.find("control character"), std::string_view::npos) << what;
+  }
   {  // Neutral is not an emotion a bank holds variants for
     Blob b(bank::write_bank(small_spec()));
     ASSERT_TRUE(fb::GetMutableBank(b.data())->mutable_emotions()->GetMutableObject(0)->mutate_emotion(fb::Emotion::Neutral));
@@ -235,6 +254,9 @@ TEST(BankWriter, RefusesBadSpecsWithAReason) {
   auto neutral = small_spec();
   neutral.emotions[Emotion::Neutral] = neutral.emotions[Emotion::Anger];
   EXPECT_THROW(bank::write_bank(neutral), bank::BankError);
+  auto broken_name = small_spec();
+  broken_name.controls[3] = "AU\n4";  // a name Bank::open would refuse
+  EXPECT_THROW(bank::write_bank(broken_name), bank::BankError);
 }
 
 }  // namespace

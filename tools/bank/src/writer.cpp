@@ -33,6 +33,9 @@ void validate(const BankSpec& spec) {
   std::set<std::string> names;
   for (const auto& c : spec.controls) {
     if (c.empty()) throw BankError("a control has an empty name");
+    for (const char ch : c)  // as Bank::open refuses them
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+        throw BankError("control " + std::to_string(&c - spec.controls.data()) + "'s name holds a control character");
     if (!names.insert(c).second) throw BankError("control '" + c + "' appears twice");
   }
   if (!(spec.timing.fps >= 1.0f && spec.timing.fps <= 1000.0f)) throw BankError("timing fps must be in [1, 1000]");
