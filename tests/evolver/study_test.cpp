@@ -11,6 +11,7 @@
 
 #include "../bank/run_command.hpp"
 #include "mien/bank/writer.hpp"
+#include "study_bank_spec.hpp"
 #include "mien/evolver/store.hpp"
 #include "test_util.hpp"
 
@@ -32,23 +33,7 @@ Run run(const std::string& args) {
   return {r.exit_code, r.out + r.err};
 }
 
-// A bank with `evolved` evolved and `manual` manual variants of every basic emotion.
-mien::bank::BankSpec bank_spec(int evolved, int manual) {
-  mien::bank::BankSpec spec;
-  spec.name = "study-test";
-  spec.controls = mien::bank::default_controls();
-  for (Emotion e : mien::kBasicEmotions)
-    for (int i = 0; i < evolved + manual; ++i) {
-      mien::bank::VariantSpec v;
-      const bool is_manual = i >= evolved;
-      v.id = std::string(mien::name_of(e)) + (is_manual ? "-hand-" : "-evo-") + std::to_string(i);
-      v.provenance.manual = is_manual;
-      v.provenance.strategy = is_manual ? "manual" : "mien";
-      for (int k = 0; k < 3; ++k) v.keyframes.push_back(std::vector<float>(spec.controls.size(), 0.1f * k));
-      spec.emotions[e].push_back(v);
-    }
-  return spec;
-}
+using mien::evolver::test::study_bank_spec;
 
 StudyRecord small_study() {
   StudyRecord s;
@@ -109,7 +94,7 @@ TEST(StudyStore, AnswersOutsideTheDesignOrForNoStudyAreRefused) {
 TEST(StudyCli, CreateListReportAndAnswersAsADesignerRunsThem) {
   TempDir dir;
   const auto bank = (dir / "b.mienbank").string(), db = (dir / "p.db").string();
-  mien::bank::save_bank(bank, bank_spec(3, 3));
+  mien::bank::save_bank(bank, study_bank_spec(3, 3));
   auto r = run("study create --project " + db + " --bank " + bank + " --name first --seed 5");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("study 1 'first'"), std::string::npos) << r.out;
@@ -160,7 +145,7 @@ TEST(StudyCli, CreateListReportAndAnswersAsADesignerRunsThem) {
 TEST(StudyCli, ATrainingStudysAnswersBecomeSamplesOnceAndOnlyWhenOptedIn) {
   TempDir dir;
   const auto bank = (dir / "b.mienbank").string(), db = (dir / "p.db").string();
-  mien::bank::save_bank(bank, bank_spec(2, 2));
+  mien::bank::save_bank(bank, study_bank_spec(2, 2));
   ASSERT_EQ(run("study create --project " + db + " --bank " + bank + " --name closed").code, 0);
   ASSERT_EQ(run("study create --project " + db + " --bank " + bank + " --name open --training").code, 0);
   {
@@ -199,7 +184,7 @@ TEST(StudyCli, ATrainingStudysAnswersBecomeSamplesOnceAndOnlyWhenOptedIn) {
 TEST(StudyCli, ExportWritesTheExperimentAndImportStoresItsCsvAllOrNothing) {
   TempDir dir;
   const auto bank = (dir / "b.mienbank").string(), db = (dir / "p.db").string(), out = (dir / "web").string();
-  mien::bank::save_bank(bank, bank_spec(2, 2));
+  mien::bank::save_bank(bank, study_bank_spec(2, 2));
   ASSERT_EQ(run("study create --project " + db + " --bank " + bank + " --participants 3 --seed 4").code, 0);
   auto r = run("study export --project " + db + " -o " + out);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -240,7 +225,7 @@ TEST(StudyCli, ExportWritesTheExperimentAndImportStoresItsCsvAllOrNothing) {
 TEST(StudyCli, TooFewManualVariantsAndBadCallsSayWhat) {
   TempDir dir;
   const auto bank = (dir / "b.mienbank").string(), db = (dir / "p.db").string();
-  mien::bank::save_bank(bank, bank_spec(3, 1));
+  mien::bank::save_bank(bank, study_bank_spec(3, 1));
   auto r = run("study create --project " + db + " --bank " + bank);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("the study needs 2 manual anger variants; there are 1"), std::string::npos) << r.out;

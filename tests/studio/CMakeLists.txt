@@ -2,6 +2,7 @@
 # client) and the page in Debian's Chromium (Node's test runner + playwright-core).
 mien_add_test(mien_test_studio SOURCES studio_test.cpp LIBS mien::studio mien::bank_writer PkgConfig::HTTPLIB)
 mien_add_test(mien_test_studio_server SOURCES server_test.cpp LIBS mien::studio PkgConfig::HTTPLIB)
+mien_add_test(mien_test_studio_study SOURCES study_mode_test.cpp LIBS mien::studio mien::bank_writer PkgConfig::HTTPLIB)
 
 find_program(MIEN_NODE node REQUIRED)
 add_test(NAME studio.browser

@@ -21,6 +21,7 @@
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/evaluation_stats.hpp"
 #include "mien/evolver/store.hpp"
+#include "mien/evolver/study.hpp"
 
 namespace mien::cli {
 namespace {
@@ -78,12 +79,7 @@ int create(const Args& a) {
   const auto bank_path = a.get("bank");
   if (!bank_path) throw UsageError("no bank (--bank FILE)");
   const OpenedBank ob = open_bank(*bank_path);
-  ev::Candidates c;
-  for (Emotion e : kBasicEmotions)
-    for (std::size_t i = 0; i < ob.bank.variant_count(e); ++i) {
-      const VariantView v = ob.bank.variant(e, i);
-      (v.provenance.manual ? c.manual : c.evolved)[e].emplace_back(v.id);
-    }
+  const ev::Candidates c = evolver::study_candidates(ob.bank);
   ev::DesignOptions o;
   o.seed = static_cast<std::uint64_t>(a.integer("seed").value_or(1));
   o.rated_per_emotion_and_source = static_cast<int>(a.integer("rated").value_or(2));
@@ -136,43 +132,12 @@ int report(const Args& a) {
   return 0;
 }
 
-// A CSV field, quoted when it holds a separator, a quote or a line break (RFC 4180).
-std::string field(const std::string& v) {
-  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
-  std::string q = "\"";
-  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-std::string answers_csv(const StudyRecord& s, const std::vector<ev::Rating>& ratings,
-                        const std::vector<ev::Preference>& prefs) {
-  std::ostringstream out;
-  out << "kind,participant,index,emotion,source,variant,identified,intensity,naturalness,sincerity,credibility,"
-         "reaction_seconds,evolved,manual,chosen\n";
-  for (const ev::Rating& r : ratings) {
-    const ev::Stimulus& st = s.design.rated[static_cast<std::size_t>(r.stimulus)];
-    out << "rating," << field(r.participant) << ',' << r.stimulus << ',' << name_of(st.emotion) << ','
-        << ev::name_of(st.source) << ',' << field(st.variant_id) << ','
-        << (r.identified ? std::string(name_of(*r.identified)) : std::string("none"));
-    for (int v : r.scale) out << ',' << v;
-    char rt[32];
-    std::snprintf(rt, sizeof rt, "%.3f", r.reaction_seconds);
-    out << ',' << rt << ",,,\n";
-  }
-  for (const ev::Preference& p : prefs) {
-    const ev::Pair& pr = s.design.pairs[static_cast<std::size_t>(p.pair)];
-    out << "preference," << field(p.participant) << ',' << p.pair << ',' << name_of(pr.emotion) << ",,,,,,,,,"
-        << field(pr.evolved_id) << ',' << field(pr.manual_id) << ',' << ev::name_of(p.chosen) << '\n';
-  }
-  return out.str();
-}
-
 int answers(std::vector<std::string> words) {
   const Args a(with_short_out(std::move(words)));
   a.allow_only({"project", "study", "out"});
   Store store(project_of(a));
   const StudyRecord s = study_of(store, a);
-  const std::string csv = answers_csv(s, store.study_ratings(s.id), store.study_preferences(s.id));
+  const std::string csv = evolver::answers_csv(s.design, store.study_ratings(s.id), store.study_preferences(s.id));
   if (const auto out = a.get("out")) {
     std::ofstream f(*out, std::ios::binary);
     f << csv;
@@ -198,25 +163,16 @@ std::vector<std::vector<float>> keyframes_of(const Bank& bank, Emotion e, const 
   throw Failure("the study's bank has no " + std::string(name_of(e)) + " variant '" + id + "'");
 }
 
-// The study's copy of its bank, opened (8-byte aligned, as Bank::open wants).
-struct StudyBank {
-  std::vector<std::uint64_t> words;  // a move keeps the buffer the Bank views; a copy would not
-  Bank bank;
-  StudyBank() = default;
-  StudyBank(const StudyBank&) = delete;
-  StudyBank(StudyBank&&) = default;
-};
-StudyBank open_study_bank(const StudyRecord& s, const std::string& label) {
-  StudyBank b;
-  b.words.resize((s.bank.size() + 7) / 8);
-  std::memcpy(b.words.data(), s.bank.data(), s.bank.size());
-  auto opened = Bank::open(b.words.data(), s.bank.size());
-  if (!opened) throw Failure(label + ": its bank copy does not open: " + std::string(opened.error().what()));
-  b.bank = opened.value();
-  return b;
+// The study's bank copy, opened, or a Failure.
+evolver::StudyBank study_bank_of(const StudyRecord& s) {
+  try {
+    return evolver::open_study_bank(s);
+  } catch (const std::runtime_error& e) {
+    throw Failure(e.what());
+  }
 }
 
-std::string label_of(const StudyRecord& s) { return "study " + std::to_string(s.id) + " '" + s.name + "'"; }
+std::string label_of(const StudyRecord& s) { return evolver::study_label(s); }
 
 int export_study(std::vector<std::string> words) {
   const Args a(with_short_out(std::move(words)));
@@ -225,7 +181,7 @@ int export_study(std::vector<std::string> words) {
   const StudyRecord s = study_of(store, a);
   const auto dir = a.get("out");
   if (!dir) throw UsageError("no output directory (-o DIR)");
-  const StudyBank b = open_study_bank(s, label_of(s));
+  const evolver::StudyBank b = study_bank_of(s);
   ev::JspsychOptions o;
   o.seed = s.seed;
   o.participants = static_cast<int>(a.integer("participants").value_or(s.participants));
@@ -282,7 +238,7 @@ int samples(const Args& a) {
   if (!s.training)
     throw Failure(label + " was not created with --training: its answers do not become training samples");
   // Project samples are faces over the evolver's controls; the study's bank must use them.
-  const StudyBank sb = open_study_bank(s, label);
+  const evolver::StudyBank sb = study_bank_of(s);
   const Bank* bank = &sb.bank;
   const auto& controls = evolver::default_controls();
   bool same = bank->control_count() == controls.size();

@@ -98,7 +98,10 @@ constexpr const char* kStudyJs = R"page(// study.js — the mien participant eva
 // Prolific one, is hashed to an index: FNV-1a 32-bit of its UTF-8, modulo the
 // participants). Part 1 shows each rated animation on its own with the five questions;
 // part 2 shows the pairs side by side. At the end jsPsych's CSV is downloaded and kept in
-// window.mienStudyCsv.
+// window.mienStudyCsv. Served by the studio's Study mode, study.json has a "session"
+// (one participant, the trials already answered, where to post answers): answered trials
+// are skipped, each answer is posted as its trial ends (window.mienSaved counts those
+// the server confirmed) and nothing is downloaded.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
@@ -259,20 +262,49 @@ function message(html) {
 }
 
 async function main() {
-  const study = await (await fetch('study.json')).json();
-  const who = participantOf(study);
+  const reply = await fetch('study.json', { cache: 'no-store' });
+  if (!reply.ok) throw new Error((await reply.json().catch(() => ({}))).error ?? `HTTP ${reply.status}`);
+  const study = await reply.json();
+  const session = study.session ?? null;
+  const who = session ? { id: session.participant_id, index: study.participant } : participantOf(study);
   if (!who) {
     message('<p>This link lacks the participant: open it with <code>?participant=N</code>.</p>');
     return;
   }
-  const order = study.orders[who.index];
+  const order = session ? study.orders[0] : study.orders[who.index];
   const gltf = await new GLTFLoader().loadAsync(study.animations);
   const face = new Face(gltf, study.pause_seconds);
   const q = study.questions;
   const fileName = `mien-study-participant-${who.index}-${who.id.replace(/[^A-Za-z0-9_-]/g, '_').slice(0, 64)}.csv`;
 
+  let saving = Promise.resolve();
+  let failed = false;
+  window.mienSaved = 0;
+  const posted = ['mien_task', 'mien_position', 'mien_animation', 'mien_left', 'mien_right', 'mien_chosen',
+    'identification', ...q.scales.map((s) => s.name), 'mien_first_answer_ms'];
+  const save = (data) => {
+    if (!session) return;
+    const body = {};
+    for (const k of posted) if (data[k] !== undefined) body[k] = String(data[k]);
+    saving = saving.then(async () => {
+      const r = await fetch(session.answer, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+      if (!r.ok) throw new Error((await r.json().catch(() => ({}))).error ?? `HTTP ${r.status}`);
+      window.mienSaved += 1;
+    });
+    saving.catch((e) => {
+      if (failed) return;
+      failed = true;
+      jsPsych.abortExperiment();
+      message(`<p>Your answer could not be saved: ${escapeHtml(e.message)}</p><p>Reload this page to go on where you left off.</p>`);
+    });
+  };
+
   const jsPsych = initJsPsych({
     on_finish: () => {
+      if (session) {
+        saving.then(() => message(`<p>${escapeHtml(study.text.done)}</p>`), () => {});
+        return;
+      }
       const csv = jsPsych.data.get().csv();
       window.mienStudyCsv = csv;
       jsPsych.data.get().localSave('csv', fileName);
@@ -310,9 +342,10 @@ async function main() {
         data.identification = data.response.identification;
         for (const s of q.scales) data[s.name] = Number(data.response[s.name]);
         data.mien_first_answer_ms = first - started;
+        save(data);
       },
     };
-  });
+  }).filter((_, position) => !session || !session.answered.rate[position]);
 
   const pairs = order.pairs.map((p, position) => ({
     type: jsPsychHtmlButtonResponse,
@@ -329,8 +362,9 @@ async function main() {
     on_finish: (data) => {
       face.stop();
       data.mien_chosen = data.response === 0 ? 'left' : data.response === 1 ? 'right' : '';
+      save(data);
     },
-  }));
+  })).filter((_, position) => !session || !session.answered.pair[position]);
 
   const screen = (html, button) => ({
     type: jsPsychHtmlButtonResponse,
@@ -339,6 +373,10 @@ async function main() {
     on_load: () => { window.mienTrial = { task: 'screen', frames: 0, peak: 0 }; },
   });
   const paragraphs = (list) => list.map((t) => `<p>${escapeHtml(t)}</p>`).join('');
+  if (!rated.length && !pairs.length) {  // a session whose every answer is stored
+    message(`<p>${escapeHtml(study.text.done)}</p>`);
+    return;
+  }
   await jsPsych.run([
     screen(paragraphs(study.text.welcome), study.text.start),
     ...rated,
@@ -375,6 +413,10 @@ body { background: #ffffff; color: #1a1a1a; font-family: "Open Sans", "Arial", s
 #jspsych-html-button-response-btngroup { display: flex; justify-content: center; gap: 0; }
 #jspsych-html-button-response-btngroup .jspsych-btn { width: 200px; margin: 0 80px; }
 )page";
+
+// The page's own files, by their path in the export directory.
+constexpr std::array<std::pair<const char*, const char*>, 3> kPageFiles = {
+    {{"index.html", kIndexHtml}, {"study.js", kStudyJs}, {"study.css", kStudyCss}}};
 
 // Animation slots: rated stimulus i is slot i; pair j's evolved side is slot R + 2j, its
 // manual side R + 2j + 1. Each slot gets the name "a<k>", k a seeded random permutation
@@ -466,12 +508,14 @@ rig::MorphAnimation bake(const Bank& bank, const VariantView& v, const RigMap& m
   return a;
 }
 
-nlohmann::json study_json(const Design& d, const JspsychOptions& o, const std::vector<std::string>& names) {
+// study.json: every participant's order, or (only >= 0) participant `only`'s alone.
+nlohmann::json study_json(const Design& d, const JspsychOptions& o, const std::vector<std::string>& names,
+                          int only = -1) {
   nlohmann::json scales = nlohmann::json::array();
   for (std::size_t s = 0; s < kScaleCount; ++s)
     scales.push_back({{"name", std::string(name_of(static_cast<Scale>(s)))}, {"prompt", kScalePrompts[s]}});
   nlohmann::json orders = nlohmann::json::array();
-  for (int p = 0; p < o.participants; ++p) {
+  for (int p = only >= 0 ? only : 0; p < (only >= 0 ? only + 1 : o.participants); ++p) {
     const Presentation pr = present(d, o.seed, p);
     nlohmann::json rated = nlohmann::json::array(), pairs = nlohmann::json::array();
     for (int i : pr.rated_order) rated.push_back(names[static_cast<std::size_t>(i)]);
@@ -499,7 +543,7 @@ nlohmann::json study_json(const Design& d, const JspsychOptions& o, const std::v
       {"next", "Next"},
       {"left", "Left"},
       {"right", "Right"}};
-  return {{"format", "mien jsPsych study 1"},
+  nlohmann::json j = {{"format", "mien jsPsych study 1"},
           {"participants", o.participants},
           {"animations", kGlb},
           {"pause_seconds", o.pause_seconds},
@@ -509,6 +553,8 @@ nlohmann::json study_json(const Design& d, const JspsychOptions& o, const std::v
             {"pair", kPairQuestion}}},
           {"text", text},
           {"orders", orders}};
+  if (only >= 0) j["participant"] = only;
+  return j;
 }
 
 // --- the CSV ---------------------------------------------------------------------------
@@ -593,35 +639,84 @@ class Rows {
   std::map<std::string, std::size_t> columns_;
 };
 
-long whole(const Rows& rows, const Record& r, const std::string& column) {
-  const std::string& v = rows.get(r, column);
+long whole_of(const std::string& column, const std::string& v) {
   long x = 0;
   const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
   if (v.empty() || ec != std::errc() || end != v.data() + v.size())
-    fail(r.line, column + " '" + v + "' is not a whole number");
+    throw std::invalid_argument(column + " '" + v + "' is not a whole number");
   return x;
 }
 
-double number(const Rows& rows, const Record& r, const std::string& column) {
-  const std::string& v = rows.get(r, column);
+double number_of(const std::string& column, const std::string& v) {
   double x = 0;
   const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (v.empty() || ec != std::errc() || end != v.data() + v.size()) fail(r.line, column + " '" + v + "' is not a number");
+  if (v.empty() || ec != std::errc() || end != v.data() + v.size())
+    throw std::invalid_argument(column + " '" + v + "' is not a number");
   return x;
+}
+
+// One trial's answer (task "rate" or "pair") read from its fields, checked against what
+// `shown` presented at its position under the blind names.
+Answer read_trial(const TrialFields& field, const Design& design, const std::vector<std::string>& names,
+                  const Presentation& pr, int participant, const std::string& who) {
+  const std::string task = field("mien_task");
+  if (task != "rate" && task != "pair") throw std::invalid_argument("unknown task '" + task + "'");
+  const long k = whole_of("mien_position", field("mien_position"));
+  const std::size_t count = task == "rate" ? pr.rated_order.size() : pr.pair_order.size();
+  if (k < 0 || static_cast<std::size_t>(k) >= count)
+    throw std::invalid_argument(task + " position " + std::to_string(k) + " is outside the study's " +
+                                std::to_string(count));
+  const auto pos = static_cast<std::size_t>(k);
+  const std::string where = "participant " + std::to_string(participant) + "'s " + task + " position " + std::to_string(k);
+  auto animation = [&](const std::string& column, const std::string& expected) {
+    const std::string got = field(column);
+    if (std::find(names.begin(), names.end(), got) == names.end())
+      throw std::invalid_argument("unknown animation '" + got + "'");
+    if (got != expected)
+      throw std::invalid_argument("animation '" + got + "' is not what " + where + " showed ('" + expected + "')");
+  };
+  if (task == "rate") {
+    Rating rating;
+    rating.participant = who;
+    rating.stimulus = pr.rated_order[pos];
+    animation("mien_animation", names[static_cast<std::size_t>(rating.stimulus)]);
+    const std::vector<std::string> labels = choice_labels();
+    const std::string id = field("identification");
+    const auto c = std::find(labels.begin(), labels.end(), id);
+    if (c == labels.end()) throw std::invalid_argument("identification '" + id + "' is not one of the choices");
+    const auto choice = static_cast<std::size_t>(c - labels.begin());
+    if (choice != kNoneOfTheAbove) rating.identified = kChoiceEmotions[choice];
+    for (std::size_t s = 0; s < kScaleCount; ++s) {
+      const std::string column(name_of(static_cast<Scale>(s)));
+      rating.scale[s] = static_cast<int>(whole_of(column, field(column)));
+    }
+    rating.reaction_seconds = number_of("mien_first_answer_ms", field("mien_first_answer_ms")) / 1000.0;
+    check(design, rating);
+    return rating;
+  }
+  const auto j = static_cast<std::size_t>(pr.pair_order[pos]);
+  const bool evolved_left = pr.evolved_left[pos];
+  animation("mien_left", names[pair_slot(design, j, evolved_left ? Source::Evolved : Source::Manual)]);
+  animation("mien_right", names[pair_slot(design, j, evolved_left ? Source::Manual : Source::Evolved)]);
+  const std::string side = field("mien_chosen");
+  if (side != "left" && side != "right") throw std::invalid_argument("mien_chosen '" + side + "' is neither left nor right");
+  Preference pref;
+  pref.participant = who;
+  pref.pair = static_cast<int>(j);
+  pref.chosen = (side == "left") == evolved_left ? Source::Evolved : Source::Manual;
+  check(design, pref);
+  return pref;
 }
 
 }  // namespace
 
-JspsychExport export_jspsych(const fs::path& dir, std::span<const Bank> banks, const Design& design,
-                             const JspsychOptions& o) {
-  if (o.participants < 1) throw std::invalid_argument("a study needs at least 1 participant");
+namespace {
+
+// face.glb: the rig with one baked animation per slot, in name order (a0 first).
+std::vector<std::uint8_t> face_glb(std::span<const Bank> banks, const Design& design, const JspsychOptions& o) {
   if (design.rated.empty() && design.pairs.empty()) throw std::invalid_argument("the design shows no animations");
-  if (!std::isfinite(o.pause_seconds) || o.pause_seconds < 0)
-    throw std::invalid_argument("the pause must be a finite number of seconds >= 0");
   const rig::Rig& rig = o.rig ? *o.rig : rig::default_rig();
   if (rig.targets.empty()) throw std::invalid_argument(rig.name + ": the rig has no morph targets to animate");
-
-  // Every variant and vendored file is found before anything is written.
   std::vector<std::pair<Emotion, const std::string*>> slots;
   for (const Stimulus& s : design.rated) slots.emplace_back(s.emotion, &s.variant_id);
   for (const Pair& p : design.pairs) {
@@ -648,7 +743,25 @@ JspsychExport export_jspsych(const fs::path& dir, std::span<const Bank> banks, c
   if (floats * sizeof(float) > rig::gltf_limits::kFileBytes)
     throw std::invalid_argument("the animations would take more than " + std::to_string(rig::gltf_limits::kFileBytes) +
                                 " bytes");
+  const std::vector<std::string> names = slot_names(design, o.seed);
+  std::vector<rig::MorphAnimation> anims(slots.size());
+  for (std::size_t s = 0; s < slots.size(); ++s) {
+    const std::size_t k = std::stoul(names[s].substr(1));
+    anims[k] = bake(banks[located[s].bank], located[s].variant, maps.at(located[s].bank), target_names.size());
+    anims[k].name = names[s];
+  }
+  return rig::glb_bytes(rig, anims);
+}
 
+}  // namespace
+
+JspsychExport export_jspsych(const fs::path& dir, std::span<const Bank> banks, const Design& design,
+                             const JspsychOptions& o) {
+  if (o.participants < 1) throw std::invalid_argument("a study needs at least 1 participant");
+  if (!std::isfinite(o.pause_seconds) || o.pause_seconds < 0)
+    throw std::invalid_argument("the pause must be a finite number of seconds >= 0");
+  // Every variant and vendored file is found (and the face baked) before anything is written.
+  const std::vector<std::uint8_t> glb = face_glb(banks, design, o);
   std::vector<std::string> vendored;
   for (const Vendored& v : kVendored) vendored.push_back(read_vendored(o.node_modules / v.from));
 
@@ -658,24 +771,13 @@ JspsychExport export_jspsych(const fs::path& dir, std::span<const Bank> banks, c
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir.string() + ": cannot create the directory: " + ec.message());
 
-  // face.glb: the animations in name order, a0 first.
-  const std::vector<std::string> names = slot_names(design, o.seed);
-  std::vector<rig::MorphAnimation> anims(slots.size());
-  for (std::size_t s = 0; s < slots.size(); ++s) {
-    const std::size_t k = std::stoul(names[s].substr(1));
-    anims[k] = bake(banks[located[s].bank], located[s].variant, maps.at(located[s].bank), target_names.size());
-    anims[k].name = names[s];
-  }
   JspsychExport out;
-  out.animations = anims.size();
-  const std::vector<std::uint8_t> glb = rig::glb_bytes(rig, anims);
+  out.animations = design.rated.size() + 2 * design.pairs.size();
   write_file(dir / kGlb, std::string_view(reinterpret_cast<const char*>(glb.data()), glb.size()));
   out.files.emplace_back(kGlb);
-
-  write_file(dir / "study.json", study_json(design, o, names).dump(1) + "\n");
+  write_file(dir / "study.json", study_json(design, o, slot_names(design, o.seed)).dump(1) + "\n");
   out.files.emplace_back("study.json");
-  for (const auto& [name, text] : {std::pair{"index.html", kIndexHtml}, std::pair{"study.js", kStudyJs},
-                                   std::pair{"study.css", kStudyCss}}) {
+  for (const auto& [name, text] : kPageFiles) {
     write_file(dir / name, text);
     out.files.emplace_back(name);
   }
@@ -690,72 +792,37 @@ JspsychAnswers import_jspsych_csv(std::string_view csv, const Design& design, st
   if (participants < 1) throw std::invalid_argument("a study needs at least 1 participant");
   const Rows rows(parse_csv(csv));
   const std::vector<std::string> names = slot_names(design, seed);
-  const std::set<std::string> known(names.begin(), names.end());
-  const std::vector<std::string> labels = choice_labels();
   std::map<int, Presentation> shown;
   std::set<std::pair<std::string, int>> rated_seen, paired_seen;
   JspsychAnswers out;
-
-  auto animation = [&](const Record& r, const std::string& column, const std::string& expected,
-                       const std::string& where) {
-    const std::string& got = rows.get(r, column);
-    if (!known.count(got)) fail(r.line, "unknown animation '" + got + "'");
-    if (got != expected) fail(r.line, "animation '" + got + "' is not what " + where + " showed ('" + expected + "')");
-  };
   for (std::size_t n = 1; n < rows.records().size(); ++n) {
     const Record& r = rows.records()[n];
     if (r.fields.size() != rows.records()[0].fields.size())
       fail(r.line, std::to_string(r.fields.size()) + " fields; the header has " +
                        std::to_string(rows.records()[0].fields.size()));
     if (rows.is_header(r)) continue;
-    const std::string& task = rows.get(r, "mien_task");
-    if (task.empty()) continue;  // instructions
-    if (task != "rate" && task != "pair") fail(r.line, "unknown task '" + task + "'");
-    const long p = whole(rows, r, "mien_participant");
-    if (p < 0 || p >= participants)
-      fail(r.line, "participant " + std::to_string(p) + " is outside 0.." + std::to_string(participants - 1));
-    const std::string& who = rows.get(r, "mien_participant_id");
-    if (who.empty()) fail(r.line, "no participant id");
-    auto at = shown.find(static_cast<int>(p));
-    if (at == shown.end()) at = shown.emplace(static_cast<int>(p), present(design, seed, static_cast<int>(p))).first;
-    const Presentation& pr = at->second;
-    const long k = whole(rows, r, "mien_position");
-    const std::size_t count = task == "rate" ? pr.rated_order.size() : pr.pair_order.size();
-    if (k < 0 || static_cast<std::size_t>(k) >= count)
-      fail(r.line, task + " position " + std::to_string(k) + " is outside the study's " + std::to_string(count));
-    const auto pos = static_cast<std::size_t>(k);
-    const std::string where = "participant " + std::to_string(p) + "'s " + task + " position " + std::to_string(k);
+    if (rows.get(r, "mien_task").empty()) continue;  // instructions
     try {
-      if (task == "rate") {
-        Rating rating;
-        rating.participant = who;
-        rating.stimulus = pr.rated_order[pos];
-        animation(r, "mien_animation", names[static_cast<std::size_t>(rating.stimulus)], where);
-        const std::string& id = rows.get(r, "identification");
-        const auto c = std::find(labels.begin(), labels.end(), id);
-        if (c == labels.end()) fail(r.line, "identification '" + id + "' is not one of the choices");
-        const auto choice = static_cast<std::size_t>(c - labels.begin());
-        if (choice != kNoneOfTheAbove) rating.identified = kChoiceEmotions[choice];
-        for (std::size_t s = 0; s < kScaleCount; ++s)
-          rating.scale[s] = static_cast<int>(whole(rows, r, std::string(name_of(static_cast<Scale>(s)))));
-        rating.reaction_seconds = number(rows, r, "mien_first_answer_ms") / 1000.0;
-        check(design, rating);
-        if (!rated_seen.emplace(who, rating.stimulus).second) fail(r.line, "participant '" + who + "' answered " + where + " twice");
-        out.ratings.push_back(std::move(rating));
+      const long p = whole_of("mien_participant", rows.get(r, "mien_participant"));
+      if (p < 0 || p >= participants)
+        fail(r.line, "participant " + std::to_string(p) + " is outside 0.." + std::to_string(participants - 1));
+      const std::string& who = rows.get(r, "mien_participant_id");
+      if (who.empty()) fail(r.line, "no participant id");
+      auto at = shown.find(static_cast<int>(p));
+      if (at == shown.end()) at = shown.emplace(static_cast<int>(p), present(design, seed, static_cast<int>(p))).first;
+      const Answer a =
+          read_trial([&](const std::string& c) { return rows.get(r, c); }, design, names, at->second, int(p), who);
+      const std::string where = "participant " + std::to_string(p) + "'s " + rows.get(r, "mien_task") + " position " +
+                                rows.get(r, "mien_position");
+      if (const auto* rating = std::get_if<Rating>(&a)) {
+        if (!rated_seen.emplace(who, rating->stimulus).second)
+          fail(r.line, "participant '" + who + "' answered " + where + " twice");
+        out.ratings.push_back(*rating);
       } else {
-        const auto j = static_cast<std::size_t>(pr.pair_order[pos]);
-        const bool evolved_left = pr.evolved_left[pos];
-        animation(r, "mien_left", names[pair_slot(design, j, evolved_left ? Source::Evolved : Source::Manual)], where);
-        animation(r, "mien_right", names[pair_slot(design, j, evolved_left ? Source::Manual : Source::Evolved)], where);
-        const std::string& side = rows.get(r, "mien_chosen");
-        if (side != "left" && side != "right") fail(r.line, "mien_chosen '" + side + "' is neither left nor right");
-        Preference pref;
-        pref.participant = who;
-        pref.pair = static_cast<int>(j);
-        pref.chosen = (side == "left") == evolved_left ? Source::Evolved : Source::Manual;
-        check(design, pref);
-        if (!paired_seen.emplace(who, pref.pair).second) fail(r.line, "participant '" + who + "' answered " + where + " twice");
-        out.preferences.push_back(std::move(pref));
+        const Preference& pref = std::get<Preference>(a);
+        if (!paired_seen.emplace(who, pref.pair).second)
+          fail(r.line, "participant '" + who + "' answered " + where + " twice");
+        out.preferences.push_back(pref);
       }
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
@@ -764,6 +831,32 @@ JspsychAnswers import_jspsych_csv(std::string_view csv, const Design& design, st
     }
   }
   return out;
+}
+
+Answer read_jspsych_trial(const TrialFields& field, const Design& design, std::uint64_t seed, int participant,
+                          const std::string& participant_id) {
+  if (participant < 0) throw std::invalid_argument("a participant number is >= 0");
+  if (participant_id.empty()) throw std::invalid_argument("no participant id");
+  return read_trial(field, design, slot_names(design, seed), present(design, seed, participant), participant,
+                    participant_id);
+}
+
+std::vector<std::uint8_t> jspsych_face_glb(std::span<const Bank> banks, const Design& design,
+                                           const JspsychOptions& options) {
+  return face_glb(banks, design, options);
+}
+
+nlohmann::json jspsych_participant_json(const Design& design, const JspsychOptions& options, int number) {
+  if (number < 0) throw std::invalid_argument("a participant number is >= 0");
+  return study_json(design, options, slot_names(design, options.seed), number);
+}
+
+std::optional<std::string> jspsych_page_file(std::string_view path, const fs::path& node_modules) {
+  for (const auto& [name, text] : kPageFiles)
+    if (path == name) return std::string(text);
+  for (const Vendored& v : kVendored)
+    if (path == v.to) return read_vendored(node_modules / v.from);
+  return std::nullopt;
 }
 
 }  // namespace mien::evolver::evaluation

@@ -204,4 +204,6 @@ std::string format_report(const Report& r) {
   return out;
 }
 
+std::string_view dissertation_figures_json() { return data::kEvaluationDissertationJson; }
+
 }  // namespace mien::evolver::evaluation

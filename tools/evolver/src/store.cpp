@@ -62,6 +62,9 @@ CREATE TABLE IF NOT EXISTS study_ratings(
 CREATE TABLE IF NOT EXISTS study_preferences(
   study INTEGER NOT NULL REFERENCES studies(id), participant TEXT NOT NULL, pair INTEGER NOT NULL,
   chosen TEXT NOT NULL, answered_unix INTEGER NOT NULL, PRIMARY KEY(study, participant, pair));
+CREATE TABLE IF NOT EXISTS study_participants(
+  study INTEGER NOT NULL REFERENCES studies(id), number INTEGER NOT NULL, label TEXT NOT NULL,
+  key TEXT NOT NULL UNIQUE, created_unix INTEGER NOT NULL, PRIMARY KEY(study, number), UNIQUE(study, label));
 INSERT OR IGNORE INTO meta(key, value) VALUES('schema_version', '1');
 )SQL";
 

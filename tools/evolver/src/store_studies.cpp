@@ -111,10 +111,15 @@ std::optional<StudyRecord> Store::study(std::int64_t id) {
   return study_from(q, path_);
 }
 
+evaluation::Design Store::study_design(std::int64_t study_id) {
+  Stmt q(db_, "SELECT design FROM studies WHERE id=?1", path_);
+  q.bind(1, study_id);
+  if (!q.step()) throw StoreError(path_.string() + ": no study " + std::to_string(study_id));
+  return design_from(q.text(0), path_.string() + ": study " + std::to_string(study_id));
+}
+
 void Store::save_rating(std::int64_t study_id, const Rating& r) {
-  const auto s = study(study_id);
-  if (!s) throw StoreError(path_.string() + ": no study " + std::to_string(study_id));
-  evaluation::check(s->design, r);
+  evaluation::check(study_design(study_id), r);
   Stmt ins(db_,
            "INSERT OR REPLACE INTO study_ratings(study, participant, stimulus, identified, intensity, naturalness, "
            "sincerity, credibility, reaction_seconds, answered_unix) VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10)",
@@ -133,9 +138,7 @@ void Store::save_rating(std::int64_t study_id, const Rating& r) {
 }
 
 void Store::save_preference(std::int64_t study_id, const Preference& p) {
-  const auto s = study(study_id);
-  if (!s) throw StoreError(path_.string() + ": no study " + std::to_string(study_id));
-  evaluation::check(s->design, p);
+  evaluation::check(study_design(study_id), p);
   Stmt ins(db_,
            "INSERT OR REPLACE INTO study_preferences(study, participant, pair, chosen, answered_unix) "
            "VALUES(?1,?2,?3,?4,?5)",
@@ -174,6 +177,52 @@ std::vector<Preference> Store::study_preferences(std::int64_t study_id) {
   const std::string what = path_.string() + ": study " + std::to_string(study_id);
   while (q.step()) out.push_back({q.text(0), static_cast<int>(q.i64(1)), source_from(q.text(2), what)});
   return out;
+}
+
+StudyParticipant Store::add_participant(std::int64_t study_id, const std::string& label, const std::string& key) {
+  const std::string what = path_.string() + ": study " + std::to_string(study_id);
+  study_design(study_id);  // throws for an unknown study
+  if (label.empty()) throw StoreError(what + ": a participant needs a label");
+  if (key.empty()) throw StoreError(what + ": a participant needs a key");
+  for (const StudyParticipant& p : participants(study_id))
+    if (p.label == label) throw StoreError(what + ": there is already a participant '" + label + "'");
+  if (participant_by_key(key)) throw StoreError(what + ": that participant key is taken");
+  StudyParticipant p;
+  p.study = study_id;
+  p.label = label;
+  p.key = key;
+  p.created_unix = now_unix();
+  Stmt n(db_, "SELECT COUNT(*) FROM study_participants WHERE study=?1", path_);
+  n.bind(1, study_id);
+  n.step();
+  p.number = static_cast<int>(n.i64(0));
+  Stmt ins(db_, "INSERT INTO study_participants(study, number, label, key, created_unix) VALUES(?1,?2,?3,?4,?5)",
+           path_);
+  ins.bind(1, study_id).bind(2, p.number).bind(3, p.label).bind(4, p.key).bind(5, p.created_unix);
+  ins.run();
+  return p;
+}
+
+namespace {
+constexpr const char* kParticipantColumns = "SELECT study, number, label, key, created_unix FROM study_participants";
+StudyParticipant participant_from(Stmt& q) {
+  return {q.i64(0), static_cast<int>(q.i64(1)), q.text(2), q.text(3), q.i64(4)};
+}
+}  // namespace
+
+std::vector<StudyParticipant> Store::participants(std::int64_t study_id) {
+  Stmt q(db_, (std::string(kParticipantColumns) + " WHERE study=?1 ORDER BY number").c_str(), path_);
+  q.bind(1, study_id);
+  std::vector<StudyParticipant> out;
+  while (q.step()) out.push_back(participant_from(q));
+  return out;
+}
+
+std::optional<StudyParticipant> Store::participant_by_key(const std::string& key) {
+  Stmt q(db_, (std::string(kParticipantColumns) + " WHERE key=?1").c_str(), path_);
+  q.bind(1, key);
+  if (!q.step()) return std::nullopt;
+  return participant_from(q);
 }
 
 }  // namespace mien::evolver

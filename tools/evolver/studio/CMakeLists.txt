@@ -33,4 +33,5 @@ add_custom_target(mien_studio_web ALL
   COMMENT "studio: web root ${MIEN_STUDIO_WEB_DIR}"
   VERBATIM)
 add_dependencies(mien_studio mien_studio_web)
-target_compile_definitions(mien_studio PRIVATE MIEN_STUDIO_WEB_DIR="${MIEN_STUDIO_WEB_DIR}")
+target_compile_definitions(mien_studio PRIVATE MIEN_STUDIO_WEB_DIR="${MIEN_STUDIO_WEB_DIR}"
+  MIEN_NODE_MODULES_DIR="${PROJECT_SOURCE_DIR}/node_modules")

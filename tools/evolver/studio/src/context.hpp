@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -39,6 +40,7 @@ struct Context {
   std::vector<Rig> rigs;
   std::size_t rig = 0;  // the rig on show
   std::vector<std::uint8_t> default_glb;
+  std::map<std::int64_t, std::vector<std::uint8_t>> study_faces;  // each study's face.glb, baked once
 
   void changed_locked() {  // version++ and wake waiters
     ++version;

@@ -750,6 +750,58 @@ struct Server::Impl {
     h.Get("/api/bank/file", [&s](const httplib::Request&, httplib::Response& res) {
       answer_bytes(res, "application/octet-stream", "mien.mienbank", [&] { return s.bank_file(); });
     });
+    // Study mode: the designer's side.
+    auto study_param = [](const httplib::Request& req) -> std::int64_t {
+      const auto v = req.has_param("study") ? req.get_param_value("study") : std::string();
+      if (v.empty() || v.size() > 18 || v.find_first_not_of("0123456789") != std::string::npos)
+        throw ApiError(400, "study must be a study id (a whole number)");
+      return std::stoll(v);
+    };
+    h.Get("/api/studies", [&s](const httplib::Request&, httplib::Response& res) { answer(res, [&] { return s.studies(); }); });
+    post("/api/study", [&s](const json& b) { return s.study_create(b); });
+    post("/api/study/participant", [&s](const json& b) { return s.study_participant(b); });
+    h.Get("/api/study/report", [&s, study_param](const httplib::Request& req, httplib::Response& res) {
+      answer(res, [&] { return s.study_report(study_param(req)); });
+    });
+    h.Get("/api/study/answers.csv", [&s, study_param](const httplib::Request& req, httplib::Response& res) {
+      answer_bytes(res, "text/csv", "mien-study-answers.csv", [&] {
+        const std::string csv = s.study_answers_csv(study_param(req));
+        return std::vector<std::uint8_t>(csv.begin(), csv.end());
+      });
+    });
+    // ... and the participant's: their link's key instead of the studio token. The page
+    // and its libraries, study.json (their order and what they answered) and face.glb,
+    // and each answer as it is given.
+    h.Get(R"(/take/([0-9a-f]{32}))", [](const httplib::Request& req, httplib::Response& res) {
+      res.set_redirect(req.path + "/");
+    });
+    h.Get(R"(/take/([0-9a-f]{32})/study\.json)", [&s](const httplib::Request& req, httplib::Response& res) {
+      answer(res, [&] { return s.take_study(req.matches[1]); });
+    });
+    h.Get(R"(/take/([0-9a-f]{32})/face\.glb)", [&s](const httplib::Request& req, httplib::Response& res) {
+      answer_bytes(res, "model/gltf-binary", nullptr, [&] { return s.take_face(req.matches[1]); });
+    });
+    h.Post(R"(/take/([0-9a-f]{32})/answer)", [&s](const httplib::Request& req, httplib::Response& res) {
+      answer(res, [&] { return s.take_answer(req.matches[1], parse_body(req)); });
+    });
+    h.Get(R"(/take/([0-9a-f]{32})/(.*))", [&s](const httplib::Request& req, httplib::Response& res) {
+      const std::string path = req.matches[2];
+      try {
+        const auto text = s.take_file(req.matches[1], path);
+        if (!text) return send_error(res, 404, "not found");
+        const auto dot = path.rfind('.');
+        const std::string ext = path.empty() ? "html" : dot == std::string::npos ? "" : path.substr(dot + 1);
+        const char* type = ext == "html" ? "text/html" : ext == "js" ? "text/javascript" : ext == "css" ? "text/css"
+                         : ext == "json" ? "application/json" : "text/plain";
+        res.set_header("Cache-Control", "no-store");
+        res.set_content(*text, type);
+      } catch (const ApiError& e) {
+        send_error(res, e.status, e.what());
+      } catch (const std::exception& e) {
+        send_error(res, 500, e.what());
+      }
+    });
+
     // Unknown API paths: a JSON 404 (static files never shadow /api/).
     h.Get("/api/.*", [](const httplib::Request& req, httplib::Response& res) { send_error(res, 404, "no API " + req.path); });
     h.Post("/api/.*", [](const httplib::Request& req, httplib::Response& res) { send_error(res, 404, "no API " + req.path); });

@@ -13,9 +13,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <span>
+#include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "mien/bank.hpp"
 #include "mien/evolver/evaluation.hpp"
@@ -65,5 +71,29 @@ struct JspsychAnswers {
   std::vector<Preference> preferences;
 };
 JspsychAnswers import_jspsych_csv(std::string_view csv, const Design& design, std::uint64_t seed, int participants);
+
+// --- the same page served by the studio's Study mode (docs/studio.md): one participant
+// per link, each answer posted and stored as it is given.
+
+// face.glb of export_jspsych, in memory (the same throws for the design and the rig).
+std::vector<std::uint8_t> jspsych_face_glb(std::span<const Bank> banks, const Design& design,
+                                           const JspsychOptions& options);
+// study.json for participant `number` alone: "orders" holds only their order and
+// "participant" their number. Throws std::invalid_argument for a negative number.
+nlohmann::json jspsych_participant_json(const Design& design, const JspsychOptions& options, int number);
+// A file of the page by its path in the export directory (index.html, study.js,
+// study.css, vendor/...; vendored ones read from `node_modules`, std::runtime_error when
+// missing); nullopt for any other path.
+std::optional<std::string> jspsych_page_file(std::string_view path, const std::filesystem::path& node_modules);
+
+// One trial's answer read from its fields as the page records them (a CSV row's columns;
+// the studio's posted answer): `field(column)` gives a column's text and throws
+// std::invalid_argument when there is none. Checked against what participant number
+// `participant` was shown at the trial's position (present(design, seed, participant));
+// throws std::invalid_argument saying what does not fit.
+using Answer = std::variant<Rating, Preference>;
+using TrialFields = std::function<std::string(const std::string& column)>;
+Answer read_jspsych_trial(const TrialFields& field, const Design& design, std::uint64_t seed, int participant,
+                          const std::string& participant_id);
 
 }  // namespace mien::evolver::evaluation

@@ -10,6 +10,7 @@
 #include <map>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "mien/evolver/evaluation.hpp"
 
@@ -62,5 +63,9 @@ Report analyse(const Design& design, std::span<const Rating> ratings, std::span<
 // and 95% CI, reaction times and preferences, each with the dissertation's figure for
 // the same cell (IGA = evolved).
 std::string format_report(const Report& report);
+
+// The dissertation's figures the report is compared with, as the JSON text of
+// tools/evolver/data/evaluation_dissertation.json (its "source" says which tables).
+std::string_view dissertation_figures_json();
 
 }  // namespace mien::evolver::evaluation

@@ -84,6 +84,17 @@ struct StudyRecord {
   std::int64_t created_unix = 0;
 };
 
+// A participant of a study run in the studio: their order is present(design, seed,
+// number); `key` is their link's secret (the studio's /take/<key>/ page); `label` is
+// the participant id their answers carry, unique in the study.
+struct StudyParticipant {
+  std::int64_t study = 0;
+  int number = 0;
+  std::string label;
+  std::string key;
+  std::int64_t created_unix = 0;
+};
+
 struct RatedCandidate {
   int generation = 0;
   std::string id;

@@ -114,9 +114,15 @@ class Store {
   void save_preference(std::int64_t study, const evaluation::Preference& p);
   std::vector<evaluation::Rating> study_ratings(std::int64_t study);
   std::vector<evaluation::Preference> study_preferences(std::int64_t study);
+  // The studio's participants of a study (numbered 0, 1, ... in the order added). Throws
+  // StoreError for an unknown study, an empty key or a label or key already taken.
+  StudyParticipant add_participant(std::int64_t study, const std::string& label, const std::string& key);
+  std::vector<StudyParticipant> participants(std::int64_t study);
+  std::optional<StudyParticipant> participant_by_key(const std::string& key);
 
  private:
   void exec(const char* sql);
+  evaluation::Design study_design(std::int64_t study);  // the design alone (no bank blob)
   std::filesystem::path path_;
   sqlite3* db_ = nullptr;
 };

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -38,6 +39,9 @@ struct StudioOptions {
   std::filesystem::path project;   // the project database (created if missing)
   std::filesystem::path bank;      // the bank file satisfied runs and exports go to
   std::vector<RigChoice> rigs;     // empty: the default head only; first = initial
+  // Where `npm ci` installed jsPsych and three.js for Study mode's participant page;
+  // empty: the source tree's node_modules.
+  std::filesystem::path node_modules;
   // Test seam: given to every run's stop checks (evolver::RunStop), so a test can hold a
   // generation or a resume where it is until it has sent an abort or a request.
   evolver::RunStop::Hook stop_hook;
@@ -89,6 +93,18 @@ class Studio {
   nlohmann::json manual_delete(const nlohmann::json& body);
   nlohmann::json manual_export(const nlohmann::json& body);
   nlohmann::json preview(const nlohmann::json& body);
+
+  // Study mode (study_view.cpp; docs/studio.md): the designer's side ...
+  nlohmann::json studies();
+  nlohmann::json study_create(const nlohmann::json& body);
+  nlohmann::json study_participant(const nlohmann::json& body);
+  nlohmann::json study_report(std::int64_t study);
+  std::string study_answers_csv(std::int64_t study);
+  // ... and a participant's, by their link's key (ApiError 404 for an unknown key).
+  nlohmann::json take_study(const std::string& key);
+  nlohmann::json take_answer(const std::string& key, const nlohmann::json& body);
+  std::vector<std::uint8_t> take_face(const std::string& key);
+  std::optional<std::string> take_file(const std::string& key, const std::string& path);
 
  private:
   nlohmann::json state_locked();   // Context::mu held
