@@ -55,6 +55,7 @@ struct Study {
   Bank bank;
   Design design;
   std::vector<std::string> ids;  // every variant id of the bank
+  Candidates candidates;
   Study() {
     bank::PrototypeOptions o;
     o.seed = 5;
@@ -65,14 +66,13 @@ struct Study {
     auto b = Bank::open(blob.data(), blob.size());
     if (!b) throw std::runtime_error(std::string(b.error().what()));
     bank = b.value();
-    Candidates c;
     for (Emotion e : kChoiceEmotions)
       for (std::size_t i = 0; i < bank.variant_count(e); ++i) {
         const std::string id(bank.variant(e, i).id);
         ids.push_back(id);
-        (i < 2 ? c.evolved : c.manual)[e].push_back(id);
+        (i < 2 ? candidates.evolved : candidates.manual)[e].push_back(id);
       }
-    design = compose(c, {.seed = 3});
+    design = compose(candidates, {.seed = 3});
   }
   JspsychOptions options() const {
     JspsychOptions o;
@@ -290,37 +290,46 @@ std::string identification(int p, std::size_t k) {
 int scale(int p, std::size_t k, std::size_t s) { return 1 + static_cast<int>((k * (s + 1) + s + static_cast<std::size_t>(p)) % 7); }
 bool left(int p, std::size_t k) { return (k + static_cast<std::size_t>(p)) % 3 != 1; }
 
+// Runs browser/evaluation_jspsych.test.mjs on dir/study with dir/script.json = `script`;
+// every test in it must pass (none skipped).
+void run_browser(const fs::path& dir, const nlohmann::json& script) {
+  std::ofstream(dir / "script.json") << script.dump(1);
+  const std::string cmd = "cd \"" + kSource.string() + "\" && MIEN_JSPSYCH_DIR=\"" + dir.string() +
+                          "\" node --test tests/evolver/browser/evaluation_jspsych.test.mjs > \"" +
+                          (dir / "browser.txt").string() + "\" 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string log = text(dir / "browser.txt");
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << log;
+  EXPECT_NE(log.find("# pass "), std::string::npos) << log;
+  EXPECT_EQ(log.find("# pass 0\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("# fail 0\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("# skipped 0\n"), std::string::npos) << log;
+}
+
+// Participant p's scripted answers to `rated` animations and `pairs` pairs, by `input`
+// ("mouse" or "keyboard"); `index` is the order the page will show (participant p's
+// unless JATOS's worker id picks another).
+nlohmann::json scripted_run(int p, const char* input, std::size_t rated, std::size_t pairs) {
+  nlohmann::json r = nlohmann::json::array(), q = nlohmann::json::array();
+  for (std::size_t k = 0; k < rated; ++k) {
+    nlohmann::json a = {{"identification", identification(p, k)}};
+    for (std::size_t s = 0; s < kScaleCount; ++s) a[std::string(name_of(static_cast<Scale>(s)))] = scale(p, k, s);
+    r.push_back(a);
+  }
+  for (std::size_t k = 0; k < pairs; ++k) q.push_back(left(p, k) ? "left" : "right");
+  return {{"participant", p}, {"input", input}, {"rated", r}, {"pairs", q}};
+}
+
+// The identification the page's label `want` names, as a Rating holds it.
+std::string as_identified(const std::string& want) {
+  return want == "None of the above" ? want : std::string(1, static_cast<char>(std::tolower(want[0]))) + want.substr(1);
+}
+
 TEST_F(EvaluationJspsych, ChromiumRunsTheStudyAndItsCsvImportsAsAnswered) {
   for (const char* m : {"playwright-core"})
     if (!fs::exists(kSource / "node_modules" / m)) FAIL() << m << " is not installed: run `npm ci` in " << kSource;
-  nlohmann::json runs = nlohmann::json::array();
-  for (int p : {0, 1}) {
-    nlohmann::json rated = nlohmann::json::array(), pairs = nlohmann::json::array();
-    for (std::size_t k = 0; k < 24; ++k) {
-      nlohmann::json a = {{"identification", identification(p, k)}};
-      for (std::size_t s = 0; s < kScaleCount; ++s) a[std::string(name_of(static_cast<Scale>(s)))] = scale(p, k, s);
-      rated.push_back(a);
-    }
-    for (std::size_t k = 0; k < 12; ++k) pairs.push_back(left(p, k) ? "left" : "right");
-    runs.push_back({{"participant", p}, {"input", p == 0 ? "mouse" : "keyboard"}, {"rated", rated}, {"pairs", pairs}});
-  }
-  std::ofstream(dir_ / "script.json") << nlohmann::json({{"runs", runs}, {"forbidden", study_.ids}}).dump(1);
-
-  const std::string cmd = "cd \"" + kSource.string() + "\" && MIEN_JSPSYCH_DIR=\"" + dir_.string() +
-                          "\" node --test tests/evolver/browser/evaluation_jspsych.test.mjs > \"" +
-                          (dir_ / "browser.txt").string() + "\" 2>&1";
-  const int rc = std::system(cmd.c_str());
-  const std::string log = text(dir_ / "browser.txt");
-  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << log;
-  const std::smatch pass = [&] {
-    std::smatch m;
-    std::regex_search(log, m, std::regex(R"(# pass (\d+)\n)"));
-    return m;
-  }();
-  ASSERT_FALSE(pass.empty()) << log;
-  EXPECT_GT(std::stoi(pass[1]), 0) << log;
-  EXPECT_NE(log.find("# fail 0\n"), std::string::npos) << log;
-  EXPECT_NE(log.find("# skipped 0\n"), std::string::npos) << log;
+  const nlohmann::json runs = {scripted_run(0, "mouse", 24, 12), scripted_run(1, "keyboard", 24, 12)};
+  run_browser(dir_, {{"runs", runs}, {"forbidden", study_.ids}});
 
   std::string both;
   for (int p : {0, 1}) {
@@ -335,8 +344,7 @@ TEST_F(EvaluationJspsych, ChromiumRunsTheStudyAndItsCsvImportsAsAnswered) {
       EXPECT_EQ(r.participant, std::to_string(p));
       EXPECT_EQ(r.stimulus, pr.rated_order[k]);
       const std::string want = identification(p, k);
-      EXPECT_EQ(r.identified ? std::string(mien::name_of(*r.identified)) : "None of the above",
-                want == "None of the above" ? want : std::string(1, static_cast<char>(std::tolower(want[0]))) + want.substr(1))
+      EXPECT_EQ(r.identified ? std::string(mien::name_of(*r.identified)) : "None of the above", as_identified(want))
           << "participant " << p << " position " << k;
       for (std::size_t s = 0; s < kScaleCount; ++s) EXPECT_EQ(r.scale[s], scale(p, k, s)) << p << " " << k << " " << s;
       EXPECT_GT(r.reaction_seconds, 0.0) << "the first answer comes after the animation starts";
@@ -354,6 +362,35 @@ TEST_F(EvaluationJspsych, ChromiumRunsTheStudyAndItsCsvImportsAsAnswered) {
   // The same file twice is the same answers twice: refused.
   const std::string once = text(dir_ / "participant-0.csv");
   EXPECT_THROW(import_jspsych_csv(once + once, study_.design, kSeed, 8), std::invalid_argument);
+}
+
+TEST_F(EvaluationJspsych, ChromiumRunsTheJatosExportAndJatosGetsTheCsv) {
+  // A smaller study keeps it short: 1 animation per emotion and source, 1 pair per emotion.
+  const Design small = compose(study_.candidates, {.rated_per_emotion_and_source = 1, .pairs_per_emotion = 1, .seed = 3});
+  JspsychOptions o = study_.options();
+  o.jatos = true;
+  o.participants = 1;  // so JATOS's worker id picks order 0
+  const fs::path dir = dir_ / "jatos";
+  export_jspsych(dir / "study", std::span(&study_.bank, 1), small, o);
+  EXPECT_NE(text(dir / "study/index.html").find("<script src=\"jatos.js\"></script>"), std::string::npos);
+  EXPECT_EQ(text(dir_ / "study/index.html").find("jatos"), std::string::npos) << "only a --jatos export loads it";
+  EXPECT_EQ(nlohmann::json::parse(text(dir / "study/study.json")).value("jatos", false), true);
+  fs::copy_file(kSource / "tests/evolver/browser/mock_jatos.js", dir / "study/jatos.js");
+  run_browser(dir, {{"runs", {scripted_run(0, "mouse", 12, 6)}}, {"forbidden", study_.ids}});
+
+  const JspsychAnswers got = import_jspsych_csv(text(dir / "participant-0.csv"), small, kSeed, 1);
+  ASSERT_EQ(got.ratings.size(), 12u);
+  ASSERT_EQ(got.preferences.size(), 6u);
+  const Presentation pr = present(small, kSeed, 0);
+  for (std::size_t k = 0; k < 12; ++k) {
+    EXPECT_EQ(got.ratings[k].participant, "4711") << "the id is JATOS's worker id";
+    EXPECT_EQ(got.ratings[k].stimulus, pr.rated_order[k]);
+    const auto& id = got.ratings[k].identified;
+    EXPECT_EQ(id ? std::string(mien::name_of(*id)) : "None of the above", as_identified(identification(0, k)));
+    for (std::size_t s = 0; s < kScaleCount; ++s) EXPECT_EQ(got.ratings[k].scale[s], scale(0, k, s));
+  }
+  for (std::size_t k = 0; k < 6; ++k)
+    EXPECT_EQ(got.preferences[k].chosen, left(0, k) == pr.evolved_left[k] ? Source::Evolved : Source::Manual);
 }
 
 // A hand-written CSV in the page's format: a header, an instruction row, one rating.

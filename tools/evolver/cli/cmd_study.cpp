@@ -46,9 +46,10 @@ constexpr const char* kUsage =
     "       mien-evolver study answers --project P [--study ID] [-o FILE.csv]\n"
     "           every answer as CSV (stdout without -o)\n"
     "       mien-evolver study export --project P [--study ID] -o DIR [--participants N]\n"
-    "                                 [--node-modules DIR]\n"
+    "                                 [--node-modules DIR] [--jatos]\n"
     "           the study as a self-contained jsPsych experiment for any static host or Pavlovia\n"
-    "           (participant N opens DIR/index.html?participant=N; docs/evaluation.md)\n"
+    "           (participant N opens DIR/index.html?participant=N; docs/evaluation.md); --jatos:\n"
+    "           for a JATOS server, which receives each participant's CSV\n"
     "       mien-evolver study import --project P [--study ID] FILE.csv...\n"
     "           the CSV files the experiment's participants saved, into the study's answers\n"
     "       mien-evolver study samples --project P [--study ID]\n"
@@ -175,8 +176,8 @@ evolver::StudyBank study_bank_of(const StudyRecord& s) {
 std::string label_of(const StudyRecord& s) { return evolver::study_label(s); }
 
 int export_study(std::vector<std::string> words) {
-  const Args a(with_short_out(std::move(words)));
-  a.allow_only({"project", "study", "out", "participants", "node-modules"});
+  const Args a(with_short_out(std::move(words)), {"jatos"});
+  a.allow_only({"project", "study", "out", "participants", "node-modules", "jatos"});
   Store store(project_of(a));
   const StudyRecord s = study_of(store, a);
   const auto dir = a.get("out");
@@ -187,6 +188,7 @@ int export_study(std::vector<std::string> words) {
   o.participants = static_cast<int>(a.integer("participants").value_or(s.participants));
   if (o.participants < 1 || o.participants > 100000) throw UsageError("--participants must be 1..100000");
   o.node_modules = a.get_or("node-modules", MIEN_NODE_MODULES_DIR);
+  o.jatos = a.has("jatos");
   ev::JspsychExport done;
   try {
     done = ev::export_jspsych(*dir, std::span<const Bank>(&b.bank, 1), s.design, o);
@@ -194,8 +196,10 @@ int export_study(std::vector<std::string> words) {
     throw Failure(label_of(s) + ": " + e.what());
   }
   std::printf("wrote %s: %s as a jsPsych experiment, %zu animations, %zu files, %d participant orders; "
-              "participant N opens index.html?participant=N\n",
-              dir->c_str(), label_of(s).c_str(), done.animations, done.files.size(), o.participants);
+              "%s\n",
+              dir->c_str(), label_of(s).c_str(), done.animations, done.files.size(), o.participants,
+              o.jatos ? "upload DIR to JATOS as one component's files; participants get JATOS's study links"
+                      : "participant N opens index.html?participant=N");
   return 0;
 }
 

@@ -114,9 +114,13 @@ function fnv1a(text) {
   return h;
 }
 
-function participantOf(study) {
+function participantOf(study, jatos) {
+  // Under JATOS the study link's query parameters reach the page as jatos.urlQueryParameters.
   const q = new URLSearchParams(window.location.search);
-  const raw = q.get('participant') ?? q.get('PROLIFIC_PID') ?? q.get('workerId');
+  const j = (jatos && jatos.urlQueryParameters) || {};
+  const text = (v) => (v === undefined || v === null ? null : String(v));
+  const get = (k) => q.get(k) ?? text(j[k]);
+  const raw = get('participant') ?? get('PROLIFIC_PID') ?? get('workerId') ?? (jatos ? text(jatos.workerId) : null);
   const id = raw === null ? '' : raw.trim();
   if (id === '') return null;
   const n = /^[0-9]{1,9}$/.test(id) ? Number(id) : -1;
@@ -126,8 +130,9 @@ function participantOf(study) {
 const escapeHtml = (s) => String(s).replace(/[&<>"']/g, (c) => `&#${c.charCodeAt(0)};`);
 
 // The face: a WebGL canvas showing one or two views of the rig side by side, each playing
-// one animation in a loop with a neutral pause at the end. Each trial gets a renderer of
-// its own, sized for its views, whose WebGL context is freed when the trial ends.
+// one animation in a loop with a neutral pause at the end. One renderer serves every
+// trial (sized for the trial's views, its canvas moved into the trial's stage), so the
+// rig's shaders are compiled once, not once per trial.
 class Face {
   constructor(gltf, pauseSeconds) {
     this.gltf = gltf;
@@ -177,12 +182,14 @@ class Face {
   play(stage, names) {
     this.stop();
     this.views = names.map((n) => this.view(n));
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(1);
-    this.renderer.setClearColor(0xf2f2f2, 1);
-    this.renderer.setScissorTest(true);
+    if (!this.renderer) {
+      this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+      this.renderer.setPixelRatio(1);
+      this.renderer.setClearColor(0xf2f2f2, 1);
+      this.renderer.setScissorTest(true);
+      this.renderer.domElement.className = 'mien-face';
+    }
     this.renderer.setSize(SIZE * names.length, SIZE);
-    this.renderer.domElement.className = 'mien-face';
     stage.appendChild(this.renderer.domElement);
     this.peak = 0;
     this.frames = 0;
@@ -230,12 +237,7 @@ class Face {
     this.frame = null;
     for (const v of this.views) v.mixer.stopAllAction();
     this.views = [];
-    if (this.renderer) {
-      this.renderer.domElement.remove();
-      this.renderer.dispose();
-      this.renderer.forceContextLoss();
-      this.renderer = null;
-    }
+    if (this.renderer) this.renderer.domElement.remove();  // kept for the next trial
   }
 }
 
@@ -266,7 +268,11 @@ async function main() {
   if (!reply.ok) throw new Error((await reply.json().catch(() => ({}))).error ?? `HTTP ${reply.status}`);
   const study = await reply.json();
   const session = study.session ?? null;
-  const who = session ? { id: session.participant_id, index: study.participant } : participantOf(study);
+  // Exported for JATOS: jatos.js (served by JATOS) must be there and ready first.
+  const jatos = study.jatos ? window.jatos : null;
+  if (study.jatos && !jatos) throw new Error('this copy of the study is for JATOS, but jatos.js did not load: run it from JATOS');
+  if (jatos) await new Promise((resolve) => jatos.onLoad(resolve));
+  const who = session ? { id: session.participant_id, index: study.participant } : participantOf(study, jatos);
   if (!who) {
     message('<p>This link lacks the participant: open it with <code>?participant=N</code>.</p>');
     return;
@@ -288,7 +294,8 @@ async function main() {
     for (const k of posted) if (data[k] !== undefined) body[k] = String(data[k]);
     saving = saving.then(async () => {
       const r = await fetch(session.answer, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
-      if (!r.ok) throw new Error((await r.json().catch(() => ({}))).error ?? `HTTP ${r.status}`);
+      const reply = await r.json().catch(() => ({}));
+      if (!r.ok || reply.saved !== true) throw new Error(reply.error ?? `HTTP ${r.status}`);
       window.mienSaved += 1;
     });
     saving.catch((e) => {
@@ -307,6 +314,14 @@ async function main() {
       }
       const csv = jsPsych.data.get().csv();
       window.mienStudyCsv = csv;
+      if (jatos) {
+        message(`<p>${escapeHtml(study.text.sending)}</p>`);
+        Promise.resolve(jatos.submitResultData(csv)).then(() => {
+          message(`<p>${escapeHtml(study.text.sent)}</p>`);
+          jatos.endStudy();
+        }, (e) => message(`<p>Your answers could not be sent: ${escapeHtml(String(e && e.message ? e.message : e))}</p>`));
+        return;
+      }
       jsPsych.data.get().localSave('csv', fileName);
       message(`<p>${escapeHtml(study.text.done)}</p>
 <p><button type="button" class="jspsych-btn" id="mien-download">Download the answers again</button></p>`);
@@ -539,6 +554,8 @@ nlohmann::json study_json(const Design& d, const JspsychOptions& o, const std::v
        {"Part 2: " + n + " pairs of animations side by side. The expression they show is named above them.",
         std::string("For each pair, answer the question below the faces with Left or Right: ") + kPairQuestion}},
       {"done", "Thank you: the study is complete. Your browser has saved your answers as a CSV file."},
+      {"sending", "Thank you: the study is complete. Sending your answers..."},
+      {"sent", "Thank you: the study is complete and your answers are sent."},
       {"start", "Start"},
       {"next", "Next"},
       {"left", "Left"},
@@ -554,6 +571,7 @@ nlohmann::json study_json(const Design& d, const JspsychOptions& o, const std::v
           {"text", text},
           {"orders", orders}};
   if (only >= 0) j["participant"] = only;
+  if (o.jatos) j["jatos"] = true;
   return j;
 }
 
@@ -778,7 +796,12 @@ JspsychExport export_jspsych(const fs::path& dir, std::span<const Bank> banks, c
   write_file(dir / "study.json", study_json(design, o, slot_names(design, o.seed)).dump(1) + "\n");
   out.files.emplace_back("study.json");
   for (const auto& [name, text] : kPageFiles) {
-    write_file(dir / name, text);
+    std::string page = text;
+    if (o.jatos && std::string_view(name) == "index.html") {  // JATOS serves jatos.js beside the page
+      const std::string before = "<script type=\"module\" src=\"study.js\">";
+      page.insert(page.find(before), "<script src=\"jatos.js\"></script>\n");
+    }
+    write_file(dir / name, page);
     out.files.emplace_back(name);
   }
   for (std::size_t v = 0; v < kVendored.size(); ++v) {

@@ -40,6 +40,10 @@ struct JspsychOptions {
   // @jspsych/plugin-html-button-response and three (the source tree's node_modules).
   std::filesystem::path node_modules;
   double pause_seconds = 1.0;  // the neutral pause after each loop of an animation
+  // For a JATOS server (jatos.org): index.html loads the jatos.js JATOS serves, the
+  // participant id falls back to jatos.workerId, and at the end the CSV goes to JATOS
+  // (jatos.submitResultData, then jatos.endStudy) instead of a download.
+  bool jatos = false;
 };
 
 struct JspsychExport {
