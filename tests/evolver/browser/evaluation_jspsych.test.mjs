@@ -11,13 +11,17 @@
 //   MIEN_JSPSYCH_DIR=DIR node --test tests/evolver/browser/evaluation_jspsych.test.mjs
 //
 // and imports DIR/participant-N.csv. MIEN_WRITE_DOCS=1 writes docs/evaluation_trial.png
-// and docs/evaluation_pair.png (else they go to DIR).
+// and docs/evaluation_pair.png (else they go to DIR). An export made with --jatos (its
+// study.json says "jatos") is run against mock_jatos.js, which the GoogleTest
+// EvaluationJspsych.ChromiumRunsTheJatosExportAndJatosGetsTheCsv copies in as jatos.js: the
+// participant id comes from jatos.workerId and the CSV is what the page submitted.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
 import { launchBrowser, readPngInfo, REPO_ROOT, TEST_TIMEOUT_MS } from '../../studio/browser/harness.mjs';
+import { trialIs, atPeak, radioByKeyboard, pageText, assertBlind, shotAtPeak } from '../../studio/browser/study_page.mjs';
 
 const DIR = process.env.MIEN_JSPSYCH_DIR;
 const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.json': 'application/json', '.glb': 'model/gltf-binary' };
@@ -44,10 +48,11 @@ function serve(root) {
   })));
 }
 
-const trialIs = (page, task, position) => page.waitForFunction(([t, k]) => {
-  const m = window.mienTrial;
-  return m && m.task === t && m.position === k && m.frames > 3;
-}, [task, position]);
+// A mouse click on the element's centre. Playwright's default first waits for the element
+// to keep its box over two animation frames, and with the face rendering in software
+// (SwiftShader) a frame takes long enough to make that wait most of a trial's time; the
+// trial's page does not move (trialIs waits for it to be drawn first).
+const click = (page, selector) => page.click(selector, { force: true });
 
 // Share of the face canvas's pixels (per view) that differ from its clear colour: the head is drawn.
 const coverage = (page) => page.evaluate(() => {
@@ -64,9 +69,6 @@ const coverage = (page) => page.evaluate(() => {
     return n / (d.length / 4);
   });
 });
-
-// Every face shown is near the strongest weight of its animation (in the hold).
-const atPeak = () => window.mienTrial.now.every((w, i) => w > 0.8 * window.mienTrial.strongest[i]);
 
 // Share of each face's pixels that differ between the pause (neutral) and the peak: the
 // morphs are drawn, not just set.
@@ -96,37 +98,8 @@ async function morphsDrawn(page) {
   })()`);
 }
 
-async function pageText(page) { return page.evaluate(() => document.body.innerText); }
-
-function assertBlind(text, forbidden, where) {
-  for (const w of forbidden) assert.ok(!text.toLowerCase().includes(w.toLowerCase()), `${where}: the page shows "${w}"`);
-  assert.ok(!/\b(evolved|manual|iga)\b/i.test(text), `${where}: the page names a source: ${text}`);
-}
-
-// Checks radio `value` of group `name` by keyboard: focus the group's first radio, Space
-// checks it, each ArrowRight checks the next one.
-async function radioByKeyboard(page, name, values, value) {
-  await page.focus(`input[name="${name}"][value="${values[0]}"]`);
-  await page.keyboard.press('Space');
-  for (let i = 0; i < values.indexOf(value); i++) await page.keyboard.press('ArrowRight');
-  assert.equal(await page.$eval(`input[name="${name}"]:checked`, (e) => e.value), String(value), `${name} checked by keyboard`);
-}
-
-// A screenshot with the faces held at their peak: performance.now() is frozen (the face
-// player draws by it) from the first animation frame at the peak until the shot is taken.
-async function shotAtPeak(page, name) {
-  await page.evaluate(`new Promise((resolve) => {
-    const peak = ${atPeak};
-    const check = () => {
-      if (!peak()) { requestAnimationFrame(check); return; }
-      const t = performance.now();
-      performance.now = () => t;
-      resolve();
-    };
-    check();
-  })`);
-  await page.screenshot({ path: shotPath(name) });
-  await page.evaluate(() => { delete performance.now; });
+async function shotAtPeakFor(page, name) {
+  await shotAtPeak(page, shotPath(name));
   assert.ok(readPngInfo(shotPath(name)).bytes > 20_000);
 }
 
@@ -148,14 +121,14 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
   for (const run of script.runs) {
     await t.test(`participant ${run.participant} by ${run.input}`, async () => {
       const order = study.orders[run.participant];
-      await page.goto(`${server.origin}/index.html?participant=${run.participant}`);
+      await page.goto(study.jatos ? `${server.origin}/index.html` : `${server.origin}/index.html?participant=${run.participant}`);
       await page.click('#jspsych-html-button-response-btngroup button');  // Start
       for (let k = 0; k < order.rated.length; k++) {
         await trialIs(page, 'rate', k);
         const a = run.rated[k];
         if (run.input === 'mouse') {
-          await page.click(`input[name="identification"][value="${a.identification}"]`);
-          for (const s of study.questions.scales) await page.click(`input[name="${s.name}"][value="${a[s.name]}"]`);
+          await click(page, `input[name="identification"][value="${a.identification}"]`);
+          for (const s of study.questions.scales) await click(page, `input[name="${s.name}"][value="${a[s.name]}"]`);
         } else {
           await radioByKeyboard(page, 'identification', choices, a.identification);
           for (const s of study.questions.scales) await radioByKeyboard(page, s.name, [1, 2, 3, 4, 5, 6, 7], a[s.name]);
@@ -169,13 +142,13 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
           // the face moves: back to neutral in the pause, then its strongest again on the next loop
           await page.waitForFunction(() => window.mienTrial.strongest[0] > 0.1 && window.mienTrial.now[0] < 0.01);
           await page.waitForFunction(atPeak);
-          if (run.participant === 0) await shotAtPeak(page, 'evaluation_trial.png');
+          if (run.participant === 0 && !study.jatos) await shotAtPeakFor(page, 'evaluation_trial.png');
         }
         if (k === order.rated.length - 1) {
           const moved = await morphsDrawn(page);
           assert.ok(moved[0] > 0.003, `the last rated face is drawn with its morphs: ${moved}`);
         }
-        if (run.input === 'mouse') await page.click('#jspsych-survey-html-form-next');
+        if (run.input === 'mouse') await click(page, '#jspsych-survey-html-form-next');
         else { await page.focus('#jspsych-survey-html-form-next'); await page.keyboard.press('Enter'); }
       }
       await page.click('#jspsych-html-button-response-btngroup button');  // Start part 2
@@ -192,27 +165,34 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
           assert.ok(cov.every((c) => c > 0.05), `both faces are drawn: ${cov}`);
         }
         // the picture: the first surprise pair (a strong expression), both faces at their peak
-        if (run.participant === 0 && k === order.pairs.findIndex((p) => p.emotion === 'Surprise')) {
+        if (run.participant === 0 && !study.jatos && k === order.pairs.findIndex((p) => p.emotion === 'Surprise')) {
           const moved = await morphsDrawn(page);
           assert.ok(moved.every((m) => m > 0.003), `both faces are drawn with their morphs: ${moved}`);
-          await shotAtPeak(page, 'evaluation_pair.png');
+          await shotAtPeakFor(page, 'evaluation_pair.png');
         }
-        if (k === order.pairs.length - 1) download = page.waitForEvent('download');
+        if (k === order.pairs.length - 1 && !study.jatos) download = page.waitForEvent('download');
         const button = `#jspsych-html-button-response-btngroup button[data-choice="${run.pairs[k] === 'left' ? 0 : 1}"]`;
-        if (run.input === 'mouse') await page.click(button);
+        if (run.input === 'mouse') await click(page, button);
         else { await page.focus(button); await page.keyboard.press('Enter'); }
       }
       await page.waitForFunction(() => typeof window.mienStudyCsv === 'string');
       const csv = await page.evaluate(() => window.mienStudyCsv);
-      const saved = await download;
-      assert.match(saved.suggestedFilename(), new RegExp(`^mien-study-participant-${run.participant}-`));
-      assert.equal(fs.readFileSync(await saved.path(), 'utf8'), csv, 'the download is the CSV');
+      if (study.jatos) {
+        await page.waitForFunction(() => window.mockJatos.ended);
+        const sent = await page.evaluate(() => window.mockJatos.submitted);
+        assert.deepEqual(sent, [csv], 'JATOS got the CSV, once, before the study ended');
+      } else {
+        const saved = await download;
+        assert.match(saved.suggestedFilename(), new RegExp(`^mien-study-participant-${run.participant}-`));
+        assert.equal(fs.readFileSync(await saved.path(), 'utf8'), csv, 'the download is the CSV');
+      }
       assertBlind(await pageText(page), script.forbidden, 'the last page');
       fs.writeFileSync(path.join(DIR, `participant-${run.participant}.csv`), csv);
     });
   }
   assert.deepEqual(server.missing, [], 'every file the page asked for is in the directory');
   assert.ok(server.asked.includes('/face.glb') && server.asked.includes('/vendor/three/three.core.js'), `the page loaded its files: ${server.asked}`);
+  assert.equal(server.asked.includes('/jatos.js'), Boolean(study.jatos), 'jatos.js is asked for by a JATOS export only');
   assert.deepEqual(foreign, [], 'the page asks nothing of any other host');
   assert.deepEqual(browser.errors, [], 'no uncaught page errors');
 });

@@ -8,8 +8,9 @@ import { GenerationView } from './generation.js';
 import { BankView } from './bank.js';
 import { StatsView } from './stats.js';
 import { EditorView } from './editor.js';
+import { StudyView } from './study.js';
 
-const TABS = ['start', 'generation', 'bank', 'stats', 'editor'];
+const TABS = ['start', 'generation', 'bank', 'stats', 'editor', 'study'];
 
 let state = null;
 let tab = null;
@@ -32,6 +33,7 @@ const views = {
   bank: new BankView(ctx),
   stats: new StatsView(ctx),
   editor: new EditorView(ctx),
+  study: new StudyView(ctx),
 };
 
 document.querySelector('#message .close').addEventListener('click', clearMessage);
@@ -58,6 +60,7 @@ function showTab(name) {
   if (name === 'bank') views.bank.refresh(true);
   if (name === 'stats') views.stats.refresh(true);
   if (name === 'editor') views.editor.refreshList(true);
+  if (name === 'study') views.study.refresh(true);
 }
 
 // Every state the server sends (POST answers and the long poll) comes here.

@@ -1,0 +1,51 @@
+// study_page.mjs — driving mien's participant page (the jsPsych study of
+// evaluation_jspsych.cpp, exported or served by the studio's Study mode) in the browser
+// tests: waiting for a trial, answering a 1-7 or choice radio group by keyboard, reading
+// the page's text, checking it is blind, and a screenshot with the faces held at their peak.
+import assert from 'node:assert/strict';
+
+// Resolves once trial `position` of `task` ("rate" or "pair") is on show and drawn.
+export const trialIs = (page, task, position) => page.waitForFunction(([t, k]) => {
+  const m = window.mienTrial;
+  return m && m.task === t && m.position === k && m.frames > 3;
+}, [task, position]);
+
+// (In the page.) Every face shows at least 80% of its animation's strongest weight.
+export const atPeak = () => window.mienTrial.now.every((w, i) => w > 0.8 * window.mienTrial.strongest[i]);
+
+// Checks radio `value` of group `name` by keyboard: focus the group's first radio, Space
+// checks it, each ArrowRight checks the next one.
+export async function radioByKeyboard(page, name, values, value) {
+  await page.focus(`input[name="${name}"][value="${values[0]}"]`);
+  await page.keyboard.press('Space');
+  for (let i = 0; i < values.indexOf(value); i++) await page.keyboard.press('ArrowRight');
+  assert.equal(await page.$eval(`input[name="${name}"]:checked`, (e) => e.value), String(value), `${name} checked by keyboard`);
+}
+
+export const pageText = (page) => page.evaluate(() => document.body.innerText);
+
+// What a participant may never be shown: any of `forbidden` (variant ids, the token) or
+// a source's name.
+export function assertBlind(text, forbidden, where) {
+  for (const w of forbidden) assert.ok(!text.toLowerCase().includes(w.toLowerCase()), `${where} carries "${w}"`);
+  const m = /\b(evolved|manual|iga)\b/i.exec(text);
+  assert.ok(!m, `${where} names a source: "${m && text.slice(Math.max(0, m.index - 60), m.index + 60)}"`);
+}
+
+// A screenshot to `file` with the faces held at their peak: performance.now() (the face
+// player draws by it) is frozen from the first animation frame at the peak until the
+// shot is taken.
+export async function shotAtPeak(page, file) {
+  await page.evaluate(`new Promise((resolve) => {
+    const peak = ${atPeak};
+    const check = () => {
+      if (!peak()) { requestAnimationFrame(check); return; }
+      const t = performance.now();
+      performance.now = () => t;
+      resolve();
+    };
+    check();
+  })`);
+  await page.screenshot({ path: file });
+  await page.evaluate(() => { delete performance.now; });
+}
