@@ -313,7 +313,7 @@ TEST_F(ExportGltf, BadInputIsRefusedWithOneLineNamingTheFile) {
 // three.js (GLTFLoader + AnimationMixer in Chromium) plays the file as the runtime
 // previews it: this test writes the .glb and what the runtime shows at chosen times
 // (expected.json), then runs browser/export_gltf.test.mjs on them.
-TEST_F(ExportGltf, ThreeJsPlaysTheExportAsTheRuntimePreviews) {
+TEST_F(ExportGltf, ChromiumPlaysTheExportInThreeJsAsTheRuntimePreviews) {
   for (const char* m : {"three", "playwright-core"})
     if (!fs::exists(kSource / "node_modules" / m)) FAIL() << m << " is not installed: run `npm ci` in " << kSource;
   ASSERT_EQ(export_to("", dir_ / "out.glb").code, 0);

@@ -4,7 +4,7 @@
 // way back and between frames are what the runtime previews at those times.
 //
 // The expected values come from the runtime, not from JavaScript: the GoogleTest
-// ExportGltf.ThreeJsPlaysTheExportAsTheRuntimePreviews (tests/evolver/export_gltf_test.cpp)
+// ExportGltf.ChromiumPlaysTheExportInThreeJsAsTheRuntimePreviews (tests/evolver/export_gltf_test.cpp)
 // writes out.glb and expected.json (mien::sample_preview through mien::RigMap::apply at
 // chosen times; between frames also the linear interpolation of the two baked frames)
 // into a directory and runs this file on it:
@@ -53,7 +53,7 @@ window.mienReady = true;
 
 const TYPES = { '.js': 'text/javascript', '.glb': 'model/gltf-binary', '.html': 'text/html' };
 
-test('three.js plays the exported animations as the runtime previews them', { timeout: TEST_TIMEOUT_MS, skip: !DIR && 'MIEN_EXPORT_GLTF_DIR is not set (run by the GoogleTest ExportGltf.ThreeJsPlaysTheExportAsTheRuntimePreviews)' }, async () => {
+test('three.js plays the exported animations as the runtime previews them', { timeout: TEST_TIMEOUT_MS, skip: !DIR && 'MIEN_EXPORT_GLTF_DIR is not set (run by the GoogleTest ExportGltf.ChromiumPlaysTheExportInThreeJsAsTheRuntimePreviews)' }, async () => {
   const expected = JSON.parse(fs.readFileSync(path.join(DIR, 'expected.json'), 'utf8'));
   const browser = await launchBrowser();
   try {
