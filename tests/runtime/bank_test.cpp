@@ -204,11 +204,12 @@ TEST(Bank, BrokenRulesAreRefusedEvenWithAGoodChecksum) {
     first[0] = '\n';
     std::memcpy(second, first, controls->GetAsString(0)->size());  // and a duplicate of it
     reseal(b);
-    ASSERT_FALSE(b.open());
-    EXPECT_EQ(b.open().error().code, Errc::Invalid);
-    const std::string_view what = b.open().error().what();
-    EXPECT_EQ(what.find_first_of("\r\n"), std::string_view::npos) << what;
-    EXPECT_NE(what.find("control character"), std::string_view::npos) << what;
+    const auto opened = b.open();  // the message lives in the Result: keep it
+    ASSERT_FALSE(opened);
+    EXPECT_EQ(opened.error().code, Errc::Invalid);
+    const std::string what(opened.error().what());
+    EXPECT_EQ(what.find_first_of("\r\n"), std::string::npos) << what;
+    EXPECT_NE(what.find("control character"), std::string::npos) << what;
   }
   {  // Neutral is not an emotion a bank holds variants for
     Blob b(bank::write_bank(small_spec()));
