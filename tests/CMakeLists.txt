@@ -9,6 +9,10 @@ function(mien_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main mien::warnings)
+  # Test code itself is compiled at -O1 in Release: what it tests (the libraries) keeps
+  # the build's -O3, and -O1 compiles the GoogleTest-heavy test files ~35% faster
+  # (docs/reliability.md, "CI time").
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   target_compile_definitions(${name} PRIVATE
     MIEN_SHARED_DIR="${MIEN_SHARED_DIR}"
     MIEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -37,6 +41,7 @@ foreach(_mode subdirectory package)
     "-DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer/${_mode}" "-DBANK=${_cbank}"
     "-DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/prefix" "-DMIEN_BUILD=${PROJECT_BINARY_DIR}"
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLD_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    "-DCXX=${CMAKE_CXX_COMPILER}" "-DCC=${CMAKE_C_COMPILER}"
     "-DC_TYPE=$<IF:$<BOOL:${MIEN_SHARED}>,SHARED_LIBRARY,STATIC_LIBRARY>"
     -P "${CMAKE_CURRENT_LIST_DIR}/consumer/consume.cmake")
   set_tests_properties(consumer.${_mode} PROPERTIES FIXTURES_REQUIRED consumer_bank TIMEOUT 600)

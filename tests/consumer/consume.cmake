@@ -2,10 +2,18 @@
 # -DMODE=subdirectory|package -DSRC=<mien source> -DBIN=<scratch dir> -DBANK=<file>
 # [-DPREFIX=<install prefix>] [-DMIEN_BUILD=<mien build tree to install from>]
 # [-DCXX_FLAGS=...] [-DLD_FLAGS=...] (the parent build's, e.g. sanitizers)
+# [-DCXX=...] [-DCC=...] (the parent build's compilers, which its flags are for)
 # [-DC_TYPE=SHARED_LIBRARY|STATIC_LIBRARY] (what mien::c must be in package mode)
 # Runs `game` (mien::runtime alone), `skin` (mien::deformer) and `minimal_c` (mien::c) on the bank.
 file(REMOVE_RECURSE "${BIN}")
 set(extra)
+set(compilers)
+if(CXX)
+  list(APPEND compilers "-DCMAKE_CXX_COMPILER=${CXX}")
+endif()
+if(CC)
+  list(APPEND compilers "-DCMAKE_C_COMPILER=${CC}")
+endif()
 if(MODE STREQUAL "package")
   execute_process(COMMAND "${CMAKE_COMMAND}" --install "${MIEN_BUILD}" --prefix "${PREFIX}"
                   RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -16,7 +24,7 @@ if(MODE STREQUAL "package")
 endif()
 execute_process(COMMAND "${CMAKE_COMMAND}" -S "${SRC}/tests/consumer" -B "${BIN}" -G Ninja
                 -DMIEN_CONSUME=${MODE} "-DMIEN_RUNTIME_DIR=${SRC}/runtime" "-DMIEN_SOURCE_DIR=${SRC}" ${extra}
-                "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LD_FLAGS}"
+                "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LD_FLAGS}" ${compilers}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc)
   message(FATAL_ERROR "configure failed:\n${out}\n${err}")

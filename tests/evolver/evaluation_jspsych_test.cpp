@@ -325,21 +325,36 @@ std::string as_identified(const std::string& want) {
   return want == "None of the above" ? want : std::string(1, static_cast<char>(std::tolower(want[0]))) + want.substr(1);
 }
 
+// The browser tests run the smallest design the page has: one animation per emotion and
+// source, one pair per emotion (12 + 6). The page's code is the same for any design, the
+// default 24 + 12 is checked in study.json above and run whole, by mouse and keyboard with
+// a reload, in the studio's Study mode (tests/studio/browser/study.test.mjs); a trial
+// takes a few seconds of software rendering, so the small design keeps CI short.
+Design small_design(const Study& s) {
+  return compose(s.candidates, {.rated_per_emotion_and_source = 1, .pairs_per_emotion = 1, .seed = 3});
+}
+
 TEST_F(EvaluationJspsych, ChromiumRunsTheStudyAndItsCsvImportsAsAnswered) {
   for (const char* m : {"playwright-core"})
     if (!fs::exists(kSource / "node_modules" / m)) FAIL() << m << " is not installed: run `npm ci` in " << kSource;
-  const nlohmann::json runs = {scripted_run(0, "mouse", 24, 12), scripted_run(1, "keyboard", 24, 12)};
-  run_browser(dir_, {{"runs", runs}, {"forbidden", study_.ids}});
+  const Design small = small_design(study_);
+  const std::size_t rated = small.rated.size(), pairs = small.pairs.size();
+  ASSERT_EQ(rated, 12u);
+  ASSERT_EQ(pairs, 6u);
+  const fs::path dir = dir_ / "small";
+  export_jspsych(dir / "study", std::span(&study_.bank, 1), small, study_.options());
+  const nlohmann::json runs = {scripted_run(0, "mouse", rated, pairs), scripted_run(1, "keyboard", rated, pairs)};
+  run_browser(dir, {{"runs", runs}, {"forbidden", study_.ids}});
 
   std::string both;
   for (int p : {0, 1}) {
-    const std::string csv = text(dir_ / ("participant-" + std::to_string(p) + ".csv"));
+    const std::string csv = text(dir / ("participant-" + std::to_string(p) + ".csv"));
     both += csv;
-    const JspsychAnswers got = import_jspsych_csv(csv, study_.design, kSeed, 8);
-    ASSERT_EQ(got.ratings.size(), 24u);
-    ASSERT_EQ(got.preferences.size(), 12u);
-    const Presentation pr = present(study_.design, kSeed, p);
-    for (std::size_t k = 0; k < 24; ++k) {
+    const JspsychAnswers got = import_jspsych_csv(csv, small, kSeed, 8);
+    ASSERT_EQ(got.ratings.size(), rated);
+    ASSERT_EQ(got.preferences.size(), pairs);
+    const Presentation pr = present(small, kSeed, p);
+    for (std::size_t k = 0; k < rated; ++k) {
       const Rating& r = got.ratings[k];  // in the order answered
       EXPECT_EQ(r.participant, std::to_string(p));
       EXPECT_EQ(r.stimulus, pr.rated_order[k]);
@@ -349,24 +364,27 @@ TEST_F(EvaluationJspsych, ChromiumRunsTheStudyAndItsCsvImportsAsAnswered) {
       for (std::size_t s = 0; s < kScaleCount; ++s) EXPECT_EQ(r.scale[s], scale(p, k, s)) << p << " " << k << " " << s;
       EXPECT_GT(r.reaction_seconds, 0.0) << "the first answer comes after the animation starts";
     }
-    for (std::size_t k = 0; k < 12; ++k) {
+    for (std::size_t k = 0; k < pairs; ++k) {
       const Preference& f = got.preferences[k];
       EXPECT_EQ(f.pair, pr.pair_order[k]);
       EXPECT_EQ(f.chosen, left(p, k) == pr.evolved_left[k] ? Source::Evolved : Source::Manual) << p << " pair " << k;
     }
+    if (p == 1) {
+      const Presentation first = present(small, kSeed, 0);
+      EXPECT_NE(pr.rated_order, first.rated_order) << "each participant sees their own order";
+    }
   }
   // Two participants' files concatenated (the second header is skipped) import as both.
-  const JspsychAnswers all = import_jspsych_csv(both, study_.design, kSeed, 8);
-  EXPECT_EQ(all.ratings.size(), 48u);
-  EXPECT_EQ(all.preferences.size(), 24u);
+  const JspsychAnswers all = import_jspsych_csv(both, small, kSeed, 8);
+  EXPECT_EQ(all.ratings.size(), 2 * rated);
+  EXPECT_EQ(all.preferences.size(), 2 * pairs);
   // The same file twice is the same answers twice: refused.
-  const std::string once = text(dir_ / "participant-0.csv");
-  EXPECT_THROW(import_jspsych_csv(once + once, study_.design, kSeed, 8), std::invalid_argument);
+  const std::string once = text(dir / "participant-0.csv");
+  EXPECT_THROW(import_jspsych_csv(once + once, small, kSeed, 8), std::invalid_argument);
 }
 
 TEST_F(EvaluationJspsych, ChromiumRunsTheJatosExportAndJatosGetsTheCsv) {
-  // A smaller study keeps it short: 1 animation per emotion and source, 1 pair per emotion.
-  const Design small = compose(study_.candidates, {.rated_per_emotion_and_source = 1, .pairs_per_emotion = 1, .seed = 3});
+  const Design small = small_design(study_);
   JspsychOptions o = study_.options();
   o.jatos = true;
   o.participants = 1;  // so JATOS's worker id picks order 0

@@ -29,7 +29,7 @@ constexpr Command kCommands[] = {
      mien::cli::cmd_run},
     {"train", "train the surrogate classifiers and print their TPR/FPR/ROC/AUC report",
      mien::cli::cmd_train},
-    {"study", "create | list | report | answers: the dissertation's participant evaluation of a bank",
+    {"study", "create | list | report | answers | export | import | samples: the dissertation's participant evaluation of a bank",
      mien::cli::cmd_study},
     {"experiment", "replay the dissertation's parameter study (Table 29) with simulated users",
      mien::cli::cmd_experiment},
