@@ -1,7 +1,7 @@
 # tests/rig — the rig toolkit (tools/rig). The CPU deformer's own test is in
 # tests/runtime/ (it needs only the runtime and GLM).
 mien_add_test(mien_rig_tests
-  SOURCES head_test.cpp head_facs_test.cpp gltf_test.cpp assets_test.cpp broken_files_test.cpp render_test.cpp validator_test.cpp cli_test.cpp
+  SOURCES head_test.cpp head_facs_test.cpp head_symmetry_test.cpp gltf_test.cpp assets_test.cpp broken_files_test.cpp render_test.cpp validator_test.cpp cli_test.cpp
           arkit_rigs_test.cpp hostile_gltf_test.cpp
   LIBS mien::rig nlohmann_json::nlohmann_json)
 find_package(GIF REQUIRED)

@@ -194,7 +194,7 @@ TEST(DefaultHeadFacs, AU9WrinklesTheNoseAndRaisesItsSidesAndTheUpperLip) {
   EXPECT_GT(test::mean_motion(head(), "AU9", side).y, 0.003f);
   const float r0 = midline_roughness(posed("")), r9 = midline_roughness(posed("AU9"));
   EXPECT_GT(r9, r0 + 0.002f) << "neutral " << r0 << ", AU9 " << r9;
-  const auto upper_lip = select(head(), [](glm::vec3 p, glm::vec3 c) {
+  const auto upper_lip = test::select_skin(head(), [](glm::vec3 p, glm::vec3 c) {
     return is_lip(c) && std::abs(p.x) < 0.003f && p.y > -0.076f;
   });
   ASSERT_FALSE(upper_lip.empty());
@@ -203,10 +203,10 @@ TEST(DefaultHeadFacs, AU9WrinklesTheNoseAndRaisesItsSidesAndTheUpperLip) {
 
 TEST(DefaultHeadFacs, AU10RaisesTheUpperLipNotTheLower) {
   // Thresholds: upper-lip centre up at least 5 mm, lower-lip centre less than 1 mm.
-  const auto upper_lip = select(head(), [](glm::vec3 p, glm::vec3 c) {
+  const auto upper_lip = test::select_skin(head(), [](glm::vec3 p, glm::vec3 c) {
     return is_lip(c) && std::abs(p.x) < 0.003f && p.y > -0.076f;
   });
-  const auto lower_lip = select(head(), [](glm::vec3 p, glm::vec3 c) {
+  const auto lower_lip = test::select_skin(head(), [](glm::vec3 p, glm::vec3 c) {
     return is_lip(c) && std::abs(p.x) < 0.003f && p.y < -0.0765f;
   });
   ASSERT_FALSE(upper_lip.empty());
@@ -234,7 +234,7 @@ float fold_depth(const std::vector<glm::vec3>& p) {
   int nl = 0, nc = 0;
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     const glm::vec3 q = head().positions[i];
-    if (q.z < 0.05f || q.x <= 0) continue;
+    if (q.z < 0.05f || q.x <= 0 || !test::is_skin(head(), i)) continue;
     const Fold f = nasolabial(q.x, q.y);
     if (f.u < 0.3f || f.u > 0.8f) continue;
     if (std::abs(f.s) < 0.001f) line += p[i].z, ++nl;
@@ -247,14 +247,14 @@ float fold_depth(const std::vector<glm::vec3>& p) {
 
 std::vector<std::uint32_t> lip_corner(int side) {
   float extreme = 0;
-  for (auto i : select(head(), [](glm::vec3, glm::vec3 c) { return is_lip(c); }))
+  for (auto i : test::select_skin(head(), [](glm::vec3, glm::vec3 c) { return is_lip(c); }))
     extreme = std::max(extreme, head().positions[i].x * float(side));
-  return select(head(), [&](glm::vec3 p, glm::vec3 c) { return is_lip(c) && p.x * float(side) > extreme - 0.002f; });
+  return test::select_skin(head(), [&](glm::vec3 p, glm::vec3 c) { return is_lip(c) && p.x * float(side) > extreme - 0.002f; });
 }
 
 float mouth_width() {
   float lo = 0, hi = 0;
-  for (auto i : select(head(), [](glm::vec3, glm::vec3 c) { return is_lip(c); })) {
+  for (auto i : test::select_skin(head(), [](glm::vec3, glm::vec3 c) { return is_lip(c); })) {
     lo = std::min(lo, head().positions[i].x);
     hi = std::max(hi, head().positions[i].x);
   }
@@ -289,7 +289,7 @@ TEST(DefaultHeadFacs, AU9AndAU10DeepenTheUpperNasolabialFold) {
 // Vertical extent of the red of the lips at the centre (|x| < 4 mm) in pose `p`.
 float red_height(const std::vector<glm::vec3>& p) {
   float lo = 1e9f, hi = -1e9f;
-  for (auto i : select(head(), [](glm::vec3 q, glm::vec3 c) { return is_lip(c) && std::abs(q.x) < 0.004f && q.z > 0.05f; })) {
+  for (auto i : test::select_skin(head(), [](glm::vec3 q, glm::vec3 c) { return is_lip(c) && std::abs(q.x) < 0.004f && q.z > 0.05f; })) {
     lo = std::min(lo, p[i].y);
     hi = std::max(hi, p[i].y);
   }
@@ -305,7 +305,7 @@ TEST(DefaultHeadFacs, AU23AndAU24NarrowTheRedOfTheLips) {
   ASSERT_GT(h0, 0.008f);
   EXPECT_LT(h23, 0.60f * h0) << "neutral " << h0 << ", AU23 " << h23;
   EXPECT_LT(h24, 0.72f * h0) << "neutral " << h0 << ", AU24 " << h24;
-  const auto line = select(head(), [](glm::vec3 p, glm::vec3 c) {
+  const auto line = test::select_skin(head(), [](glm::vec3 p, glm::vec3 c) {
     return is_lip(c) && std::abs(p.x) < 0.008f && std::abs(p.y + 0.076f) < 0.0025f;
   });
   ASSERT_FALSE(line.empty());

@@ -22,9 +22,9 @@ bool is_lip(glm::vec3 c) { return c.r > 0.55f && c.g < 0.40f && c.b < 0.40f; }
 
 std::vector<std::uint32_t> lip_corner(int side) {
   float extreme = 0;
-  for (auto i : select(head(), [](glm::vec3, glm::vec3 c) { return is_lip(c); }))
+  for (auto i : test::select_skin(head(), [](glm::vec3, glm::vec3 c) { return is_lip(c); }))
     extreme = std::max(extreme, head().positions[i].x * float(side));
-  return select(head(), [&](glm::vec3 p, glm::vec3 c) { return is_lip(c) && p.x * float(side) > extreme - 0.002f; });
+  return test::select_skin(head(), [&](glm::vec3 p, glm::vec3 c) { return is_lip(c) && p.x * float(side) > extreme - 0.002f; });
 }
 
 std::vector<std::uint32_t> brows(float min_ax, float max_ax) {
@@ -88,7 +88,7 @@ TEST(DefaultHead, AU12PullsLipCornersUpAndBack) {
     EXPECT_GT(m.x * float(side), 0.002f) << "outwards";
     EXPECT_LT(m.z, 0.0f) << "back";
   }
-  const auto centre = select(head(), [](glm::vec3 p, glm::vec3 c) { return is_lip(c) && std::abs(p.x) < 0.003f; });
+  const auto centre = test::select_skin(head(), [](glm::vec3 p, glm::vec3 c) { return is_lip(c) && std::abs(p.x) < 0.003f; });
   EXPECT_LT(std::abs(mean_motion(head(), "AU12", centre).y), 0.3f * mean_motion(head(), "AU12", lip_corner(1)).y);
 }
 

@@ -269,13 +269,16 @@ TEST_F(RigFolder, ImageUriOutsideIsRefused) {
   expect_refused(put("rig/img.gltf", std::vector<std::uint8_t>(js.begin(), js.end())), "\"..\" leaves");
 }
 
-// D4: the head's triangles as one TRIANGLE_FAN loads (fans are converted), but its
-// 147k triangles across the face would take the rasteriser many seconds: refused.
+// D4: the head's skin triangles (primitive 0) as one TRIANGLE_FAN loads (fans are
+// converted), but its ~145k triangles across the face would take the rasteriser many
+// seconds: refused.
 TEST_F(HostileGltf, FanAcrossTheHeadIsRefusedByTheRenderer) {
   auto g = test::split_glb(glb_bytes(default_rig()));
   g.json["meshes"][0]["primitives"][0]["mode"] = 6;
   const Rig fan = load_gltf(put("fan.glb", g));
-  EXPECT_EQ(fan.triangles.size(), 3 * (default_rig().triangles.size() - 2));
+  ASSERT_FALSE(default_rig().parts.empty());
+  const std::size_t skin = default_rig().parts[0].index_count, all = default_rig().triangles.size();
+  EXPECT_EQ(fan.triangles.size(), 3 * (skin - 2) + (all - skin));
   RenderOptions o;
   o.width = o.height = 96;
   try {

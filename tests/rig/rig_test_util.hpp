@@ -40,6 +40,24 @@ inline std::vector<std::uint32_t> select(const Rig& rig, const std::function<boo
   return out;
 }
 
+// Whether vertex i is skin: in the rig's part named "skin", or any vertex of a rig without
+// parts. (The default head's mouth interior, gums and tongue have lip-like colours and sit
+// near the lips and the nasolabial fold, so selections of skin landmarks exclude them.)
+inline bool is_skin(const Rig& rig, std::uint32_t i) {
+  if (rig.parts.empty()) return true;
+  for (const auto& p : rig.parts)
+    if (i >= p.first_vertex && i < p.first_vertex + p.vertex_count) return p.name == "skin";
+  return false;
+}
+
+// select() over skin vertices only.
+inline std::vector<std::uint32_t> select_skin(const Rig& rig, const std::function<bool(glm::vec3, glm::vec3)>& pred) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < rig.vertex_count(); ++i)
+    if (is_skin(rig, i) && pred(rig.positions[i], rig.colors[i])) out.push_back(i);
+  return out;
+}
+
 // Mean displacement of a vertex set under a target at weight 1.
 inline glm::vec3 mean_motion(const Rig& rig, const std::string& name, const std::vector<std::uint32_t>& set) {
   const auto d = dense_deltas(rig, target(rig, name));

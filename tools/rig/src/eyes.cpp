@@ -328,6 +328,8 @@ void add_eyeballs(Rig& rig, const EyePlacement& placement) {
       if (l > 0.96f * eye.radius) rig.positions[v] = eye.centre + d * (0.96f * eye.radius / l);
     }
   }
+  const auto first_added = static_cast<std::uint32_t>(rig.positions.size());
+  const auto first_added_index = static_cast<std::uint32_t>(rig.triangles.size());
   for (const Eyeball& eye : placement.eyes) {
     const glm::vec3 f = glm::normalize(eye.forward);
     const glm::vec3 helper = std::abs(f.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
@@ -382,6 +384,11 @@ void add_eyeballs(Rig& rig, const EyePlacement& placement) {
       }
     }
   }
+  // a rig drawn in parts gets the eyeballs as a part of their own
+  if (!rig.parts.empty() && rig.positions.size() > first_added)
+    rig.parts.push_back(RigPart{"eyes", first_added, static_cast<std::uint32_t>(rig.positions.size()) - first_added,
+                                first_added_index, static_cast<std::uint32_t>(rig.triangles.size()) - first_added_index,
+                                glm::vec3(1.0f), 0.3f});
 }
 
 std::string eyes_json(const EyePlacement& p, std::size_t vertex_count) {

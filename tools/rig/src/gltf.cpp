@@ -849,47 +849,77 @@ std::vector<std::uint8_t> glb_bytes(const Rig& rig, std::span<const MorphAnimati
   GlbBuilder b;
   b.m.asset.version = "2.0";
   b.m.asset.generator = "mien rig toolkit";
-  tinygltf::Primitive prim;
-  prim.mode = TINYGLTF_MODE_TRIANGLES;
-  prim.material = 0;
-  prim.attributes["POSITION"] = b.vec3_accessor(rig.positions, true);
-  prim.attributes["NORMAL"] = b.vec3_accessor(rig.normals, false);
-  prim.attributes["COLOR_0"] = b.vec3_accessor(rig.colors, false);
-  {
-    tinygltf::Accessor a;
-    a.bufferView = b.view(rig.triangles.data(), rig.triangles.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    a.byteOffset = 0;
-    a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-    a.type = TINYGLTF_TYPE_SCALAR;
-    a.count = rig.triangles.size();
-    b.m.accessors.push_back(a);
-    prim.indices = static_cast<int>(b.m.accessors.size() - 1);
-  }
+  // One primitive per part (the whole mesh as "skin" when the rig has no parts), each
+  // with its own vertex range, indices relative to it, sparse targets over it and its
+  // material; all primitives carry every target, as glTF requires.
+  std::vector<RigPart> parts = rig.parts;
+  if (parts.empty())
+    parts.push_back(RigPart{"skin", 0, static_cast<std::uint32_t>(rig.positions.size()), 0,
+                            static_cast<std::uint32_t>(rig.triangles.size()), glm::vec3(1.0f), 0.6f});
   tinygltf::Mesh mesh;
   mesh.name = rig.name;
   std::vector<tinygltf::Value> names;
   for (const auto& t : rig.targets) {
-    std::map<std::string, int> attrs;
-    const int iv = t.indices.empty() ? -1 : b.view(t.indices.data(), t.indices.size() * 4, 0);
-    attrs["POSITION"] = b.sparse_accessor(rig.positions.size(), iv, t.indices.size(), t.position_deltas, true);
-    if (!t.normal_deltas.empty())
-      attrs["NORMAL"] = b.sparse_accessor(rig.positions.size(), iv, t.indices.size(), t.normal_deltas, false);
-    prim.targets.push_back(attrs);
     names.emplace_back(t.name);
     mesh.weights.push_back(0.0);
   }
-  mesh.primitives.push_back(prim);
+  for (std::size_t pi = 0; pi < parts.size(); ++pi) {
+    const RigPart& part = parts[pi];
+    const std::uint32_t v0 = part.first_vertex, v1 = part.first_vertex + part.vertex_count;
+    auto slice = [&](const std::vector<glm::vec3>& v) {
+      return std::vector<glm::vec3>(v.begin() + v0, v.begin() + v1);
+    };
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.material = static_cast<int>(pi);
+    prim.attributes["POSITION"] = b.vec3_accessor(slice(rig.positions), true);
+    prim.attributes["NORMAL"] = b.vec3_accessor(slice(rig.normals), false);
+    prim.attributes["COLOR_0"] = b.vec3_accessor(slice(rig.colors), false);
+    {
+      std::vector<std::uint32_t> idx(rig.triangles.begin() + part.first_index,
+                                     rig.triangles.begin() + part.first_index + part.index_count);
+      for (auto& i : idx) i -= v0;
+      tinygltf::Accessor a;
+      a.bufferView = b.view(idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+      a.byteOffset = 0;
+      a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+      a.type = TINYGLTF_TYPE_SCALAR;
+      a.count = idx.size();
+      b.m.accessors.push_back(a);
+      prim.indices = static_cast<int>(b.m.accessors.size() - 1);
+    }
+    for (const auto& t : rig.targets) {
+      // the target's entries inside this part (indices ascend)
+      const auto lo = std::lower_bound(t.indices.begin(), t.indices.end(), v0);
+      const auto hi = std::lower_bound(lo, t.indices.end(), v1);
+      const auto k0 = static_cast<std::size_t>(lo - t.indices.begin()), k1 = static_cast<std::size_t>(hi - t.indices.begin());
+      std::vector<std::uint32_t> local(lo, hi);
+      for (auto& i : local) i -= v0;
+      std::map<std::string, int> attrs;
+      const int iv = local.empty() ? -1 : b.view(local.data(), local.size() * 4, 0);
+      const std::vector<glm::vec3> dp(t.position_deltas.begin() + static_cast<std::ptrdiff_t>(k0),
+                                      t.position_deltas.begin() + static_cast<std::ptrdiff_t>(k1));
+      attrs["POSITION"] = b.sparse_accessor(part.vertex_count, iv, local.size(), dp, true);
+      if (!t.normal_deltas.empty()) {
+        const std::vector<glm::vec3> dn(t.normal_deltas.begin() + static_cast<std::ptrdiff_t>(k0),
+                                        t.normal_deltas.begin() + static_cast<std::ptrdiff_t>(k1));
+        attrs["NORMAL"] = b.sparse_accessor(part.vertex_count, iv, local.size(), dn, false);
+      }
+      prim.targets.push_back(attrs);
+    }
+    mesh.primitives.push_back(prim);
+
+    tinygltf::Material mat;
+    mat.name = part.name;
+    mat.pbrMetallicRoughness.baseColorFactor = {part.base_color.r, part.base_color.g, part.base_color.b, 1.0};
+    mat.pbrMetallicRoughness.metallicFactor = 0.0;
+    mat.pbrMetallicRoughness.roughnessFactor = part.roughness;
+    b.m.materials.push_back(mat);
+  }
   tinygltf::Value::Object extras;
   extras["targetNames"] = tinygltf::Value(names);
   mesh.extras = tinygltf::Value(extras);
   b.m.meshes.push_back(mesh);
-
-  tinygltf::Material mat;
-  mat.name = "skin";
-  mat.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
-  mat.pbrMetallicRoughness.metallicFactor = 0.0;
-  mat.pbrMetallicRoughness.roughnessFactor = 0.6;
-  b.m.materials.push_back(mat);
 
   tinygltf::Node node;
   node.name = rig.name;

@@ -73,6 +73,10 @@ double nasolabial_cheek(double ax, double y, double u0, double u1) {
   return smoothstep(0.0005, 0.006, f.s) * std::exp(-std::max(0.0, f.s) / 0.016) * smoothstep(0.045, 0.030, f.s) *
          smoothstep(u0 - 0.2, u0 + 0.1, f.u) * smoothstep(u1 + 0.2, u1 - 0.1, f.u);
 }
+// Horizontal forehead wrinkles (AU1, AU2): 1 in the troughs, 6.8 mm apart from 36 mm above
+// the eyes; AU1 and AU2 share the phase, so that 1+2 wrinkles the whole forehead.
+double forehead_wrinkles(double y) { return 0.5 + 0.5 * std::cos(2 * kPi * (y - 0.036) / 0.0068); }
+
 // Lips compressed towards the mouth line: the vertical offset that maps a height d over
 // (d > 0) or under the line to d * (1 - k) up to |d| = h, fading back to no motion by
 // |d| = h + fade. Monotonic for k < 1, so the lip skin never folds over itself.
@@ -150,9 +154,11 @@ double relief(double x, double y, double front) {
 // Lid opening profiles (t = -1 .. 1 across the eye): upper lid above, lower below.
 // Resting upper lid (FACS manual, Ekman, Friesen & Hager 2002: in a neutral face the
 // upper lid covers the top of the iris; sclera above the iris is the AU5 sign): the
-// margin rests at 4.7 mm over the slit, about 1 mm under the iris top (5.6 mm).
-double lid_up(double t) { return 0.0047 * std::pow(std::max(0.0, 1 - t * t), 0.7); }
-double lid_low(double t) { return 0.0046 * std::pow(std::max(0.0, 1 - t * t), 0.75); }
+// margin rests at 5.0 mm over the slit, ~0.6 mm under the iris top (5.6 mm), and the lower
+// lid at the bottom of the iris: a calm, open eye, neither the narrowed lids of AU7 nor
+// the white of AU5.
+double lid_up(double t) { return 0.0050 * std::pow(std::max(0.0, 1 - t * t), 0.65); }
+double lid_low(double t) { return 0.0049 * std::pow(std::max(0.0, 1 - t * t), 0.75); }
 
 // Parametric lid state relative to neutral (same for both eyes).
 struct Lids {
@@ -187,8 +193,10 @@ class Head {
   // Non-skin parts: [begin, end) vertex ranges.
   std::size_t eye_begin_[2] = {0, 0}, eye_end_[2] = {0, 0};
   std::size_t teeth_up_begin_ = 0, teeth_up_end_ = 0, teeth_lo_begin_ = 0, teeth_lo_end_ = 0;
+  std::size_t tongue_begin_ = 0, tongue_end_ = 0;
   std::size_t bag_begin_ = 0, bag_end_ = 0;
-  std::size_t ears_begin_ = 0;
+  std::size_t ears_begin_ = 0, ears_end_ = 0;
+  std::vector<glm::dvec3> part_colors_;  // colours of the non-skin vertices, from skin_count_ on
   std::vector<glm::dvec3> neutral_;
 
   double col_x_at(double th, double rx_row) const { return rx_row * sgnpow(std::sin(th), 0.85); }
@@ -284,7 +292,9 @@ class Head {
 
   // Displacement field of an AU on a skin vertex with neutral position p0.
   glm::dvec3 skin_field(int au, const SkinVertex& v, const glm::dvec3& p0) const {
-    const double x0 = p0.x, y0 = p0.y, ax = std::abs(x0), sx = x0 >= 0 ? 1.0 : -1.0;
+    // sx: the side (+1 the subject's left), ramped through 0 over the 3 mm either side of
+    // the mid-plane so that sideways motions vanish there and both halves stay mirror images
+    const double x0 = p0.x, y0 = p0.y, ax = std::abs(x0), sx = std::clamp(x0 / 0.003, -1.0, 1.0);
     const double front = smoothstep(0.2, 0.5, std::cos(v.th));
     if (front <= 0) return {};
     const double brow_gate = smoothstep(kEyeY + 0.003, kEyeY + 0.013, y0);
@@ -293,18 +303,33 @@ class Head {
     const double up = mouth_side(v, +1, y0), lo = mouth_side(v, -1, y0);
     glm::dvec3 d(0);
     switch (au) {
-      case 1: d = glm::dvec3(-sx * 0.0008, 0.0080, 0.0004) * bump(ax - 0.014, y0 - 0.022, 0.021, 0.030) * brow_gate; break;
-      case 2: d = glm::dvec3(sx * 0.0010, 0.0080, 0.0) * bump(ax - 0.047, y0 - 0.022, 0.022, 0.030) * brow_gate; break;
+      case 1:
+        // FACS manual (Ekman, Friesen & Hager 2002), AU1: the inner corners of the brows are
+        // pulled up (the brow becomes oblique, its inner end higher) and the skin of the centre
+        // of the forehead bunches into horizontal wrinkles that do not run across all of it.
+        d = glm::dvec3(-sx * 0.0006, 0.0088, 0.0004) * bump(ax - 0.011, y0 - 0.024, 0.025, 0.030) * brow_gate;
+        d += glm::dvec3(0, 0, -0.00085) * forehead_wrinkles(y0) * bump(x0, y0 - 0.047, 0.026, 0.018);
+        break;
+      case 2:
+        // FACS manual, AU2: the lateral parts of the brows are pulled up, the brow arches, and
+        // the lateral forehead may wrinkle horizontally (1+2: wrinkles across the whole forehead).
+        d = glm::dvec3(sx * 0.0010, 0.0082, 0.0) * bump(ax - 0.047, y0 - 0.024, 0.022, 0.030) * brow_gate;
+        d += glm::dvec3(0, 0, -0.00065) * forehead_wrinkles(y0) * bump(ax - 0.040, y0 - 0.045, 0.020, 0.016);
+        break;
       case 4:
         // FACS manual (Ekman, Friesen & Hager 2002), AU4: brows lowered and drawn together,
         // vertical wrinkles and bunching between the brows (glabella), the upper lid pushed down.
         // The pull towards the midline fades to nothing there so the skin never folds over it.
-        d = glm::dvec3(-sx * 0.0060 * smoothstep(0.0, 0.016, ax), -0.0080, 0.0012) *
-            bump(ax - 0.013, y0 - 0.020, 0.038, 0.024) * lid_gate;
-        d += glm::dvec3(0, 0, 0.0018) * bump(x0, y0 - 0.018, 0.011, 0.014);
+        // Amplitudes are moderate (brows ~6 mm down, ~4.5 mm in, a 1 mm bulge) so that with AU1
+        // and AU2 at similar weights (fear 1+2+4) the raise wins: FACS describes 1+2+4 as brows
+        // raised and drawn together, straightened, with horizontal wrinkles in the centre of the
+        // forehead, not as a lowered brow.
+        d = glm::dvec3(-sx * 0.0042 * smoothstep(0.0, 0.016, ax), -0.0062, 0.0009) *
+            bump(ax - 0.013, y0 - 0.021, 0.038, 0.024) * lid_gate;
+        d += glm::dvec3(0, 0, 0.0011) * bump(x0, y0 - 0.018, 0.011, 0.014);
         // bunching: the medial brow heads bulge, two vertical furrows between them
-        d += glm::dvec3(0, 0, 0.0014) * bump(ax - 0.011, y0 - 0.017, 0.007, 0.010) * lid_gate;
-        d += glm::dvec3(0, 0, -0.0016) * gauss(ax - 0.0052, 0.0013) * bump(0, y0 - 0.019, 1, 0.012) * lid_gate;
+        d += glm::dvec3(0, 0, 0.0010) * bump(ax - 0.012, y0 - 0.019, 0.007, 0.010) * lid_gate;
+        d += glm::dvec3(0, 0, -0.0013) * gauss(ax - 0.0055, 0.0013) * bump(0, y0 - 0.020, 1, 0.012) * lid_gate;
         break;
       case 5: break;  // lids only
       case 6:
@@ -314,9 +339,17 @@ class Head {
         // cheeks rise, the lower-lid skin bags and bulges, the eye opening narrows from below,
         // the lateral brow may come down a little.
         const double below = 1 - smoothstep(kEyeY - 0.006, kEyeY - 0.001, y0);
-        d = glm::dvec3(sx * 0.0006, 0.0070, 0.0045) * bump(ax - 0.035, y0 + 0.024, 0.028, 0.024) * below;
-        // crow's-feet region lateral of the eye pushed up and in
+        d = glm::dvec3(sx * 0.0006, 0.0064, 0.0036) * bump(ax - 0.035, y0 + 0.024, 0.028, 0.024) * below;
+        // crow's-feet region lateral of the eye pushed up and in, with the crow's-feet
+        // wrinkles: five shallow furrows fanning out from the outer eye corner
         d += glm::dvec3(-sx * 0.0012, 0.0035, 0.0010) * bump(ax - 0.052, y0 + 0.004, 0.012, 0.014);
+        {
+          const double cx = ax - (kEyeX + kEyeHalfW - 0.001), cy = y0 - kEyeY;
+          const double r = std::hypot(cx, cy), phi = std::atan2(cy, std::max(cx, 1e-9));
+          const double fan = smoothstep(0.004, 0.007, r) * smoothstep(0.017, 0.011, r) * smoothstep(1.2, 0.8, std::abs(phi)) *
+                             smoothstep(-0.001, 0.002, cx);
+          d += glm::dvec3(0, 0, -0.00045) * fan * (0.5 + 0.5 * std::cos(phi * 12.0));
+        }
         // lower-lid bulge under the margin, a furrow under the bulge
         if (y0 < kEyeY || (y0 == kEyeY && v.side < 0)) {
           d += glm::dvec3(0, 0.0008, 0.0028) * bump(ax - kEyeX, y0 - (kEyeY - 0.0070), 0.017, 0.0060);
@@ -364,18 +397,26 @@ class Head {
       case 11: d = glm::dvec3(sx * 0.0010, 0.0022, -0.0016) * bump(ax - 0.027, y0 - (Ym + 0.018), 0.011, 0.017); break;
       case 12:
       {
-        // a U-shaped pull: rising towards the corners across the lips, fading over the cheek
-        const double wx = ax <= mw ? std::pow(ax / mw, 1.5) : bump(ax - mw, 0, 0.030, 1);
-        const double wy = bump(0, y0 - Ym, 1, 0.024);
         // FACS manual (Ekman, Friesen & Hager 2002), AU12: the lip corners are pulled back and
-        // up obliquely (towards the cheekbone), the nasolabial furrow deepens and the skin
-        // lateral of it is pushed up and out, the infraorbital skin rises, the lips stretch.
-        d = glm::dvec3(sx * 0.0090, 0.0125, -0.0055) * (wx * wy);
-        d += glm::dvec3(0, 0.0030, 0.0030) * bump(ax - 0.036, y0 - (Ym + 0.032), 0.022, 0.022);
-        d += glm::dvec3(sx * 0.0008, 0.0024, 0.0042) * nasolabial_cheek(ax, y0, 0.05, 0.95);
-        d += glm::dvec3(0, 0, -0.0015) * nasolabial_groove(ax, y0, 0.05, 0.9, 0.0024);
-        // the corner sinks into a small pocket (the buccinator/zygomatic node)
-        d += glm::dvec3(0, 0, -0.0016) * bump(ax - mw - 0.002, y0 - Ym, 0.005, 0.005);
+        // up obliquely, along the line of zygomaticus major towards the cheekbone, so that the
+        // lips take an upward curve and stretch (the mouth widens); the nasolabial furrow
+        // deepens moderately, the skin lateral of it is pushed up and out, the infraorbital
+        // skin rises. Across the lips the lift grows with the square of the distance from the
+        // midline (a crescent, level at the centre), the sideways pull linearly (the red of
+        // the lips stretches evenly); beyond the corners it fades over the cheek, more slowly
+        // upwards (the skin bunches towards the cheekbone) than downwards.
+        const double t = ax / mw;
+        const double in_lips = ax <= mw ? 1.0 : 0.0;
+        const double fall = ax <= mw ? 1.0 : bump(ax - mw, 0, 0.030, 1);
+        const double lift = (in_lips ? 0.15 + 0.85 * t * t : 1.0) * fall;
+        const double pull = (in_lips ? t : 1.0) * fall;
+        const double wy = y0 >= Ym ? bump(0, y0 - Ym, 1, 0.030) : bump(0, y0 - Ym, 1, 0.021);
+        d = glm::dvec3(sx * 0.0085 * pull, 0.0108 * lift, -0.0052 * pull * pull) * wy;
+        d += glm::dvec3(0, 0.0028, 0.0024) * bump(ax - 0.036, y0 - (Ym + 0.032), 0.022, 0.022);
+        d += glm::dvec3(sx * 0.0006, 0.0020, 0.0026) * nasolabial_cheek(ax, y0, 0.05, 0.95);
+        d += glm::dvec3(0, 0, -0.0010) * nasolabial_groove(ax, y0, 0.05, 0.9, 0.0024);
+        // the corner sinks a little (the buccinator/zygomatic node), no dimple
+        d += glm::dvec3(0, 0, -0.0008) * bump(ax - mw - 0.002, y0 - Ym, 0.005, 0.005);
         break;
       }
       case 13: d = glm::dvec3(sx * 0.0018, 0.0072, -0.0010) * bump(ax - mw, y0 - Ym, 0.014, 0.015); break;
@@ -484,15 +525,16 @@ class Head {
         out[i] = p;
       }
     if (e.jaw_deg != 0) {
+      // the lower teeth and the tongue ride on the jaw; the cavity's floor follows it
       for (std::size_t i = teeth_lo_begin_; i < teeth_lo_end_; ++i)
+        out[i] = rot_x(neutral_[i], kJawPivot, e.jaw_deg);
+      for (std::size_t i = tongue_begin_; i < tongue_end_; ++i)
         out[i] = rot_x(neutral_[i], kJawPivot, e.jaw_deg);
       for (std::size_t i = bag_begin_; i < bag_end_; ++i) {
         const double w = smoothstep(kMouthY + 0.004, kMouthY - 0.008, neutral_[i].y);
         out[i] = neutral_[i] + w * (rot_x(neutral_[i], kJawPivot, e.jaw_deg) - neutral_[i]);
       }
     }
-    if (au == 27)
-      for (std::size_t i = teeth_lo_begin_; i < teeth_lo_end_; ++i) out[i] = rot_x(neutral_[i], kJawPivot, e.jaw_deg);
     if (e.head_yaw_deg != 0)
       for (std::size_t i = 0; i < out.size(); ++i) {
         const double w = smoothstep(-0.20, -0.125, neutral_[i].y);
@@ -504,6 +546,39 @@ class Head {
   // ---- construction ---------------------------------------------------------------------
   void add_tri(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     rig.triangles.insert(rig.triangles.end(), {a, b, c});
+  }
+  // A quad p00 p01 (one row) over p10 p11 (the next): split along p00-p11 when `first`,
+  // else along p01-p10 (the mirror image of the first split).
+  void add_quad(std::uint32_t p00, std::uint32_t p01, std::uint32_t p10, std::uint32_t p11, bool first) {
+    if (first) {
+      add_tri(p00, p01, p11);
+      add_tri(p00, p11, p10);
+    } else {
+      add_tri(p00, p01, p10);
+      add_tri(p01, p11, p10);
+    }
+  }
+  // The same, wound so that the normals point away from `centre` (or towards it, `inward`).
+  void add_quad_out(std::uint32_t p00, std::uint32_t p01, std::uint32_t p10, std::uint32_t p11, bool first,
+                    const glm::dvec3& centre, bool inward = false) {
+    auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+      const glm::dvec3 n = glm::cross(neutral_[b] - neutral_[a], neutral_[c] - neutral_[a]);
+      if (glm::dot(n, n) < 1e-24) return;  // degenerate (a pole)
+      if ((glm::dot(n, (neutral_[a] + neutral_[b] + neutral_[c]) / 3.0 - centre) < 0) != inward) std::swap(b, c);
+      add_tri(a, b, c);
+    };
+    if (first) {
+      tri(p00, p01, p11);
+      tri(p00, p11, p10);
+    } else {
+      tri(p00, p01, p10);
+      tri(p01, p11, p10);
+    }
+  }
+  // Splits a quad by the side of the face it lies on (x of its centre), so mirror-image
+  // quads get mirror-image splits.
+  bool right_side(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) const {
+    return neutral_[a].x + neutral_[b].x + neutral_[c].x + neutral_[d].x < 0;
   }
   // Adds a triangle wound so that its normal points away from `centre`.
   void add_tri_out(std::uint32_t a, std::uint32_t b, std::uint32_t c, const glm::dvec3& centre) {
@@ -585,8 +660,10 @@ class Head {
         const auto ru = static_cast<std::size_t>(r), rn = static_cast<std::size_t>(r + 1);
         const std::uint32_t p00 = up[ru][static_cast<std::size_t>(c)], p01 = up[ru][static_cast<std::size_t>(c1)];
         const std::uint32_t p10 = dn[rn][static_cast<std::size_t>(c)], p11 = dn[rn][static_cast<std::size_t>(c1)];
-        add_tri(p00, p01, p11);
-        add_tri(p00, p11, p10);
+        // quads on the subject's right (x < 0) split along one diagonal, their mirror
+        // images on the left along the other, so that the mesh, its normals and the fold
+        // shading they give are mirror-symmetric
+        add_quad(p00, p01, p10, p11, c < kCols / 2);
       }
     const auto top = static_cast<std::size_t>(nr - 1);
     for (int c = 0; c < kCols; ++c)
@@ -613,90 +690,240 @@ class Head {
     for (int s = 0; s < segs; ++s) add_tri_out(base, ring(1, s), ring(1, s + 1), c);
     for (int j = 1; j + 1 < rings; ++j)
       for (int s = 0; s < segs; ++s) {
-        add_tri_out(ring(j, s), ring(j + 1, s), ring(j + 1, s + 1), c);
-        add_tri_out(ring(j, s), ring(j + 1, s + 1), ring(j, s + 1), c);
+        const std::uint32_t a = ring(j, s), b = ring(j, s + 1), c0 = ring(j + 1, s), d = ring(j + 1, s + 1);
+        add_quad_out(a, b, c0, d, right_side(a, b, c0, d), c);
       }
     for (int s = 0; s < segs; ++s) add_tri_out(ring(rings - 1, s), back, ring(rings - 1, s + 1), c);
   }
 
-  // A curved strip of teeth behind a lip: front faces towards +z.
-  void build_teeth(double y_lo, double y_hi, double z_back, std::size_t& b, std::size_t& e) {
-    const int cols = 28, rws = 4;
-    const double half = 0.0195;
-    b = neutral_.size();
-    const auto base = static_cast<std::uint32_t>(b);
-    for (int r = 0; r <= rws; ++r)
-      for (int c = 0; c <= cols; ++c) {
-        const double x = -half + 2 * half * c / cols;
-        const double y = lerp(y_lo, y_hi, static_cast<double>(r) / rws);
-        const double th = std::asin(std::clamp(sgnpow(x / rx_mouth_row_, 1 / 0.85), -1.0, 1.0));
-        const double zs = surface(th, kMouthY).z;
-        neutral_.push_back({x, y, zs - 0.0068 - z_back - 0.0045 * (x / half) * (x / half)});
+  // ---- the mouth interior ------------------------------------------------------------
+  // Labial surface of the upper central incisors at the midline (z), behind the lips.
+  double teeth_front_z() const { return surface(0, kMouthY).z - 0.0065; }
+
+  // A dental arch: a tube swept along a half-ellipse in the horizontal plane (front at
+  // `z0`, half width `X`, depth `Z`), its cross-section a wedge (thin biting edge, thick
+  // root), one row of crowns in gums. `up`: the upper row (edge at the bottom). Teeth are
+  // told apart by grooves between them, embrasures at the edge and a pointed canine;
+  // widths (mm from the midline along the arch) follow the permanent dentition (central
+  // and lateral incisor, canine, two premolars, first molar). Colours: ivory crowns,
+  // pink gums, both darker towards the back of the mouth (baked occlusion: little light
+  // reaches the inside of a mouth).
+  void build_arch(bool up, double y_edge, double z0, double X, double Z, const std::array<double, 6>& widths_mm,
+                  const std::array<double, 6>& crown_mm, std::size_t& begin, std::size_t& end) {
+    // arc length along the ellipse x = X sin u, z = z0 - Z (1 - cos u)
+    const int fine = 2000;
+    const double umax = 1.45;
+    std::vector<double> arc(fine + 1, 0.0);
+    for (int k = 1; k <= fine; ++k) {
+      const double ua = umax * (k - 1) / fine, ub = umax * k / fine;
+      arc[static_cast<std::size_t>(k)] = arc[static_cast<std::size_t>(k - 1)] +
+          std::hypot(X * (std::sin(ub) - std::sin(ua)), Z * (std::cos(ub) - std::cos(ua)));
+    }
+    auto u_of = [&](double sl) {
+      const auto it = std::lower_bound(arc.begin(), arc.end(), sl);
+      const auto k = std::clamp<std::ptrdiff_t>(it - arc.begin(), 1, fine);
+      const double a = arc[static_cast<std::size_t>(k - 1)], b = arc[static_cast<std::size_t>(k)];
+      return umax * ((k - 1) + (sl - a) / std::max(1e-12, b - a)) / fine;
+    };
+    std::array<double, 7> bound{};  // tooth boundaries along the arch (m)
+    for (int k = 0; k < 6; ++k) bound[static_cast<std::size_t>(k + 1)] = bound[static_cast<std::size_t>(k)] + 0.001 * widths_mm[static_cast<std::size_t>(k)];
+    const double S = bound[6];
+    const int C = 2 * static_cast<int>(std::lround(S / 0.0005));  // columns, even: one at the midline
+    const int K = 22;                                             // points around the section
+    begin = neutral_.size();
+    const double sy = up ? 1.0 : -1.0;  // from the edge towards the root
+    for (int c = 0; c <= C; ++c) {
+      const double sl = -S + 2 * S * c / C, as = std::abs(sl);
+      const double u = u_of(as) * (sl < 0 ? -1 : 1);
+      const glm::dvec3 A(X * std::sin(u), 0, z0 - Z * (1 - std::cos(u)));
+      const glm::dvec3 N = glm::normalize(glm::dvec3(std::sin(u) / X, 0, std::cos(u) / Z));  // outward, horizontal
+      // which tooth, where in it (q 0..1), its kind
+      int tooth = 0;
+      while (tooth < 5 && as > bound[static_cast<std::size_t>(tooth + 1)]) ++tooth;
+      const double w = bound[static_cast<std::size_t>(tooth + 1)] - bound[static_cast<std::size_t>(tooth)];
+      const double q = (as - bound[static_cast<std::size_t>(tooth)]) / w;
+      double groove = 0, embrasure = 0;
+      for (double b : bound) {
+        groove += gauss(as - b, 0.00045);
+        embrasure += gauss(as - b, 0.0009);
       }
-    e = neutral_.size();
-    for (int r = 0; r < rws; ++r)
-      for (int c = 0; c < cols; ++c) {
-        const std::uint32_t p00 = base + static_cast<std::uint32_t>(r * (cols + 1) + c), p01 = p00 + 1;
-        const std::uint32_t p10 = p00 + static_cast<std::uint32_t>(cols + 1), p11 = p10 + 1;
-        add_tri(p00, p01, p11);
-        add_tri(p00, p11, p10);
+      const double crown = 0.001 * crown_mm[static_cast<std::size_t>(tooth)] * (tooth == 2 ? 0.88 + 0.12 * (1 - std::abs(2 * q - 1)) : 1.0);
+      const double ye = y_edge + sy * 0.0007 * embrasure;          // the biting edge
+      const double yg = y_edge + sy * (crown - 0.0016 * std::pow(1 - std::sin(kPi * q), 3));  // gum line
+      const double yr = y_edge + sy * (0.001 * crown_mm[0] + 0.0035);                    // top of the gums
+      const double back = smoothstep(0.013, 0.024, as);                                    // premolars on
+      const double te = lerp(0.0013, 0.0072, back), tr = lerp(0.0065, 0.0085, back);     // thickness at edge, root
+      const double depth = A.z - z0;                                                       // <= 0
+      const double dark = 1 - 0.55 * smoothstep(-0.004, -0.024, depth);
+      for (int k = 0; k < K; ++k) {
+        // the section, anticlockwise seen along the arch: labial face from root to edge,
+        // the rounded edge, the lingual face back to the root, the gum ridge over the top
+        double n = 0, y = 0, m = 0;  // offset along N, height, 0 crown / 1 gum
+        bool lingual = false;
+        if (k <= 8) {
+          const double t = k / 8.0;  // root -> edge
+          y = lerp(yr, ye + sy * 0.0006, t);
+          const double h = clamp01((y - ye) * sy / std::max(1e-6, (yr - ye) * sy));  // 0 edge, 1 root
+          // convex crown; the labial face leans back towards the root (the gums stay well
+          // behind the lips and the skin above and below them)
+          n = 0.0006 * std::sin(kPi * h) + 0.0004 * std::sin(kPi * q) - 0.0005 * groove - 0.0030 * h * h;
+        } else if (k <= 11) {
+          const double t = (k - 8) / 3.0;  // across the edge
+          y = ye + sy * 0.0006 * (1 - std::sin(kPi * t));
+          n = -te * t;
+        } else if (k <= 19) {
+          const double t = (k - 11) / 8.0;  // edge -> root
+          y = lerp(ye + sy * 0.0006, yr, t);
+          n = -lerp(te, tr, std::pow(t, 0.6)) + 0.0004 * groove - 0.0030 * t * t;
+          lingual = true;
+        } else {
+          const double t = (k - 19) / 3.0;  // over the gum ridge, lingual -> labial
+          y = yr + sy * 0.0012 * std::sin(kPi * t);
+          n = -tr * (1 - t) - 0.0030;
+          lingual = true;
+        }
+        m = (y - yg) * sy > 0 ? smoothstep(0.0, 0.0004, (y - yg) * sy) : 0.0;
+        if (k > 19) m = 1;
+        const glm::dvec3 P = A + n * N + glm::dvec3(0, y, 0);
+        neutral_.push_back(P);
+        const glm::dvec3 enamel = glm::mix(glm::dvec3(0.93, 0.91, 0.84), glm::dvec3(0.82, 0.77, 0.64),
+                                           0.6 * smoothstep(0.3 * crown, crown, (y - y_edge) * sy));
+        const glm::dvec3 gum(0.74, 0.38, 0.40);
+        glm::dvec3 col = glm::mix(enamel, gum, m) * (1 - 0.25 * groove);
+        part_colors_.push_back(col * dark * (lingual ? 0.7 : 1.0));
+      }
+    }
+    end = neutral_.size();
+    const auto base = static_cast<std::uint32_t>(begin);
+    auto at = [&](int c, int k) { return base + static_cast<std::uint32_t>(c * K + (k % K)); };
+    for (int c = 0; c < C; ++c)
+      for (int k = 0; k < K; ++k) {
+        // centre of the section: behind the labial face, half way up
+        const double sl = -S + 2 * S * (c + 0.5) / C;
+        const double u = u_of(std::abs(sl)) * (sl < 0 ? -1 : 1);
+        const glm::dvec3 A(X * std::sin(u), 0, z0 - Z * (1 - std::cos(u)));
+        const glm::dvec3 N = glm::normalize(glm::dvec3(std::sin(u) / X, 0, std::cos(u) / Z));
+        const glm::dvec3 centre = A - 0.003 * N + glm::dvec3(0, y_edge + sy * 0.006, 0);
+        add_quad_out(at(c, k), at(c, k + 1), at(c + 1, k), at(c + 1, k + 1), c < C / 2, centre);
       }
   }
 
-  // Ears: flattened ellipsoids on the sides of the head, their back half sunk in the skull.
-  void build_ears() {
-    for (int side : {+1, -1}) {
-      const glm::dvec3 c(side * 0.0745, -0.010, -0.014);
-      const glm::dvec3 r(0.0085, 0.029, 0.017);
-      const int rings = 12, segs = 20;
-      const auto base = static_cast<std::uint32_t>(neutral_.size());
-      for (int j = 0; j <= rings; ++j) {
-        const double a = kPi * j / rings;
-        for (int s2 = 0; s2 < segs; ++s2) {
-          const double b = 2 * kPi * s2 / segs;
-          glm::dvec3 q(std::cos(a), std::sin(a) * std::cos(b), std::sin(a) * std::sin(b));  // pole along x
-          q = r * q;
-          // tilt the ear back a little and let its rim flare outwards
-          const double tilt = 0.25;
-          const glm::dvec3 t(q.x + 0.25 * std::abs(q.z) * side * 0.0, q.y * std::cos(tilt) - q.z * std::sin(tilt),
-                             q.y * std::sin(tilt) + q.z * std::cos(tilt));
-          neutral_.push_back(c + glm::dvec3(side * std::abs(t.x) * (t.x * side >= 0 ? 1.0 : 0.3), t.y, t.z));
-        }
+  // An ellipsoid (poles on the z axis), `inward`: normals towards its centre (a cavity
+  // seen from inside). Vertices pass through `shape` before they are stored.
+  template <class Shape>
+  void build_ellipsoid(const glm::dvec3& c, const glm::dvec3& r, int rings, int segs, bool inward, Shape shape,
+                       std::size_t& begin, std::size_t& end, int open_front_rings = 0) {
+    begin = neutral_.size();
+    const auto base = static_cast<std::uint32_t>(begin);
+    neutral_.push_back(shape(c + glm::dvec3(0, 0, r.z)));
+    for (int j = 1; j < rings; ++j) {
+      const double a = kPi * j / rings;
+      for (int s2 = 0; s2 < segs; ++s2) {
+        const double b = 2 * kPi * s2 / segs;
+        neutral_.push_back(shape(c + r * glm::dvec3(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a))));
       }
-      auto at = [&](int j, int s2) { return base + static_cast<std::uint32_t>(j * segs + (s2 % segs)); };
-      for (int j = 0; j < rings; ++j)
-        for (int s2 = 0; s2 < segs; ++s2) {
-          if (j > 0) add_tri_out(at(j, s2), at(j + 1, s2), at(j + 1, s2 + 1), c);
-          if (j + 1 < rings) add_tri_out(at(j, s2), at(j + 1, s2 + 1), at(j, s2 + 1), c);
-        }
+    }
+    neutral_.push_back(shape(c - glm::dvec3(0, 0, r.z)));
+    end = neutral_.size();
+    const auto back = static_cast<std::uint32_t>(end - 1);
+    auto ring = [&](int j, int s2) { return base + 1 + static_cast<std::uint32_t>((j - 1) * segs + (s2 % segs)); };
+    auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t d) {
+      const glm::dvec3 n = glm::cross(neutral_[b] - neutral_[a], neutral_[d] - neutral_[a]);
+      if ((glm::dot(n, (neutral_[a] + neutral_[b] + neutral_[d]) / 3.0 - c) < 0) != inward) std::swap(b, d);
+      add_tri(a, b, d);
+    };
+    if (open_front_rings == 0)
+      for (int s2 = 0; s2 < segs; ++s2) tri(base, ring(1, s2), ring(1, s2 + 1));
+    for (int j = std::max(1, open_front_rings); j + 1 < rings; ++j)
+      for (int s2 = 0; s2 < segs; ++s2) {
+        const std::uint32_t a = ring(j, s2), b = ring(j, s2 + 1), d0 = ring(j + 1, s2), d1 = ring(j + 1, s2 + 1);
+        add_quad_out(a, b, d0, d1, right_side(a, b, d0, d1), c, inward);
+      }
+    for (int s2 = 0; s2 < segs; ++s2) tri(ring(rings - 1, s2), back, ring(rings - 1, s2 + 1));
+  }
+
+  // The mouth cavity: a dark bowl, normals inwards, around teeth and tongue, open towards
+  // the lips (its front cap left out, so that it hides nothing in front of the teeth, and a
+  // renderer that culls back faces sees into it), its rim wider than the open mouth and
+  // kept behind the skin of the lips and cheeks (3 mm under the surface, more at the
+  // rolled-in mouth line) so that it shows only through the open mouth. Its lower half
+  // follows the jaw.
+  void build_cavity() {
+    const double zf = teeth_front_z();
+    const glm::dvec3 c(0, kMouthY - 0.002, zf - 0.030);
+    const glm::dvec3 r(0.035, 0.021, 0.032);
+    auto behind_skin = [&](glm::dvec3 p) {
+      const double th = std::asin(std::clamp(sgnpow(p.x / prof_rx(p.y), 1 / 0.85), -1.0, 1.0));
+      const double zs = surface(th, p.y).z - 0.0032 - 0.0030 * gauss(p.y - kMouthY, 0.0025);
+      if (p.z > zs) p.z = zs;
+      return p;
+    };
+    build_ellipsoid(c, r, 18, 32, true, behind_skin, bag_begin_, bag_end_, 5);
+    for (std::size_t i = bag_begin_; i < bag_end_; ++i) {
+      const double back = smoothstep(zf - 0.004, zf - 0.040, neutral_[i].z);
+      part_colors_.push_back(glm::mix(glm::dvec3(0.36, 0.11, 0.12), glm::dvec3(0.10, 0.025, 0.03), back));
     }
   }
 
-  void build_bag() {
-    const double zs = surface(0, kMouthY).z;
-    const glm::dvec3 c(0, kMouthY - 0.002, zs - 0.030);
-    const glm::dvec3 r(0.026, 0.017, 0.022);
-    const int rings = 14, segs = 24;
-    bag_begin_ = neutral_.size();
-    const auto base = static_cast<std::uint32_t>(neutral_.size());
+  // The tongue: a flattened ellipsoid on the floor of the mouth behind the lower incisors,
+  // its top with a shallow median groove; it follows the jaw.
+  void build_tongue() {
+    const double zf = teeth_front_z();
+    const glm::dvec3 c(0, kMouthY - 0.0098, zf - 0.0335);
+    const glm::dvec3 r(0.0185, 0.0068, 0.0245);
+    auto groove = [&](glm::dvec3 p) {
+      if (p.y > c.y) p.y -= 0.0009 * gauss(p.x, 0.0035) * smoothstep(c.y, c.y + r.y, p.y);
+      return p;
+    };
+    build_ellipsoid(c, r, 16, 32, false, groove, tongue_begin_, tongue_end_);
+    for (std::size_t i = tongue_begin_; i < tongue_end_; ++i) {
+      const double back = smoothstep(c.z + r.z, c.z - 0.4 * r.z, neutral_[i].z);
+      part_colors_.push_back(glm::mix(glm::dvec3(0.66, 0.30, 0.32), glm::dvec3(0.30, 0.11, 0.12), back));
+    }
+  }
+
+  // Ears: flattened ellipsoids on the sides of the head, their back half sunk in the skull;
+  // the right ear is the mirror image of the left (vertex for vertex).
+  void build_ears() {
+    ears_begin_ = neutral_.size();
+    const int rings = 12, segs = 20;
+    const glm::dvec3 c(0.0745, -0.010, -0.014);
+    const glm::dvec3 r(0.0085, 0.029, 0.017);
+    std::vector<glm::dvec3> left;
     for (int j = 0; j <= rings; ++j) {
       const double a = kPi * j / rings;
-      for (int s = 0; s < segs; ++s) {
-        const double b = 2 * kPi * s / segs;
-        neutral_.push_back(c + r * glm::dvec3(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a)));
+      const int n_s = (j == 0 || j == rings) ? 1 : segs;
+      for (int s2 = 0; s2 < n_s; ++s2) {
+        const double b = 2 * kPi * s2 / segs;
+        glm::dvec3 q(std::cos(a), std::sin(a) * std::cos(b), std::sin(a) * std::sin(b));  // pole along x
+        q = r * q;
+        const double tilt = 0.25;  // tilted back a little
+        const glm::dvec3 t(q.x, q.y * std::cos(tilt) - q.z * std::sin(tilt), q.y * std::sin(tilt) + q.z * std::cos(tilt));
+        left.push_back(c + glm::dvec3(std::abs(t.x) * (t.x >= 0 ? 1.0 : 0.3), t.y, t.z));
       }
     }
-    bag_end_ = neutral_.size();
-    auto at = [&](int j, int s) { return base + static_cast<std::uint32_t>(j * segs + (s % segs)); };
-    for (int j = 0; j < rings; ++j)
-      for (int s = 0; s < segs; ++s) {
-        if (j > 0) add_tri_out(at(j, s), at(j + 1, s), at(j + 1, s + 1), c);
-        if (j + 1 < rings) add_tri_out(at(j, s), at(j + 1, s + 1), at(j, s + 1), c);
-      }
+    auto at = [&](std::uint32_t base, int j, int s2) {
+      if (j == 0) return base;
+      if (j == rings) return base + static_cast<std::uint32_t>(1 + (rings - 1) * segs);
+      return base + 1 + static_cast<std::uint32_t>((j - 1) * segs + (s2 % segs));
+    };
+    for (int side : {+1, -1}) {
+      const auto base = static_cast<std::uint32_t>(neutral_.size());
+      for (const auto& p : left) neutral_.push_back({side * p.x, p.y, p.z});
+      const glm::dvec3 cc(side * c.x, c.y, c.z);
+      for (int s2 = 0; s2 < segs; ++s2) add_tri_out(at(base, 0, 0), at(base, 1, s2), at(base, 1, s2 + 1), cc);
+      for (int j = 1; j + 1 < rings; ++j)
+        for (int s2 = 0; s2 < segs; ++s2)
+          add_quad_out(at(base, j, s2), at(base, j, s2 + 1), at(base, j + 1, s2), at(base, j + 1, s2 + 1), true, cc);
+      for (int s2 = 0; s2 < segs; ++s2)
+        add_tri_out(at(base, rings - 1, s2), at(base, rings, 0), at(base, rings - 1, s2 + 1), cc);
+    }
+    ears_end_ = neutral_.size();
+    for (std::size_t i = ears_begin_; i < ears_end_; ++i) part_colors_.push_back(glm::dvec3(0.84, 0.60, 0.50));
   }
 
   glm::dvec3 skin_color(const SkinVertex& v, const glm::dvec3& p) const {
-    const glm::dvec3 skin(0.84, 0.63, 0.52), lip(0.66, 0.30, 0.30), brow(0.12, 0.075, 0.05),
+    const glm::dvec3 skin(0.84, 0.63, 0.52), lip(0.66, 0.30, 0.30), brow(0.16, 0.10, 0.07),
         hair(0.14, 0.09, 0.06), lash(0.065, 0.045, 0.04), nostril(0.30, 0.15, 0.13);
     const double x = p.x, y = v.y, ax = std::abs(x);
     const double front = std::cos(v.th);
@@ -717,11 +944,14 @@ class Head {
         col = glm::mix(col, lip, m);
       }
       // brows
-      if (y > 0.006 && y < 0.04 && ax > 0.004 && ax < 0.062) {
-        const double u = clamp01((ax - 0.008) / 0.050);
-        const double yb = 0.0185 + 0.0055 * std::sin(kPi * (0.25 + 0.75 * u));
-        const double hb = lerp(0.0056, 0.0030, u);  // thick enough to read at 200 px
-        const double m = smoothstep(hb, hb * 0.55, std::abs(y - yb)) * smoothstep(0.0065, 0.011, ax) * smoothstep(0.061, 0.054, ax);
+      // A relaxed brow: on the brow ridge ~23 mm over the eye, a gentle arch peaking at
+      // about half its length, the tail a little above the head, tapering from 4 mm to 2.4 mm
+      // (thick enough to read at 200 px, not a heavy bar), heads 18 mm apart.
+      if (y > 0.008 && y < 0.042 && ax > 0.006 && ax < 0.064) {
+        const double u = clamp01((ax - 0.010) / 0.050);
+        const double yb = 0.0213 + 0.0045 * std::sin(kPi * (0.12 + 0.74 * u));
+        const double hb = lerp(0.0040, 0.0024, u);
+        const double m = smoothstep(hb, hb * 0.55, std::abs(y - yb)) * smoothstep(0.0085, 0.0125, ax) * smoothstep(0.062, 0.055, ax);
         col = glm::mix(col, brow, m);
       }
       // lash line on the upper lid margin (about two rows, thicker towards the outer corner,
@@ -749,14 +979,35 @@ class Head {
   }
 
   void build() {
+    // parts in order, each a contiguous range of vertices and of triangles: skin (with
+    // the ears), eyes, teeth, tongue, mouth (the cavity)
+    auto mark = [&](const char* name, float roughness) {
+      const auto v = static_cast<std::uint32_t>(neutral_.size()), ix = static_cast<std::uint32_t>(rig.triangles.size());
+      std::uint32_t v0 = 0, i0 = 0;
+      if (!rig.parts.empty()) {
+        v0 = rig.parts.back().first_vertex + rig.parts.back().vertex_count;
+        i0 = rig.parts.back().first_index + rig.parts.back().index_count;
+      }
+      rig.parts.push_back(RigPart{name, v0, v - v0, i0, ix - i0, glm::vec3(1.0f), roughness});
+    };
     build_skin();
+    build_ears();
+    mark("skin", 0.6f);
     build_eye(0);
     build_eye(1);
-    build_teeth(kMouthY - 0.0040, kMouthY + 0.0090, 0.0, teeth_up_begin_, teeth_up_end_);
-    build_teeth(kMouthY - 0.0095, kMouthY + 0.0002, 0.0018, teeth_lo_begin_, teeth_lo_end_);
-    build_bag();
-    ears_begin_ = neutral_.size();
-    build_ears();
+    mark("eyes", 0.25f);
+    // upper and lower rows: the lower incisors close behind the upper ones (overjet ~1.5 mm,
+    // overbite ~2 mm); widths and crown heights in mm per tooth from the midline
+    const double zf = teeth_front_z();
+    build_arch(true, kMouthY - 0.0010, zf, 0.0255, 0.031, {8.5, 6.5, 7.5, 7.0, 6.5, 10.0},
+               {10.5, 9.0, 10.0, 8.0, 7.5, 7.0}, teeth_up_begin_, teeth_up_end_);
+    build_arch(false, kMouthY + 0.0010, zf - 0.0016, 0.0235, 0.030, {5.0, 5.5, 6.5, 7.0, 7.0, 11.0},
+               {9.0, 9.0, 10.0, 8.0, 8.0, 7.0}, teeth_lo_begin_, teeth_lo_end_);
+    mark("teeth", 0.35f);
+    build_tongue();
+    mark("tongue", 0.45f);
+    build_cavity();
+    mark("mouth", 0.9f);
 
     const std::size_t n = neutral_.size();
     rig.name = "mien default head";
@@ -765,6 +1016,18 @@ class Head {
     rig.normals = smooth_normals(rig.positions, rig.triangles);
     rig.colors.resize(n);
     for (std::size_t i = 0; i < skin_count_; ++i) rig.colors[i] = glm::vec3(skin_color(skin_[i], neutral_[i]));
+    // the parts built with their colours (ears, teeth, tongue, cavity)
+    {
+      std::size_t k = 0;
+      auto take = [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) rig.colors[i] = glm::vec3(part_colors_[k++]);
+      };
+      take(ears_begin_, ears_end_);
+      take(teeth_up_begin_, teeth_up_end_);
+      take(teeth_lo_begin_, teeth_lo_end_);
+      take(tongue_begin_, tongue_end_);
+      take(bag_begin_, bag_end_);
+    }
     for (int k = 0; k < 2; ++k) {
       const glm::dvec3 c = eyes_[static_cast<std::size_t>(k)].c;
       for (std::size_t i = eye_begin_[k]; i < eye_end_[k]; ++i) {
@@ -775,9 +1038,6 @@ class Head {
         rig.colors[i] = glm::vec3(col);
       }
     }
-    for (std::size_t i = teeth_up_begin_; i < teeth_lo_end_; ++i) rig.colors[i] = glm::vec3(0.93, 0.91, 0.84);
-    for (std::size_t i = bag_begin_; i < bag_end_; ++i) rig.colors[i] = glm::vec3(0.16, 0.04, 0.05);
-    for (std::size_t i = ears_begin_; i < n; ++i) rig.colors[i] = glm::vec3(0.84, 0.60, 0.50);
 
     // targets: the 33 AUs, then the composites as sums of their AUs
     std::map<int, std::pair<std::vector<glm::vec3>, std::vector<glm::vec3>>> dense;

@@ -50,6 +50,18 @@ void check_rig(const Rig& rig, const std::string& what) {
         fail("target '" + t.name + "': indices not ascending");
     }
   }
+  std::size_t v = 0, ix = 0;
+  for (const auto& p : rig.parts) {
+    if (p.first_vertex != v || p.first_index != ix || p.index_count % 3 != 0)
+      fail("part '" + p.name + "' does not start where the previous part ends");
+    v += p.vertex_count;
+    ix += p.index_count;
+    if (v > n || ix > rig.triangles.size()) fail("part '" + p.name + "' runs past the end of the mesh");
+    for (std::size_t i = p.first_index; i < ix; ++i)
+      if (rig.triangles[i] < p.first_vertex || rig.triangles[i] >= v)
+        fail("part '" + p.name + "': a triangle uses a vertex of another part");
+  }
+  if (!rig.parts.empty() && (v != n || ix != rig.triangles.size())) fail("the parts do not cover the whole mesh");
 }
 
 std::vector<glm::vec3> smooth_normals(const std::vector<glm::vec3>& positions,

@@ -32,6 +32,17 @@ struct MorphTarget {
   std::vector<glm::vec3> normal_deltas;
 };
 
+// A part of a rig drawn with its own material (one glTF primitive each): a contiguous
+// range of vertices and a contiguous range of triangle indices that refer only to those
+// vertices. The material's base colour multiplies the vertex colours.
+struct RigPart {
+  std::string name;                    // also the glTF material's name: "skin", "teeth", ...
+  std::uint32_t first_vertex = 0, vertex_count = 0;
+  std::uint32_t first_index = 0, index_count = 0;  // into Rig::triangles (3 per triangle)
+  glm::vec3 base_color{1.0f, 1.0f, 1.0f};
+  float roughness = 0.6f;
+};
+
 struct Rig {
   std::string name;                       // e.g. "mien default head", or the file name
   std::vector<glm::vec3> positions;       // base (neutral) positions, metres, world space
@@ -39,6 +50,7 @@ struct Rig {
   std::vector<glm::vec3> colors;          // linear RGB albedo in [0,1], one per vertex
   std::vector<std::uint32_t> triangles;   // 3 vertex indices per triangle, CCW front faces
   std::vector<MorphTarget> targets;       // the morph targets, in file order
+  std::vector<RigPart> parts;             // empty: the whole mesh is one part ("skin")
 
   std::size_t vertex_count() const { return positions.size(); }
   // Target names in order (what a RigMap matches bank controls against).
@@ -51,7 +63,8 @@ struct Rig {
 
 // Throws RigError (prefixed by `what`) unless the rig is self-consistent: per-vertex
 // arrays agree in size, triangle indices and target indices are in range, target
-// indices ascend, delta counts match.
+// indices ascend, delta counts match, parts (if any) tile the vertices and triangle
+// indices in order and each part's triangles use only its own vertices.
 void check_rig(const Rig& rig, const std::string& what);
 
 // Area-weighted smooth vertex normals of a triangle mesh (unit; (0,0,1) for unused vertices).
