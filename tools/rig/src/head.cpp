@@ -130,13 +130,15 @@ double relief(double x, double y, double front) {
   if (front <= 0) return 0;
   const double ax = std::abs(x);
   double dz = 0;
-  dz -= 0.0085 * gauss(ax - kEyeX, 0.014) * gauss(y - 0.002, 0.011);                 // sockets
-  dz += 0.0045 * gauss(y - 0.021, 0.007) * smoothstep(0.064, 0.045, ax);             // brow ridge
-  // nose: bridge to tip, then under the tip back to the lip
-  if (y < 0.016 && y > -0.052) {
+  dz -= 0.0078 * gauss(ax - kEyeX, 0.014) * gauss(y - 0.002, 0.011);                 // sockets
+  dz += 0.0038 * gauss(y - 0.021, 0.007) * smoothstep(0.064, 0.045, ax);             // brow ridge
+  // nose: bridge to tip, then under the tip back to the lip; the bridge fades out into
+  // the glabella above 16 mm (no ledge at the nose root)
+  if (y < 0.028 && y > -0.052) {
     const double tip = -0.036;
     double h;
-    if (y > tip) h = lerp(0.22, 1.0, std::pow(clamp01((0.016 - y) / (0.016 - tip)), 1.6));
+    if (y >= 0.016) h = 0.22 * smoothstep(0.028, 0.016, y);
+    else if (y > tip) h = lerp(0.22, 1.0, std::pow(clamp01((0.016 - y) / (0.016 - tip)), 1.6));
     else h = 1.0 - smoothstep(tip, -0.050, y);
     const double w = lerp(0.0062, 0.0105, clamp01((0.016 - y) / (0.016 - tip)));
     dz += 0.024 * h * gauss(x, w);
@@ -147,7 +149,7 @@ double relief(double x, double y, double front) {
   dz += 0.0068 * gauss(x, 0.015) * gauss(y - (kMouthY - 0.0055), 0.0048);            // lower lip
   dz -= 0.0030 * gauss(x, 0.018) * gauss(y - (kMouthY - 0.0150), 0.0040);            // labiomental groove
   dz += 0.0075 * gauss(x, 0.016) * gauss(y + 0.112, 0.012);                          // chin
-  dz -= 0.0012 * gauss(x, 0.0025) * gauss(y - (kMouthY + 0.012), 0.005);             // philtrum
+  dz -= 0.0008 * gauss(x, 0.0030) * gauss(y - (kMouthY + 0.012), 0.005);             // philtrum
   return dz * smoothstep(0.0, 0.35, front);
 }
 
@@ -748,7 +750,7 @@ class Head {
         embrasure += gauss(as - b, 0.0009);
       }
       const double crown = 0.001 * crown_mm[static_cast<std::size_t>(tooth)] * (tooth == 2 ? 0.88 + 0.12 * (1 - std::abs(2 * q - 1)) : 1.0);
-      const double ye = y_edge + sy * 0.0007 * embrasure;          // the biting edge
+      const double ye = y_edge + sy * 0.0004 * embrasure;          // the biting edge
       const double yg = y_edge + sy * (crown - 0.0016 * std::pow(1 - std::sin(kPi * q), 3));  // gum line
       const double yr = y_edge + sy * (0.001 * crown_mm[0] + 0.0035);                    // top of the gums
       const double back = smoothstep(0.013, 0.024, as);                                    // premolars on
@@ -954,15 +956,15 @@ class Head {
         const double m = smoothstep(hb, hb * 0.55, std::abs(y - yb)) * smoothstep(0.0085, 0.0125, ax) * smoothstep(0.062, 0.055, ax);
         col = glm::mix(col, brow, m);
       }
-      // lash line on the upper lid margin (about two rows, thicker towards the outer corner,
-      // so that it reads at 200 px), lighter on the lower
+      // lash line on the upper lid margin (a row and a half, thicker towards the outer
+      // corner, so that it reads at 200 px without narrowing the eye), lighter on the lower
       const double xe = std::abs(col_x_at(v.th, rx_eye_row_));
       const double te = (xe - kEyeX) / kEyeHalfW;
       if (std::abs(te) < 1.2) {
         const double d = y - kEyeY;
         const bool upper = d > 0 || (d == 0 && v.side > 0);
         const double edge = smoothstep(1.2, 0.92, std::abs(te));
-        const double w = 0.0040 + 0.0012 * smoothstep(0.0, 1.0, te);
+        const double w = 0.0031 + 0.0011 * smoothstep(0.0, 1.0, te);
         if (upper) col = glm::mix(col, lash, edge * smoothstep(w, w - 0.0025, d));
         else col = glm::mix(col, glm::dvec3(0.52, 0.38, 0.33), 0.7 * edge * smoothstep(0.0018, 0.0, -d));
       }
@@ -997,9 +999,9 @@ class Head {
     build_eye(1);
     mark("eyes", 0.25f);
     // upper and lower rows: the lower incisors close behind the upper ones (overjet ~1.5 mm,
-    // overbite ~2 mm); widths and crown heights in mm per tooth from the midline
+    // overbite ~3 mm); the upper edge 2 mm under the mouth line, so that parted lips show it; widths and crown heights in mm per tooth from the midline
     const double zf = teeth_front_z();
-    build_arch(true, kMouthY - 0.0010, zf, 0.0255, 0.031, {8.5, 6.5, 7.5, 7.0, 6.5, 10.0},
+    build_arch(true, kMouthY - 0.0022, zf, 0.0255, 0.031, {8.5, 6.5, 7.5, 7.0, 6.5, 10.0},
                {10.5, 9.0, 10.0, 8.0, 7.5, 7.0}, teeth_up_begin_, teeth_up_end_);
     build_arch(false, kMouthY + 0.0010, zf - 0.0016, 0.0235, 0.030, {5.0, 5.5, 6.5, 7.0, 7.0, 11.0},
                {9.0, 9.0, 10.0, 8.0, 8.0, 7.0}, teeth_lo_begin_, teeth_lo_end_);
