@@ -309,25 +309,29 @@ class Head {
         // FACS manual (Ekman, Friesen & Hager 2002), AU1: the inner corners of the brows are
         // pulled up (the brow becomes oblique, its inner end higher) and the skin of the centre
         // of the forehead bunches into horizontal wrinkles that do not run across all of it.
-        d = glm::dvec3(-sx * 0.0006, 0.0088, 0.0004) * bump(ax - 0.011, y0 - 0.024, 0.025, 0.030) * brow_gate;
+        // The inner raise (10.5 mm) outweighs AU4's lowering of the inner brow (6 mm), so that in
+        // 1+4 (sadness) and 1+2+4 (fear) the inner brow ends up higher, not lower, than at rest.
+        d = glm::dvec3(-sx * 0.0006, 0.0105, 0.0004) * bump(ax - 0.011, y0 - 0.024, 0.030, 0.030) * brow_gate;
         d += glm::dvec3(0, 0, -0.00085) * forehead_wrinkles(y0) * bump(x0, y0 - 0.047, 0.026, 0.018);
         break;
       case 2:
         // FACS manual, AU2: the lateral parts of the brows are pulled up, the brow arches, and
         // the lateral forehead may wrinkle horizontally (1+2: wrinkles across the whole forehead).
-        d = glm::dvec3(sx * 0.0010, 0.0082, 0.0) * bump(ax - 0.047, y0 - 0.024, 0.022, 0.030) * brow_gate;
+        // Its field overlaps AU1's over the middle of the brow, so that 1+2 lifts the whole brow
+        // in one curve instead of two separate humps.
+        d = glm::dvec3(sx * 0.0010, 0.0082, 0.0) * bump(ax - 0.045, y0 - 0.024, 0.026, 0.030) * brow_gate;
         d += glm::dvec3(0, 0, -0.00065) * forehead_wrinkles(y0) * bump(ax - 0.040, y0 - 0.045, 0.020, 0.016);
         break;
       case 4:
         // FACS manual (Ekman, Friesen & Hager 2002), AU4: brows lowered and drawn together,
         // vertical wrinkles and bunching between the brows (glabella), the upper lid pushed down.
         // The pull towards the midline fades to nothing there so the skin never folds over it.
-        // Amplitudes are moderate (brows ~6 mm down, ~4.5 mm in, a 1 mm bulge) so that with AU1
+        // Amplitudes are moderate (brows ~6 mm down, ~4 mm in, a 1 mm bulge) so that with AU1
         // and AU2 at similar weights (fear 1+2+4) the raise wins: FACS describes 1+2+4 as brows
         // raised and drawn together, straightened, with horizontal wrinkles in the centre of the
         // forehead, not as a lowered brow.
         d = glm::dvec3(-sx * 0.0042 * smoothstep(0.0, 0.016, ax), -0.0062, 0.0009) *
-            bump(ax - 0.013, y0 - 0.021, 0.038, 0.024) * lid_gate;
+            bump(ax - 0.016, y0 - 0.021, 0.042, 0.024) * lid_gate;
         d += glm::dvec3(0, 0, 0.0011) * bump(x0, y0 - 0.018, 0.011, 0.014);
         // bunching: the medial brow heads bulge, two vertical furrows between them
         d += glm::dvec3(0, 0, 0.0010) * bump(ax - 0.012, y0 - 0.019, 0.007, 0.010) * lid_gate;
@@ -415,8 +419,10 @@ class Head {
         const double wy = y0 >= Ym ? bump(0, y0 - Ym, 1, 0.030) : bump(0, y0 - Ym, 1, 0.021);
         d = glm::dvec3(sx * 0.0085 * pull, 0.0108 * lift, -0.0052 * pull * pull) * wy;
         d += glm::dvec3(0, 0.0028, 0.0024) * bump(ax - 0.036, y0 - (Ym + 0.032), 0.022, 0.022);
-        d += glm::dvec3(sx * 0.0006, 0.0020, 0.0026) * nasolabial_cheek(ax, y0, 0.05, 0.95);
-        d += glm::dvec3(0, 0, -0.0010) * nasolabial_groove(ax, y0, 0.05, 0.9, 0.0024);
+        // (the crease stops above the corner's level: the corner moves out to meet the line,
+        // and a crease around it reads as a bracket, not a smile)
+        d += glm::dvec3(sx * 0.0006, 0.0020, 0.0026) * nasolabial_cheek(ax, y0, 0.05, 0.85);
+        d += glm::dvec3(0, 0, -0.0010) * nasolabial_groove(ax, y0, 0.05, 0.72, 0.0024);
         // the corner sinks a little (the buccinator/zygomatic node), no dimple
         d += glm::dvec3(0, 0, -0.0008) * bump(ax - mw - 0.002, y0 - Ym, 0.005, 0.005);
         break;
