@@ -3,7 +3,8 @@
 // and mapped by RigMap, moves the regions FACS describes by at least a stated amount on
 // ICT-FaceKit (measured with the runtime deformer at the 68 iBUG landmarks the asset ships
 // in vertex_indices.json); the eyeballs mien adds are placed in the sockets, symmetric, and
-// turned by the eyeLook targets. Skips when ../shared is absent.
+// turned by the eyeLook targets; the brows mien paints on them sit above the eyes and
+// move with the brow targets in the renderer. Skips when ../shared is absent.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 
 #include "mien/deformer.hpp"
 #include "mien/facs.hpp"
+#include "mien/rig/brows.hpp"
 #include "mien/rig/eyes.hpp"
 #include "mien/rig/gltf.hpp"
 #include "mien/rig/head.hpp"
@@ -251,6 +253,110 @@ TEST(ArkitRigs, FaceCapEyeballsCoverItsUntexturedEyes) {
 
 TEST(ArkitRigs, TheDefaultHeadKeepsItsOwnEyes) {
   EXPECT_TRUE(find_eyes(default_rig()).eyes.empty()) << "its eyeballs are coloured and turn with AU61-AU64";
+}
+
+// ---- brows on rigs without brows of their own -----------------------------------------
+
+// Where the painted brows show in a render of `rig` with control `control` at weight 1:
+// the mean image row (0 top) of the pixels that differ from the same render without them.
+struct BrowPixels {
+  int count = 0;
+  float row = 0;
+};
+BrowPixels brow_pixels(const Rig& bare, const Rig& browed, std::string_view control) {
+  RenderOptions o;
+  o.width = o.height = 240;
+  o.camera = frame_face(bare);
+  auto weights = [&](const Rig& r) {
+    std::vector<std::string_view> controls;
+    for (const auto& c : facs::kDefaultControls) controls.push_back(c.code);
+    const auto names = r.target_names();
+    const std::vector<std::string_view> targets(names.begin(), names.end());
+    const auto map = RigMap::build(controls, targets);
+    std::vector<float> cw(controls.size(), 0.0f), tw(targets.size(), 0.0f);
+    for (std::size_t i = 0; i < controls.size(); ++i)
+      if (controls[i] == control) cw[i] = 1.0f;
+    map->apply(cw, tw);
+    return tw;
+  };
+  const Image a = render(bare, weights(bare), o), b = render(browed, weights(browed), o);
+  BrowPixels px;
+  double rows = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const std::uint8_t *p = a.at(x, y), *q = b.at(x, y);
+      if (std::abs(int(p[0]) - int(q[0])) + std::abs(int(p[1]) - int(q[1])) + std::abs(int(p[2]) - int(q[2])) > 60) {
+        ++px.count;
+        rows += y;
+      }
+    }
+  px.row = px.count ? float(rows / px.count) : 0.0f;
+  return px;
+}
+
+TEST(ArkitRigs, IctBrowsAreFoundAboveTheEyesAndMoveWithTheBrowTargets) {
+  REQUIRE_FILE(kIct);
+  const BrowPlacement p = find_brows(ict());
+  ASSERT_EQ(p.brows.size(), 2u) << p.source;
+  const EyePlacement e = find_eyes(ict(), kIct);
+  ASSERT_EQ(e.eyes.size(), 2u);
+  for (int s = 0; s < 2; ++s) {
+    const Brow& b = p.brows[static_cast<std::size_t>(s)];
+    const Eyeball& eye = e.eyes[static_cast<std::size_t>(s)];
+    EXPECT_EQ(b.side, eye.side);
+    ASSERT_GE(b.line.size(), 5u);
+    EXPECT_GT(b.vertices.size(), 40u) << b.side;
+    // the line runs over the eye, from the nose side to beyond the eye's outer half,
+    // between one and three eyeball radii above its centre
+    const float sx = eye.centre.x > 0 ? 1.0f : -1.0f;
+    EXPECT_LT(b.line.front().x * sx, eye.centre.x * sx) << b.side << ": inner end inside the eye centre";
+    EXPECT_GT(b.line.back().x * sx, eye.centre.x * sx) << b.side << ": outer end outside it";
+    for (const auto& q : b.line) {
+      EXPECT_GT(q.y, eye.centre.y + eye.radius) << b.side;
+      EXPECT_LT(q.y, eye.centre.y + 3.0f * eye.radius) << b.side;
+    }
+  }
+  // mirror images of each other (ICT is centred on x = 0)
+  const float span = e.eyes[0].centre.x - e.eyes[1].centre.x;
+  EXPECT_NEAR(p.brows[0].line[2].x, -p.brows[1].line[2].x, 0.05f * span);
+  EXPECT_NEAR(p.brows[0].line[2].y, p.brows[1].line[2].y, 0.05f * span);
+
+  // In the render: painted brows show (many pixels differ from the bare rig), anger's
+  // lowered brows show lower and surprise's raised brows higher than at rest (measured:
+  // rows 66.7 at rest, 68.2 anger, 60.4 surprise, of 240).
+  Rig browed = ict();
+  add_brows(browed, p);
+  const BrowPixels rest = brow_pixels(ict(), browed, ""), anger = brow_pixels(ict(), browed, "Anger"),
+                   surprise = brow_pixels(ict(), browed, "Surprise");
+  EXPECT_GT(rest.count, 100) << "brows show at rest";  // 211 pixels at 240 px (head and shoulders framed)
+  EXPECT_GT(anger.row, rest.row + 1.0f) << "anger lowers them: rows " << rest.row << " -> " << anger.row;
+  EXPECT_LT(surprise.row, rest.row - 3.0f) << "surprise raises them: rows " << rest.row << " -> " << surprise.row;
+  // the studio gets the same strips
+  const auto j = nlohmann::json::parse(brows_json(p, ict().vertex_count()));
+  ASSERT_EQ(j["brows"].size(), 2u);
+  EXPECT_EQ(j["brows"][0]["vertices"].get<std::vector<std::uint32_t>>(), p.brows[0].vertices);
+  EXPECT_EQ(j["vertex_count"].get<std::size_t>(), ict().vertex_count());
+}
+
+TEST(ArkitRigs, FaceCapBrowsAreFound) {
+  REQUIRE_FILE(kFaceCap);
+  const Rig r = load_gltf(kFaceCap);
+  const BrowPlacement p = find_brows(r);
+  ASSERT_EQ(p.brows.size(), 2u) << p.source;
+  EXPECT_GT(p.brows[0].line.front().x, p.brows[1].line.front().x) << "left brow at +x";
+  EXPECT_NEAR(p.brows[0].line[2].y, p.brows[1].line[2].y,
+              0.1f * (p.brows[0].line.back().x - p.brows[1].line.back().x));
+}
+
+TEST(ArkitRigs, TheDefaultHeadKeepsItsOwnBrows) {
+  EXPECT_TRUE(find_brows(default_rig()).brows.empty()) << "it has painted brows and FACS targets";
+  // a rig whose skin over the brows is not one colour has brows of its own
+  REQUIRE_FILE(kIct);
+  Rig r = ict();
+  const BrowPlacement p = find_brows(r);
+  ASSERT_EQ(p.brows.size(), 2u);
+  add_brows(r, p);
+  EXPECT_TRUE(find_brows(r).brows.empty()) << find_brows(r).source;
 }
 
 TEST(ArkitRigs, SidecarOverridesAndCanTurnEyesOff) {

@@ -24,6 +24,7 @@
 #include "mien/evolver/apex.hpp"
 #include "mien/facs.hpp"
 #include "mien/tools/preview.hpp"
+#include "mien/rig/brows.hpp"
 #include "mien/rig/eyes.hpp"
 #include "mien/rig/gif.hpp"
 #include "mien/rig/gltf.hpp"
@@ -252,6 +253,8 @@ int cmd_render(std::vector<std::string> words) {
       loaded = rig::load_gltf(*r);
       rig = &loaded;
     }
+    // Brows painted along the rig's brow targets where its skin shows none (mien::rig::find_brows).
+    if (rig == &loaded) rig::add_brows(loaded, rig::find_brows(loaded));
     // Eyeballs (sclera, iris, pupil, turned by the eyeLook targets) where the rig shows none.
     const std::string eyes = args.get("eyes").value_or("auto");
     if (eyes != "none" && rig == &loaded) {

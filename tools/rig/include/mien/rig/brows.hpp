@@ -1,0 +1,56 @@
+// mien/rig/brows.hpp — brows for rigs that have none that show: ARKit-style rigs such as
+// ICT-FaceKit and Face Cap carry brow targets (browInnerUp, browDown_L/R,
+// browOuterUp_L/R) but, loaded without their textures, a brow-less uniform skin, so brow
+// actions (anger's lowered brows, sadness's raised inner brows) are invisible. As
+// find_eyes() does for eyes, find_brows() locates each brow from the deltas of the rig's
+// own brow targets, and add_brows() darkens the vertex colours of a strip along it; colours
+// ride with the vertices, so the painted brows follow every brow target in the renderer
+// (and in any viewer that shows vertex colours). brows_json() gives the studio page the
+// same strips (vertices and weights) to paint its copy of the mesh.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "mien/rig/rig.hpp"
+
+namespace mien::rig {
+
+struct Brow {
+  std::string side;                  // "left" / "right": the subject's side (ARKit's Left / Right)
+  std::vector<glm::vec3> line;       // the brow's centre line, inner end first (rig space, neutral)
+  std::vector<float> half_height;    // half its height at each point (thicker at the head)
+  std::vector<std::uint32_t> vertices;  // the vertices painted, ascending
+  std::vector<float> weights;        // how much of the brow colour each gets (0..1]
+  std::vector<std::string> targets;  // the rig's brow targets it was found from
+};
+
+struct BrowPlacement {
+  std::vector<Brow> brows;           // empty: nothing to paint
+  std::string source;                // "from the brow targets", or why none
+  glm::vec3 colour{0.16f, 0.10f, 0.07f};  // dark brown, mixed into the skin colour by weight
+};
+
+// Where a rig's brows are. For each side, the vertices that the side's browDown (ARKit
+// names in either spelling; without it, the side's browOuterUp and browInnerUp) moves by
+// at least half its largest motion form the brow region; in ten slices from the
+// inner to the outer end, the motion-weighted mean of the region gives the brow's centre
+// line, 0.16 x its length tall at the head tapering to 0.09 at the tail. Returns none when
+// the rig has no brow targets, when they move nothing, or when the skin over the brow
+// region is not one uniform colour (the rig has brows of its own: mien's default head has
+// painted brows and no ARKit brow targets).
+BrowPlacement find_brows(const Rig& rig);
+
+// Mixes the brow colour into the colours of each brow's vertices by their weights.
+void add_brows(Rig& rig, const BrowPlacement& brows);
+
+// The placement as JSON for the studio page:
+// {"source": ..., "colour": [r, g, b], "brows": [{"side", "line": [[x, y, z], ...],
+//  "half_height": [...], "targets": [...], "vertices": [...], "weights": [...]}],
+//  "vertex_count": n}   (vertex indices are into the rig's vertices, i.e. glTF order)
+std::string brows_json(const BrowPlacement& brows, std::size_t vertex_count = 0);
+
+}  // namespace mien::rig
