@@ -474,7 +474,10 @@ class Head {
         d += glm::dvec3(0, -0.0044, 0.0005) * bump(x0, y0 - Ym, 0.027, 0.018) * lo;
         break;
       case 27: d = glm::dvec3(-x0 * 0.15, 0, 0) * bump(x0, y0 - Ym, 0.036, 0.030); break;
-      case 28: d = glm::dvec3(0, -(y0 - Ym) * 0.5, -0.0050) * bump(x0, y0 - Ym, 0.029, 0.013); break;
+      case 28:
+        // lips rolled in over the teeth: back only as far as the incisors' labial face allows
+        d = glm::dvec3(0, -(y0 - Ym) * 0.5, -0.0026) * bump(x0, y0 - Ym, 0.029, 0.013);
+        break;
       case 38: d = glm::dvec3(sx * 0.0026, 0.0005, 0.0005) * bump(ax - 0.013, y0 + 0.041, 0.009, 0.009); break;
       default: break;
     }
