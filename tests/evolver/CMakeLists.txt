@@ -13,6 +13,7 @@ mien_add_test(mien_test_evolver_sim_rater SOURCES sim_rater_test.cpp LIBS mien::
 mien_add_test(mien_test_evolver_discerning SOURCES discerning_rater_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_plausibility SOURCES plausibility_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_mien SOURCES mien_strategy_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_visible SOURCES visible_test.cpp LIBS mien::evolver_core mien::rig)
 mien_add_test(mien_test_evolver_evaluation SOURCES evaluation_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_evaluation_jspsych SOURCES evaluation_jspsych_test.cpp LIBS mien::evolver_core mien::rig mien::bank_writer nlohmann_json::nlohmann_json)
 mien_add_test(mien_test_evolver_study SOURCES study_test.cpp LIBS mien::evolver_core mien::bank_writer nlohmann_json::nlohmann_json)

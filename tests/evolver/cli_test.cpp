@@ -217,6 +217,40 @@ TEST(Cli, BankMergeAndRemove) {
   EXPECT_EQ(r.code, 2) << r.out;
 }
 
+// bank lint: every variant's apex against its emotion's signature (signature.hpp): a
+// disgust without nose wrinkle or upper-lip raise, and an anger with the brow lowered
+// but neither glare nor tightened lips, are named with the clause they miss.
+TEST(Cli, BankLintNamesVariantsThatLackTheirEmotionsSignature) {
+  TempDir dir;
+  mien::bank::BankSpec spec;
+  spec.name = "signature lint test";
+  spec.controls = mien::bank::default_controls();
+  const auto control = [&](const std::string& code) {
+    const auto it = std::find(spec.controls.begin(), spec.controls.end(), code);
+    return static_cast<std::size_t>(it - spec.controls.begin());
+  };
+  const auto variant = [&](const std::string& id, std::vector<std::pair<std::string, float>> apex) {
+    mien::bank::VariantSpec v;
+    v.id = id;
+    v.keyframes.assign(2, std::vector<float>(spec.controls.size(), 0.0f));
+    for (const auto& [code, w] : apex) v.keyframes[1][control(code)] = w;
+    return v;
+  };
+  spec.emotions[mien::Emotion::Disgust].push_back(variant("disgust-faint", {{"AU9", 0.2f}, {"AU16", 0.5f}}));
+  spec.emotions[mien::Emotion::Disgust].push_back(variant("disgust-ok", {{"AU10", 0.6f}, {"AU17", 0.5f}}));
+  spec.emotions[mien::Emotion::Anger].push_back(variant("anger-brow-only", {{"AU4", 0.7f}}));
+  const auto path = (dir / "sig.mienbank").string();
+  mien::bank::save_bank(path, spec);
+  const auto r = run("bank lint " + path);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("disgust-faint: lacks the disgust signature: AU9|AU10 >= 0.40"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("anger-brow-only: lacks the anger signature: AU5|AU7|AU23|AU24 >= 0.30"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("disgust-ok"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3 variants, 0 with violations, 2 without their emotion's signature"), std::string::npos)
+      << r.out;
+}
+
 // bank lint: every keyframe of every variant against the plausibility table, for the
 // variant's emotion. A planted pressed-lips-yet-parted face is named with both AUs.
 TEST(Cli, BankLintReportsAPlantedViolationAndPassesAPrototypeBank) {

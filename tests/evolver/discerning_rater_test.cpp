@@ -38,7 +38,7 @@ Keys ramp(const std::vector<float>& face, int keys = 5, int reach = 3) {
 }
 
 DiscerningRater user(Emotion e, std::uint64_t seed, double noise = 0.0,
-                     double duplicates = kDistinctApexDistance) {
+                     double duplicates = kDistinctVisible) {
   DiscerningOptions o;
   o.seed = seed;
   o.noise = noise;
@@ -391,7 +391,7 @@ TEST(DiscerningRater, SpecParsing) {
   EXPECT_EQ(d.threshold, 8);
   EXPECT_EQ(d.patience, 20);
   EXPECT_LT(d.noise, 0);
-  EXPECT_EQ(d.duplicate_distance, kDistinctApexDistance);
+  EXPECT_EQ(d.duplicate_distance, kDistinctVisible);
   EXPECT_EQ(parse_discerning_spec("discerning:seed=3").seed, 3u);
   const auto msg = [](const std::string& spec) {
     try {

@@ -1,6 +1,7 @@
 // mien_strategy_test.cpp — the `mien` strategy as a designer relies on it: the same
 // seed gives the same run bit for bit; no generated candidate shows a plausibility
-// violation; the eight shown are pairwise distinct; the per-run designer model learns
+// violation and every one carries its emotion's signature; the eight shown are pairwise
+// visibly distinct; the per-run designer model learns
 // a synthetic designer's taste from three eights; its state survives a resume; rated
 // candidates become surrogate samples; the motion genome renders smooth keyframes.
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 #include "mien/evolver/motion.hpp"
 #include "mien/evolver/plausibility.hpp"
 #include "mien/evolver/session.hpp"
+#include "mien/evolver/signature.hpp"
 #include "mien/evolver/store.hpp"
 #include "test_util.hpp"
 
@@ -128,7 +130,7 @@ TEST(MienStrategy, TheFirstGenerationStartsAroundCredibleFacesNotUniformNoise) {
   EXPECT_GE(smiles, 450) << "a happiness run starts from smiles (6+12), not random faces";
 }
 
-TEST(MienStrategy, TheEightShownArePairwiseDistinct) {
+TEST(MienStrategy, TheEightShownArePairwiseVisiblyDistinctAndEveryCandidateCarriesItsSignature) {
   for (Emotion e : kBasicEmotions) {
     MienPopulation pop(mien_params(e, 11, 1000), default_controls());
     Rng rng(5);
@@ -138,7 +140,20 @@ TEST(MienStrategy, TheEightShownArePairwiseDistinct) {
       EXPECT_EQ(pop.shown(), shown) << "same call, same answer";
       std::vector<std::vector<float>> poses;
       for (auto i : shown) poses.push_back(apex_pose(default_controls(), pop.members()[i].keyframes()));
-      EXPECT_GE(min_pairwise_distance(poses), kDistinctApexDistance) << name_of(e) << " generation " << g + 1;
+      // As a viewer sees them: some landmark of the default head's mesh moves visibly.
+      EXPECT_GE(visible_measure(default_controls()).min_pairwise(poses), kDistinctVisible)
+          << name_of(e) << " generation " << g + 1;
+      // Every candidate, shown or not, carries its emotion's signature.
+      const SignatureChecker signature(default_controls(), e);
+      for (const auto& c : pop.members()) {
+        const auto apex = apex_pose(default_controls(), c.keyframes());
+        const auto missed = signature.missing(apex);
+        std::string what;
+        for (const auto* m : missed) what += " " + m->describe();
+        for (std::size_t i = 0; i < apex.size(); ++i)
+          if (apex[i] > 0) what += " " + default_controls()[i] + "=" + std::to_string(apex[i]);
+        ASSERT_TRUE(missed.empty()) << name_of(e) << " generation " << g + 1 << " candidate " << c.id << ":" << what;
+      }
       for (auto i : shown) pop.rate(i, uniform_int(rng, 2, 7));
       pop.next_generation();
     }

@@ -15,6 +15,7 @@
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/credible_faces.hpp"
 #include "mien/evolver/plausibility.hpp"
+#include "mien/evolver/signature.hpp"
 #include "mien/facs.hpp"
 
 namespace mien::evolver {
@@ -370,3 +371,137 @@ TEST(CredibleFaces, ParseErrorsNameTheFaceAndField) {
 
 }  // namespace
 }  // namespace mien::evolver
+
+// --- each emotion's signature (signature.hpp, data/signatures.tsv) ---
+
+namespace {
+
+std::vector<float> face_of(const std::vector<std::pair<int, float>>& aus) {
+  const auto& controls = mien::evolver::default_controls();
+  std::vector<float> f(controls.size(), 0.0f);
+  for (const auto& [au, w] : aus) f[static_cast<std::size_t>(mien::evolver::au_index(controls, au))] = w;
+  return f;
+}
+
+float at(const std::vector<float>& f, int au) {
+  return f[static_cast<std::size_t>(mien::evolver::au_index(mien::evolver::default_controls(), au))];
+}
+
+}  // namespace
+
+TEST(Signature, EveryBasicEmotionHasOneCitedFromEmfacsAndTable5) {
+  const auto table = mien::evolver::signature_table();
+  ASSERT_FALSE(table.empty());
+  for (mien::Emotion e : mien::kBasicEmotions) {
+    const mien::evolver::SignatureChecker s(mien::evolver::default_controls(), e);
+    EXPECT_FALSE(s.aus().empty()) << mien::name_of(e);
+    EXPECT_FALSE(s.carries(std::vector<float>(mien::evolver::default_controls().size(), 0.0f)))
+        << "a neutral face does not read as " << mien::name_of(e);
+  }
+  for (const auto& c : table) {
+    EXPECT_NE(c.source.find("EMFACS"), std::string::npos) << c.describe();
+    EXPECT_NE(c.source.find("Table 5"), std::string::npos) << c.describe();
+  }
+  const mien::evolver::SignatureChecker neutral(mien::evolver::default_controls(), mien::Emotion::Neutral);
+  EXPECT_TRUE(neutral.carries(std::vector<float>(mien::evolver::default_controls().size(), 0.0f)));
+}
+
+TEST(Signature, EveryCredibleFaceAndEveryPrototypeCarriesItsEmotionsSignature) {
+  const auto& controls = mien::evolver::default_controls();
+  for (mien::Emotion e : mien::kBasicEmotions) {
+    const mien::evolver::SignatureChecker s(controls, e);
+    for (const auto* f : mien::evolver::credible_faces(e)) {
+      const auto w = mien::evolver::to_weights(*f, controls);
+      EXPECT_TRUE(s.carries(w)) << mien::name_of(e) << " " << f->name;
+    }
+    std::vector<float> proto(controls.size(), 0.0f);
+    for (int au : mien::facs::composite_aus(e)) proto[static_cast<std::size_t>(mien::evolver::au_index(controls, au))] = 1;
+    EXPECT_TRUE(s.carries(proto)) << mien::name_of(e) << " prototype";
+  }
+}
+
+TEST(Signature, AFaintDisgustAndABrowOnlyAngerMissTheirClauses) {
+  using mien::Emotion;
+  const auto& controls = mien::evolver::default_controls();
+  const mien::evolver::SignatureChecker disgust(controls, Emotion::Disgust), anger(controls, Emotion::Anger),
+      happy(controls, Emotion::Happiness);
+  auto faint = face_of({{9, 0.2f}, {16, 0.5f}});
+  auto missed = disgust.missing(faint);
+  ASSERT_EQ(missed.size(), 1u);
+  EXPECT_EQ(missed[0]->describe(), "AU9|AU10 >= 0.40");
+  EXPECT_TRUE(disgust.carries(face_of({{10, 0.4f}})));
+  EXPECT_FALSE(anger.carries(face_of({{4, 0.7f}})));
+  EXPECT_TRUE(anger.carries(face_of({{4, 0.7f}, {24, 0.5f}})));
+  EXPECT_FALSE(anger.carries(face_of({{5, 0.6f}, {7, 0.6f}}))) << "no lowered brow, no anger";
+  EXPECT_FALSE(happy.carries(face_of({{6, 0.8f}}))) << "a cheek raise alone is no smile";
+  // Repair raises the strongest alternative to the clause's level.
+  EXPECT_EQ(disgust.repair(faint), 1);
+  EXPECT_NEAR(at(faint, 9), 0.4f, 1e-4);
+  EXPECT_EQ(at(faint, 10), 0.0f);
+  EXPECT_TRUE(disgust.carries(faint));
+}
+
+TEST(Signature, RepairPrefersAnAlternativeThatBreaksNoPlausibilityRuleAndStaysInTheAllowedSet) {
+  using mien::Emotion;
+  const auto& controls = mien::evolver::default_controls();
+  const mien::evolver::SignatureChecker anger(controls, Emotion::Anger);
+  // A table where pressed lips and parted lips contradict from 0.2 on.
+  mien::evolver::PlausibilityRule rule;
+  rule.a = 24;
+  rule.b = 25;
+  rule.threshold = 0.2f;
+  rule.source = "test";
+  rule.why = "pressed lips cannot part";
+  const std::vector<mien::evolver::PlausibilityRule> rules{rule};
+  const mien::evolver::PlausibilityChecker table(controls, Emotion::Anger, rules);
+  // Brow lowered, lips parted, a trace of AU24: raising AU24 would press parted lips.
+  const auto start = face_of({{4, 0.7f}, {24, 0.1f}, {25, 0.6f}});
+  auto blind = start;
+  anger.repair(blind);
+  EXPECT_NEAR(at(blind, 24), 0.3f, 1e-4) << "without the table: the strongest alternative";
+  auto careful = start;
+  EXPECT_EQ(anger.repair(careful, {}, &table), 1);
+  EXPECT_TRUE(anger.carries(careful));
+  EXPECT_TRUE(table.violations(careful).empty());
+  EXPECT_FLOAT_EQ(at(careful, 24), 0.1f);
+  // Only allowed controls are raised; a clause with none stays missed.
+  auto only7 = face_of({{4, 0.7f}});
+  const std::vector<int> allowed{mien::evolver::au_index(controls, 7)};
+  EXPECT_EQ(anger.repair(only7, allowed), 1);
+  EXPECT_NEAR(at(only7, 7), 0.3f, 1e-4);
+  auto none = face_of({{5, 0.5f}});
+  EXPECT_EQ(anger.repair(none, allowed), 0) << "AU4 is not allowed";
+  EXPECT_FALSE(anger.carries(none));
+}
+
+TEST(Signature, FearReadsByItsBrowOrByItsEyesAndMouthAndRepairTakesTheNearerForm) {
+  const auto& controls = mien::evolver::default_controls();
+  const mien::evolver::SignatureChecker fear(controls, mien::Emotion::Fear);
+  EXPECT_TRUE(fear.carries(face_of({{5, 0.6f}, {20, 0.5f}, {25, 0.5f}})));
+  EXPECT_TRUE(fear.carries(face_of({{1, 0.6f}, {2, 0.5f}, {4, 0.4f}})));
+  EXPECT_FALSE(fear.carries(face_of({{1, 0.6f}, {2, 0.5f}}))) << "1+2 alone is surprise's brow";
+  auto eyes = face_of({{5, 0.7f}, {20, 0.1f}});
+  fear.repair(eyes);
+  EXPECT_NEAR(at(eyes, 20), 0.3f, 1e-4);
+  EXPECT_EQ(at(eyes, 1), 0.0f) << "the nearer form: one raise, not two";
+}
+
+TEST(Signature, ParseErrorsNameTheLine) {
+  using mien::evolver::parse_signatures;
+  const std::string head = "emotion\tform\tany_of\tlevel\tsource\n";
+  EXPECT_EQ(parse_signatures(head + "anger\tf\tAU4|AU7\t0.3\tEMFACS\n").at(0).any_of, (std::vector<int>{4, 7}));
+  const auto fails = [&](const std::string& row, const std::string& says) {
+    try {
+      parse_signatures(head + "# comment\n" + row);
+      ADD_FAILURE() << "accepted: " << row;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  fails("grief\tf\tAU4\t0.3\tx\n", "unknown emotion");
+  fails("anger\tf\tAU4|AX7\t0.3\tx\n", "unknown AU");
+  fails("anger\tf\tAU4\t1.5\tx\n", "level");
+  fails("anger\tf\tAU4\t0.3\n", "5 tab-separated");
+  fails("anger\tf\tAU4\t0.3\t\n", "no source");
+}

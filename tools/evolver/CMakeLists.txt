@@ -16,6 +16,9 @@ mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/pl
   HEADER mien/evolver/data/plausibility_data.hpp NAMESPACE mien::evolver::data NAME kPlausibilityJson)
 mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/credible_faces.json"
   HEADER mien/evolver/data/credible_faces_data.hpp NAMESPACE mien::evolver::data NAME kCredibleFacesJson)
+# Each emotion's signature: the AUs without which it does not read (signature.hpp).
+mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/signatures.tsv"
+  HEADER mien/evolver/data/signatures_data.hpp NAMESPACE mien::evolver::data NAME kSignaturesTsv)
 # The dissertation's participant-evaluation figures, printed beside mien's (evaluation_stats).
 mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/evaluation_dissertation.json"
   HEADER mien/evolver/data/evaluation_dissertation_data.hpp NAMESPACE mien::evolver::data

@@ -10,7 +10,9 @@
 #include "mien/bank/prototypes.hpp"
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/bank_edit.hpp"
+#include "mien/evolver/apex.hpp"
 #include "mien/evolver/plausibility.hpp"
+#include "mien/evolver/signature.hpp"
 
 namespace mien::cli {
 namespace {
@@ -19,7 +21,8 @@ constexpr const char* kUsage =
     "usage: mien-evolver bank inspect FILE      controls, emotions, variant counts, ratings\n"
     "       mien-evolver bank verify FILE...    check each file; exit 1 if any is bad\n"
     "       mien-evolver bank lint FILE         implausible faces (the plausibility table) in every\n"
-    "                                           variant's keyframes; exit 1 if any\n"
+    "                                           variant's keyframes, and variants whose apex lacks\n"
+    "                                           their emotion's signature; exit 1 if any\n"
     "       mien-evolver bank to-json FILE      the bank as JSON (same as flatc --json)\n"
     "       mien-evolver bank prototypes -o FILE [--seed N] [--variants N] [--keys N]\n"
     "                                           a bank of FACS-prototype variants\n"
@@ -80,31 +83,43 @@ int verify(const std::vector<std::string>& paths) {
 }
 
 // Every keyframe of every variant against the plausibility table, for the variant's
-// own emotion: one line per violation, then a summary; 1 when any variant has one.
+// own emotion, and every variant's apex (the face at its strongest) against its
+// emotion's signature (signature.hpp): one line per finding, then a summary; 1 when any
+// variant has one.
 int lint(const std::string& path) {
   const OpenedBank ob = open_bank(path);
   const mien::Bank& b = ob.bank;
   std::vector<std::string> controls;
   for (std::size_t c = 0; c < b.control_count(); ++c) controls.emplace_back(b.control(c));
-  std::size_t variants = 0, flagged = 0;
+  std::size_t variants = 0, flagged = 0, unsigned_ = 0;
   std::vector<float> face(controls.size());
   for (Emotion e : kBasicEmotions) {
+    const evolver::SignatureChecker signature(controls, e);
     for (std::size_t i = 0; i < b.variant_count(e); ++i) {
       const VariantView v = b.variant(e, i);
       ++variants;
       bool any = false;
+      std::vector<std::vector<float>> keys;
       for (std::size_t k = 0; k < v.key_count; ++k) {
         for (std::size_t c = 0; c < controls.size(); ++c) face[c] = v.weight(k, c, controls.size());
+        keys.push_back(face);
         for (const auto& viol : evolver::violations(controls, face, e)) {
           std::printf("%.*s key %zu: %s\n", static_cast<int>(v.id.size()), v.id.data(), k, viol.describe().c_str());
           any = true;
         }
       }
       if (any) ++flagged;
+      if (keys.empty()) continue;
+      const auto missed = signature.missing(evolver::apex_pose(controls, keys));
+      for (const auto* clause : missed)
+        std::printf("%.*s: lacks the %s signature: %s (%s)\n", static_cast<int>(v.id.size()), v.id.data(),
+                    std::string(name_of(e)).c_str(), clause->describe().c_str(), clause->source.c_str());
+      if (!missed.empty()) ++unsigned_;
     }
   }
-  std::printf("%zu variant%s, %zu with violations\n", variants, variants == 1 ? "" : "s", flagged);
-  return flagged ? 1 : 0;
+  std::printf("%zu variant%s, %zu with violations, %zu without their emotion's signature\n", variants,
+              variants == 1 ? "" : "s", flagged, unsigned_);
+  return flagged || unsigned_ ? 1 : 0;
 }
 
 int to_json(const std::string& path) {

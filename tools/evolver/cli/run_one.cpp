@@ -85,9 +85,9 @@ evolver::RunOutcome finish(evolver::Session& session, evolver::Store& store, evo
   if (signals) signals->set_last_words("stopped while writing the project; " + saved_in(session.run_id(), project));
   try {
     out = session.run([](const evolver::GenerationReport& r) {
-      std::printf("gen %2d  subjective best %2d mean %5.2f  |  surrogate best %5.2f mean %5.2f  |  distinct %.2f  %s%s\n",
+      std::printf("gen %2d  subjective best %2d mean %5.2f  |  surrogate best %5.2f mean %5.2f  |  distinct %.2f (visible %.3f)  %s%s\n",
                   r.generation, r.best_subjective, r.mean_subjective, r.best_surrogate, r.mean_surrogate,
-                  r.min_distance, evolver::to_string(r.decision), r.retrained ? " (retrained)" : "");
+                  r.min_distance, r.min_visible, evolver::to_string(r.decision), r.retrained ? " (retrained)" : "");
       std::fflush(stdout);
     }, stop_of(signals));
   } catch (const std::exception& ex) {

@@ -19,9 +19,9 @@
 //
 // Rating an eight: absolute a = 1 + 9q; relative r = max(a, 1 + 3.5·q/q_max) (a person
 // gives the best of a poor eight a 4-5, not a 1); a candidate whose apex lies within
-// duplicate_distance of an earlier one in the eight loses 1.5 ("I already saw this")
-// and the eight counts as one complaint; then noise N(0, σ), fixed per (seed,
-// generation, candidate id) so that a question asked again after a resume gets the same
+// duplicate_distance of an earlier one in the eight, as a viewer sees it (VisibleMeasure,
+// apex.hpp), loses 1.5 ("I already saw this") and the eight counts as one complaint;
+// then noise N(0, σ), fixed per (seed, generation, candidate id) so that a question asked again after a resume gets the same
 // answer; rounded and clamped to 1..10.
 #include "mien/evolver/discerning_rater.hpp"
 
@@ -229,7 +229,7 @@ RateReply DiscerningRater::rate(const RateRequest& request) {
   double q_max = 0;
   for (std::size_t j = 0; j < m; ++j) {
     q[j] = quality(request.candidates[j].keyframes);
-    apex[j] = apex_pose(checker_.fold(), request.candidates[j].keyframes);
+    apex[j] = visible_measure(checker_.controls()).project(apex_pose(checker_.fold(), request.candidates[j].keyframes));
     q_max = std::max(q_max, q[j]);
   }
   bool complained = false;
@@ -239,7 +239,7 @@ RateReply DiscerningRater::rate(const RateRequest& request) {
     double r = 1.0 + 9.0 * q[j];
     if (q_max > 0) r = std::max(r, 1.0 + kRelativeSpan * (q[j] / q_max));
     for (std::size_t i = 0; i < j; ++i)
-      if (pose_distance(apex[i], apex[j]) < opt_.duplicate_distance) {
+      if (VisibleMeasure::between(apex[i], apex[j]) < opt_.duplicate_distance) {
         r -= kDuplicatePenalty;
         complained = true;
         break;

@@ -278,9 +278,9 @@ ComparisonResult run_comparison(const ComparisonOptions& options) {
       ComparisonRow row;
       row.strategy = options.strategies[si];
       row.emotion = emotions[ei];
-      std::vector<double> to_conv, min_d;
+      std::vector<double> to_conv, min_d, min_v;
       double sat = 0, complaints = 0;
-      int distinct = 0;
+      int distinct = 0, distinct_apex = 0;
       for (std::size_t j = 0; j < jobs.size(); ++j) {
         if (jobs[j].strategy != si || jobs[j].emotion != ei) continue;
         const auto& o = outcomes[j].run;
@@ -290,7 +290,9 @@ ComparisonResult run_comparison(const ComparisonOptions& options) {
         row.generations += o.generations;
         for (const auto& g : o.history) {
           min_d.push_back(g.min_distance);
-          if (g.min_distance >= kDistinctApexDistance) ++distinct;
+          min_v.push_back(g.min_visible);
+          if (g.min_distance >= kDistinctApexDistance) ++distinct_apex;
+          if (g.min_visible >= kDistinctVisible) ++distinct;
         }
         if (o.status == RunStatus::Converged) {
           ++row.converged;
@@ -305,7 +307,10 @@ ComparisonResult run_comparison(const ComparisonOptions& options) {
       row.median_ratings = quantile(to_conv, 0.5);
       row.p90_ratings = quantile(to_conv, 0.9);
       row.median_min_distance = quantile(min_d, 0.5);
-      row.distinct_share = min_d.empty() ? 0 : static_cast<double>(distinct) / static_cast<double>(min_d.size());
+      row.median_min_visible = quantile(min_v, 0.5);
+      row.distinct_share = min_v.empty() ? 0 : static_cast<double>(distinct) / static_cast<double>(min_v.size());
+      row.distinct_share_apex =
+          min_d.empty() ? 0 : static_cast<double>(distinct_apex) / static_cast<double>(min_d.size());
       result.rows.push_back(row);
     }
   }
@@ -319,24 +324,27 @@ nlohmann::json ComparisonResult::to_json() const {
                   {"runs", r.runs}, {"converged", r.converged}, {"convergence_rate", r.convergence_rate},
                   {"median_ratings_to_convergence", r.median_ratings}, {"p90_ratings_to_convergence", r.p90_ratings},
                   {"mean_satisfaction", r.mean_satisfaction}, {"generations", r.generations},
-                  {"distinct_share", r.distinct_share}, {"median_min_distance", r.median_min_distance},
+                  {"distinct_share", r.distinct_share}, {"median_min_visible", r.median_min_visible},
+                  {"distinct_share_apex", r.distinct_share_apex}, {"median_min_distance", r.median_min_distance},
                   {"complaints_per_run", r.complaints_per_run}});
   nlohmann::json ss = nlohmann::json::array();
   for (const auto& s : surrogates) ss.push_back(s.to_json());
   return {{"user", options.user == UserModel::Discerning ? "discerning" : "classic"},
           {"runs", options.runs}, {"seed", options.seed}, {"max_generations", options.max_generations},
-          {"distinct_distance", kDistinctApexDistance}, {"rows", rs}, {"surrogates", ss}};
+          {"distinct_visible", kDistinctVisible}, {"distinct_distance", kDistinctApexDistance},
+          {"rows", rs}, {"surrogates", ss}};
 }
 
 std::string ComparisonResult::to_csv() const {
   std::ostringstream o;
   o << "strategy,emotion,runs,converged,convergence_rate,median_ratings,p90_ratings,mean_satisfaction,"
-       "generations,distinct_share,median_min_distance,complaints_per_run\n";
+       "generations,distinct_share,median_min_visible,distinct_share_apex,median_min_distance,complaints_per_run\n";
   for (const auto& r : rows) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%.3f,%.1f,%.1f,%.3f,%d,%.3f,%.3f,%.3f\n", to_string(r.strategy),
-                  std::string(name_of(r.emotion)).c_str(), r.runs, r.converged, r.convergence_rate, r.median_ratings,
-                  r.p90_ratings, r.mean_satisfaction, r.generations, r.distinct_share, r.median_min_distance,
+    std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%.3f,%.1f,%.1f,%.3f,%d,%.3f,%.4f,%.3f,%.3f,%.3f\n",
+                  to_string(r.strategy), std::string(name_of(r.emotion)).c_str(), r.runs, r.converged,
+                  r.convergence_rate, r.median_ratings, r.p90_ratings, r.mean_satisfaction, r.generations,
+                  r.distinct_share, r.median_min_visible, r.distinct_share_apex, r.median_min_distance,
                   r.complaints_per_run);
     o << buf;
   }
@@ -345,13 +353,15 @@ std::string ComparisonResult::to_csv() const {
 
 std::string ComparisonResult::to_table() const {
   std::ostringstream o;
-  o << "strategy  emotion     runs   conv  ratings-to-conv (median / p90)  satis  distinct eights  min-dist  complaints/run\n";
+  o << "strategy  emotion     runs   conv  ratings-to-conv (median / p90)  satis  distinct (visible / AU)  "
+       "min visible  min AU-dist  complaints/run\n";
   for (const auto& r : rows) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "%-8s  %-9s  %5d  %4.0f%%  %14.1f / %-14.1f  %5.2f  %14.1f%%  %8.3f  %14.2f\n",
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "%-8s  %-9s  %5d  %4.0f%%  %14.1f / %-14.1f  %5.2f  %9.1f%% / %6.1f%%  %11.4f  %11.3f  %14.2f\n",
                   to_string(r.strategy), std::string(name_of(r.emotion)).c_str(), r.runs, r.convergence_rate * 100,
-                  r.median_ratings, r.p90_ratings, r.mean_satisfaction, r.distinct_share * 100, r.median_min_distance,
-                  r.complaints_per_run);
+                  r.median_ratings, r.p90_ratings, r.mean_satisfaction, r.distinct_share * 100,
+                  r.distinct_share_apex * 100, r.median_min_visible, r.median_min_distance, r.complaints_per_run);
     o << buf;
   }
   return o.str();
@@ -360,7 +370,8 @@ std::string ComparisonResult::to_table() const {
 std::string ComparisonResult::to_markdown() const {
   std::ostringstream o;
   o << "| strategy | emotion | runs | converged | median ratings to converge | 90th pct | satisfaction | "
-       "distinct eights | median min distance | complaints / run |\n|---|---|---|---|---|---|---|---|---|---|\n";
+       "distinct eights (visible) | median min visible distance | distinct eights (AU space) | "
+       "median min AU distance | complaints / run |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     char buf[256];
     char med[16] = "—", p90[16] = "—";  // no converged run: no ratings to convergence
@@ -368,9 +379,10 @@ std::string ComparisonResult::to_markdown() const {
       std::snprintf(med, sizeof med, "%.0f", r.median_ratings);
       std::snprintf(p90, sizeof p90, "%.0f", r.p90_ratings);
     }
-    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.0f%% | %s | %s | %.2f | %.1f%% | %.3f | %.2f |\n",
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.0f%% | %s | %s | %.2f | %.1f%% | %.4f | %.1f%% | %.3f | %.2f |\n",
                   to_string(r.strategy), std::string(name_of(r.emotion)).c_str(), r.runs, r.convergence_rate * 100,
-                  med, p90, r.mean_satisfaction, r.distinct_share * 100, r.median_min_distance, r.complaints_per_run);
+                  med, p90, r.mean_satisfaction, r.distinct_share * 100, r.median_min_visible,
+                  r.distinct_share_apex * 100, r.median_min_distance, r.complaints_per_run);
     o << buf;
   }
   return o.str();

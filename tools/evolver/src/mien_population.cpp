@@ -26,16 +26,19 @@ constexpr double kSigmaMin = 0.05, kSigmaSpan = 0.15;  // mutation s.d.: kSigmaM
 constexpr double kAddAu = 0.25;           // a mutation adds one AU ...
 constexpr double kAddExtra = 0.7;         // ... mostly one of the emotion's plausible extras
 constexpr double kFreshExtra = 0.5;       // a fresh start gets one plausible extra
-constexpr int kExploit = 1;
+constexpr int kExploit = 1;               // shown by the model's mean; the rest by expected improvement
 constexpr float kProbeStep = 0.2f;        // probes of the best: one AU ± this
-constexpr double kTrustMin = 0.15, kTrustSpan = 0.2;  // trust radius: kTrustMin + kTrustSpan × (10 − best)/9               // shown by the model's mean; the rest by expected improvement
+// trust radius: (kTrustMin + kTrustSpan × (10 − best)/9) × kDistinctVisible
+constexpr double kTrustMin = 0.6, kTrustSpan = 0.8;
 constexpr int kParents = 3;               // the best-rated motions recombined
 constexpr float kTimingFeatureScale = 1.0f;  // weight of the onset in the model's input
 
-// The trust region's radius (L2 over apex AU weights) around the best-rated faces:
-// wide while the best rating is poor, narrow once the designer is close.
+// The trust region's radius around the best-rated faces, as a viewer sees them
+// (VisibleMeasure, in units of kDistinctVisible): wide while the best rating is poor,
+// narrow once the designer is close — but never so narrow that it cannot hold eight
+// visibly different faces.
 double trust_radius(double best_rating) {
-  return kTrustMin + kTrustSpan * std::clamp((10.0 - best_rating) / 9.0, 0.0, 1.0);
+  return (kTrustMin + kTrustSpan * std::clamp((10.0 - best_rating) / 9.0, 0.0, 1.0)) * kDistinctVisible;
 }
 
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
@@ -70,8 +73,10 @@ double gauss(Rng& rng, double sd) { return std::normal_distribution<double>(0.0,
 void MienPopulation::set_up() {
   params_.validate();
   evolving_ = mien_evolving_set(params_, controls_, start_);
+  visible_ = &visible_measure(controls_);
   for (int au : facs::target_aus(params_.emotion)) keep_aus_.push_back(au);
   for (int au : facs::composite_aus(params_.emotion)) keep_aus_.push_back(au);
+  for (int au : signature_.aus()) keep_aus_.push_back(au);
   for (const auto& c : controls_) regions_.push_back(region_of(c));
   for (int au : plausible_extra_aus(params_.emotion))
     if (int i = au_index(controls_, au); i >= 0 && contains(evolving_, i)) extras_.push_back(i);
@@ -81,7 +86,8 @@ MienPopulation::MienPopulation(GaParams params, std::vector<std::string> control
     : params_(std::move(params)),
       controls_(std::move(controls)),
       start_(std::move(start)),
-      checker_(controls_, params_.emotion) {
+      checker_(controls_, params_.emotion),
+      signature_(controls_, params_.emotion) {
   set_up();
   for (const auto& s : start_)
     if (s.w.size() != controls_.size()) throw std::invalid_argument("a start face has the wrong number of weights");
@@ -106,7 +112,8 @@ MienPopulation::MienPopulation(GaParams params, std::vector<std::string> control
     : params_(std::move(params)),
       controls_(std::move(controls)),
       start_(std::move(start)),
-      checker_(controls_, params_.emotion) {
+      checker_(controls_, params_.emotion),
+      signature_(controls_, params_.emotion) {
   set_up();
   generation_ = generation;
   next_id_ = next_id;
@@ -155,12 +162,19 @@ Chromosome MienPopulation::child_of(const Motion& src) {
     if (!contains(evolving_, static_cast<int>(i))) m.apex[i] = 0.0f;
   m.clamp();
   checker_.repair(m.apex, keep_aus_);
+  // The emotion's signature at a readable level in the rendered keys (the apex times
+  // each region's sampled peak envelope), raised among the evolving AUs by an
+  // alternative that breaks no plausibility rule where there is one; then the table
+  // once more in case the raise met a rule no alternative avoids.
+  const auto env = peak_envelope(m, params_.genes, regions_);
+  if (signature_.repair(m.apex, evolving_, &checker_, env) > 0) checker_.repair(m.apex, keep_aus_);
   Chromosome c;
   c.id = next_id_++;
   c.genes = params_.genes;
   c.controls = static_cast<int>(controls_.size());
   c.w.assign(static_cast<std::size_t>(c.genes) * controls_.size(), 0.0f);
   render(m, c.genes, regions_, c.w);
+
   c.motion = m.flatten();
   return c;
 }
@@ -248,6 +262,7 @@ MienPopulation::Features MienPopulation::features(const Chromosome& c) const {
       reach = g + 1;
       break;
     }
+  f.look = visible_->project(f.apex, evolving_);
   f.x = f.apex;
   f.x.push_back(kTimingFeatureScale * static_cast<float>(reach) / static_cast<float>(std::max(1, c.genes)));
   return f;
@@ -331,7 +346,7 @@ std::vector<std::size_t> MienPopulation::shown(const RunStop& stop) const {
   std::vector<bool> inside(n, anchors.empty());
   for (std::size_t i = 0; i < n && !anchors.empty(); ++i)
     for (const Features* a : anchors)
-      if (pose_distance(feats[i].apex, a->apex) <= radius) {
+      if (VisibleMeasure::between(feats[i].look, a->look) <= radius) {
         inside[i] = true;
         break;
       }
@@ -346,13 +361,13 @@ std::vector<std::size_t> MienPopulation::shown(const RunStop& stop) const {
   std::vector<bool> taken(n, false);
   auto far_enough = [&](std::size_t i, double thr) {
     for (auto j : picked)
-      if (pose_distance(feats[i].apex, feats[j].apex) < thr) return false;
+      if (VisibleMeasure::between(feats[i].look, feats[j].look) < thr) return false;
     return true;
   };
   // The first shown is the model's best guess (exploitation); the others the highest
-  // expected improvement, each at least the distinct distance from those already picked
-  // (twice that in generation 1, to spread over the credible faces).
-  double thr = kDistinctApexDistance * (generation_ == 1 ? 2.0 : 1.0);
+  // expected improvement, each visibly different (kDistinctVisible, apex.hpp) from those
+  // already picked (twice that in generation 1, to spread over the credible faces).
+  double thr = kDistinctVisible * (generation_ == 1 ? 2.0 : 1.0);
   if (generation_ == 1 && model_.size() == 0)
     for (std::size_t i = 0; i < plain_ && i < n && picked.size() < want; ++i)
       if (far_enough(i, thr)) {
@@ -379,7 +394,7 @@ std::vector<std::size_t> MienPopulation::shown(const RunStop& stop) const {
       found = true;
       break;
     }
-    if (!found) thr = thr > 1e-3 ? thr * 0.7 : 0.0;  // the population is too alike: relax
+    if (!found) thr = thr > 1e-4 ? thr * 0.7 : 0.0;  // the population is too alike: relax
   }
   shown_ = picked;
   return picked;

@@ -91,4 +91,15 @@ void render(const Motion& m, int genes, std::span<const Region> regions, std::sp
   }
 }
 
+std::vector<float> peak_envelope(const Motion& m, int genes, std::span<const Region> regions) {
+  Motion unit = m;
+  std::fill(unit.apex.begin(), unit.apex.end(), 1.0f);
+  const std::size_t n = unit.apex.size();
+  std::vector<float> keys(static_cast<std::size_t>(genes) * n), peak(n, 0.0f);
+  render(unit, genes, regions, keys);
+  for (int k = 0; k < genes; ++k)
+    for (std::size_t c = 0; c < n; ++c) peak[c] = std::max(peak[c], keys[static_cast<std::size_t>(k) * n + c]);
+  return peak;
+}
+
 }  // namespace mien::evolver

@@ -60,7 +60,7 @@ nlohmann::json GenerationReport::to_json() const {
   return {{"generation", generation}, {"best_subjective", best_subjective},
           {"mean_subjective", mean_subjective}, {"best_surrogate", known(best_surrogate)},
           {"mean_surrogate", known(mean_surrogate)}, {"decision", known(to_string(decision))},
-          {"retrained", retrained}, {"min_distance", known(min_distance)},
+          {"retrained", retrained}, {"min_distance", known(min_distance)}, {"min_visible", known(min_visible)},
           {"rated_samples", known(rated_samples)}};
 }
 
@@ -257,6 +257,7 @@ RunOutcome Session::run(const ProgressFn& progress, const RunStop& stop) {
       std::vector<std::vector<float>> poses;
       for (const auto& c : req.candidates) poses.push_back(apex_pose(settings_.controls, c.keyframes));
       rep.min_distance = poses.size() < 2 ? 0.0 : min_pairwise_distance(poses);
+      rep.min_visible = poses.size() < 2 ? 0.0 : visible_measure(settings_.controls).min_pairwise(poses);
     }
     rep.rated_samples = rated_samples_;
     rated_samples_ = 0;

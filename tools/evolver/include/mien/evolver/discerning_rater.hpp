@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "mien/evolver/apex.hpp"
 #include "mien/evolver/plausibility.hpp"
 #include "mien/evolver/rater.hpp"
 
@@ -29,7 +30,9 @@ struct DiscerningOptions {
   int threshold = 8;          // satisfied when a shown candidate gets at least this
   int patience = 20;          // aborts after this many generations without satisfaction
   double noise = -1;          // rating noise s.d.; < 0: the user's own, in [0.3, 0.7]
-  double duplicate_distance = 0.25;  // apex poses closer than this (L2 over AU weights) are near-duplicates
+  // Apex poses closer than this as a viewer sees them (VisibleMeasure, apex.hpp: largest
+  // landmark displacement, in face heights) are near-duplicates.
+  double duplicate_distance = kDistinctVisible;
 };
 
 class DiscerningRater final : public Rater {

@@ -96,7 +96,12 @@ struct ComparisonRow {
   double p90_ratings = 0;
   double mean_satisfaction = 0;  // best rating of the last generation shown, all runs
   int generations = 0;           // generations shown, all runs
-  double distinct_share = 0;     // share of shown eights with min apex distance >= kDistinctApexDistance
+  // Share of shown eights pairwise visibly different (min VisibleMeasure distance >=
+  // kDistinctVisible, apex.hpp) and its median; the same in AU space (min L2 apex
+  // distance >= kDistinctApexDistance), the former figure, beside it.
+  double distinct_share = 0;
+  double median_min_visible = 0;
+  double distinct_share_apex = 0;
   double median_min_distance = 0;
   double complaints_per_run = 0; // discerning users' near-duplicate complaints
 };

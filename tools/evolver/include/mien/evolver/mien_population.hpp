@@ -3,11 +3,13 @@
 //  - starts around the emotion's credible faces (credible_faces.hpp), the bank's
 //    variants and the designer's samples, each with personal variation of intensity
 //    and sometimes one plausible extra AU — never uniform [0,1];
-//  - is repaired against the plausibility table (plausibility.hpp) after every
-//    operator, so no candidate ever shows a contradictory face;
+//  - is repaired against the plausibility table (plausibility.hpp) and the emotion's
+//    signature (signature.hpp) after every operator, so no candidate ever shows a
+//    contradictory face or one that lacks the AUs its emotion needs to read;
 //  - learns this designer from every rating (designer_model.hpp: GP regression with the
 //    surrogate as prior mean) and shows the eight with the highest expected
-//    improvement, no two closer than kDistinctApexDistance (apex.hpp);
+//    improvement, no two closer than kDistinctVisible by what a viewer sees (apex.hpp:
+//    VisibleMeasure, landmark displacement on the default head's mesh);
 //  - breeds an evolution strategy around the best-rated motions so far: recombination
 //    of the best three, mutation of the best with a step that shrinks as ratings rise,
 //    and fresh credible starts for exploration.
@@ -21,9 +23,11 @@
 #include <string_view>
 #include <vector>
 
+#include "mien/evolver/apex.hpp"
 #include "mien/evolver/designer_model.hpp"
 #include "mien/evolver/motion.hpp"
 #include "mien/evolver/plausibility.hpp"
+#include "mien/evolver/signature.hpp"
 #include "mien/evolver/strategy.hpp"
 
 namespace mien::evolver {
@@ -62,6 +66,7 @@ class MienPopulation final : public RunPopulation {
   struct Features {
     std::vector<float> apex;  // over the evolving controls
     std::vector<float> x;     // apex + timing: the model's input
+    std::vector<float> look;  // the apex as a viewer sees it (VisibleMeasure::project)
   };
   void set_up();  // what both constructors derive from params, controls and start
   Features features(const Chromosome& c) const;
@@ -80,8 +85,10 @@ class MienPopulation final : public RunPopulation {
   std::vector<std::string> controls_;
   std::vector<StartFace> start_;
   PlausibilityChecker checker_;        // the table bound to this rig and emotion
+  SignatureChecker signature_;         // the emotion's signature (signature.hpp) on this rig
+  const VisibleMeasure* visible_ = nullptr;  // the default head's landmarks for these controls
   std::vector<int> evolving_;
-  std::vector<int> keep_aus_;          // the emotion's Table-5 and prototype AUs
+  std::vector<int> keep_aus_;          // the emotion's Table-5, prototype and signature AUs
   std::vector<Region> regions_;
   std::vector<int> extras_;            // plausible extra AUs (control indices) in the set
   int generation_ = 1;

@@ -54,4 +54,8 @@ struct Motion {
 // gives each control's region (precomputed with region_of).
 void render(const Motion& m, int genes, std::span<const Region> regions, std::span<float> out);
 
+// Per control, the largest envelope render() gives it over the `genes` keys (its
+// region's peak as sampled, <= 1): the apex of the rendered keys is apex × this.
+std::vector<float> peak_envelope(const Motion& m, int genes, std::span<const Region> regions);
+
 }  // namespace mien::evolver

@@ -46,10 +46,13 @@ struct GenerationReport {
   double mean_surrogate = 0;
   Decision decision = Decision::Continue;
   bool retrained = false;
-  // Diversity of the eight shown: the smallest apex distance between two of them
-  // (apex.hpp; >= kDistinctApexDistance means no near-duplicates), and how many
-  // rated candidates became surrogate samples (`mien`: every rating is training data).
+  // Diversity of the eight shown: the smallest apex distance between two of them in AU
+  // space (apex.hpp, L2 over AU weights) and as a viewer sees it (VisibleMeasure: the
+  // largest landmark displacement in face heights; >= kDistinctVisible means no
+  // near-duplicates), and how many rated candidates became surrogate samples (`mien`:
+  // every rating is training data).
   double min_distance = 0;
+  double min_visible = 0;
   int rated_samples = 0;
   // Made from a generation's stored ratings alone (a run still going, or failed): the
   // surrogate's figures, the decision and the diversity are unknown and written null.
