@@ -7,7 +7,8 @@ mien_add_test(mien_eca_tests SOURCES rules_test.cpp emotional_state_test.cpp con
 target_include_directories(mien_eca_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/runtime")
 target_compile_definitions(mien_eca_tests PRIVATE MIEN_ECA_BANK="${MIEN_ECA_BANK}")
 add_dependencies(mien_eca_tests mien_eca_bank)
-# The shipped sample bank shows no plausibility violation (mien-evolver bank lint).
+# The shipped sample bank shows no plausibility violation and every variant carries its
+# emotion's signature (mien-evolver bank lint; tools/evolver/data/signatures.tsv).
 add_test(NAME eca_demo.bank_lint COMMAND mien-evolver bank lint "${MIEN_ECA_BANK}")
 # The sample performs a BML file (the shipped greeting), and names file and line of bad BML.
 add_test(NAME eca_demo.performs_bml

@@ -22,10 +22,10 @@ struct Rig;
 namespace mien::evolver {
 
 // The former near-duplicate threshold in AU space (L2 over the effective AU weights):
-// 0.25 is one AU a quarter of its range apart. Kept as a figure (the experiment reports
-// the share of eights pairwise this far apart beside the visible share) and as the unit
-// of the `mien` strategy's trust region; it is not what a viewer sees: a quarter of
-// AU9's range barely moves the mesh, a quarter of AU26's moves the chin a lot.
+// 0.25 is one AU a quarter of its range apart. Kept as a figure only (the experiment
+// reports the share of eights pairwise this far apart beside the visible share); it is
+// not what a viewer sees: a quarter of AU5's range barely moves the mesh, a quarter of
+// AU26's moves the chin 16 mm.
 inline constexpr double kDistinctApexDistance = 0.25;
 
 // Visibly different faces (VisibleMeasure below): two apex poses read as different faces
