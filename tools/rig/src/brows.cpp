@@ -10,21 +10,12 @@
 #include <nlohmann/json.hpp>
 
 #include "mien/rig_map.hpp"
+#include "target_lookup.hpp"
 
 namespace mien::rig {
 namespace {
 
-std::string norm(std::string_view s) {
-  std::array<char, 128> buf{};
-  const std::size_t n = normalize_target_name(s, buf);
-  return std::string(buf.data(), n);
-}
-
-int find_target(const Rig& rig, const std::string& want) {
-  for (std::size_t i = 0; i < rig.targets.size(); ++i)
-    if (norm(rig.targets[i].name) == want) return static_cast<int>(i);
-  return -1;
-}
+using detail::find_target;
 
 float smoothstep(float e0, float e1, float x) {
   const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
