@@ -8,9 +8,13 @@
 // never interpolates. Rigs whose eyeballs do not show (ARKit rigs: untextured or none)
 // get eyeballs the server placed (state.eyes, from the C++ eye finder, mien/rig/eyes.hpp):
 // spheres with sclera, iris and pupil, turned by the frames' eyeLook columns.
+// Shading, lights and tone mapping: face_shading.js (shared by every view of faces).
+// A cell frames the face (brows to chin: what the expression targets move) or, with
+// setFraming('head'), the whole head as the CPU renderer's frame_face() does.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { clone as cloneSkinned } from 'three/addons/utils/SkeletonUtils.js';
+import { prepareFaceRig, addFaceLights, configureRenderer } from './face_shading.js';
 
 const CELL_BG = new THREE.Color(0x2b2f36);
 const FOV = 22;
@@ -97,10 +101,8 @@ export class Cell {
     this.el = el;
     this.scene = new THREE.Scene();
     this.scene.background = null;
-    this.scene.add(new THREE.AmbientLight(0xffffff, 1.2));
-    this.light = new THREE.DirectionalLight(0xffffff, 2.2);
-    this.scene.add(this.light);
-    this.scene.add(this.light.target);
+    this.lights = addFaceLights(this.scene);
+    this.framing = 'face';
     this.camera = new THREE.PerspectiveCamera(FOV, 1, 0.01, 100);
     this.model = null;
     this.rigKey = null;
@@ -207,25 +209,51 @@ export class Cell {
     }
   }
 
-  // Camera in front of the head (+Z, glTF's forward), looking at the face: from just
-  // under the top of the bounding box (hair) down to the chin (the lower part is neck).
+  // 'face' (default): brows to chin; 'head': the CPU renderer's frame_face() (whole head,
+  // at most 1.68 × its width tall from the top, 20° field of view, 8 % margin).
+  setFraming(mode) {
+    this.framing = mode === 'head' ? 'head' : 'face';
+    if (this.viewer.rig && this.model) this.frame(this.viewer.rig);
+    this.shownKey = null;
+  }
+
+  // Camera in front of the head (+Z, glTF's forward), looking at the face.
   frame(rig) {
     const { box } = rig;
     const size = box.getSize(new THREE.Vector3());
-    const top = box.max.y - size.y * 0.08;
-    const bottom = box.max.y - size.y * 0.66;
-    this.focus = new THREE.Vector3((box.min.x + box.max.x) / 2, (top + bottom) / 2, (box.min.z + box.max.z) / 2);
-    this.fitH = top - bottom;
-    this.fitW = size.x;
+    this.fov = FOV;
+    if (this.framing === 'head') {
+      const lo = box.min.clone(), hi = box.max.clone();
+      if (hi.y - lo.y > 1.68 * size.x) lo.y = hi.y - 1.68 * size.x;
+      this.focus = lo.clone().add(hi).multiplyScalar(0.5);
+      this.fitH = this.fitW = Math.max(hi.y - lo.y, size.x) * 1.08;
+      this.fov = 20;
+    } else if (rig.faceBox) {
+      // the box the expression targets move, from the top of the raised brows to the
+      // dropped chin, with a small margin
+      const f = rig.faceBox, fs = f.getSize(new THREE.Vector3());
+      this.focus = new THREE.Vector3((f.min.x + f.max.x) / 2, (f.min.y + f.max.y) / 2, (box.min.z + box.max.z) / 2);
+      this.fitH = fs.y * 1.06;
+      this.fitW = fs.x * 1.06;
+    } else {
+      // no targets: the old head framing, from under the top of the box to the chin
+      const top = box.max.y - size.y * 0.08;
+      const bottom = box.max.y - size.y * 0.66;
+      this.focus = new THREE.Vector3((box.min.x + box.max.x) / 2, (top + bottom) / 2, (box.min.z + box.max.z) / 2);
+      this.fitH = top - bottom;
+      this.fitW = size.x;
+    }
     this.depth = size.z;
-    this.light.position.set(this.focus.x + size.x, this.focus.y + size.y, this.focus.z + 2 * size.z + 1);
-    this.light.target.position.copy(this.focus);
+    this.lights.place(this.focus, Math.max(size.x, size.y, size.z) * 2);
   }
 
   placeCamera(aspect) {
     if (!this.focus) return;
-    const tan = Math.tan(THREE.MathUtils.degToRad(FOV / 2));
-    const dist = Math.max(this.fitH / 2 / tan, this.fitW / 2 / (tan * aspect)) * 1.04 + this.depth / 2;
+    const tan = Math.tan(THREE.MathUtils.degToRad(this.fov / 2));
+    const dist = this.framing === 'head'
+      ? this.fitH / 2 / tan + this.depth / 2
+      : Math.max(this.fitH / 2 / tan, this.fitW / 2 / (tan * aspect)) * 1.04 + this.depth / 2;
+    this.camera.fov = this.fov;
     this.camera.aspect = aspect;
     this.camera.near = Math.max(0.001, dist / 100);
     this.camera.far = dist * 10;
@@ -256,6 +284,7 @@ export class Viewer {
         preserveDrawingBuffer: true,
       });
       this.renderer.setPixelRatio(1);
+      configureRenderer(this.renderer);
       this.renderer.shadowMap.enabled = false;
       this.renderer.autoClear = false;
       canvas.addEventListener('webglcontextlost', (e) => {
@@ -299,10 +328,11 @@ export class Viewer {
       let skinned = false;
       scene.traverse((o) => { if (o.isSkinnedMesh) skinned = true; });
       recessCovered(scene, eyes);
-      const box = new THREE.Box3().setFromObject(scene);
+      const { faceBox } = prepareFaceRig(scene);
+      const box = new THREE.Box3().setFromObject(scene, true);  // rest pose (not the targets' reach)
       if (box.isEmpty()) box.set(new THREE.Vector3(-0.1, -0.1, -0.1), new THREE.Vector3(0.1, 0.1, 0.1));
       const old = this.rig;
-      this.rig = { key, scene, box, skinned, eyes: makeEyes(eyes) };
+      this.rig = { key, scene, box, faceBox, skinned, eyes: makeEyes(eyes) };
       for (const cell of this.cells) cell.attachModel(this.rig);
       if (old) [old.scene, ...old.eyes].forEach((root) => root.traverse((o) => {
         if (o.geometry) o.geometry.dispose();

@@ -1,0 +1,183 @@
+// The studio's face shading beside the CPU renderer's: neutral and the six EMFACS
+// prototypes drawn by the studio's viewer (face_shading.js) with the CPU renderer's
+// camera (Cell.setFraming('head') = frame_face()) and by `mien-evolver render
+// --prototype`, same rig (the default head), same size. Asserts that
+//  - folds read in the studio at least as strongly as in the CPU render: the mean change
+//    of brightness from neutral to anger inside the brow and nose region is at least
+//    0.8 × the CPU render's change there (measured 0.87 ×), and the region gets darker
+//    on the whole (the crease term: 1.5 grey levels net at 180 px; 0.0 without it, where
+//    the brows only move);
+//  - a symmetric pose shades symmetrically: neutral and happiness are near mirror images
+//    (mean |left − mirrored right| over the face below a bound measured here);
+//  - the studio's face framing makes the face fill its cell (and more than the head
+//    framing does).
+// MIEN_WRITE_DOCS=1 writes docs/studio_shading.png (CPU renders above, the studio below).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+import {
+  REPO_ROOT, startStudio, stopStudio, launchBrowser, api, getState, evolverPath, readPngInfo, tmpDir, TEST_TIMEOUT_MS,
+} from './harness.mjs';
+
+const SIZE = 180;
+const POSES = ['neutral', 'anger', 'happiness', 'sadness', 'fear', 'surprise', 'disgust'];
+
+test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, async (t) => {
+  const dir = tmpDir('shading');
+  // the CPU renders (the CLI as a user calls it)
+  const cpu = {};
+  for (const p of POSES) {
+    const out = path.join(dir, `${p}.png`);
+    const pose = p === 'neutral' ? ['--pose', 'AU1=0'] : ['--prototype', p];
+    execFileSync(evolverPath(), ['render', ...pose, '--size', String(SIZE), '-o', out], { stdio: 'pipe' });
+    cpu[p] = `data:image/png;base64,${fs.readFileSync(out).toString('base64')}`;
+  }
+
+  const studio = await startStudio();
+  t.after(() => studio.stop());
+  const state = await getState(studio);
+  // each prototype's pose on the rig's targets, through the studio's own control → target map
+  const poses = {};
+  for (const p of POSES) {
+    const w = state.controls.map((c) => (c.toLowerCase() === p ? 1 : 0));
+    const r = await api(studio, 'POST', '/api/preview', { body: { keyframes: [w] } });
+    assert.equal(r.status, 200, `POST /api/preview: ${r.text}`);
+    poses[p] = r.json.keys[0];
+  }
+  if (POSES.slice(1).some((p) => poses[p].every((x) => x === 0))) assert.fail('every prototype moves some target');
+
+  const browser = await launchBrowser();
+  t.after(() => browser.close());
+  const page = await browser.newPage();
+  await page.setViewportSize({ width: 1440, height: 900 });
+  await page.goto(studio.url);
+  await page.waitForFunction(() => window.mienViewer && window.mienViewer.rigReady && window.mienState);
+
+  const result = await page.evaluate(async ({ POSES, SIZE, cpu, poses, targets }) => {
+    const THREE = await import('/vendor/three/three.module.js');
+    document.querySelector('main').hidden = true;
+    document.querySelector('header').hidden = true;
+    const box = document.createElement('div');
+    box.id = 'shading-compare';
+    box.style.cssText = `position:absolute;left:0;top:0;display:grid;grid-template-columns:110px repeat(${POSES.length},${SIZE}px);gap:6px;padding:8px;color:#ccc;font:13px sans-serif;align-items:center`;
+    const label = (t) => { const d = document.createElement('div'); d.textContent = t; return d; };
+    box.append(label(''), ...POSES.map(label));
+    box.append(label('CPU renderer'));
+    const imgs = POSES.map((p) => { const i = new Image(SIZE, SIZE); i.src = cpu[p]; box.append(i); return i; });
+    const rows = {};
+    for (const [row, framing] of [['studio', 'head'], ['studio face', 'face']]) {
+      box.append(label(row === 'studio' ? 'studio (same camera)' : 'studio (face framing)'));
+      rows[row] = POSES.map((p) => {
+        const el = document.createElement('div');
+        el.style.cssText = `width:${SIZE}px;height:${SIZE}px`;
+        box.append(el);
+        const cell = window.mienViewer.add(el);
+        cell.setFraming(framing);
+        cell.setFrames([poses[p]], { targets, token: p });
+        cell.setPose(poses[p]);
+        return { p, el, cell };
+      });
+    }
+    document.body.append(box);
+    await Promise.all(imgs.map((i) => i.decode()));
+    // wait until every cell has been drawn with its pose
+    await new Promise((resolve, reject) => {
+      const t0 = performance.now();
+      const check = () => {
+        const waiting = Object.values(rows).flat().filter((r) => !(r.cell.model && r.cell.shownKey === r.cell.pose));
+        if (!waiting.length) resolve();
+        else if (performance.now() - t0 > 120000) reject(new Error(`cells never drawn: ${waiting.map((r) => r.p)}`));
+        else requestAnimationFrame(check);
+      };
+      check();
+    });
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+
+    const gl = document.getElementById('gl');
+    const c2 = document.createElement('canvas');
+    c2.width = gl.width; c2.height = gl.height;
+    const ctx = c2.getContext('2d', { willReadFrequently: true });
+    ctx.drawImage(gl, 0, 0);
+    const lum = (d) => { const o = new Float32Array(d.length / 4); for (let i = 0; i < o.length; ++i) o[i] = 0.2126 * d[4 * i] + 0.7152 * d[4 * i + 1] + 0.0722 * d[4 * i + 2]; return o; };
+    const cellLum = (el) => { const r = el.getBoundingClientRect(); return lum(ctx.getImageData(Math.round(r.left), Math.round(r.top), SIZE, SIZE).data); };
+    const imgLum = (img) => { const c = document.createElement('canvas'); c.width = c.height = SIZE; const x = c.getContext('2d'); x.drawImage(img, 0, 0, SIZE, SIZE); return lum(x.getImageData(0, 0, SIZE, SIZE).data); };
+    const studio = Object.fromEntries(rows.studio.map((r) => [r.p, cellLum(r.el)]));
+    const cpuL = Object.fromEntries(POSES.map((p, i) => [p, imgLum(imgs[i])]));
+
+    // the brow and nose region: the upper half of the face box's central 60 %, projected
+    // with the studio cell's camera (the same camera as the CPU's)
+    const cam = rows.studio[0].cell.camera;
+    const fb = window.mienViewer.rig.faceBox;
+    const proj = (x, y) => { const v = new THREE.Vector3(x, y, fb.max.z).project(cam); return [(v.x + 1) / 2 * SIZE, (1 - v.y) / 2 * SIZE]; };
+    const w = fb.max.x - fb.min.x, hgt = fb.max.y - fb.min.y;
+    const [rx0, ry0] = proj(fb.min.x + 0.2 * w, fb.max.y);
+    const [rx1, ry1] = proj(fb.max.x - 0.2 * w, fb.max.y - 0.5 * hgt);
+    const region = [Math.max(0, Math.floor(rx0)), Math.max(0, Math.floor(ry0)), Math.min(SIZE, Math.ceil(rx1)), Math.min(SIZE, Math.ceil(ry1))];
+    const change = (a, b) => {
+      let s = 0, n = 0;
+      for (let y = region[1]; y < region[3]; ++y) for (let x = region[0]; x < region[2]; ++x) { s += Math.abs(a[y * SIZE + x] - b[y * SIZE + x]); n++; }
+      return s / n;
+    };
+    // net darkening (neutral − pose, signed): a brow that only moves darkens where it
+    // comes and lightens where it leaves; folds and creases darken
+    const darkening = (a, b) => {
+      let s = 0, n = 0;
+      for (let y = region[1]; y < region[3]; ++y) for (let x = region[0]; x < region[2]; ++x) { s += a[y * SIZE + x] - b[y * SIZE + x]; n++; }
+      return s / n;
+    };
+    // mirror error about the image's centre column (the camera looks at the head's centre)
+    // over pixels that show the face in either half
+    const mirror = (a) => {
+      const bg = a[0];
+      let s = 0, n = 0;
+      for (let y = 0; y < SIZE; ++y) for (let x = 0; x < SIZE / 2; ++x) {
+        const l = a[y * SIZE + x], r = a[y * SIZE + SIZE - 1 - x];
+        if (Math.abs(l - bg) < 4 && Math.abs(r - bg) < 4) continue;
+        s += Math.abs(l - r); n++;
+      }
+      return n ? s / n : 0;
+    };
+    const coverage = (a) => { const bg = a[0]; let n = 0; for (const v of a) if (Math.abs(v - bg) > 6) n++; return n / a.length; };
+    // the face's height in the face-framed cell: rows of the cell that show something
+    const faceRows = (a) => { const bg = a[0]; let top = -1, bot = -1; for (let y = 0; y < SIZE; ++y) { let any = false; for (let x = 0; x < SIZE; ++x) if (Math.abs(a[y * SIZE + x] - bg) > 6) { any = true; break; } if (any) { if (top < 0) top = y; bot = y; } } return top < 0 ? 0 : bot - top + 1; };
+    const faceCell = cellLum(rows['studio face'][0].el);
+    return {
+      region,
+      studioAnger: change(studio.neutral, studio.anger),
+      cpuAnger: change(cpuL.neutral, cpuL.anger),
+      studioDarker: darkening(studio.neutral, studio.anger),
+      cpuDarker: darkening(cpuL.neutral, cpuL.anger),
+      studioMirror: { neutral: mirror(studio.neutral), happiness: mirror(studio.happiness), surprise: mirror(studio.surprise) },
+      cpuMirror: { neutral: mirror(cpuL.neutral), happiness: mirror(cpuL.happiness) },
+      coverageHead: coverage(studio.neutral),
+      coverageFace: coverage(faceCell),
+      faceRows: faceRows(faceCell),
+      rect: box.getBoundingClientRect().toJSON(),
+    };
+  }, { POSES, SIZE, cpu, poses, targets: state.targets });
+  t.diagnostic(JSON.stringify(result));
+
+  const out = process.env.MIEN_WRITE_DOCS === '1' ? path.join(REPO_ROOT, 'docs', 'studio_shading.png') : path.join(dir, 'studio_shading.png');
+  await page.screenshot({ path: out, clip: result.rect });
+  const png = readPngInfo(out);
+  assert.ok(png.width >= 7 * SIZE, `the side-by-side picture (${png.width}×${png.height})`);
+  t.diagnostic(`side by side: ${out}`);
+
+
+  assert.ok(result.region[2] - result.region[0] > 20 && result.region[3] - result.region[1] > 20, `a brow/nose region of some size: ${result.region}`);
+  assert.ok(result.studioAnger >= 0.8 * result.cpuAnger,
+    `anger changes the brow and nose region in the studio (${result.studioAnger.toFixed(2)}) at least 0.8 × as much as in the CPU render (${result.cpuAnger.toFixed(2)})`);
+  assert.ok(result.studioDarker > 0.75,
+    `anger's folds darken the brow and nose region in the studio: net ${result.studioDarker.toFixed(2)} grey levels darker than neutral ` +
+    '(measured 1.50 with the crease term, 0.00 without it)');
+  for (const [p, e] of Object.entries(result.studioMirror))
+    assert.ok(e < 4, `the symmetric ${p} pose shades symmetrically in the studio: mean mirror error ${e.toFixed(2)} grey levels`);
+  assert.ok(result.coverageFace > 1.3 * result.coverageHead && result.coverageFace > 0.45,
+    `the face framing fills the cell (${result.coverageFace.toFixed(2)} of it, head framing ${result.coverageHead.toFixed(2)})`);
+
+  assert.deepEqual(browser.errors, [], 'no uncaught errors in the page');
+  await browser.close();
+  await stopStudio(studio);
+});

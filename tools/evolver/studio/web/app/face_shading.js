@@ -1,0 +1,376 @@
+// face_shading.js — how every view of the studio that draws a face shades it (the
+// generation grid, the bank, the editor; meant for the participant page too). One
+// module so they all read the same.
+//
+// At rig load (prepareFaceRig), once per geometry, nothing per frame:
+//  - morph NORMAL deltas for targets that have none (vertex normals of base + delta
+//    minus those of the base), so three.js lights the deformed surface;
+//  - a per-target crease term written as morph COLOR deltas: the change a target makes
+//    to each vertex's local concavity, κ = n·(mean of its 1-ring − p) / mean edge length
+//    (the umbrella operator of Taubin 1995, "A signal processing approach to fair surface
+//    design", projected on the normal). Where a target folds the skin in (κ grows) the
+//    vertex darkens: colour delta = −base colour × occlusion, so three.js's own morph
+//    blending (colour += Σ weight × delta) shades folds with the current weights;
+//  - a static cavity term baked into the base colour: how far a vertex lies behind the
+//    face's front envelope (the highest z over its (x, y) cell of a grid seen from the
+//    front), so teeth, tongue and mouth walls behind the lips read as the inside of a
+//    cavity, as the CPU renderer's ambient occlusion does (tools/rig/src/render.cpp);
+//  - a skin material: the rig's own base colour, textures and vertex colours, rough
+//    dielectric, both sides drawn with back faces (the inside of the mouth and lids)
+//    dim and unlit, as the CPU renderer shades them (albedo × 0.1; here × 0.3 in linear
+//    light, which shows about as bright after sRGB encoding).
+// Lights (addFaceLights): key above the camera, two equal fills left and right, a rim
+// from behind and above, a dim sky/ground hemisphere: symmetric, so a symmetric pose
+// shades symmetrically. Tone mapping: Khronos PBR Neutral, sRGB output (configureRenderer).
+import * as THREE from 'three';
+
+export const SHADING = {
+  creaseMax: 0.75,       // most a fold darkens a vertex at weight 1 (share of its colour)
+  creasePercentile: 0.99, // the rig's Δκ at this percentile darkens by creaseMax·0.9
+  cavityMax: 0.3,        // most the cavity term darkens (deepest interior)
+  cavityDepth: 0.08,     // depth below the front envelope (share of the face's width) at full cavity
+  backFace: 0.6,         // back faces: albedo × this, unlit
+  vertexColoursSRGB: true, // vertex colours are display values, as the CPU renderer shows them
+};
+
+// IEC 61966-2-1 (sRGB) decoding
+const srgbToLinear = (c) => (c < 0.04045 ? c * 0.0773993808 : Math.pow(c * 0.9478672986 + 0.0521327014, 2.4));
+
+function meshesOf(root) {
+  const out = [];
+  root.traverse((o) => { if (o.isMesh && o.geometry && o.geometry.getAttribute('position')) out.push(o); });
+  return out;
+}
+
+// Area-weighted vertex normals of positions `p` (Float32Array xyz) over triangles `tri`.
+function vertexNormals(p, tri, out) {
+  out.fill(0);
+  for (let t = 0; t < tri.length; t += 3) {
+    const a = 3 * tri[t], b = 3 * tri[t + 1], c = 3 * tri[t + 2];
+    const ux = p[b] - p[a], uy = p[b + 1] - p[a + 1], uz = p[b + 2] - p[a + 2];
+    const vx = p[c] - p[a], vy = p[c + 1] - p[a + 1], vz = p[c + 2] - p[a + 2];
+    const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    for (const v of [a, b, c]) { out[v] += nx; out[v + 1] += ny; out[v + 2] += nz; }
+  }
+  for (let i = 0; i < out.length; i += 3) {
+    const l = Math.hypot(out[i], out[i + 1], out[i + 2]) || 1;
+    out[i] /= l; out[i + 1] /= l; out[i + 2] /= l;
+  }
+  return out;
+}
+
+// 1-ring neighbours in CSR form {start, list} from the triangles.
+function neighbours(n, tri) {
+  const deg = new Uint32Array(n + 1);
+  for (let t = 0; t < tri.length; t += 3)
+    for (let k = 0; k < 3; ++k) { deg[tri[t + k]] += 2; }
+  const start = new Uint32Array(n + 1);
+  for (let i = 0; i < n; ++i) start[i + 1] = start[i] + deg[i];
+  const fill = start.slice(0, n);
+  const list = new Uint32Array(start[n]);
+  for (let t = 0; t < tri.length; t += 3)
+    for (let k = 0; k < 3; ++k) {
+      const v = tri[t + k];
+      list[fill[v]++] = tri[t + (k + 1) % 3];
+      list[fill[v]++] = tri[t + (k + 2) % 3];
+    }
+  return { start, list };  // an edge shared by two triangles counts twice: an even weight
+}
+
+// κ per vertex: normal · (1-ring mean − p) / mean edge length.
+function concavity(p, nrm, ring, out) {
+  const { start, list } = ring;
+  const n = out.length;
+  for (let i = 0; i < n; ++i) {
+    const s = start[i], e = start[i + 1];
+    if (e === s) { out[i] = 0; continue; }
+    let mx = 0, my = 0, mz = 0, len = 0;
+    const px = p[3 * i], py = p[3 * i + 1], pz = p[3 * i + 2];
+    for (let k = s; k < e; ++k) {
+      const j = 3 * list[k];
+      const dx = p[j] - px, dy = p[j + 1] - py, dz = p[j + 2] - pz;
+      mx += dx; my += dy; mz += dz;
+      len += Math.hypot(dx, dy, dz);
+    }
+    const m = e - s;
+    out[i] = len > 0 ? (nrm[3 * i] * mx + nrm[3 * i + 1] * my + nrm[3 * i + 2] * mz) / m / (len / m) : 0;
+  }
+  return out;
+}
+
+function smooth(values, ring, passes) {
+  const { start, list } = ring;
+  let a = values, b = new Float32Array(values.length);
+  for (let p = 0; p < passes; ++p) {
+    for (let i = 0; i < a.length; ++i) {
+      let s = a[i] * 2, w = 2;
+      for (let k = start[i]; k < start[i + 1]; ++k) { s += a[list[k]]; w += 1; }
+      b[i] = s / w;
+    }
+    [a, b] = [b, a];
+  }
+  return a;
+}
+
+function triangles(geo, n) {
+  if (geo.index) return geo.index.array;
+  const t = new Uint32Array(n);
+  for (let i = 0; i < n; ++i) t[i] = i;
+  return t;
+}
+
+// The face's box (brows to chin): the rest positions of the front-facing vertices the
+// expression targets move. Targets that move most of the mesh (head turns: > 40 % of
+// the vertices) are left out; targets that drag a large part along (a jaw drop: > 20 %,
+// neck included) do not widen the box but lower its bottom by how far they drop the chin.
+// Null without targets.
+function expressionBox(mesh) {
+  const geo = mesh.geometry;
+  const pos = geo.getAttribute('position');
+  const nrm = geo.getAttribute('normal');
+  const morphs = geo.morphAttributes.position || [];
+  if (!morphs.length) return null;
+  const n = pos.count;
+  const rel = geo.morphTargetsRelative;
+  const front = (i) => !nrm || nrm.getZ(i) >= 0.35;
+  const moved = new Uint8Array(n);
+  const wide = [];
+  const d = new Float32Array(n);
+  for (const m of morphs) {
+    let big = 0, max = 0;
+    for (let i = 0; i < n; ++i) {
+      const dx = m.getX(i) - (rel ? 0 : pos.getX(i)), dy = m.getY(i) - (rel ? 0 : pos.getY(i)), dz = m.getZ(i) - (rel ? 0 : pos.getZ(i));
+      d[i] = Math.hypot(dx, dy, dz);
+      if (d[i] > max) max = d[i];
+    }
+    if (max <= 0) continue;
+    for (let i = 0; i < n; ++i) if (d[i] > 0.05 * max) big++;
+    if (big > 0.4 * n) continue;
+    if (big > 0.2 * n) { wide.push(m); continue; }
+    for (let i = 0; i < n; ++i) if (d[i] > 0.3 * max && front(i)) moved[i] = 1;
+  }
+  const box = new THREE.Box3();
+  const v = new THREE.Vector3();
+  for (let i = 0; i < n; ++i) if (moved[i]) box.expandByPoint(v.fromBufferAttribute(pos, i));
+  if (box.isEmpty()) return null;
+  // how far the wide targets lower the chin: the largest drop of a front vertex near the
+  // box's bottom (within a tenth of its height), at most 15 % of the height
+  const h = box.max.y - box.min.y;
+  let drop = 0;
+  for (const m of wide)
+    for (let i = 0; i < n; ++i) {
+      if (!front(i) || Math.abs(pos.getY(i) - box.min.y) > 0.1 * h || pos.getX(i) < box.min.x || pos.getX(i) > box.max.x) continue;
+      drop = Math.max(drop, -(m.getY(i) - (rel ? 0 : pos.getY(i))));
+    }
+  const chin = box.min.y;
+  box.min.y -= Math.min(0.15 * h, drop);
+  mesh.updateWorldMatrix(true, false);
+  box.applyMatrix4(mesh.matrixWorld);
+  box.userData = { chinY: new THREE.Vector3(0, chin, 0).applyMatrix4(mesh.matrixWorld).y };
+  return box;
+}
+
+// Depth of each vertex behind the front envelope (+z is the face's front), in the mesh's
+// units, over the part of the mesh inside `box` (x, y); 0 elsewhere.
+function cavityDepth(p, nrm, box, grid = 96) {
+  const n = p.length / 3;
+  const out = new Float32Array(n);
+  if (!box) return out;
+  const x0 = box.min.x, y0 = box.min.y;
+  const sx = (box.max.x - x0) / grid || 1, sy = (box.max.y - y0) / grid || 1;
+  const top = new Float32Array(grid * grid).fill(-Infinity);
+  const cellOf = (i) => {
+    const gx = Math.floor((p[3 * i] - x0) / sx), gy = Math.floor((p[3 * i + 1] - y0) / sy);
+    return gx < 0 || gy < 0 || gx >= grid || gy >= grid ? -1 : gy * grid + gx;
+  };
+  for (let i = 0; i < n; ++i) {
+    const c = cellOf(i);
+    if (c >= 0 && p[3 * i + 2] > top[c]) top[c] = p[3 * i + 2];
+  }
+  // the envelope over a 3×3 neighbourhood (cells a vertex missed)
+  const env = new Float32Array(grid * grid);
+  for (let gy = 0; gy < grid; ++gy)
+    for (let gx = 0; gx < grid; ++gx) {
+      let m = -Infinity;
+      for (let dy = -1; dy <= 1; ++dy)
+        for (let dx = -1; dx <= 1; ++dx) {
+          const x = gx + dx, y = gy + dy;
+          if (x >= 0 && y >= 0 && x < grid && y < grid && top[y * grid + x] > m) m = top[y * grid + x];
+        }
+      env[gy * grid + gx] = m;
+    }
+  for (let i = 0; i < n; ++i) {
+    const c = cellOf(i);
+    if (c < 0 || nrm[3 * i + 2] < -0.3) continue;  // the back of the head is never seen
+    out[i] = Math.max(0, env[c] - p[3 * i + 2]);
+  }
+  return out;
+}
+
+// Skin material from the rig's own: keeps colour, maps and vertex colours; back faces dark.
+function skinMaterial(old, vertexColors) {
+  const m = new THREE.MeshStandardMaterial({
+    color: old && old.color ? old.color.clone() : new THREE.Color(1, 1, 1),
+    map: old ? old.map || null : null,
+    normalMap: old ? old.normalMap || null : null,
+    roughness: 0.62, metalness: 0,
+    vertexColors, side: THREE.DoubleSide,
+    transparent: !!(old && old.transparent), opacity: old && old.opacity !== undefined ? old.opacity : 1,
+    alphaTest: old ? old.alphaTest || 0 : 0,
+  });
+  if (old && old.name) m.name = old.name;
+  m.onBeforeCompile = (shader) => {
+    shader.uniforms.backFace = { value: SHADING.backFace };
+    shader.fragmentShader = shader.fragmentShader
+      .replace('void main() {', 'uniform float backFace;\nvoid main() {')
+      // back faces (the inside of the mouth and lids): albedo × backFace, unlit, as the
+      // CPU renderer draws them, so the mouth reads as a dim cavity, not a black hole
+      .replace('#include <opaque_fragment>', '\tif ( ! gl_FrontFacing ) outgoingLight = diffuseColor.rgb * backFace;\n#include <opaque_fragment>');
+  };
+  m.customProgramCacheKey = () => 'mien-skin';
+  return m;
+}
+
+// Prepares a loaded glTF scene for the studio's views (see the top of the file).
+// Returns {faceBox}: the world box of the face (what the expression targets move), or
+// null when the rig has no targets.
+export function prepareFaceRig(scene) {
+  scene.updateMatrixWorld(true);
+  const meshes = meshesOf(scene);
+  let faceBox = null;
+  for (const mesh of meshes) {
+    const b = expressionBox(mesh);
+    if (b) faceBox = faceBox ? Object.assign(faceBox.union(b), { userData: { chinY: Math.min(faceBox.userData.chinY, b.userData.chinY) } }) : b;
+  }
+  const done = new Set();
+  for (const mesh of meshes) {
+    const geo = mesh.geometry;
+    if (done.has(geo)) continue;
+    done.add(geo);
+    const pos = geo.getAttribute('position');
+    const n = pos.count;
+    const tri = triangles(geo, n);
+    const p = new Float32Array(n * 3);
+    for (let i = 0; i < n; ++i) { p[3 * i] = pos.getX(i); p[3 * i + 1] = pos.getY(i); p[3 * i + 2] = pos.getZ(i); }
+    const ring = neighbours(n, tri);
+    const nb = vertexNormals(p, tri, new Float32Array(n * 3));
+    const morphs = geo.morphAttributes.position || [];
+    const rel = geo.morphTargetsRelative;
+    // base colour (RGB) of each vertex: the rig's vertex colours, else white (times the
+    // material's colour and texture in the shader)
+    const col = geo.getAttribute('color');
+    const itemSize = col ? col.itemSize : 3;
+    const base = new Float32Array(n * itemSize);
+    // The CPU renderer shows vertex colours as display (sRGB) values; read so here too,
+    // or the page's sRGB output would pale them.
+    const lin = (c) => (SHADING.vertexColoursSRGB ? srgbToLinear(c) : c);
+    for (let i = 0; i < n; ++i) {
+      base[itemSize * i] = col ? lin(col.getX(i)) : 1;
+      base[itemSize * i + 1] = col ? lin(col.getY(i)) : 1;
+      base[itemSize * i + 2] = col ? lin(col.getZ(i)) : 1;
+      if (itemSize === 4) base[itemSize * i + 3] = col ? col.getW(i) : 1;
+    }
+    // static cavity (in the mesh's own frame: +z front, as glTF heads face)
+    const inv = mesh.matrixWorld.clone().invert();
+    // the cavity over the face from the brows to the chin at rest (under the chin, the
+    // neck lies behind the chin's envelope too, but a darker neck reads as dirt)
+    const localBox = faceBox ? new THREE.Box3(new THREE.Vector3(faceBox.min.x, faceBox.userData.chinY, faceBox.min.z), faceBox.max.clone()).applyMatrix4(inv) : null;
+    const depth = cavityDepth(p, nb, localBox);
+    const width = localBox ? localBox.max.x - localBox.min.x : 0;
+    if (width > 0) {
+      const d = smooth(depth, ring, 2);
+      for (let i = 0; i < n; ++i) {
+        const t = Math.min(1, d[i] / (SHADING.cavityDepth * width));
+        const k = 1 - SHADING.cavityMax * t * t * (3 - 2 * t);
+        for (let c = 0; c < 3; ++c) base[itemSize * i + c] *= k;
+      }
+    }
+    // per-target normals and creases
+    const needNormals = morphs.length && !geo.morphAttributes.normal;
+    const normalDeltas = [];
+    const creases = [];
+    const kb = concavity(p, nb, ring, new Float32Array(n));
+    const q = new Float32Array(n * 3), nt = new Float32Array(n * 3), kt = new Float32Array(n);
+    const positives = [];
+    for (const m of morphs) {
+      for (let i = 0; i < n; ++i) {
+        q[3 * i] = m.getX(i) + (rel ? p[3 * i] : 0);
+        q[3 * i + 1] = m.getY(i) + (rel ? p[3 * i + 1] : 0);
+        q[3 * i + 2] = m.getZ(i) + (rel ? p[3 * i + 2] : 0);
+      }
+      vertexNormals(q, tri, nt);
+      if (needNormals) {
+        const dn = new Float32Array(n * 3);
+        for (let i = 0; i < 3 * n; ++i) dn[i] = rel ? nt[i] - nb[i] : nt[i];
+        normalDeltas.push(new THREE.BufferAttribute(dn, 3));
+      }
+      concavity(q, nt, ring, kt);
+      const dk = new Float32Array(n);
+      for (let i = 0; i < n; ++i) {
+        dk[i] = Math.max(0, kt[i] - kb[i]);
+        if (dk[i] > 0) positives.push(dk[i]);
+      }
+      creases.push(smooth(dk, ring, 2));
+    }
+    if (needNormals) geo.morphAttributes.normal = normalDeltas;
+    if (morphs.length) {
+      positives.sort((a, b) => a - b);
+      const ref = positives.length ? positives[Math.floor(SHADING.creasePercentile * (positives.length - 1))] : 0;
+      const gain = ref > 0 ? (0.9 * SHADING.creaseMax) / ref : 0;
+      geo.morphAttributes.color = creases.map((dk) => {
+        const dc = new Float32Array(n * itemSize);
+        for (let i = 0; i < n; ++i) {
+          const o = Math.min(SHADING.creaseMax, gain * dk[i]);
+          for (let c = 0; c < 3; ++c) dc[itemSize * i + c] = rel ? -base[itemSize * i + c] * o : base[itemSize * i + c] * (1 - o);
+        }
+        return new THREE.BufferAttribute(dc, itemSize);
+      });
+    }
+    geo.setAttribute('color', new THREE.BufferAttribute(base, itemSize));
+  }
+  for (const mesh of meshes) {
+    const mats = Array.isArray(mesh.material) ? mesh.material : [mesh.material];
+    const skin = mats.map((m) => skinMaterial(m, true));
+    mesh.material = Array.isArray(mesh.material) ? skin : skin[0];
+    mats.forEach((m) => m && m.dispose && m.dispose());
+  }
+  return { faceBox };
+}
+
+// The studio's lights, placed around `focus` at `dist` in front (+z) of it.
+export function addFaceLights(scene) {
+  const group = new THREE.Group();
+  group.name = 'face-lights';
+  const mk = (i) => {
+    const l = new THREE.DirectionalLight(0xffffff, i);
+    group.add(l);
+    group.add(l.target);
+    return l;
+  };
+  const lights = {
+    key: mk(2.8),                       // above the camera, slightly warm
+    fillL: mk(0.65), fillR: mk(0.65),   // equal, from both sides
+    rim: mk(0.9),                       // from behind and above: edges of brows, nose, cheeks
+    sky: new THREE.HemisphereLight(0xdfe6f0, 0x3a3230, 0.4),
+  };
+  lights.key.color.set(0xfff4ea);
+  group.add(lights.sky);
+  scene.add(group);
+  return {
+    group,
+    // directions from the focus in the camera's frame (camera on +z)
+    place(focus, dist) {
+      const put = (l, x, y, z) => { l.position.set(focus.x + x * dist, focus.y + y * dist, focus.z + z * dist); l.target.position.copy(focus); };
+      put(lights.key, 0, 0.75, 1);
+      put(lights.fillL, -1, -0.1, 0.55);
+      put(lights.fillR, 1, -0.1, 0.55);
+      put(lights.rim, 0, 0.9, -1);
+    },
+  };
+}
+
+export function configureRenderer(renderer) {
+  renderer.toneMapping = THREE.NeutralToneMapping;
+  renderer.toneMappingExposure = 1.1;
+  renderer.outputColorSpace = THREE.SRGBColorSpace;
+}
