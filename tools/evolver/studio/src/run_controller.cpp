@@ -11,9 +11,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 
 #include "fields.hpp"
 #include "mien/evolver/bank_export.hpp"
+#include "mien/evolver/mien_population.hpp"
+#include "mien/evolver/strategy.hpp"
 #include "mien/evolver/surrogate_for_run.hpp"
 #include "rig_choice.hpp"
 #include "studio_rater.hpp"
@@ -260,6 +263,7 @@ evolver::RateReply RunController::wait_reply(const evolver::RateRequest& req) {
   refresh_surrogate_info_locked();
   shown_ = std::move(sh);
   draft_ = Draft::from_json(ctx_.store.draft(run_id_, req.generation).value_or(json::object()));
+  compute_figures_locked();
   build_candidates_locked();
   breeding_ = false;
   ++generation_serial_;
@@ -274,6 +278,60 @@ evolver::RateReply RunController::wait_reply(const evolver::RateRequest& req) {
 
 // ---------------------------------------------------------------- views
 
+// The surrogate's rank of each shown candidate in the whole population (1 = the
+// population's highest score; ties share the better rank) and, for `mien`, the designer
+// model's prediction of its rating: MienPopulation::predict over the archive (every
+// rating of earlier generations), i.e. what the model expected before this eight was
+// rated. Both from the generation's stored snapshot (the Session keeps its population to
+// itself); a candidate the snapshot lacks gets no figures.
+void RunController::compute_figures_locked() {
+  if (!shown_) return;
+  const auto& cands = shown_->request.candidates;
+  shown_->figures.assign(cands.size(), json::object());
+  std::optional<evolver::Snapshot> snap;
+  try {
+    snap = ctx_.store.last_generation(run_id_);
+  } catch (const std::exception&) {
+    return;
+  }
+  if (!snap || snap->generation != shown_->request.generation) return;
+  const auto& members = snap->members;
+  std::vector<float> scores;
+  scores.reserve(members.size());
+  for (const auto& m : members)
+    if (m.surrogate >= 0) scores.push_back(m.surrogate);
+  std::sort(scores.begin(), scores.end(), std::greater<>());
+  std::vector<evolver::Chromosome> shown;
+  std::vector<std::size_t> slot;
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    const auto it = std::find_if(members.begin(), members.end(), [&](const auto& m) { return m.name() == cands[i].id; });
+    if (it == members.end()) continue;
+    if (it->surrogate >= 0 && !scores.empty()) {
+      // scores sorted best first: lower_bound finds the first score <= this one
+      const auto above = std::lower_bound(scores.begin(), scores.end(), it->surrogate, std::greater<>()) - scores.begin();
+      shown_->figures[i]["surrogate_rank"] = above + 1;
+      shown_->figures[i]["population"] = scores.size();
+    }
+    shown.push_back(*it);
+    shown.back().rating = 0;
+    slot.push_back(i);
+  }
+  if (settings_.ga.strategy != evolver::Strategy::Mien || shown.empty()) return;
+  try {
+    const auto pop = evolver::restore_strategy(settings_.ga, settings_.controls, settings_.start, snap->generation,
+                                               shown, snap->archive, snap->next_id);
+    const auto* mien = dynamic_cast<const evolver::MienPopulation*>(pop.get());
+    if (!mien) return;
+    for (std::size_t k = 0; k < shown.size(); ++k) {
+      const auto p = mien->predict(shown[k]);
+      shown_->figures[slot[k]]["predicted"] = std::round(p.mean * 100) / 100;
+      shown_->figures[slot[k]]["predicted_sd"] = std::round(p.sd * 100) / 100;
+    }
+  } catch (const std::exception&) {
+    // no prediction: the page shows the surrogate's rank alone
+  }
+}
+
 void RunController::build_candidates_locked() {
   if (!shown_) return;
   const auto rf = ctx_.rig_frames_locked(settings_.controls);
@@ -286,6 +344,8 @@ void RunController::build_candidates_locked() {
                  {"keyframes", keys_json(c.keyframes)},
                  {"frames", rf.frames(c.keyframes, timing)},
                  {"keys", rf.key_poses(c.keyframes)}});
+    if (i < shown_->figures.size())
+      for (const auto& [k, v] : shown_->figures[i].items()) a.back()[k] = v;
   }
   shown_->candidates_json = std::move(a);
 }

@@ -70,6 +70,9 @@ class RunController {
   struct Shown {  // the generation on show
     evolver::RateRequest request;
     nlohmann::json candidates_json;  // keyframes + frames + keys on the current rig
+    // Per shown candidate, what predicts the designer's rating (shown next to the face):
+    // {"surrogate_rank", "population"} and, for `mien`, {"predicted", "predicted_sd"}.
+    std::vector<nlohmann::json> figures;
   };
 
   nlohmann::json run_json_locked() const;
@@ -80,6 +83,9 @@ class RunController {
   std::pair<const evolver::Candidate*, int> sample_ref_locked(const nlohmann::json& body, const char* action) const;
   void save_draft_locked(Draft d);
   void build_candidates_locked();
+  // The figures of shown_'s candidates from the generation's stored population (once per
+  // generation shown; see Shown::figures).
+  void compute_figures_locked();
   evolver::RateReply reply_locked(evolver::Decision d, bool require_all) const;
   void start_worker_locked(std::unique_ptr<evolver::Session> s, std::unique_ptr<evolver::Store> st,
                            std::unique_ptr<StudioRater> r, const std::string& resume = {});

@@ -61,10 +61,13 @@ json stats_view_locked(Context& ctx) {
                                      ? p["strategy"].get<std::string>()
                                      : "seed";
     const json population = p.is_object() && p.contains("population") ? p["population"] : json();
+    // genes per chromosome: the surrogate's scale (0..genes), for the stats' own axis
+    const json genes = p.is_object() && p.contains("genes") ? p["genes"] : json();
     runs.push_back({{"id", r.id},
                     {"emotion", std::string(name_of(r.emotion))},
                     {"strategy", strategy},
                     {"population", population},
+                    {"genes", genes},
                     {"status", evolver::to_string(r.status)},
                     {"converged", r.status == evolver::RunStatus::Converged},
                     {"satisfaction", satisfaction},

@@ -1,5 +1,8 @@
 // generation.js — the generation view: the eight candidates of the active run looping,
-// their ratings, the surrogate's figures, samples, and the keyboard.
+// their ratings, what predicts each one's rating (the `mien` designer model's prediction,
+// else the surrogate's rank in the population), samples, the keyboard, and the focus
+// view (F, the ⤢ button or a double click: one candidate large with its keyframes;
+// Escape closes).
 import { h, setText, setAttr, fmt, isTyping } from './dom.js';
 import { act } from './api.js';
 
@@ -17,6 +20,7 @@ export class GenerationView {
     this.genKey = null;      // run id + generation the cells show
     this.pending = null;     // the Next/Satisfied/Abort request in flight
     this.cells = [];         // {el, cell, id, framesKey, ...}
+    this.focus = null;       // the focus view while open: {index, big, keys: [cells], framesKey}
     this.build();
     document.addEventListener('keydown', (e) => this.onKey(e));
     // A focused button must not also react to Space/Enter (the shortcuts handle them).
@@ -82,6 +86,7 @@ export class GenerationView {
     }
     const rating = h('span', { class: 'rating' }, '–');
     const surrogate = h('span', { class: 'surrogate' }, '–');
+    const figureLabel = h('span', { class: 'figure-label' }, 'surrogate rank ');
     const keyLabel = h('span', { class: 'cell-key' }, '');
     const keep = h('input', { type: 'checkbox', class: 'keep' });
     keep.addEventListener('change', () => {
@@ -94,7 +99,9 @@ export class GenerationView {
       h('div', { class: 'cell-head' },
         h('span', { class: 'index' }, String(i + 1)),
         h('span', { class: 'label' }, 'rating ', rating),
-        h('span', { class: 'label' }, 'surrogate ', surrogate), keyLabel),
+        h('span', { class: 'label figure' }, figureLabel, surrogate), keyLabel,
+        h('button', { type: 'button', class: 'focus-open', title: 'Show this candidate large with its keyframes (F)', 'aria-label': 'focus',
+          onclick: (e) => { e.currentTarget.blur(); this.select(i); this.openFocus(i); } }, '⤢')),
       view,
       h('div', { class: 'rates' }, ratingButtons),
       h('label', { class: 'keep-label' }, keep, ' keep too'));
@@ -102,9 +109,10 @@ export class GenerationView {
       if (e.target.closest('button, input, label')) return;
       this.select(i);
     });
+    view.addEventListener('dblclick', () => { this.select(i); this.openFocus(i); });
     this.grid.append(el);
     const cell = this.ctx.viewer.add(view);
-    return { el, view, cell, rating, surrogate, keyLabel, keep, ratingButtons, id: null, framesKey: null };
+    return { el, view, cell, rating, surrogate, figureLabel, keyLabel, keep, ratingButtons, id: null, framesKey: null };
   }
 
   active() { return this.ctx.currentTab() === 'generation' && !!this.run(); }
@@ -117,6 +125,7 @@ export class GenerationView {
     this.elNoRun.hidden = !!run;
     this.elRunBox.hidden = !run;
     if (!run) {
+      this.closeFocus();
       this.genKey = null;
       setAttr(this.root, 'data-ready', '0');
       this.root.removeAttribute('data-generation');
@@ -167,7 +176,11 @@ export class GenerationView {
       setAttr(c.el, 'data-rating', rated ? String(cand.rating) : '');
       c.el.classList.toggle('rated', rated);
       c.ratingButtons.forEach((btn, r) => btn.classList.toggle('on', rated && cand.rating === r + 1));
-      setText(c.surrogate, fmt(cand.surrogate));
+      const fig = figureText(cand);
+      setText(c.figureLabel, fig.label);
+      setText(c.surrogate, fig.value);
+      c.surrogate.title = fig.title;
+      setAttr(c.el, 'data-figure', fig.kind);
       c.keep.checked = this.keep.has(cand.id);
     });
     if (this.selected >= cands.length) this.selected = 0;
@@ -187,7 +200,92 @@ export class GenerationView {
     const busy = !!state.busy;
     for (const id of ['btn-next', 'btn-satisfied', 'btn-retrain']) document.getElementById(id).disabled = busy;
     this.refreshSelection();
+    this.updateFocus();
     this.checkReady();
+  }
+
+  // --- the focus view --------------------------------------------------------------
+
+  buildFocus() {
+    this.elFocusTitle = h('span', { class: 'focus-title' });
+    this.elFocusFigure = h('span', { class: 'focus-figure' });
+    this.elFocusRating = h('span', { class: 'rating' }, '–');
+    this.elFocusView = h('div', { class: 'focus-view' });
+    this.elFocusKeys = h('div', { class: 'focus-keys' });
+    const rates = [];
+    for (let r = 1; r <= 10; r++) {
+      rates.push(h('button', { type: 'button', class: 'rate', 'data-rating': r, title: `rate ${r} (${RATE_KEYS[r - 1]})`,
+        onclick: (e) => { e.currentTarget.blur(); if (this.focus) this.rate(this.focus.index, r); } }, String(r)));
+    }
+    this.focusRates = rates;
+    this.elFocus = h('div', { id: 'focus', hidden: true, role: 'dialog', 'aria-label': 'one candidate large' },
+      h('div', { class: 'focus-head' }, this.elFocusTitle, h('span', { class: 'label' }, 'rating ', this.elFocusRating), this.elFocusFigure,
+        h('span', { class: 'hint' }, '←/→ another candidate · q–p rate · Esc closes'),
+        h('button', { type: 'button', id: 'focus-close', title: 'Back to the eight (Escape)', onclick: () => this.closeFocus() }, '✕')),
+      this.elFocusView,
+      h('div', { class: 'rates' }, rates),
+      h('h3', {}, 'Keyframes'),
+      this.elFocusKeys);
+    this.grid.after(this.elFocus);
+  }
+
+  openFocus(i = this.selected) {
+    const cand = this.candidate(i);
+    if (!cand) return;
+    if (!this.elFocus) this.buildFocus();
+    if (!this.focus) {
+      this.focus = { index: i, big: this.ctx.viewer.add(this.elFocusView), keys: [], framesKey: null };
+    }
+    this.focus.index = i;
+    this.grid.hidden = true;
+    this.elFocus.hidden = false;
+    this.root.dataset.focus = String(i);
+    this.updateFocus();
+  }
+
+  closeFocus() {
+    if (!this.focus) return;
+    this.focus.big.dispose();
+    for (const k of this.focus.keys) k.cell.dispose();
+    this.focus = null;
+    this.elFocus.hidden = true;
+    this.elFocusKeys.replaceChildren();
+    this.grid.hidden = false;
+    delete this.root.dataset.focus;
+  }
+
+  updateFocus() {
+    const f = this.focus;
+    if (!f) return;
+    const state = this.ctx.state();
+    const run = this.run();
+    const cand = this.candidate(f.index);
+    if (!run || !cand) { this.closeFocus(); return; }
+    const framesKey = this.cells[f.index].framesKey;
+    if (framesKey !== f.framesKey) {
+      f.framesKey = framesKey;
+      f.big.setFrames(cand.frames, { fps: run.fps || 24, targets: state.targets, token: `focus|${framesKey}` });
+      for (const k of f.keys) k.cell.dispose();
+      f.keys = (cand.keys || []).map((pose, k) => {
+        const view = h('div', { class: 'focus-key-view' });
+        const el = h('figure', { class: 'focus-key', dataset: { key: k } }, view, h('figcaption', {}, `key ${k + 1}`));
+        this.elFocusKeys.append(el);
+        const cell = this.ctx.viewer.add(view);
+        cell.setFrames([pose], { fps: run.fps || 24, targets: state.targets, token: `focus|${framesKey}|${k}` });
+        cell.setPose(pose);
+        return { el, cell };
+      });
+      this.elFocusKeys.replaceChildren(...f.keys.map((k) => k.el));
+    }
+    f.big.setPlaying(this.playing);
+    setText(this.elFocusTitle, `candidate ${f.index + 1} of ${run.candidates.length}`);
+    const rated = cand.rating !== null && cand.rating !== undefined;
+    setText(this.elFocusRating, rated ? String(cand.rating) : '–');
+    this.focusRates.forEach((b, r) => b.classList.toggle('on', rated && cand.rating === r + 1));
+    const fig = figureText(cand);
+    setText(this.elFocusFigure, `${fig.label}${fig.value}`);
+    this.elFocusFigure.title = fig.title;
+    this.elFocus.dataset.index = String(f.index);
   }
 
   updateBusy(state) {
@@ -242,6 +340,7 @@ export class GenerationView {
       const n = cand && cand.keys ? cand.keys.length : 0;
       if (this.key >= n) this.key = Math.max(0, n - 1);
     }
+    if (this.focus && this.focus.index !== i) { this.focus.index = i; this.updateFocus(); }
     this.refreshSelection();
   }
 
@@ -287,6 +386,7 @@ export class GenerationView {
       c.cell.setPose(showKey ? cand.keys[Math.min(this.key, cand.keys.length - 1)] : null);
       setText(c.keyLabel, showKey ? `key ${Math.min(this.key, cand.keys.length - 1) + 1}/${cand.keys.length}` : '');
     });
+    if (this.focus) this.focus.big.setPlaying(this.playing);
     const cand = this.candidate();
     if (cand && cand.keys && cand.keys.length) {
       setText(this.elKey, this.stepping && !this.playing
@@ -354,7 +454,9 @@ export class GenerationView {
     else if (RATE_KEYS.includes(k.toLowerCase()) && k.length === 1) this.rate(this.selected, RATE_KEYS.indexOf(k.toLowerCase()) + 1);
     else if (k === 'ArrowUp') this.bump(1);
     else if (k === 'ArrowDown') this.bump(-1);
-    else if (k === 'Enter') this.next();
+    else if (k === 'Enter' && !this.focus) this.next();
+    else if (k === 'f' || k === 'F') { if (this.focus) this.closeFocus(); else this.openFocus(this.selected); }
+    else if (k === 'Escape' && this.focus) this.closeFocus();
     else if (k === ' ' || k === 'Spacebar') this.togglePlay();
     else if (k === ',') this.stepKey(-1);
     else if (k === '.') this.stepKey(1);
@@ -363,4 +465,20 @@ export class GenerationView {
     else handled = false;
     if (handled) e.preventDefault();
   }
+}
+
+// What predicts the designer's rating of `cand`, for the label beside its face: the
+// `mien` designer model's expected rating (1–10, before this eight was rated), else the
+// surrogate's rank in the whole population (1 = its highest score), else its raw score.
+export function figureText(cand) {
+  if (cand.predicted !== undefined && cand.predicted !== null) {
+    const sd = cand.predicted_sd !== undefined ? ` ± ${fmt(cand.predicted_sd, 1)}` : '';
+    return { kind: 'predicted', label: 'predicted ', value: fmt(cand.predicted, 1),
+      title: `the designer model's expected rating (1–10, from the ratings so far and the surrogate)${sd}` };
+  }
+  if (cand.surrogate_rank !== undefined && cand.surrogate_rank !== null) {
+    return { kind: 'rank', label: 'surrogate rank ', value: `${cand.surrogate_rank} of ${cand.population}`,
+      title: `the surrogate's score ${fmt(cand.surrogate)} ranks ${cand.surrogate_rank} of ${cand.population} in the population` };
+  }
+  return { kind: 'surrogate', label: 'surrogate ', value: fmt(cand.surrogate), title: 'the surrogate\'s score (0–genes)' };
 }

@@ -1,8 +1,8 @@
 // stats.js — the stats view: every run of the project (with its strategy), per-run curves of the
-// subjective and surrogate fitness, per-emotion ROC curves of the surrogates.
+// ratings and surrogate score on their own axes, per-emotion ROC curves of the surrogates.
 import { h, fmt } from './dom.js';
 import { refreshView } from './api.js';
-import { linePlot, rocPlot } from './svg.js';
+import { dualPlot, rocPlot } from './svg.js';
 
 export class StatsView {
   constructor(ctx) {
@@ -27,14 +27,18 @@ export class StatsView {
           sg.samples !== undefined ? ` · ${sg.samples} samples` : '', sg.id !== undefined ? ` · surrogate ${sg.id}` : '')));
     const rows = runs.map((r) => {
       const hist = r.history || [];
-      const plot = linePlot({
+      // ratings (1–10) on the left axis, the surrogate (0–genes: its score sums one
+      // value in [0,1] per gene) on the right
+      const surrMax = Number(r.genes) > 0 ? Number(r.genes)
+        : Math.max(1, Math.ceil(Math.max(0, ...hist.map((g) => num(g.best_surrogate)).filter(Number.isFinite))));
+      const plot = dualPlot({
         title: `${r.id} ${r.emotion} (${r.strategy || 'seed'})`,
-        series: [
-          { label: 'best subjective', cls: 'best-subj', values: hist.map((g) => [g.generation, num(g.best_subjective)]) },
-          { label: 'mean subjective', cls: 'mean-subj', values: hist.map((g) => [g.generation, num(g.mean_subjective)]) },
+        left: { label: 'rating (1–10)', min: 1, max: 10, series: [
+          { label: 'best rating', cls: 'best-subj', values: hist.map((g) => [g.generation, rating(g.best_subjective)]) },
+          { label: 'mean rating', cls: 'mean-subj', values: hist.map((g) => [g.generation, rating(g.mean_subjective)]) }] },
+        right: { label: `surrogate (0–${surrMax})`, min: 0, max: surrMax, series: [
           { label: 'best surrogate', cls: 'best-surr', values: hist.map((g) => [g.generation, num(g.best_surrogate)]) },
-          { label: 'mean surrogate', cls: 'mean-surr', values: hist.map((g) => [g.generation, num(g.mean_surrogate)]) },
-        ],
+          { label: 'mean surrogate', cls: 'mean-surr', values: hist.map((g) => [g.generation, num(g.mean_surrogate)]) }] },
         marks: hist.filter((g) => g.retrained).map((g) => g.generation),
       });
       return [
@@ -59,3 +63,5 @@ export class StatsView {
 }
 
 function num(x) { return x === null || x === undefined ? NaN : Number(x); }
+// a generation's rating figure; 0 means none was rated (no point)
+function rating(x) { const v = num(x); return v >= 1 ? v : NaN; }

@@ -1,4 +1,5 @@
-// svg.js — small hand-written SVG charts: a line plot per run, a ROC curve per emotion.
+// svg.js — small hand-written SVG charts: a line plot per run (ratings and surrogate on
+// their own axes: dualPlot), a ROC curve per emotion.
 const NS = 'http://www.w3.org/2000/svg';
 
 function s(tag, attrs = {}, ...children) {
@@ -42,35 +43,65 @@ function niceTicks(min, max, count) {
   return out;
 }
 
+// Two scales on one x axis: `left` {label, min, max, series} on the left axis, `right`
+// likewise on the right (e.g. ratings 1–10 and the surrogate 0–genes). Every value is a
+// dot (a one-generation run shows its points), joined by a line where there are several.
 // series: [{label, cls, values: [[x, y], ...]}]; marks: x values to flag (retrained).
-export function linePlot({ series, marks = [], width = 360, height = 170, xLabel = 'generation', yLabel = '', title = '', cls = 'run-plot' }) {
-  const pts = series.flatMap((se) => se.values).filter(([, v]) => Number.isFinite(v));
-  const xs = pts.map(([x]) => x);
+export function dualPlot({ left, right, marks = [], width = 380, height = 180, xLabel = 'generation', title = '', cls = 'run-plot' }) {
+  const all = [...left.series, ...right.series];
+  const xs = all.flatMap((se) => se.values).filter(([, v]) => Number.isFinite(v)).map(([x]) => x);
   const xMin = xs.length ? Math.min(...xs) : 1;
-  const xMax = xs.length ? Math.max(...xs, xMin + 1) : 2;
-  const yMax = Math.max(10, ...pts.map(([, v]) => Math.ceil(v)));
-  const legendRows = Math.ceil(series.length / 2);
-  const f = frame({ cls, width, height, xMin, xMax, yMin: 0, yMax, xTicks: niceTicks(xMin, xMax, 6).filter((t) => Number.isInteger(t)), yTicks: niceTicks(0, yMax, 5), xLabel, yLabel, title, extraBottom: legendRows * 12 });
-  for (const mk of marks) {
-    f.svg.append(s('line', { x1: f.x(mk), x2: f.x(mk), y1: f.y(0), y2: f.y(yMax), class: 'mark' }, s('title', {}, `retrained at generation ${mk}`)));
+  const xMax = xs.length ? Math.max(...xs) : 1;
+  const legendRows = Math.ceil(all.length / 2);
+  const m = { l: 34, r: 34, t: title ? 18 : 8, b: 30 + legendRows * 12 };
+  const W = width - m.l - m.r, H = height - m.t - m.b;
+  // one generation: the point in the middle; else a small pad so end dots are not cut
+  const x = (v) => r2(m.l + (xMax === xMin ? W / 2 : 6 + ((v - xMin) / (xMax - xMin)) * (W - 12)));
+  const yOf = (ax) => (v) => r2(m.t + H - ((v - ax.min) / (ax.max - ax.min || 1)) * H);
+  const yl = yOf(left), yr = yOf(right);
+  const svg = s('svg', { class: `${cls} dual`, width, height, viewBox: `0 0 ${width} ${height}`, role: 'img' });
+  if (title) svg.append(s('title', {}, title), s('text', { x: m.l, y: 12, class: 'chart-title' }, title));
+  svg.append(s('rect', { x: m.l, y: m.t, width: W, height: H, class: 'plot-bg' }));
+  for (const t of niceTicks(left.min, left.max, 5)) {
+    svg.append(s('line', { x1: m.l, x2: m.l + W, y1: yl(t), y2: yl(t), class: 'grid' }),
+      s('text', { x: m.l - 4, y: yl(t) + 3, class: 'tick left', 'text-anchor': 'end' }, String(t)));
   }
-  series.forEach((se, i) => {
-    const v = se.values.filter(([, y]) => Number.isFinite(y));
-    if (!v.length) return;
-    const d = v.map(([x, y], j) => `${j ? 'L' : 'M'}${f.x(x)},${f.y(y)}`).join(' ');
-    f.svg.append(s('path', { d, class: `series s${i} ${se.cls || ''}`, fill: 'none' }, s('title', {}, se.label)));
-    if (v.length === 1) f.svg.append(s('circle', { cx: f.x(v[0][0]), cy: f.y(v[0][1]), r: 2.5, class: `dot s${i}` }));
-  });
-  // legend, two entries a row under the x axis
+  for (const t of niceTicks(right.min, right.max, 5)) {
+    svg.append(s('text', { x: m.l + W + 4, y: yr(t) + 3, class: 'tick right', 'text-anchor': 'start' }, String(t)));
+  }
+  const xt = xMax === xMin ? [xMin] : niceTicks(xMin, xMax, 6).filter((t) => Number.isInteger(t));
+  for (const t of xt) svg.append(s('text', { x: x(t), y: m.t + H + 12, class: 'tick', 'text-anchor': 'middle' }, String(t)));
+  svg.append(s('text', { x: m.l + W / 2, y: m.t + H + 26, class: 'axis-label', 'text-anchor': 'middle' }, xLabel));
+  svg.append(s('text', { x: 10, y: m.t + H / 2, class: 'axis-label left', 'text-anchor': 'middle', transform: `rotate(-90 10 ${m.t + H / 2})` }, left.label));
+  svg.append(s('text', { x: width - 8, y: m.t + H / 2, class: 'axis-label right', 'text-anchor': 'middle', transform: `rotate(90 ${width - 8} ${m.t + H / 2})` }, right.label));
+  for (const mk of marks) {
+    svg.append(s('line', { x1: x(mk), x2: x(mk), y1: m.t, y2: m.t + H, class: 'mark' }, s('title', {}, `retrained at generation ${mk}`)));
+  }
+  let i = 0;
+  for (const [ax, y] of [[left, yl], [right, yr]]) {
+    for (const se of ax.series) {
+      const v = se.values.filter(([, val]) => Number.isFinite(val));
+      const k = i++;
+      if (!v.length) continue;
+      if (v.length > 1) {
+        const d = v.map(([gx, gy], j) => `${j ? 'L' : 'M'}${x(gx)},${y(gy)}`).join(' ');
+        svg.append(s('path', { d, class: `series s${k} ${se.cls || ''}`, fill: 'none' }, s('title', {}, se.label)));
+      }
+      for (const [gx, gy] of v) {
+        svg.append(s('circle', { cx: x(gx), cy: y(gy), r: 2.5, class: `dot s${k} ${se.cls || ''}` },
+          s('title', {}, `${se.label}, generation ${gx}: ${Math.round(gy * 100) / 100}`)));
+      }
+    }
+  }
   const lg = s('g', { class: 'legend' });
-  series.forEach((se, i) => {
-    const lx = 34 + (i % 2) * ((width - 40) / 2);
-    const ly = height - legendRows * 12 + Math.floor(i / 2) * 12 + 6;
-    lg.append(s('line', { x1: lx, x2: lx + 14, y1: ly, y2: ly, class: `series s${i} ${se.cls || ''}` }),
+  all.forEach((se, j) => {
+    const lx = m.l + (j % 2) * ((width - m.l - 8) / 2);
+    const ly = height - legendRows * 12 + Math.floor(j / 2) * 12 + 6;
+    lg.append(s('line', { x1: lx, x2: lx + 14, y1: ly, y2: ly, class: `series s${j} ${se.cls || ''}` }),
       s('text', { x: lx + 18, y: ly + 3, class: 'legend-text' }, se.label));
   });
-  f.svg.append(lg);
-  return f.svg;
+  svg.append(lg);
+  return svg;
 }
 
 // roc: [{threshold, tpr, fpr}]; the curve from (0,0) to (1,1) with the diagonal.

@@ -1,0 +1,106 @@
+// Faces big enough to judge (issue 22 item 2) and what stands next to them (item 7):
+//  - at 1440×900 the face (brows to chin, the rig's face box projected with the cell's
+//    camera) fills most of its cell's height; at 1024×768 it stays >= 150 px tall;
+//  - the focus view opens by keyboard (F) and by mouse (the cell's ⤢ button), shows the
+//    candidate large (face >= 2 × its grid height) with one cell per keyframe, follows
+//    ←/→, rates with q..p, and closes with Escape and with its ✕ button;
+//  - each `mien` candidate is labelled with the designer model's predicted rating (1–10).
+// MIEN_WRITE_DOCS=1 writes docs/studio_focus.png (the focus view) and
+// docs/studio_generation_1024.png (the grid at 1024×768).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import path from 'node:path';
+import {
+  REPO_ROOT, startStudio, stopStudio, launchBrowser, startRunApi, waitGeneration, tmpDir, TEST_TIMEOUT_MS,
+} from './harness.mjs';
+
+// Height in CSS pixels of the face box (brows to chin) as drawn in the cell of `sel`.
+function faceHeight(page, sel) {
+  return page.evaluate(async (s) => {
+    const THREE = await import('/vendor/three/three.module.js');
+    const el = document.querySelector(s);
+    const cell = [...window.mienViewer.cells].find((c) => c.el === el);
+    const r = el.getBoundingClientRect();
+    cell.placeCamera(r.width / r.height);
+    const fb = window.mienViewer.rig.faceBox;
+    const c = fb.getCenter(new THREE.Vector3());
+    const top = new THREE.Vector3(c.x, fb.max.y, fb.max.z).project(cell.camera);
+    const bot = new THREE.Vector3(c.x, fb.userData.chinY, fb.max.z).project(cell.camera);
+    return { face: ((top.y - bot.y) / 2) * r.height, cell: r.height, width: r.width };
+  }, sel);
+}
+
+const shot = (name) => (process.env.MIEN_WRITE_DOCS === '1' ? path.join(REPO_ROOT, 'docs', name) : path.join(tmpDir('shot'), name));
+
+test('faces fill their cells; the focus view opens and closes by keyboard and mouse', { timeout: TEST_TIMEOUT_MS }, async (t) => {
+  const studio = await startStudio();
+  t.after(() => studio.stop());
+  const started = await startRunApi(studio, 'anger', { population: 60, max_generations: 4, seed: 5 });
+  assert.equal(started.run.strategy, 'mien', 'the default strategy');
+  const browser = await launchBrowser();
+  t.after(() => browser.close());
+  const page = await browser.newPage();
+  await page.setViewportSize({ width: 1440, height: 900 });
+  await page.goto(studio.url);
+  await waitGeneration(page, 1);
+
+  const big = await faceHeight(page, '.candidate[data-index="0"] .view');
+  t.diagnostic(`1440×900: face ${big.face.toFixed(0)} px tall in a ${big.width.toFixed(0)}×${big.cell.toFixed(0)} cell`);
+  assert.ok(big.face >= 0.7 * big.cell, `at 1440×900 the face fills most of its cell: ${big.face.toFixed(0)} of ${big.cell.toFixed(0)} px`);
+
+  // what predicts the rating, labelled, for every candidate (generation 1: the model's prior)
+  const labels = await page.$$eval('#generation .candidate', (els) => els.map((e) => [e.dataset.figure, e.querySelector('.figure').textContent.trim()]));
+  for (const [kind, text] of labels) {
+    assert.equal(kind, 'predicted', `a mien candidate shows the designer model's prediction: ${text}`);
+    const m = /^predicted (\d+(\.\d)?)$/.exec(text);
+    assert.ok(m && Number(m[1]) >= 0 && Number(m[1]) <= 11, `labelled "predicted <rating>": ${text}`);
+  }
+
+  // keyboard: select 3, F opens, → moves, a rating key rates the focused one, Escape closes
+  await page.keyboard.press('3');
+  await page.keyboard.press('f');
+  await page.waitForSelector('#focus:not([hidden])');
+  assert.equal(await page.getAttribute('#focus', 'data-index'), '2');
+  assert.equal(await page.isHidden('#candidates'), true, 'the grid gives way to the focus view');
+  const keys = (await page.evaluate(() => window.mienState.run.candidates[2].keys.length));
+  assert.equal(await page.locator('#focus .focus-key').count(), keys, 'one cell per keyframe');
+  await page.waitForFunction(() => {
+    const el = document.querySelector('#focus .focus-view');
+    const cell = [...window.mienViewer.cells].find((c) => c.el === el);
+    return cell && cell.model && cell.drawnToken === cell.token;
+  });
+  const focused = await faceHeight(page, '#focus .focus-view');
+  t.diagnostic(`focus view: face ${focused.face.toFixed(0)} px tall in a ${focused.width.toFixed(0)}×${focused.cell.toFixed(0)} cell`);
+  assert.ok(focused.face >= 2 * big.face * 0.95, `the focus view shows the face large: ${focused.face.toFixed(0)} px vs ${big.face.toFixed(0)} in the grid`);
+  await page.mouse.move(0, 899);
+  await page.screenshot({ path: shot('studio_focus.png') });
+  await page.keyboard.press('ArrowRight');
+  await page.waitForSelector('#focus[data-index="3"]');
+  await page.keyboard.press('u');   // rate 7
+  await page.waitForFunction(() => window.mienState.run.candidates[3].rating === 7);
+  await page.waitForFunction(() => document.querySelector('#focus .rating').textContent.trim() === '7');
+  await page.keyboard.press('Escape');
+  await page.waitForSelector('#focus', { state: 'hidden' });
+  assert.equal(await page.isVisible('#candidates'), true, 'Escape brings the eight back');
+  assert.equal(await page.getAttribute('#generation', 'data-generation'), '1', 'Escape did not breed (Enter is next generation outside the focus view)');
+
+  // mouse: the ⤢ button of cell 5 opens, the ✕ button closes
+  await page.click('.candidate[data-index="4"] .focus-open');
+  await page.waitForSelector('#focus[data-index="4"]:not([hidden])');
+  await page.click('#focus-close');
+  await page.waitForSelector('#focus', { state: 'hidden' });
+  await waitGeneration(page, 1);
+
+  // 1024×768: faces stay >= 150 px tall
+  await page.setViewportSize({ width: 1024, height: 768 });
+  await page.waitForFunction(() => document.querySelector('.candidate .view').getBoundingClientRect().width < 260);
+  const small = await faceHeight(page, '.candidate[data-index="0"] .view');
+  t.diagnostic(`1024×768: face ${small.face.toFixed(0)} px tall in a ${small.width.toFixed(0)}×${small.cell.toFixed(0)} cell`);
+  assert.ok(small.face >= 150, `at 1024 px wide the face is >= 150 px tall: ${small.face.toFixed(0)}`);
+  await page.waitForFunction(() => document.querySelector('#generation').dataset.ready === '1');
+  await page.screenshot({ path: shot('studio_generation_1024.png'), fullPage: false });
+
+  assert.deepEqual(browser.errors, [], 'no uncaught errors in the page');
+  await browser.close();
+  await stopStudio(studio);
+});
