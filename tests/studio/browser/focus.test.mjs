@@ -4,14 +4,16 @@
 //  - the focus view opens by keyboard (F) and by mouse (the cell's ⤢ button), shows the
 //    candidate large (face >= 2 × its grid height) with one cell per keyframe, follows
 //    ←/→, rates with q..p, and closes with Escape and with its ✕ button;
-//  - each `mien` candidate is labelled with the designer model's predicted rating (1–10).
+//  - each `mien` candidate is labelled with the designer model's predicted rating (1–10),
+//    and the state carries the surrogate's rank of each in the population;
+//  - the stats of this one-generation run draw its figures as dots on two labelled axes.
 // MIEN_WRITE_DOCS=1 writes docs/studio_focus.png (the focus view) and
 // docs/studio_generation_1024.png (the grid at 1024×768).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import {
-  REPO_ROOT, startStudio, stopStudio, launchBrowser, startRunApi, waitGeneration, tmpDir, TEST_TIMEOUT_MS,
+  REPO_ROOT, startStudio, stopStudio, launchBrowser, startRunApi, waitGeneration, api, tmpDir, TEST_TIMEOUT_MS,
 } from './harness.mjs';
 
 // Height in CSS pixels of the face box (brows to chin) as drawn in the cell of `sel`.
@@ -56,6 +58,18 @@ test('faces fill their cells; the focus view opens and closes by keyboard and mo
     assert.ok(m && Number(m[1]) >= 0 && Number(m[1]) <= 11, `labelled "predicted <rating>": ${text}`);
   }
 
+  // the server's figures behind the labels: the prediction and the surrogate's rank among
+  // the 60 scored members
+  const cands = await page.evaluate(() => window.mienState.run.candidates);
+  for (const c of cands) {
+    assert.ok(Number.isFinite(c.predicted) && Number.isFinite(c.predicted_sd) && c.predicted_sd >= 0, `a prediction with its s.d.: ${c.predicted} ± ${c.predicted_sd}`);
+    assert.equal(c.population, 60, 'ranked among the whole population');
+    assert.ok(Number.isInteger(c.surrogate_rank) && c.surrogate_rank >= 1 && c.surrogate_rank <= 60, `a rank in 1..60: ${c.surrogate_rank}`);
+  }
+  const ranked = [...cands].sort((a, b) => a.surrogate_rank - b.surrogate_rank);
+  for (let i = 1; i < ranked.length; ++i)
+    assert.ok(ranked[i].surrogate <= ranked[i - 1].surrogate, 'a better rank is a higher surrogate score');
+
   // keyboard: select 3, F opens, → moves, a rating key rates the focused one, Escape closes
   await page.keyboard.press('3');
   await page.keyboard.press('f');
@@ -99,6 +113,26 @@ test('faces fill their cells; the focus view opens and closes by keyboard and mo
   assert.ok(small.face >= 150, `at 1024 px wide the face is >= 150 px tall: ${small.face.toFixed(0)}`);
   await page.waitForFunction(() => document.querySelector('#generation').dataset.ready === '1');
   await page.screenshot({ path: shot('studio_generation_1024.png'), fullPage: false });
+
+  // the stats of this one-generation run: ratings and surrogate on their own labelled
+  // axes, the generation drawn as dots
+  // (rate the eight and end it satisfied: a run of one generation)
+  for (const c of await page.evaluate(() => window.mienState.run.candidates)) {
+    const r = await api(studio, 'POST', '/api/rate', { body: { id: c.id, rating: c.rating || 5 } });
+    assert.equal(r.status, 200, r.text);
+  }
+  const done = await api(studio, 'POST', '/api/satisfied', { body: {} });
+  assert.equal(done.status, 200, done.text);
+  await page.setViewportSize({ width: 1440, height: 900 });
+  await page.click('#tab-stats');
+  await page.waitForSelector('#stats svg.run-plot');
+  const plot = await page.$eval('#stats svg.run-plot', (svg) => ({
+    labels: [...svg.querySelectorAll('.axis-label')].map((e) => e.textContent),
+    dots: [...svg.querySelectorAll('circle.dot')].map((c) => c.getAttribute('class')),
+  }));
+  assert.ok(plot.labels.includes('rating (1–10)') && plot.labels.some((l) => /^surrogate \(0–\d+\)$/.test(l)), `labelled axes: ${plot.labels}`);
+  assert.ok(plot.dots.some((c) => c.includes('best-subj')), `the generation's best rating is a dot: ${plot.dots}`);
+  assert.ok(plot.dots.some((c) => c.includes('best-surr')), `the generation's best surrogate is a dot: ${plot.dots}`);
 
   assert.deepEqual(browser.errors, [], 'no uncaught errors in the page');
   await browser.close();

@@ -4,9 +4,9 @@
 // --prototype`, same rig (the default head), same size. Asserts that
 //  - folds read in the studio at least as strongly as in the CPU render: the mean change
 //    of brightness from neutral to anger inside the brow and nose region is at least
-//    0.8 × the CPU render's change there (measured 0.87 ×), and the region gets darker
-//    on the whole (the crease term: 1.5 grey levels net at 180 px; 0.0 without it, where
-//    the brows only move);
+//    0.8 × the CPU render's change there (measured 0.93 ×), and the region gets darker
+//    on the whole (the crease term: 1.96 grey levels net at 180 px; 0.37 without it,
+//    where the brows only move — the test fails then);
 //  - a symmetric pose shades symmetrically: neutral and happiness are near mirror images
 //    (mean |left − mirrored right| over the face below a bound measured here);
 //  - the studio's face framing makes the face fill its cell (and more than the head
@@ -171,7 +171,7 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
     `anger changes the brow and nose region in the studio (${result.studioAnger.toFixed(2)}) at least 0.8 × as much as in the CPU render (${result.cpuAnger.toFixed(2)})`);
   assert.ok(result.studioDarker > 0.75,
     `anger's folds darken the brow and nose region in the studio: net ${result.studioDarker.toFixed(2)} grey levels darker than neutral ` +
-    '(measured 1.50 with the crease term, 0.00 without it)');
+    '(measured 1.96 with the crease term, 0.37 without it)');
   for (const [p, e] of Object.entries(result.studioMirror))
     assert.ok(e < 4, `the symmetric ${p} pose shades symmetrically in the studio: mean mirror error ${e.toFixed(2)} grey levels`);
   assert.ok(result.coverageFace > 1.3 * result.coverageHead && result.coverageFace > 0.45,

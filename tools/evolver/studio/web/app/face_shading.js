@@ -15,13 +15,13 @@
 //    face's front envelope (the highest z over its (x, y) cell of a grid seen from the
 //    front), so teeth, tongue and mouth walls behind the lips read as the inside of a
 //    cavity, as the CPU renderer's ambient occlusion does (tools/rig/src/render.cpp);
-//  - a skin material: the rig's own base colour, textures and vertex colours, rough
-//    dielectric, both sides drawn with back faces (the inside of the mouth and lids)
+//  - a skin material: the rig's own base colour, textures and vertex colours, diffuse
+//    (Lambert), both sides drawn with back faces (the inside of the mouth and lids)
 //    dim and unlit, as the CPU renderer shades them (albedo × 0.1; here × 0.3 in linear
 //    light, which shows about as bright after sRGB encoding).
-// Lights (addFaceLights): key above the camera, two equal fills left and right, a rim
-// from behind and above, a dim sky/ground hemisphere: symmetric, so a symmetric pose
-// shades symmetrically. Tone mapping: Khronos PBR Neutral, sRGB output (configureRenderer).
+// Lights (addFaceLights): key above the camera, two equal fills left and right, a dim
+// sky/ground hemisphere (the rim: its sky from above and behind): symmetric, so a
+// symmetric pose shades symmetrically. Tone mapping: Khronos PBR Neutral, sRGB output (configureRenderer).
 import * as THREE from 'three';
 
 export const SHADING = {
@@ -209,11 +209,13 @@ function cavityDepth(p, nrm, box, grid = 96) {
 
 // Skin material from the rig's own: keeps colour, maps and vertex colours; back faces dark.
 function skinMaterial(old, vertexColors) {
-  const m = new THREE.MeshStandardMaterial({
+  // Lambert (diffuse only): skin under soft light reads by its diffuse shading, and a
+  // software rasteriser (SwiftShader) draws it in about half the time of the standard
+  // (GGX) material
+  const m = new THREE.MeshLambertMaterial({
     color: old && old.color ? old.color.clone() : new THREE.Color(1, 1, 1),
     map: old ? old.map || null : null,
     normalMap: old ? old.normalMap || null : null,
-    roughness: 0.62, metalness: 0,
     vertexColors, side: THREE.DoubleSide,
     transparent: !!(old && old.transparent), opacity: old && old.opacity !== undefined ? old.opacity : 1,
     alphaTest: old ? old.alphaTest || 0 : 0,
@@ -350,8 +352,7 @@ export function addFaceLights(scene) {
   const lights = {
     key: mk(2.8),                       // above the camera, slightly warm
     fillL: mk(0.65), fillR: mk(0.65),   // equal, from both sides
-    rim: mk(0.9),                       // from behind and above: edges of brows, nose, cheeks
-    sky: new THREE.HemisphereLight(0xdfe6f0, 0x3a3230, 0.4),
+    sky: new THREE.HemisphereLight(0xdfe6f0, 0x3a3230, 0.5),  // sky above, warm ground bounce below
   };
   lights.key.color.set(0xfff4ea);
   group.add(lights.sky);
@@ -364,7 +365,6 @@ export function addFaceLights(scene) {
       put(lights.key, 0, 0.75, 1);
       put(lights.fillL, -1, -0.1, 0.55);
       put(lights.fillR, 1, -0.1, 0.55);
-      put(lights.rim, 0, 0.9, -1);
     },
   };
 }
