@@ -1,6 +1,8 @@
 // Study mode (docs/studio.md, "Study mode"; the design in docs/evaluation.md): the
-// designer composes the dissertation's default study (24 rated + 12 pairs) in the Study
-// tab by mouse from a bank with evolved variants (the ECA sample's, built with
+// designer finds the dissertation's defaults (24 rated + 12 pairs) in the Study tab,
+// is refused a design the bank is short of, and composes by mouse the smallest design
+// (one animation per emotion and source, one pair per emotion: 12 + 6; the page's code is
+// the same for any size, and a trial costs seconds of software rendering) from a bank with evolved variants (the ECA sample's, built with
 // mien-evolver) and manual ones (made here through the Manual editor's API), adds a
 // participant, and a participant opens their link in a browser of their own. They answer
 // every trial with scripted answers, some by keyboard and some by mouse, reloading the
@@ -27,9 +29,9 @@ const EMOTIONS = ['anger', 'disgust', 'fear', 'happiness', 'sadness', 'surprise'
 const SOURCES = ['evolved', 'manual'];
 const CHOICES = ['Anger', 'Disgust', 'Fear', 'Happiness', 'Sadness', 'Surprise', 'None of the above'];
 const SCALES = ['intensity', 'naturalness', 'sincerity', 'credibility'];
-const RATED = 24;
-const PAIRS = 12;
-const RELOAD_AFTER = 10;   // rated trials answered before the participant reloads the page
+const RATED = 12;
+const PAIRS = 6;
+const RELOAD_AFTER = 5;    // rated trials answered before the participant reloads the page
 
 // The EMFACS prototypes (mien::facs composites): a manual animation per emotion made of
 // its AUs, and a second one made of the emotion's composite control.
@@ -209,7 +211,9 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
   assert.equal((await api(studio, 'GET', '/api/studies')).json.studies.length, 0, 'nothing composed');
   await page.click('#message .close');
 
-  await page.fill('#study-rated', '2');
+  await page.fill('#study-rated', '1');
+  await page.fill('#study-pairs', '1');
+  await page.waitForFunction(() => /\b12 rated .* 6 pairs/.test(document.querySelector('#study-design').textContent));
   await page.click('#study-name');
   await page.keyboard.type('pilot');
   await page.click('#study-create');
@@ -220,7 +224,7 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
   assert.equal(composed.length, 1);
   assert.equal(String(composed[0].id), studyId);
   assert.deepEqual([composed[0].name, composed[0].rated, composed[0].pairs, composed[0].planned, composed[0].seed, composed[0].training],
-    ['pilot', RATED, PAIRS, 8, 1, false], 'the dissertation\'s design, as composed in the form');
+    ['pilot', RATED, PAIRS, 8, 1, false], 'the design as composed in the form');
 
   // participants: the default label, one named, a duplicate name refused
   await page.click(`${box} .add-participant`);
@@ -289,7 +293,7 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
 
   // the designer sees the progress
   await page.click('#study-refresh');
-  await page.waitForFunction((sel) => document.querySelector(sel)?.textContent.trim() === '10/24', `${row} .rated-progress`);
+  await page.waitForFunction(([sel, want]) => document.querySelector(sel)?.textContent.trim() === want, [`${row} .rated-progress`, `${RELOAD_AFTER}/${RATED}`]);
 
   // reload mid-way: the first screen says how many are done, then the first unanswered trial
   await take.reload();
@@ -348,7 +352,7 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
   const tuple = (id, scales) => [id, ...scales].join(' ');
   assert.deepEqual(ratings.map((r) => tuple(r.identified, SCALES.map((s) => Number(r[s])))).sort(),
     [...Array(RATED).keys()].map((k) => { const a = ratedAnswer(k); return tuple(storedIdentification(a.identification), SCALES.map((s) => a[s])); }).sort(),
-    'the 24 stored ratings are the scripted answers, each once');
+    `the ${RATED} stored ratings are the scripted answers, each once`);
   assert.equal(new Set(ratings.map((r) => r.index)).size, RATED, 'every rated animation answered once');
   assert.equal(prefs.length, PAIRS);
   assert.equal(new Set(prefs.map((r) => r.index)).size, PAIRS, 'every pair answered once');
@@ -357,8 +361,8 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
   const report = (await api(studio, 'GET', `/api/study/report?study=${studyId}`)).json;
   const diss = JSON.parse(fs.readFileSync(path.join(REPO_ROOT, 'tools/evolver/data/evaluation_dissertation.json'), 'utf8'));
   await page.click('#study-refresh');
-  await page.waitForFunction((sel) => document.querySelector(sel)?.textContent.trim() === '24/24', `${row} .rated-progress`);
-  assert.equal((await page.textContent(`${row} .pairs-progress`)).trim(), '12/12');
+  await page.waitForFunction(([sel, want]) => document.querySelector(sel)?.textContent.trim() === want, [`${row} .rated-progress`, `${RATED}/${RATED}`]);
+  assert.equal((await page.textContent(`${row} .pairs-progress`)).trim(), `${PAIRS}/${PAIRS}`);
   await page.click(`${box} .show-results`);
   await page.waitForSelector(`#study-results[data-study="${studyId}"][data-participants="1"]`);
   for (const e of [...EMOTIONS, 'all']) {
