@@ -255,20 +255,23 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
   t.after(() => participant.close());
   const take = await participant.newPage();
   await take.setViewportSize({ width: 1000, height: 1250 });
-  const received = [];   // {url, method, body} of every response the participant's page gets
   const posted = [];     // the answers it posts
-  const asked = [];
+  const asked = [];      // every address it asks for
+  const answered = [];   // {url, method} of every response it gets
   take.on('request', (r) => {
     if (r.url().startsWith('data:')) return;
     asked.push(r.url());
     if (r.method() === 'POST') posted.push({ url: r.url(), body: JSON.parse(r.postData() || 'null') });
   });
-  // (bodies of finished requests: the page leaves the answer replies unread, and a reply
-  // nobody reads never finishes loading)
+  // The bodies are read again by the test, not from the browser: Chromium may end a
+  // streamed fetch (GLTFLoader reads face.glb as a stream) in ERR_ABORTED after its last
+  // byte, so 'requestfinished' is not a reliable record of what the page got.
+  take.on('response', (r) => {
+    if (!r.url().startsWith('data:')) answered.push({ url: r.url(), method: r.request().method() });
+  });
+  const replies = [];    // the bodies of the answers' replies, as far as Chromium kept them
   take.on('requestfinished', (r) => {
-    if (r.url().startsWith('data:')) return;
-    received.push(r.response().then((res) => res.body()).then((body) => ({ url: r.url(), method: r.method(), body }),
-      () => ({ url: r.url(), method: r.method(), body: null })));
+    if (r.method() === 'POST') replies.push(r.response().then((res) => res.body()).then((body) => ({ url: r.url(), method: 'POST', body }), () => null));
   });
   const shotDir = tmpDir('study-shots');
 
@@ -331,11 +334,16 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
 
   // blind: nothing the page received names a variant or a source, or carries the token
   assert.ok(asked.every((u) => u.startsWith(new URL('/take/', link).href) && !u.includes('/api/')), `the page asks only under its link: ${asked}`);
-  const bodies = await Promise.all(received);
-  assert.ok(bodies.some((b) => b.url.endsWith('study.json')) && bodies.some((b) => b.url.endsWith('.glb')), `the page loaded its study and its face: ${bodies.map((b) => b.url)}`);
-  for (const { url, method, body } of bodies) {
-    assert.ok(body || method !== 'GET', `the body of ${url} could be read`);
-    if (!body) continue;
+  const gets = [...new Set(answered.filter((a) => a.method === 'GET').map((a) => a.url))];
+  const bodies = await Promise.all([
+    ...gets.map(async (url) => {
+      const reply = await fetch(url);
+      assert.equal(reply.status, 200, url);
+      return { url, method: 'GET', body: Buffer.from(await reply.arrayBuffer()) };
+    }),
+    ...replies]);
+  assert.ok(gets.some((u) => u.endsWith('study.json')) && gets.some((u) => u.endsWith('.glb')), `the page loaded its study and its face: ${gets}`);
+  for (const { url, body } of bodies.filter((b) => b?.body)) {
     const rel = new URL(url).pathname.replace(/^\/take\/[0-9a-f]{32}\//, '');
     const text = body.toString('latin1');
     for (const w of [...ids, studio.token]) assert.ok(!text.includes(w), `${rel} carries "${w === studio.token ? 'the studio token' : w}"`);
