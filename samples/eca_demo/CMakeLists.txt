@@ -25,14 +25,29 @@ foreach(_f rules conversation)
 endforeach()
 
 # The bank the sample plays, evolved at build time by the evolver in batch mode with
-# simulated users (make_bank.cmake says how).
+# simulated users (make_bank.cmake says how). MIEN_ECA_BANK_FROM names a bank another
+# build tree evolved from the same sources (the sanitizer presets name the release tree's,
+# which CI builds first): when that file is there at configure time it is verified and
+# copied instead of evolved again, because evolving under ASan takes ~260 s of CI's
+# budget while the evolver's run paths are under ASan in the session and CLI tests.
+set(MIEN_ECA_BANK_FROM "" CACHE FILEPATH "A bank to copy instead of evolving the sample's (empty: evolve)")
 set(MIEN_ECA_BANK "${CMAKE_CURRENT_BINARY_DIR}/eca_demo.mienbank" CACHE INTERNAL "The ECA sample's bank")
-add_custom_command(OUTPUT "${MIEN_ECA_BANK}"
-  COMMAND "${CMAKE_COMMAND}" "-DEVOLVER=$<TARGET_FILE:mien-evolver>" "-DOUT=${MIEN_ECA_BANK}"
-          "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/bank_runs" -P "${CMAKE_CURRENT_LIST_DIR}/make_bank.cmake"
-  DEPENDS mien-evolver "${CMAKE_CURRENT_LIST_DIR}/make_bank.cmake"
-  COMMENT "mien-evolver: evolving the ECA sample's bank (6 emotions, simulated users)"
-  VERBATIM)
+if(MIEN_ECA_BANK_FROM AND EXISTS "${MIEN_ECA_BANK_FROM}")
+  message(STATUS "eca bank: copied from ${MIEN_ECA_BANK_FROM}")
+  add_custom_command(OUTPUT "${MIEN_ECA_BANK}"
+    COMMAND mien-evolver bank verify "${MIEN_ECA_BANK_FROM}"
+    COMMAND "${CMAKE_COMMAND}" -E copy "${MIEN_ECA_BANK_FROM}" "${MIEN_ECA_BANK}"
+    DEPENDS mien-evolver "${MIEN_ECA_BANK_FROM}"
+    COMMENT "eca_demo.mienbank: verified and copied from ${MIEN_ECA_BANK_FROM}"
+    VERBATIM)
+else()
+  add_custom_command(OUTPUT "${MIEN_ECA_BANK}"
+    COMMAND "${CMAKE_COMMAND}" "-DEVOLVER=$<TARGET_FILE:mien-evolver>" "-DOUT=${MIEN_ECA_BANK}"
+            "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/bank_runs" -P "${CMAKE_CURRENT_LIST_DIR}/make_bank.cmake"
+    DEPENDS mien-evolver "${CMAKE_CURRENT_LIST_DIR}/make_bank.cmake"
+    COMMENT "mien-evolver: evolving the ECA sample's bank (6 emotions, simulated users)"
+    VERBATIM)
+endif()
 add_custom_target(mien_eca_bank ALL DEPENDS "${MIEN_ECA_BANK}")
 
 add_executable(mien-eca-demo src/main.cpp)
