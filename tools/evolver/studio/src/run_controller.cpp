@@ -110,23 +110,69 @@ DraftExport RunController::export_run(const evolver::RunSettings& settings, cons
   return ex;
 }
 
+// ---------------------------------------------------------------- the run's phases
+
+const char* to_string(RunPhase p) {
+  switch (p) {
+    case RunPhase::Idle: return "idle";
+    case RunPhase::Resuming: return "resuming";
+    case RunPhase::Breeding: return "breeding";
+    case RunPhase::Showing: return "showing";
+    case RunPhase::Aborting: return "aborting";
+  }
+  return "?";
+}
+
+// Every move the run makes:
+//   Idle     -> Resuming (open: the project has an active run) | Breeding (start)
+//   Resuming -> Breeding (restored) | Aborting (abort) | Idle (stopped, failed)
+//   Breeding -> Showing (wait_reply) | Aborting (abort) | Idle (ended, failed, stopped)
+//   Showing  -> Breeding (a reply: go on, satisfied, abort) | Idle (the studio stops)
+//   Aborting -> Idle (ended aborted, or stopped)
+namespace {
+bool allowed(RunPhase from, RunPhase to) {
+  switch (to) {
+    case RunPhase::Idle: return from != RunPhase::Idle;
+    case RunPhase::Resuming: return from == RunPhase::Idle;
+    case RunPhase::Breeding: return from == RunPhase::Idle || from == RunPhase::Resuming || from == RunPhase::Showing;
+    case RunPhase::Showing: return from == RunPhase::Breeding;
+    case RunPhase::Aborting: return from == RunPhase::Resuming || from == RunPhase::Breeding;
+  }
+  return false;
+}
+}  // namespace
+
+void RunController::enter_locked(RunPhase to) {
+  if (!allowed(phase_, to))
+    throw std::logic_error(std::string("studio run: no move from ") + to_string(phase_) + " to " + to_string(to));
+  phase_ = to;
+}
+
+RunResult RunResult::of(const evolver::RunOutcome& out) {
+  return {out.run_id, out.status, out.generations, out.satisfaction, {}, {}};
+}
+
+json RunResult::to_json() const {
+  json j{{"run_id", run_id}, {"status", evolver::to_string(status)}, {"generations", generations},
+         {"satisfaction", satisfaction}, {"added", added}};
+  if (!error.empty()) j["error"] = error;
+  return j;
+}
+
 // ---------------------------------------------------------------- the run's worker
 
 void RunController::start_worker_locked(std::unique_ptr<evolver::Session> s, std::unique_ptr<evolver::Store> st,
                                         std::unique_ptr<StudioRater> r, const std::string& resume) {
-  if (worker_.joinable()) worker_.join();  // the last run's worker has finished (active_ was false)
+  if (worker_.joinable()) worker_.join();  // the last run's worker has finished (the phase was Idle)
   session_ = std::move(s);
   run_store_ = std::move(st);
   rater_ = std::move(r);
-  active_ = true;
-  resuming_ = !resume.empty();
-  breeding_ = resume.empty();  // until the first generation is on show
-  aborting_ = false;
+  enter_locked(resume.empty() ? RunPhase::Breeding : RunPhase::Resuming);  // Breeding until the first generation shows
   stop_ = std::stop_source();
   shown_.reset();
   draft_ = Draft{};
   error_.clear();
-  last_result_ = nullptr;
+  last_result_.reset();
   refresh_surrogate_info_locked();
   worker_ = std::thread([this, p = session_.get(), resume] { worker(p, resume); });
   ctx_.changed_locked();
@@ -143,54 +189,59 @@ void RunController::worker(evolver::Session* s, const std::string& resume) {
     std::lock_guard lk(ctx_.mu);
     stop = evolver::RunStop(stop_.get_token(), ctx_.options.stop_hook);
   }
-  if (!s) {
-    // Resuming: the run is restored on this thread, its own connection and rater.
-    std::string err;
-    try {
-      auto st = std::make_unique<evolver::Store>(ctx_.options.project);
-      auto rater = std::make_unique<StudioRater>(*this);
-      auto session = std::make_unique<evolver::Session>(evolver::Session::resume(*st, resume, *rater, stop));
-      std::lock_guard lk(ctx_.mu);
-      session_ = std::move(session);
-      run_store_ = std::move(st);
-      rater_ = std::move(rater);
-      s = session_.get();
-      settings_ = s->settings();
-      resuming_ = false;
-      breeding_ = true;  // until its generation is on show
-      ctx_.changed_locked();
-    } catch (const evolver::Stopped&) {
-      std::lock_guard lk(ctx_.mu);
-      json result;
-      if (aborting_) {
-        try {
-          const auto out = evolver::Session::end_aborted(ctx_.store, resume);
-          result = {{"run_id", out.run_id}, {"status", evolver::to_string(out.status)},
-                    {"generations", out.generations}, {"satisfaction", out.satisfaction}, {"added", json::array()}};
-        } catch (const std::exception& e) {
-          error_ = "run " + resume + " could not be aborted: " + e.what();
-        }
-      }
-      ended_locked(result);  // a shutdown: the run stays stored and resumes next time
-      return;
-    } catch (const std::exception& e) {
-      err = e.what();
-    }
-    if (!err.empty()) {
-      std::lock_guard lk(ctx_.mu);
-      if (!ctx_.stopping) {
-        try {
-          ctx_.store.finish_run(resume, RunStatus::Failed, {{"error", err}});
-        } catch (const std::exception&) {
-        }
-        error_ = "run " + resume + " could not be resumed and is marked failed: " + err;
-      }
-      ended_locked(json());
-      return;
-    }
+  if (!s) s = restore_on_worker(resume, stop);
+  if (s) run_on_worker(*s, stop);
+}
+
+void RunController::failed_locked(const std::string& run_id, const std::string& why, const std::string& what) {
+  if (ctx_.stopping) return;  // a Ctrl-C: the run stays stored and resumes next time
+  // The run cannot go on: mark it so the project is never stuck on it.
+  try {
+    ctx_.store.finish_run(run_id, RunStatus::Failed, {{"error", what}});
+  } catch (const std::exception&) {
   }
-  evolver::RunOutcome out;
+  error_ = "run " + run_id + " " + why + ": " + what;
+}
+
+evolver::Session* RunController::restore_on_worker(const std::string& resume, const evolver::RunStop& stop) {
+  // The run is restored on this thread, with its own connection and rater.
   std::string err;
+  try {
+    auto st = std::make_unique<evolver::Store>(ctx_.options.project);
+    auto rater = std::make_unique<StudioRater>(*this);
+    auto session = std::make_unique<evolver::Session>(evolver::Session::resume(*st, resume, *rater, stop));
+    std::lock_guard lk(ctx_.mu);
+    session_ = std::move(session);
+    run_store_ = std::move(st);
+    rater_ = std::move(rater);
+    settings_ = session_->settings();
+    // Breeding until its generation is on show; an abort asked meanwhile stays asked
+    // (stop_ is requested: the run stops at its first check and ends aborted).
+    if (phase_ == RunPhase::Resuming) enter_locked(RunPhase::Breeding);
+    ctx_.changed_locked();
+    return session_.get();
+  } catch (const evolver::Stopped&) {
+    std::lock_guard lk(ctx_.mu);
+    std::optional<RunResult> result;  // a shutdown: the run stays stored and resumes next time
+    if (phase_ == RunPhase::Aborting) {
+      try {
+        result = RunResult::of(evolver::Session::end_aborted(ctx_.store, resume));
+      } catch (const std::exception& e) {
+        error_ = "run " + resume + " could not be aborted: " + e.what();
+      }
+    }
+    ended_locked(std::move(result));
+    return nullptr;
+  } catch (const std::exception& e) {
+    err = e.what();
+  }
+  std::lock_guard lk(ctx_.mu);
+  failed_locked(resume, "could not be resumed and is marked failed", err);
+  ended_locked(std::nullopt);
+  return nullptr;
+}
+
+void RunController::run_on_worker(evolver::Session& s, const evolver::RunStop& stop) {
   // Each generation's figures go into its draft, so the stats of a run still going
   // (or resumed) have the surrogate's per-generation figures too.
   auto progress = [this](const evolver::GenerationReport& r) {
@@ -199,57 +250,47 @@ void RunController::worker(evolver::Session* s, const std::string& resume) {
     d.report = r.to_json();
     ctx_.store.save_draft(run_id_, r.generation, d.to_json());
   };
+  evolver::RunOutcome out;
+  std::string err;
   try {
     try {
-      out = s->run(progress, stop);
+      out = s.run(progress, stop);
     } catch (const evolver::Stopped&) {
       bool abort = false;
       {
         std::lock_guard lk(ctx_.mu);
-        abort = aborting_;
+        abort = phase_ == RunPhase::Aborting;
       }
       if (!abort) throw;  // a shutdown: the run stays stored and resumes next time
-      out = s->end_aborted();  // an abort while the generation was being made
+      out = s.end_aborted();  // an abort while the generation was being made
     }
   } catch (const std::exception& e) {
     err = e.what();
   }
   std::lock_guard lk(ctx_.mu);
-  json result;
-  if (err.empty()) {
-    result = {{"run_id", out.run_id},
-              {"status", evolver::to_string(out.status)},
-              {"generations", out.generations},
-              {"satisfaction", out.satisfaction},
-              {"added", json::array()}};
-    if (out.status == RunStatus::Converged) {
-      // The satisfied generation's draft holds the extra picks and the pending-export
-      // mark (stored before the reply); a crash before this point is finished on open.
-      auto d = Draft::from_json(ctx_.store.draft(out.run_id, out.generations).value_or(json::object()));
-      const auto ex = export_run(s->settings(), out, d.also, false);
-      result["added"] = ex.added;
-      if (!ex.error.empty()) result["error"] = ex.error;
-      d.exported = ex;
-      ctx_.store.save_draft(out.run_id, out.generations, d.to_json());
-    }
-  } else if (!ctx_.stopping) {
-    // Not a Ctrl-C: the run cannot go on; mark it so the project is never stuck on it.
-    try {
-      ctx_.store.finish_run(run_id_, RunStatus::Failed, {{"error", err}});
-    } catch (const std::exception&) {
-    }
-    error_ = "run " + run_id_ + " failed and is closed: " + err;
+  if (!err.empty()) {
+    failed_locked(run_id_, "failed and is closed", err);
+    ended_locked(std::nullopt);
+    return;
   }
-  ended_locked(err.empty() ? result : json());
+  RunResult result = RunResult::of(out);
+  if (out.status == RunStatus::Converged) {
+    // The satisfied generation's draft holds the extra picks and the pending-export
+    // mark (stored before the reply); a crash before this point is finished on open.
+    auto d = Draft::from_json(ctx_.store.draft(out.run_id, out.generations).value_or(json::object()));
+    const auto ex = export_run(s.settings(), out, d.also, false);
+    result.added = ex.added;
+    result.error = ex.error;
+    d.exported = ex;
+    ctx_.store.save_draft(out.run_id, out.generations, d.to_json());
+  }
+  ended_locked(std::move(result));
 }
 
-void RunController::ended_locked(json result) {
-  active_ = false;
-  breeding_ = false;
-  resuming_ = false;
-  aborting_ = false;
+void RunController::ended_locked(std::optional<RunResult> result) {
+  enter_locked(RunPhase::Idle);
   shown_.reset();
-  if (!result.is_null()) last_result_ = std::move(result);
+  if (result) last_result_ = std::move(result);
   ++generation_serial_;
   ctx_.changed_locked();
 }
@@ -257,7 +298,7 @@ void RunController::ended_locked(json result) {
 evolver::RateReply RunController::wait_reply(const evolver::RateRequest& req) {
   std::unique_lock lk(ctx_.mu);
   // Aborted after the generation's last stop check: it is never shown.
-  if (aborting_) throw evolver::Stopped("showing");
+  if (phase_ == RunPhase::Aborting) throw evolver::Stopped("showing");
   Shown sh;
   sh.request = req;
   refresh_surrogate_info_locked();
@@ -265,7 +306,7 @@ evolver::RateReply RunController::wait_reply(const evolver::RateRequest& req) {
   draft_ = Draft::from_json(ctx_.store.draft(run_id_, req.generation).value_or(json::object()));
   compute_figures_locked();
   build_candidates_locked();
-  breeding_ = false;
+  enter_locked(RunPhase::Showing);
   ++generation_serial_;
   ctx_.changed_locked();
   ctx_.cv.wait(lk, [&] { return reply_.has_value() || ctx_.stopping; });
@@ -388,23 +429,20 @@ json RunController::run_json_locked() const {
 }
 
 void RunController::state_locked(json& out) const {
-  const char* busy = aborting_    ? "aborting"
-                     : resuming_ ? "resuming"
-                     : breeding_ ? "breeding"
-                     : training_ ? "training"
-                                 : nullptr;
-  out["busy"] = busy ? json(busy) : json();
+  // busy: what the run is doing that the page must wait for
+  const bool making = phase_ == RunPhase::Aborting || phase_ == RunPhase::Resuming || phase_ == RunPhase::Breeding;
+  out["busy"] = making ? json(to_string(phase_)) : training_ ? json("training") : json();
   out["training"] = training_ ? json{{"epoch", train_epoch_}, {"max_epochs", train_max_}} : json();
   out["error"] = error_.empty() ? json() : json(error_);
-  out["last_result"] = last_result_;
-  out["run"] = active_ ? run_json_locked() : json();
+  out["last_result"] = last_result_ ? last_result_->to_json() : json();
+  out["run"] = phase_ != RunPhase::Idle ? run_json_locked() : json();
 }
 
 // ---------------------------------------------------------------- the run's actions
 
 void RunController::start_locked(const json& body, std::unique_lock<std::mutex>& lk) {
   if (ctx_.stopping) throw ApiError(409, "the studio is stopping");
-  if (active_) throw ApiError(409, "run " + run_id_ + " is still active: finish or abort it first");
+  if (phase_ != RunPhase::Idle) throw ApiError(409, "run " + run_id_ + " is still active: finish or abort it first");
   auto settings = run_settings_field(body);
   if (body.contains("rig")) select_rig_locked(ctx_, string_field(body, "rig"));
 
@@ -422,13 +460,13 @@ void RunController::start_locked(const json& body, std::unique_lock<std::mutex>&
   settings_ = settings;
   run_id_ = session->run_id();
   start_worker_locked(std::move(session), std::move(st), std::move(rater));
-  ctx_.cv.wait(lk, [&] { return shown_.has_value() || !active_ || ctx_.stopping; });
-  if (!active_ && !error_.empty()) throw ApiError(500, error_);
+  ctx_.cv.wait(lk, [&] { return shown_.has_value() || phase_ == RunPhase::Idle || ctx_.stopping; });
+  if (phase_ == RunPhase::Idle && !error_.empty()) throw ApiError(500, error_);
 }
 
 const RunController::Shown& RunController::require_shown_locked(const char* action) const {
-  if (!active_) throw ApiError(409, std::string("no run is active: start one before you ") + action);
-  if (!shown_ || breeding_)
+  if (phase_ == RunPhase::Idle) throw ApiError(409, std::string("no run is active: start one before you ") + action);
+  if (phase_ != RunPhase::Showing)
     throw ApiError(409, std::string("the next generation is being bred; ") + action + " it when it shows");
   return *shown_;
 }
@@ -520,7 +558,7 @@ void RunController::retrain_locked() {
       auto d = Draft::from_json(ctx_.store.draft(run, generation).value_or(json::object()));
       d.surrogate = SurrogateSummary::of(stored);
       ctx_.store.save_draft(run, generation, d.to_json());
-      if (active_ && run_id_ == run && shown_ && shown_->request.generation == generation)
+      if (phase_ != RunPhase::Idle && run_id_ == run && shown_ && shown_->request.generation == generation)
         draft_.surrogate = d.surrogate;
       training_ = false;
       ctx_.changed_locked();
@@ -560,21 +598,21 @@ double RunController::submit_locked(Decision d, std::unique_lock<std::mutex>& lk
   const auto t0 = std::chrono::steady_clock::now();
   const auto serial = generation_serial_;
   reply_ = std::move(reply);
-  breeding_ = true;
+  enter_locked(RunPhase::Breeding);
   ctx_.changed_locked();
   ctx_.cv.wait(lk, [&] { return generation_serial_ != serial || ctx_.stopping; });
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 double RunController::abort_locked(std::unique_lock<std::mutex>& lk) {
-  if (!active_) throw ApiError(409, "no run is active: start one before you abort");
-  if (shown_ && !breeding_) return submit_locked(Decision::Abort, lk);
+  if (phase_ == RunPhase::Idle) throw ApiError(409, "no run is active: start one before you abort");
+  if (phase_ == RunPhase::Showing) return submit_locked(Decision::Abort, lk);
   // A generation is being bred, stored or resumed: it stops where it is and the run
   // ends aborted (worker() and Session::end_aborted).
   if (ctx_.stopping) throw ApiError(409, "the studio is stopping");
   const auto t0 = std::chrono::steady_clock::now();
   const auto serial = generation_serial_;
-  aborting_ = true;
+  if (phase_ != RunPhase::Aborting) enter_locked(RunPhase::Aborting);
   stop_.request_stop();
   ctx_.changed_locked();
   ctx_.cv.wait(lk, [&] { return generation_serial_ != serial || ctx_.stopping; });

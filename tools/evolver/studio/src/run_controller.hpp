@@ -24,6 +24,31 @@ namespace mien::studio {
 
 class StudioRater;
 
+// The phase of the studio's run (one at a time). Each move between phases is made by
+// RunController::enter_locked, which refuses any move not listed there. Retraining is
+// not a phase: the surrogate may retrain while a generation is on show.
+enum class RunPhase {
+  Idle,      // no run is active
+  Resuming,  // the worker is restoring the project's active run from the store
+  Breeding,  // a run is active and its next generation is being made
+  Showing,   // a generation is on show, waiting for the person's reply
+  Aborting,  // abort asked while a generation was being made or restored: stop_ requested
+};
+const char* to_string(RunPhase p);
+
+// What the page's "last_result" shows of the run that ended last (one writer: of(); one
+// reader: the page, through to_json()).
+struct RunResult {
+  std::string run_id;
+  evolver::RunStatus status = evolver::RunStatus::Failed;
+  int generations = 0;
+  int satisfaction = 0;
+  std::vector<std::string> added;  // bank ids a converged run added
+  std::string error;               // why the bank was not written, or empty
+  static RunResult of(const evolver::RunOutcome& out);
+  nlohmann::json to_json() const;  // {"run_id", "status", "generations", "satisfaction", "added"[, "error"]}
+};
+
 class RunController {
  public:
   explicit RunController(Context& ctx);
@@ -91,8 +116,16 @@ class RunController {
                            std::unique_ptr<StudioRater> r, const std::string& resume = {});
   // The run's thread: resumes run `resume` first when `s` is null, then runs it.
   void worker(evolver::Session* s, const std::string& resume);
-  // The run has ended (result: last_result, or null after a failure or a stop).
-  void ended_locked(nlohmann::json result);
+  // The worker's two parts: restores run `resume` (null: the run has ended, or the studio
+  // stops), then runs the session to its end and exports a converged run.
+  evolver::Session* restore_on_worker(const std::string& resume, const evolver::RunStop& stop);
+  void run_on_worker(evolver::Session& s, const evolver::RunStop& stop);
+  // Closes a run that cannot go on as failed (unless the studio is stopping) and says why.
+  void failed_locked(const std::string& run_id, const std::string& why, const std::string& what);
+  // Moves to phase `to`; a move not allowed from the current phase is a bug (logic_error).
+  void enter_locked(RunPhase to);
+  // The run has ended (result: last_result; none after a failure or a stop).
+  void ended_locked(std::optional<RunResult> result);
   void refresh_surrogate_info_locked();  // surrogate_info_ from the run's stored surrogate
   // Adds a converged run's best (and `also`) to the bank; takes ctx.bank_mu.
   DraftExport export_run(const evolver::RunSettings& settings, const evolver::RunOutcome& out,
@@ -100,20 +133,17 @@ class RunController {
 
   Context& ctx_;
   // --- guarded by ctx_.mu
-  bool active_ = false;
+  RunPhase phase_ = RunPhase::Idle;
   std::string run_id_;
   evolver::RunSettings settings_;
   std::optional<Shown> shown_;
   Draft draft_;  // of shown_'s generation
   std::optional<evolver::RateReply> reply_;
-  bool breeding_ = false;  // a reply is given; the next generation is coming
-  bool resuming_ = false;  // the worker is restoring the run from the store
-  bool aborting_ = false;  // abort asked while a generation was being made: stop_ requested
   std::stop_source stop_;  // the run's stop (abort while breeding/resuming, shutdown)
   bool training_ = false;  // the surrogate is retraining
   int train_epoch_ = 0, train_max_ = 0;
   std::string error_;
-  nlohmann::json last_result_;
+  std::optional<RunResult> last_result_;
   std::optional<SurrogateSummary> surrogate_info_;  // the run's current surrogate
   std::uint64_t generation_serial_ = 0;             // grows with every generation shown or run end
   std::unique_ptr<evolver::Store> run_store_;       // the worker's connection
