@@ -132,6 +132,19 @@ configure_package_config_file("${CMAKE_CURRENT_LIST_DIR}/cmake/mienConfig.cmake.
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mien)
 write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/mienConfigVersion.cmake"
   VERSION 0.1.0 COMPATIBILITY SameMinorVersion)
+# pkg-config (mien.pc) for builds without CMake. A static libmien.a needs the static
+# runtime and the C++ library after it (Libs.private, pkg-config --static); the shared
+# libmien.so carries them. MIEN_C_SHARED selects dllimport on Windows.
+file(RELATIVE_PATH MIEN_PC_UP "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+if(MIEN_SHARED)
+  set(MIEN_PC_CFLAGS " -DMIEN_C_SHARED")
+  set(MIEN_PC_LIBS_PRIVATE "")
+else()
+  set(MIEN_PC_CFLAGS "")
+  set(MIEN_PC_LIBS_PRIVATE "-lmien_runtime -lstdc++ -lm")
+endif()
+configure_file("${CMAKE_CURRENT_LIST_DIR}/cmake/mien.pc.in" "${CMAKE_CURRENT_BINARY_DIR}/mien.pc" @ONLY)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/mien.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/mienConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/mienConfigVersion.cmake"
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mien)

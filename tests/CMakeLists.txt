@@ -46,3 +46,12 @@ foreach(_mode subdirectory package)
     -P "${CMAKE_CURRENT_LIST_DIR}/consumer/consume.cmake")
   set_tests_properties(consumer.${_mode} PROPERTIES FIXTURES_REQUIRED consumer_bank TIMEOUT 600)
 endforeach()
+# The C API without CMake: plain C99 and pkg-config against an installed prefix. Not in
+# the sanitizer trees, whose libraries need the sanitizer runtimes a plain cc link lacks.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME consumer.pkg_config COMMAND "${CMAKE_COMMAND}" "-DSRC=${PROJECT_SOURCE_DIR}"
+    "-DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer/pkg_config" "-DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/pc_prefix"
+    "-DMIEN_BUILD=${PROJECT_BINARY_DIR}" "-DBANK=${_cbank}" "-DCC=${CMAKE_C_COMPILER}"
+    "-DSTATIC=$<NOT:$<BOOL:${MIEN_SHARED}>>" -P "${CMAKE_CURRENT_LIST_DIR}/consumer/pkg_config.cmake")
+  set_tests_properties(consumer.pkg_config PROPERTIES FIXTURES_REQUIRED consumer_bank TIMEOUT 300)
+endif()

@@ -80,15 +80,19 @@ class Builder {
   bool add_user(std::uint16_t control, std::string_view name, float weight, int& found) noexcept {
     bool named = false;
     const Norm want(name);
-    for (const MappingRow& row : user_) {
+    for (std::size_t r = 0; r < user_.size(); ++r) {
+      const MappingRow& row = user_[r];
       if (Norm(row.from).view() != want.view()) continue;
       named = true;
+      if (r < used_.size()) used_[r] = true;
       found += add_by_name(control, row.to, weight * row.weight);
     }
     return named;
   }
 
   bool overflow() const noexcept { return overflow_; }
+  // Whether user row `r` named a control (or an AU of a composite control) it reached.
+  bool used(std::size_t r) const noexcept { return r < used_.size() && used_[r]; }
 
   // Adds control -> every target matching `name` (normalised, with the side rule).
   // Returns how many targets it found.
@@ -166,6 +170,7 @@ class Builder {
   RigMap::Entries& entries_;
   std::uint16_t& count_;
   bool overflow_ = false;
+  std::array<bool, kMaxRigMapEntries> used_{};
 };
 
 }  // namespace
@@ -209,6 +214,9 @@ Result<RigMap> RigMap::build(std::span<const std::string_view> controls, std::sp
   if (targets.size() > kMaxRigTargets)
     return make_error(Errc::CapacityExceeded, "rig has %zu targets; a RigMap addresses at most %zu",
                       targets.size(), kMaxRigTargets);
+  if (options.user.size() > kMaxRigMapEntries)
+    return make_error(Errc::CapacityExceeded, "%zu mapping rows; a RigMap takes at most %zu", options.user.size(),
+                      kMaxRigMapEntries);
   RigMap map;
   map.control_count_ = static_cast<std::uint16_t>(controls.size());
   map.target_count_ = static_cast<std::uint16_t>(targets.size());
@@ -254,6 +262,15 @@ Result<RigMap> RigMap::build(std::span<const std::string_view> controls, std::sp
       return make_error(Errc::CapacityExceeded, "more than %zu control->target pairs", kMaxRigMapEntries);
     map.match_[ci] = kind;
     if (kind == MatchKind::None) map.unmapped_[map.unmapped_count_++] = c;
+  }
+  // A row whose control the bank lacks (a typo, or a table for another bank) would
+  // drive nothing without a word: as a target the rig lacks, it is refused.
+  for (std::size_t r = 0; r < options.user.size(); ++r) {
+    if (b.used(r)) continue;
+    const MappingRow& row = options.user[r];
+    return make_error(Errc::Invalid, "mapping row %.*s -> %.*s: the bank has no control '%.*s'",
+                      static_cast<int>(row.from.size()), row.from.data(), static_cast<int>(row.to.size()),
+                      row.to.data(), static_cast<int>(row.from.size()), row.from.data());
   }
 
   for (std::size_t t = 0; t < targets.size(); ++t) {

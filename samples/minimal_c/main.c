@@ -31,7 +31,7 @@ static void* read_file(const char* path, size_t* size) {
 int main(int argc, char** argv) {
   enum { kFrames = 60, kMaxControls = 64 };
   const float dt = 1.0f / 60.0f;
-  size_t size = 0, count, c;
+  size_t size = 0, count, c, variants = 0;
   void* data;
   mien_error error;
   mien_bank* bank = NULL;
@@ -69,9 +69,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   count = mien_bank_control_count(bank);
+  mien_bank_variant_count(bank, MIEN_ANGER, &variants); /* MIEN_ANGER is in range: cannot fail */
   printf("mien %s (ABI %u): %zu controls, %zu anger variants, seed %llu\n", mien_version(),
-         (unsigned)mien_abi_version(), count, mien_bank_variant_count(bank, MIEN_ANGER),
-         (unsigned long long)options.seed);
+         (unsigned)mien_abi_version(), count, variants, (unsigned long long)options.seed);
   for (take = 1; take <= 3; ++take) {
     const mien_express_result r = mien_express(face, MIEN_ANGER, 0.8f);
     for (frame = 0; frame < kFrames; ++frame) mien_update(face, dt);

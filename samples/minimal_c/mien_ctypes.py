@@ -13,7 +13,7 @@ import argparse
 import ctypes
 import sys
 
-ABI_VERSION = 1  # MIEN_ABI_VERSION of the mien.h these bindings follow
+ABI_VERSION = 2  # MIEN_ABI_VERSION of the mien.h these bindings follow
 ANGER = 3        # mien_emotion values
 OK = 0
 
@@ -55,7 +55,7 @@ def load(path):
         "mien_bank_close": ([p], None),
         "mien_bank_control_count": ([p], size),
         "mien_bank_control_name": ([p, size, ctypes.c_char_p, size], size),
-        "mien_bank_variant_count": ([p, ctypes.c_int], size),
+        "mien_bank_variant_count": ([p, ctypes.c_int, ctypes.POINTER(size)], ctypes.c_int),
         "mien_expresser_options_init": ([ctypes.POINTER(ExpresserOptions)], None),
         "mien_expresser_create": ([p, ctypes.POINTER(ExpresserOptions), ctypes.POINTER(p),
                                    ctypes.POINTER(Error)], ctypes.c_int),
@@ -90,6 +90,13 @@ class Bank:
             buf = ctypes.create_string_buffer(64)
             lib.mien_bank_control_name(self.handle, i, buf, len(buf))
             self.controls.append(buf.value.decode())
+
+    def variant_count(self, emotion):
+        n = ctypes.c_size_t()
+        status = self.lib.mien_bank_variant_count(self.handle, emotion, ctypes.byref(n))
+        if status != OK:
+            raise MienError(f"no such emotion {emotion} ({self.lib.mien_status_name(status).decode()})")
+        return n.value
 
     def close(self):
         if self.handle:
@@ -140,7 +147,7 @@ def main(argv):
         return 1
     face = Expresser(bank, a.seed)
     print(f"mien {lib.mien_version().decode()} (ABI {lib.mien_abi_version()}): {len(bank.controls)} controls, "
-          f"{lib.mien_bank_variant_count(bank.handle, ANGER)} anger variants, seed {a.seed}")
+          f"{bank.variant_count(ANGER)} anger variants, seed {a.seed}")
     dt = ctypes.c_float(1.0 / 60.0).value  # the float C computes for 1.0f / 60.0f
     for take in (1, 2, 3):
         r = face.express(ANGER, 0.8)

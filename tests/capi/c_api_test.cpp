@@ -63,10 +63,16 @@ TEST(CApi, BankQueriesMatchTheCppBank) {
   EXPECT_EQ(mien_bank_control_name(b.c, 999, name, sizeof name), 0u);
   EXPECT_STREQ(name, "");
   EXPECT_EQ(mien_bank_find_control(b.c, "no such control"), -1);
-  for (Emotion e : kAllEmotions)
-    EXPECT_EQ(mien_bank_variant_count(b.c, static_cast<mien_emotion>(e)), b.cpp.variant_count(e));
-  EXPECT_EQ(mien_bank_variant_count(b.c, 7), 0u);
-  EXPECT_EQ(mien_bank_variant_count(b.c, -1), 0u);
+  for (Emotion e : kAllEmotions) {
+    std::size_t n = 99;
+    EXPECT_EQ(mien_bank_variant_count(b.c, static_cast<mien_emotion>(e), &n), MIEN_OK);
+    EXPECT_EQ(n, b.cpp.variant_count(e));
+  }
+  std::size_t n = 99;
+  EXPECT_EQ(mien_bank_variant_count(b.c, 7, &n), MIEN_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(n, 0u);
+  EXPECT_EQ(mien_bank_variant_count(b.c, -1, &n), MIEN_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(mien_bank_variant_count(b.c, MIEN_ANGER, nullptr), MIEN_ERR_INVALID_ARGUMENT);
   const mien_timing t = mien_bank_timing(b.c);
   EXPECT_EQ(t.fps, b.cpp.timing().fps);
   EXPECT_EQ(t.frames_per_key, b.cpp.timing().frames_per_key);
@@ -154,14 +160,16 @@ TEST(CApi, EveryLayerGivesBitEqualWeights) {
       const Emotion e = kBasicEmotions[(frame / 131 + 2) % 6];
       const mien_express_result r = mien_blend(c, static_cast<mien_emotion>(e), 0.5f, 0.3f);
       ASSERT_EQ(r.variant, cpp.blend(e, 0.5f, 0.3f).variant);
-      ASSERT_EQ(mien_blend_amount(c, static_cast<mien_emotion>(e)), cpp.blend_amount(e));
+      float amount = -1.0f;
+      ASSERT_EQ(mien_blend_amount(c, static_cast<mien_emotion>(e), &amount), MIEN_OK);
+      ASSERT_EQ(amount, cpp.blend_amount(e));
     }
     if (frame % 53 == 0) {
       const std::size_t ctl = static_cast<std::size_t>(frame) % b.cpp.control_count();
       ASSERT_EQ(mien_drive(c, ctl, 0.6f, 0.25f, nullptr) == MIEN_OK, cpp.drive(ctl, 0.6f, 0.25f).ok());
     }
     if (frame % 71 == 0) {
-      mien_set_region_gain(c, MIEN_REGION_MOUTH, frame % 2 ? 0.3f : 1.0f, 0.2f);
+      ASSERT_EQ(mien_set_region_gain(c, MIEN_REGION_MOUTH, frame % 2 ? 0.3f : 1.0f, 0.2f), MIEN_OK);
       cpp.set_region_gain(Region::Mouth, frame % 2 ? 0.3f : 1.0f, 0.2f);
     }
     if (frame % 89 == 0) {
@@ -178,13 +186,15 @@ TEST(CApi, EveryLayerGivesBitEqualWeights) {
     }
     if (frame % 149 == 0) {
       if (frame % 2) {
-        mien_give_region(c, MIEN_REGION_MOUTH);
+        ASSERT_EQ(mien_give_region(c, MIEN_REGION_MOUTH), MIEN_OK);
         cpp.give_region(Region::Mouth);
       } else {
-        mien_claim_region(c, MIEN_REGION_MOUTH);
+        ASSERT_EQ(mien_claim_region(c, MIEN_REGION_MOUTH), MIEN_OK);
         cpp.claim_region(Region::Mouth);
       }
-      ASSERT_EQ(mien_owns_region(c, MIEN_REGION_MOUTH) != 0, cpp.owns(Region::Mouth));
+      int32_t owned = -1;
+      ASSERT_EQ(mien_owns_region(c, MIEN_REGION_MOUTH, &owned), MIEN_OK);
+      ASSERT_EQ(owned != 0, cpp.owns(Region::Mouth));
     }
     mien_update(c, 1.0f / 60.0f);
     cpp.update(1.0f / 60.0f);
@@ -196,7 +206,9 @@ TEST(CApi, EveryLayerGivesBitEqualWeights) {
   EXPECT_EQ(mien_expresser_emotion(c), static_cast<mien_emotion>(cpp.emotion()));
   EXPECT_EQ(mien_expresser_variant(c), cpp.variant());
   EXPECT_EQ(mien_expresser_phase(c), static_cast<mien_phase>(cpp.phase()));
-  EXPECT_EQ(mien_region_gain(c, MIEN_REGION_MOUTH), cpp.region_gain(Region::Mouth));
+  float gain = -1.0f;
+  EXPECT_EQ(mien_region_gain(c, MIEN_REGION_MOUTH, &gain), MIEN_OK);
+  EXPECT_EQ(gain, cpp.region_gain(Region::Mouth));
   const mien_liveliness_status ls = mien_liveliness(c);
   EXPECT_EQ(ls.blinks, cpp.liveliness().blinks);
   EXPECT_GT(ls.blinks, 0u);
@@ -252,19 +264,59 @@ TEST(CApi, DriveRefusesABadControlWithAMessage) {
   mien_expresser_destroy(c);
 }
 
-TEST(CApi, NullHandlesAndOutOfRangeEnumsAreHarmless) {
+// Every call that takes an emotion or a region answers a value outside its enum the
+// same way: refused with a status, nothing changed (never a fallback to another one).
+TEST(CApi, OutOfRangeEnumsAreRefusedTheSameWayByEveryCall) {
   Both b;
   mien_expresser* c = nullptr;
   ASSERT_EQ(mien_expresser_create(b.c, nullptr, &c, nullptr), MIEN_OK);
-  const mien_express_result r = mien_express(c, 200, 0.5f);
-  EXPECT_EQ(r.variant, -1);
-  EXPECT_EQ(mien_blend(c, -1, 0.5f, 0.2f).status, MIEN_EXPRESS_NO_VARIANT);
-  mien_set_region_gain(c, 9, 0.0f, 0.1f);
-  mien_give_region(c, 9);
-  mien_claim_region(c, -3);
-  EXPECT_EQ(mien_owns_region(c, 9), 0);
-  EXPECT_EQ(mien_region_gain(c, -1), 0.0f);
-  for (int r2 = 0; r2 < 5; ++r2) EXPECT_EQ(mien_owns_region(c, r2), 1);
+  Expresser cpp = Expresser::create(b.cpp).value();
+  const mien_express_result shown = mien_express(c, MIEN_ANGER, 0.7f);
+  cpp.express(Emotion::Anger, 0.7f);
+  ASSERT_EQ(shown.status, MIEN_EXPRESS_OK);
+  for (int32_t bad : {7, 200, -1, INT32_MIN}) {
+    for (const mien_express_result r : {mien_express(c, bad, 0.5f), mien_blend(c, bad, 0.5f, 0.2f)}) {
+      EXPECT_EQ(r.status, MIEN_EXPRESS_INVALID_ARGUMENT) << bad;
+      EXPECT_EQ(r.emotion, MIEN_ANGER) << "the face goes on showing anger";
+      EXPECT_EQ(r.variant, shown.variant);
+    }
+    float f = -1.0f;
+    EXPECT_EQ(mien_blend_amount(c, bad, &f), MIEN_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(f, 0.0f);
+  }
+  for (int32_t bad : {5, 9, -3}) {
+    EXPECT_EQ(mien_set_region_gain(c, bad, 0.0f, 0.1f), MIEN_ERR_INVALID_ARGUMENT) << bad;
+    EXPECT_EQ(mien_give_region(c, bad), MIEN_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(mien_claim_region(c, bad), MIEN_ERR_INVALID_ARGUMENT);
+    int32_t owned = -1;
+    EXPECT_EQ(mien_owns_region(c, bad, &owned), MIEN_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(owned, 0);
+    float gain = -1.0f;
+    EXPECT_EQ(mien_region_gain(c, bad, &gain), MIEN_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(gain, 0.0f);
+  }
+  // nothing changed: the C face still equals the C++ one after the same good calls
+  for (int frame = 0; frame < 90; ++frame) {
+    mien_update(c, 1.0f / 30.0f);
+    cpp.update(1.0f / 30.0f);
+  }
+  EXPECT_EQ(c_weights(c), cpp_weights(cpp));
+  for (int r2 = 0; r2 < 5; ++r2) {
+    int32_t owned = 0;
+    EXPECT_EQ(mien_owns_region(c, r2, &owned), MIEN_OK);
+    EXPECT_EQ(owned, 1);
+  }
+  mien_expresser_destroy(c);
+}
+
+TEST(CApi, NullHandlesAreHarmless) {
+  Both b;
+  mien_expresser* c = nullptr;
+  ASSERT_EQ(mien_expresser_create(b.c, nullptr, &c, nullptr), MIEN_OK);
+  EXPECT_EQ(mien_express(nullptr, MIEN_ANGER, 0.5f).status, MIEN_EXPRESS_INVALID_ARGUMENT);
+  EXPECT_EQ(mien_blend(nullptr, MIEN_ANGER, 0.5f, 0.2f).status, MIEN_EXPRESS_INVALID_ARGUMENT);
+  EXPECT_EQ(mien_give_region(nullptr, MIEN_REGION_MOUTH), MIEN_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(mien_region_gain(c, MIEN_REGION_MOUTH, nullptr), MIEN_ERR_INVALID_ARGUMENT);
   float w[64];
   EXPECT_EQ(mien_weights(c, w, 1), b.cpp.control_count());  // too small: count, nothing written
   mien_update(nullptr, 0.1f);
@@ -315,7 +367,7 @@ TEST(CApi, ACrowdUpdatesLikeUpdateAllAndRangesSplit) {
 TEST(CApi, RigMapAppliesLikeTheCppRigMap) {
   Both b;
   const std::vector<std::string_view> names = {"browDown_L", "browDown_R", "browInnerUp", "mouthSmile_L",
-                                               "mouthSmile_R", "jawOpen", "eyeBlink_L", "eyeBlink_R", "custom"};
+                                               "mouthSmile_R", "jawOpen", "eyeBlink_L", "eyeBlink_R", "custom", "tongueOut"};
   std::vector<const char*> cnames;
   for (auto n : names) cnames.push_back(n.data());  // literals: NUL-terminated
   const MappingRow user_cpp[] = {{"AU12", "custom", 0.5f}};
@@ -337,6 +389,11 @@ TEST(CApi, RigMapAppliesLikeTheCppRigMap) {
   std::vector<std::uint16_t> unmapped(mien_rig_map_unmapped_controls(map, nullptr, 0));
   mien_rig_map_unmapped_controls(map, unmapped.data(), unmapped.size());
   EXPECT_EQ(unmapped, std::vector<std::uint16_t>(want->unmapped_controls().begin(), want->unmapped_controls().end()));
+  std::vector<std::uint16_t> undriven(mien_rig_map_undriven_targets(map, nullptr, 0));
+  EXPECT_EQ(mien_rig_map_undriven_targets(map, undriven.data(), undriven.size()), undriven.size());
+  ASSERT_EQ(undriven, std::vector<std::uint16_t>{9}) << "no control drives tongueOut";
+  EXPECT_EQ(undriven, std::vector<std::uint16_t>(want->undriven_targets().begin(), want->undriven_targets().end()));
+  EXPECT_EQ(mien_rig_map_undriven_targets(nullptr, undriven.data(), undriven.size()), 0u);
 
   Expresser face = Expresser::create(b.cpp, {.seed = 3}).value();
   face.express(Emotion::Happiness, 0.9f);
@@ -363,6 +420,19 @@ TEST(CApi, RigMapAppliesLikeTheCppRigMap) {
   EXPECT_EQ(mien_rig_map_build(b.c, cnames.data(), cnames.size(), &co, &map, &err),
             static_cast<mien_status>(bad_want.error().code));
   EXPECT_STREQ(err.message, bad_want.error().message);
+  EXPECT_EQ(map, nullptr);
+
+  // A user row naming a control the bank lacks: refused with its name, in C as in C++.
+  const mien_mapping_row typo_c[] = {{"AU12", "custom", 0.5f}, {"AU99", "jawOpen", 1.0f}};
+  const MappingRow typo_cpp[] = {{"AU12", "custom", 0.5f}, {"AU99", "jawOpen", 1.0f}};
+  ro.user = typo_cpp;
+  const auto typo_want = RigMap::build(b.cpp, names, ro);
+  ASSERT_FALSE(typo_want.ok());
+  EXPECT_STREQ(typo_want.error().message, "mapping row AU99 -> jawOpen: the bank has no control 'AU99'");
+  co.user_rows = typo_c;
+  co.user_row_count = 2;
+  EXPECT_EQ(mien_rig_map_build(b.c, cnames.data(), cnames.size(), &co, &map, &err), MIEN_ERR_INVALID);
+  EXPECT_STREQ(err.message, typo_want.error().message);
   EXPECT_EQ(map, nullptr);
   cnames[2] = nullptr;
   EXPECT_EQ(mien_rig_map_build(b.c, cnames.data(), cnames.size(), nullptr, &map, &err), MIEN_ERR_INVALID_ARGUMENT);

@@ -95,9 +95,9 @@ TEST(Conversation, MoodFadesToNeutralInSilence) {
   EXPECT_EQ(agent.mood().dominant(), Emotion::Neutral);
   EXPECT_FALSE(agent.speaking());
   // The expression is gone; only the living face (blinks, gaze, breathing) still moves.
-  for (std::size_t c = 0; c < bank.control_count(); ++c)
-    if (classify_control(bank.control(c)).role == Role::None)
-      EXPECT_LT(agent.weights()[c], 1e-3f) << bank.control(c);
+  for (std::size_t c = 0; c < bank.control_count(); ++c) {
+    if (classify_control(bank.control(c)).role == Role::None) EXPECT_LT(agent.weights()[c], 1e-3f) << bank.control(c);
+  }
 }
 
 TEST(Conversation, ScriptErrorsNameTheLine) {

@@ -256,6 +256,23 @@ TEST(RigMap, UserRowNamingAMissingTargetIsAnError) {
   EXPECT_NE(r.error().what().find("Smiel"), std::string_view::npos) << r.error().what();
 }
 
+// A row whose control the bank lacks would drive nothing: refused with its name. A row
+// naming an AU that only a composite control of the bank holds is the bank's (above).
+TEST(RigMap, UserRowNamingAControlTheBankLacksIsAnError) {
+  const std::vector<std::string_view> rig = {"Smile", "JawOpen"};
+  const auto controls = default_controls();
+  const MappingRow typo[] = {{"AU12", "Smile", 1.0f}, {"AU 26", "JawOpen", 1.0f}, {"AU260", "JawOpen", 1.0f}};
+  const auto r = RigMap::build(controls, rig, {.user = typo});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, Errc::Invalid);
+  EXPECT_EQ(r.error().what(), "mapping row AU260 -> JawOpen: the bank has no control 'AU260'");
+  const std::vector<std::string_view> few = {"AU12", "Happiness"};
+  const MappingRow via_composite[] = {{"AU6", "Smile", 1.0f}};  // only Happiness (AU6 + AU12) holds AU6
+  EXPECT_TRUE(RigMap::build(few, rig, {.user = via_composite}).ok());
+  EXPECT_FALSE(RigMap::build(few, rig, {.expand_composites = false, .user = via_composite}).ok())
+      << "without composite expansion nothing reaches AU6";
+}
+
 TEST(RigMap, UserRowsReachSidedTargetsAndRejectBadWeights) {
   const std::vector<std::string_view> rig = {"browDown_L", "browDown_R"};
   const MappingRow sided[] = {{"AU4", "browDown", 0.5f}};

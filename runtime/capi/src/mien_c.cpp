@@ -71,7 +71,7 @@ mien_status ok(mien_error* error) {
   return MIEN_OK;
 }
 
-// A C emotion or region value outside its enum is treated as "no such emotion/region".
+// A C emotion or region value outside its enum is refused by every call (mien.h).
 bool valid_emotion(int32_t e) { return e >= 0 && static_cast<std::size_t>(e) < mien::kEmotionCount; }
 bool valid_region(int32_t r) { return r >= 0 && static_cast<std::size_t>(r) < mien::kRegionCount; }
 Emotion emotion_of(int32_t e) { return static_cast<Emotion>(e); }
@@ -127,6 +127,13 @@ mien::ExpresserOptions to_cpp(const mien_expresser_options* c) {
   o.intensity_width = c->intensity_width;
   o.liveliness = to_cpp(c->liveliness);
   return o;
+}
+
+// What a refused express/blend answers: the face goes on showing what it showed.
+mien_express_result refused(const mien_expresser* e) {
+  if (!e) return {MIEN_EXPRESS_INVALID_ARGUMENT, MIEN_NEUTRAL, -1};
+  return {MIEN_EXPRESS_INVALID_ARGUMENT, static_cast<mien_emotion>(cpp(e)->emotion()),
+          static_cast<int32_t>(cpp(e)->variant())};
 }
 
 bool valid_after_play(const mien_expresser_options* c) {
@@ -185,9 +192,11 @@ int32_t mien_bank_find_control(const mien_bank* bank, const char* name) {
   return cpp(bank)->find_control(name);
 }
 
-size_t mien_bank_variant_count(const mien_bank* bank, int32_t emotion) {
-  if (!bank || !valid_emotion(emotion)) return 0;
-  return cpp(bank)->variant_count(emotion_of(emotion));
+mien_status mien_bank_variant_count(const mien_bank* bank, int32_t emotion, size_t* count) {
+  if (count) *count = 0;
+  if (!bank || !count || !valid_emotion(emotion)) return MIEN_ERR_INVALID_ARGUMENT;
+  *count = cpp(bank)->variant_count(emotion_of(emotion));
+  return MIEN_OK;
 }
 
 mien_timing mien_bank_timing(const mien_bank* bank) {
@@ -228,18 +237,20 @@ mien_status mien_expresser_create(const mien_bank* bank, const mien_expresser_op
 void mien_expresser_destroy(mien_expresser* e) { delete cpp(e); }
 
 mien_express_result mien_express(mien_expresser* e, int32_t emotion, float intensity) {
-  if (!e) return {MIEN_EXPRESS_NO_VARIANT, MIEN_NEUTRAL, -1};
-  // An out-of-range emotion is no emotion the bank has: the face relaxes, as for a missing one.
-  return to_c(cpp(e)->express(valid_emotion(emotion) ? emotion_of(emotion) : Emotion::Neutral, intensity));
+  if (!e || !valid_emotion(emotion)) return refused(e);
+  return to_c(cpp(e)->express(emotion_of(emotion), intensity));
 }
 
 mien_express_result mien_blend(mien_expresser* e, int32_t emotion, float intensity, float fade_seconds) {
-  if (!e || !valid_emotion(emotion)) return {MIEN_EXPRESS_NO_VARIANT, MIEN_NEUTRAL, -1};
+  if (!e || !valid_emotion(emotion)) return refused(e);
   return to_c(cpp(e)->blend(emotion_of(emotion), intensity, fade_seconds));
 }
 
-float mien_blend_amount(const mien_expresser* e, int32_t emotion) {
-  return e && valid_emotion(emotion) ? cpp(e)->blend_amount(emotion_of(emotion)) : 0.0f;
+mien_status mien_blend_amount(const mien_expresser* e, int32_t emotion, float* amount) {
+  if (amount) *amount = 0.0f;
+  if (!e || !amount || !valid_emotion(emotion)) return MIEN_ERR_INVALID_ARGUMENT;
+  *amount = cpp(e)->blend_amount(emotion_of(emotion));
+  return MIEN_OK;
 }
 
 mien_status mien_drive(mien_expresser* e, size_t control, float amount, float seconds, mien_error* error) {
@@ -248,24 +259,36 @@ mien_status mien_drive(mien_expresser* e, size_t control, float amount, float se
   return ok(error);
 }
 
-void mien_set_region_gain(mien_expresser* e, int32_t region, float gain, float seconds) {
-  if (e && valid_region(region)) cpp(e)->set_region_gain(region_of(region), gain, seconds);
+mien_status mien_set_region_gain(mien_expresser* e, int32_t region, float gain, float seconds) {
+  if (!e || !valid_region(region)) return MIEN_ERR_INVALID_ARGUMENT;
+  cpp(e)->set_region_gain(region_of(region), gain, seconds);
+  return MIEN_OK;
 }
 
-float mien_region_gain(const mien_expresser* e, int32_t region) {
-  return e && valid_region(region) ? cpp(e)->region_gain(region_of(region)) : 0.0f;
+mien_status mien_region_gain(const mien_expresser* e, int32_t region, float* gain) {
+  if (gain) *gain = 0.0f;
+  if (!e || !gain || !valid_region(region)) return MIEN_ERR_INVALID_ARGUMENT;
+  *gain = cpp(e)->region_gain(region_of(region));
+  return MIEN_OK;
 }
 
-void mien_give_region(mien_expresser* e, int32_t region) {
-  if (e && valid_region(region)) cpp(e)->give_region(region_of(region));
+mien_status mien_give_region(mien_expresser* e, int32_t region) {
+  if (!e || !valid_region(region)) return MIEN_ERR_INVALID_ARGUMENT;
+  cpp(e)->give_region(region_of(region));
+  return MIEN_OK;
 }
 
-void mien_claim_region(mien_expresser* e, int32_t region) {
-  if (e && valid_region(region)) cpp(e)->claim_region(region_of(region));
+mien_status mien_claim_region(mien_expresser* e, int32_t region) {
+  if (!e || !valid_region(region)) return MIEN_ERR_INVALID_ARGUMENT;
+  cpp(e)->claim_region(region_of(region));
+  return MIEN_OK;
 }
 
-int32_t mien_owns_region(const mien_expresser* e, int32_t region) {
-  return e && valid_region(region) && cpp(e)->owns(region_of(region)) ? 1 : 0;
+mien_status mien_owns_region(const mien_expresser* e, int32_t region, int32_t* owned) {
+  if (owned) *owned = 0;
+  if (!e || !owned || !valid_region(region)) return MIEN_ERR_INVALID_ARGUMENT;
+  *owned = cpp(e)->owns(region_of(region)) ? 1 : 0;
+  return MIEN_OK;
 }
 
 void mien_look_at(mien_expresser* e, float yaw_degrees, float pitch_degrees) {
@@ -452,6 +475,13 @@ size_t mien_rig_map_target_count(const mien_rig_map* map) { return map ? cpp(map
 size_t mien_rig_map_unmapped_controls(const mien_rig_map* map, uint16_t* out, size_t capacity) {
   if (!map) return 0;
   const auto u = cpp(map)->unmapped_controls();
+  if (out) std::copy_n(u.begin(), std::min(capacity, u.size()), out);
+  return u.size();
+}
+
+size_t mien_rig_map_undriven_targets(const mien_rig_map* map, uint16_t* out, size_t capacity) {
+  if (!map) return 0;
+  const auto u = cpp(map)->undriven_targets();
   if (out) std::copy_n(u.begin(), std::min(capacity, u.size()), out);
   return u.size();
 }

@@ -46,8 +46,9 @@ class RigMap {
   RigMap() = default;
 
   // `controls`: the bank's control names in order; `targets`: the rig's morph target
-  // names in order. Fails on capacity overflow or a user row naming a target the rig
-  // does not have. Controls that map to nothing are reported by unmapped_controls().
+  // names in order. Fails on capacity overflow, or a user row naming a target the rig
+  // does not have or a control the bank does not have (nor an AU of one of its
+  // composites), or with a weight that is not finite. Controls that map to nothing are reported by unmapped_controls().
   static Result<RigMap> build(std::span<const std::string_view> controls,
                               std::span<const std::string_view> targets,
                               const RigMapOptions& options = {}) noexcept;

@@ -11,9 +11,11 @@
  * Errors: a call that can fail returns mien_status (MIEN_OK = 0) and, when `error` is
  * not NULL, fills it with the code and a one-line message in a fixed buffer. Bad
  * handles (NULL) are MIEN_ERR_INVALID_ARGUMENT for those calls and no-ops elsewhere.
- * Emotions, regions and statuses go in as int32_t holding an enum value below, so any
- * value a caller passes is defined behaviour: one outside its enum is no such emotion
- * or region.
+ * Emotions and regions go in as int32_t holding an enum value below, so any value a
+ * caller passes is defined behaviour, with one answer in every call: a value outside
+ * its enum is refused (MIEN_ERR_INVALID_ARGUMENT, or MIEN_EXPRESS_INVALID_ARGUMENT from
+ * mien_express and mien_blend) and changes nothing; it never falls back to another
+ * emotion or region. Every call that takes an emotion or a region returns a status.
  *
  * ABI: MIEN_ABI_VERSION changes whenever a struct layout, an enum value or a
  * signature here changes meaning; compare it with mien_abi_version() at start-up when
@@ -24,7 +26,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define MIEN_ABI_VERSION 1
+#define MIEN_ABI_VERSION 2
 
 #if defined(_WIN32)
 #if defined(MIEN_C_BUILDING_SHARED)
@@ -100,7 +102,9 @@ typedef enum mien_express_status {
   MIEN_EXPRESS_OK = 0,
   MIEN_EXPRESS_NO_VARIANT = 1,        /* the bank lacks the emotion: the face relaxes */
   MIEN_EXPRESS_INTENSITY_CLAMPED = 2, /* intensity outside [0,1] or NaN was clamped */
-  MIEN_EXPRESS_NO_FREE_SLOT = 3       /* mien_blend: two emotions already mixed in */
+  MIEN_EXPRESS_NO_FREE_SLOT = 3,      /* mien_blend: two emotions already mixed in */
+  MIEN_EXPRESS_INVALID_ARGUMENT = 4   /* NULL expresser, or an emotion outside mien_emotion:
+                                         nothing changed (C API only) */
 } mien_express_status;
 
 typedef enum mien_phase {
@@ -116,37 +120,51 @@ typedef struct mien_express_result {
   int32_t variant;      /* index within the emotion's variants, -1 if none */
 } mien_express_result;
 
+/* The bank's animation timing: a variant's keyframes are frames_per_key frames apart at
+ * fps frames per second, and its last keyframe is held hold_frames frames. */
 typedef struct mien_timing {
-  float fps;
-  uint16_t frames_per_key;
-  uint16_t hold_frames;
+  float fps;               /* frames per second (> 0) */
+  uint16_t frames_per_key; /* frames from one keyframe to the next (>= 1) */
+  uint16_t hold_frames;    /* frames the last keyframe is held (0: none) */
 } mien_timing;
 
 /* The living-face dials (mien::LivelinessOptions). The blink and gaze statistics keep
  * the C++ defaults with their sources (mien/liveliness.hpp); the four calibration
- * angles fit a rig's turn controls (degrees a control shows at weight 1). */
+ * angles fit a rig's turn controls. Defaults: mien_expresser_options_init. A value
+ * outside its range makes mien_expresser_create / mien_set_liveliness fail with
+ * MIEN_ERR_INVALID_ARGUMENT and a message naming it. */
 typedef struct mien_liveliness_options {
-  int32_t enabled;          /* 0: the face shows the expression only */
-  float blink;              /* dials in [0,1] */
-  float gaze;
-  float breathing;
-  float head_motion;
-  float stillness;          /* 0 alive .. 1 still */
-  float breaths_per_minute;
-  float eye_yaw_degrees;
-  float eye_pitch_degrees;
-  float head_yaw_degrees;
-  float head_pitch_degrees;
+  int32_t enabled;          /* 0 (default): the face shows the expression only; else blinks,
+                               gaze, breathing and head drift are added */
+  float blink;              /* [0,1], default 1: 0 no blinks, 1 the blink statistics */
+  float gaze;               /* [0,1], default 1: saccades, glances away, microsaccades */
+  float breathing;          /* [0,1], default 1: nostril flare of 0.12 x dial per breath */
+  float head_motion;        /* [0,1], default 1: slow head yaw drift within +-1.5 degrees x dial */
+  float stillness;          /* [0,1], default 0: scales every dial above by (1 - stillness) */
+  float breaths_per_minute; /* breaths a minute, > 0, default 15 (adult rest: 12-20) */
+  float eye_yaw_degrees;    /* degrees the eyes turn sideways at an eye-turn control's weight 1
+                               (> 0, default 26); look_at angles are divided by it */
+  float eye_pitch_degrees;  /* degrees up/down at weight 1 (> 0, default 20) */
+  float head_yaw_degrees;   /* degrees the head turns at AU51/AU52 weight 1 (> 0, default 22) */
+  float head_pitch_degrees; /* degrees at AU53/AU54 weight 1 (> 0, default 20) */
 } mien_liveliness_options;
 
+/* How an expresser picks and plays variants (mien::ExpresserOptions). Defaults:
+ * mien_expresser_options_init. A value outside its range makes mien_expresser_create /
+ * mien_crowd_create fail with MIEN_ERR_INVALID_ARGUMENT and a message naming it. */
 typedef struct mien_expresser_options {
-  uint64_t seed;               /* same seed + same calls = same weights */
-  float transition_seconds;
-  int32_t after_play;          /* a mien_after_play */
-  float relax_seconds;
-  float max_gain;
-  float rating_preference;
-  float intensity_width;
+  uint64_t seed;               /* any value, default 0: same seed + same calls = same weights */
+  float transition_seconds;    /* seconds from the current pose to a variant's first keyframe,
+                                  default 0.25; <= 0: one key interval; must be finite */
+  int32_t after_play;          /* a mien_after_play, default MIEN_AFTER_PLAY_HOLD */
+  float relax_seconds;         /* seconds to ease to neutral (after play with RELAX, express
+                                  NEUTRAL, a missing emotion), >= 0, default 0.6; 0: at once */
+  float max_gain;              /* >= 1, default 1.5: cap on asked intensity / the variant's
+                                  natural intensity (1: never scaled above the variant) */
+  float rating_preference;     /* >= 0, default 1: 0 ignores ratings in the pick; 1 makes a
+                                  variant rated 10 three times as likely as one rated 1 */
+  float intensity_width;       /* > 0, default 0.3: how sharply the pick prefers a variant whose
+                                  natural intensity is near the asked one (smaller: sharper) */
   mien_liveliness_options liveliness;
 } mien_expresser_options;
 
@@ -158,7 +176,10 @@ typedef struct mien_liveliness_status {
   float head_yaw, head_pitch; /* degrees */
 } mien_liveliness_status;
 
-/* One user mapping row: control `from` drives rig target `to` at `weight`. */
+/* One user mapping row: control `from` (a bank control, or an AU of one of its
+ * composites) drives rig target `to` (exactly, or its _L/_R pair) at `weight` (finite;
+ * may be negative). A row naming a control the bank lacks or a target the rig lacks
+ * makes mien_rig_map_build fail with MIEN_ERR_INVALID, naming it. */
 typedef struct mien_mapping_row {
   const char* from;
   const char* to;
@@ -166,10 +187,11 @@ typedef struct mien_mapping_row {
 } mien_mapping_row;
 
 typedef struct mien_rig_map_options {
-  int32_t arkit;             /* use the built-in AU -> ARKit-52 table */
-  int32_t expand_composites; /* a composite without its own shape drives its AUs */
-  const mien_mapping_row* user_rows; /* rows replace every built-in rule for their controls */
-  size_t user_row_count;
+  int32_t arkit;             /* non-zero (default): use the built-in AU -> ARKit-52 table */
+  int32_t expand_composites; /* non-zero (default): a composite without its own shape drives its AUs */
+  const mien_mapping_row* user_rows; /* rows replace every built-in rule for their controls
+                                        (NULL with user_row_count 0: none) */
+  size_t user_row_count;     /* at most 1024 (MIEN_ERR_CAPACITY_EXCEEDED beyond) */
 } mien_rig_map_options;
 
 typedef struct mien_bank mien_bank;
@@ -195,7 +217,9 @@ MIEN_API size_t mien_bank_control_count(const mien_bank* bank);
  * and returns its full length; 0 when out of range. */
 MIEN_API size_t mien_bank_control_name(const mien_bank* bank, size_t index, char* buffer, size_t capacity);
 MIEN_API int32_t mien_bank_find_control(const mien_bank* bank, const char* name); /* -1 if none */
-MIEN_API size_t mien_bank_variant_count(const mien_bank* bank, int32_t emotion);
+/* The emotion's variant count into *count. MIEN_ERR_INVALID_ARGUMENT for a NULL bank or
+ * count, or an emotion outside mien_emotion (then *count, if given, is 0). */
+MIEN_API mien_status mien_bank_variant_count(const mien_bank* bank, int32_t emotion, size_t* count);
 MIEN_API mien_timing mien_bank_timing(const mien_bank* bank);
 
 /* ---- one agent ------------------------------------------------------------------------ */
@@ -207,17 +231,25 @@ MIEN_API mien_status mien_expresser_create(const mien_bank* bank, const mien_exp
                                            mien_expresser** out, mien_error* error);
 MIEN_API void mien_expresser_destroy(mien_expresser* expresser);
 
+/* Plays a variant of `emotion` at `intensity` in [0,1] (outside or NaN: clamped, and the
+ * status says so). MIEN_EXPRESS_INVALID_ARGUMENT for a NULL expresser or an emotion
+ * outside mien_emotion: the face goes on as it was (the result names what it shows). */
 MIEN_API mien_express_result mien_express(mien_expresser* e, int32_t emotion, float intensity);
+/* Mixes `emotion` in at `intensity`, fading over fade_seconds (>= 0); same answers. */
 MIEN_API mien_express_result mien_blend(mien_expresser* e, int32_t emotion, float intensity,
                                         float fade_seconds);
-MIEN_API float mien_blend_amount(const mien_expresser* e, int32_t emotion);
+/* How much of `emotion` is mixed in now, in [0,1], into *amount. */
+MIEN_API mien_status mien_blend_amount(const mien_expresser* e, int32_t emotion, float* amount);
 MIEN_API mien_status mien_drive(mien_expresser* e, size_t control, float amount, float seconds,
                                 mien_error* error);
-MIEN_API void mien_set_region_gain(mien_expresser* e, int32_t region, float gain, float seconds);
-MIEN_API float mien_region_gain(const mien_expresser* e, int32_t region);
-MIEN_API void mien_give_region(mien_expresser* e, int32_t region);
-MIEN_API void mien_claim_region(mien_expresser* e, int32_t region);
-MIEN_API int32_t mien_owns_region(const mien_expresser* e, int32_t region);
+/* Region calls: MIEN_ERR_INVALID_ARGUMENT for a NULL expresser or out-pointer, or a region
+ * outside mien_region (nothing changes). Gains are in [0,1] (outside: clamped), reached
+ * over `seconds` (>= 0). A given region's controls are left to the caller by write_to. */
+MIEN_API mien_status mien_set_region_gain(mien_expresser* e, int32_t region, float gain, float seconds);
+MIEN_API mien_status mien_region_gain(const mien_expresser* e, int32_t region, float* gain);
+MIEN_API mien_status mien_give_region(mien_expresser* e, int32_t region);
+MIEN_API mien_status mien_claim_region(mien_expresser* e, int32_t region);
+MIEN_API mien_status mien_owns_region(const mien_expresser* e, int32_t region, int32_t* owned);
 MIEN_API void mien_look_at(mien_expresser* e, float yaw_degrees, float pitch_degrees);
 MIEN_API void mien_look_ahead(mien_expresser* e);
 MIEN_API void mien_set_speaking(mien_expresser* e, int32_t speaking);
@@ -260,6 +292,9 @@ MIEN_API void mien_rig_map_destroy(mien_rig_map* map);
 MIEN_API size_t mien_rig_map_target_count(const mien_rig_map* map);
 /* Bank controls that drive no target: copies up to `capacity` indices, returns how many there are. */
 MIEN_API size_t mien_rig_map_unmapped_controls(const mien_rig_map* map, uint16_t* out, size_t capacity);
+/* Rig targets no control drives (e.g. ARKit tongueOut): copies up to `capacity` target
+ * indices (into the build's target_names), returns how many there are. */
+MIEN_API size_t mien_rig_map_undriven_targets(const mien_rig_map* map, uint16_t* out, size_t capacity);
 /* target_weights[t] = clamp(sum of weight x control_weights[c], 0, 1). Buffers shorter
  * than the map's control or target count: MIEN_ERR_INVALID_ARGUMENT, nothing written. */
 MIEN_API mien_status mien_rig_map_apply(const mien_rig_map* map, const float* control_weights, size_t control_count,
