@@ -4,10 +4,12 @@
 // ICT-FaceKit (measured with the runtime deformer at the 68 iBUG landmarks the asset ships
 // in vertex_indices.json); the eyeballs mien adds are placed in the sockets, symmetric, and
 // turned by the eyeLook targets; the brows mien paints on them sit above the eyes and
-// move with the brow targets in the renderer. Skips when ../shared is absent.
+// move with the brow targets in the renderer, and ride in the rig's .glb as COLOR_0 for the
+// studio. Skips when ../shared is absent.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -331,11 +333,6 @@ TEST(ArkitRigs, IctBrowsAreFoundAboveTheEyesAndMoveWithTheBrowTargets) {
   EXPECT_GT(rest.count, 100) << "brows show at rest";  // 211 pixels at 240 px (head and shoulders framed)
   EXPECT_GT(anger.row, rest.row + 1.0f) << "anger lowers them: rows " << rest.row << " -> " << anger.row;
   EXPECT_LT(surprise.row, rest.row - 3.0f) << "surprise raises them: rows " << rest.row << " -> " << surprise.row;
-  // the studio gets the same strips
-  const auto j = nlohmann::json::parse(brows_json(p, ict().vertex_count()));
-  ASSERT_EQ(j["brows"].size(), 2u);
-  EXPECT_EQ(j["brows"][0]["vertices"].get<std::vector<std::uint32_t>>(), p.brows[0].vertices);
-  EXPECT_EQ(j["vertex_count"].get<std::size_t>(), ict().vertex_count());
 }
 
 TEST(ArkitRigs, FaceCapBrowsAreFound) {
@@ -346,6 +343,62 @@ TEST(ArkitRigs, FaceCapBrowsAreFound) {
   EXPECT_GT(p.brows[0].line.front().x, p.brows[1].line.front().x) << "left brow at +x";
   EXPECT_NEAR(p.brows[0].line[2].y, p.brows[1].line[2].y,
               0.1f * (p.brows[0].line.back().x - p.brows[1].line.back().x));
+}
+
+std::vector<std::uint8_t> file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The rig file with the brows painted in as COLOR_0 (what the studio page loads), read
+// back: the same mesh (positions, targets), colour 1 (the material's own, unchanged)
+// everywhere but the placement's brow vertices, and there the brow colour mixed in by
+// each vertex's weight; on Face Cap (four meshes, the brows in the third) the vertex
+// numbering of the painted primitive lines up with the rig's.
+void expect_painted_glb(const std::filesystem::path& path, const Rig& rig) {
+  const BrowPlacement p = find_brows(rig);
+  ASSERT_EQ(p.brows.size(), 2u) << p.source;
+  const std::vector<std::uint8_t> file = file_bytes(path);
+  const std::vector<std::uint8_t> painted = glb_with_brows(file, rig, p);
+  ASSERT_GT(painted.size(), file.size()) << "COLOR_0 appended";
+  const auto out = std::filesystem::temp_directory_path() / ("mien_brows_" + path.filename().string());
+  {
+    std::ofstream o(out, std::ios::binary);
+    o.write(reinterpret_cast<const char*>(painted.data()), std::streamsize(painted.size()));
+  }
+  const Rig back = load_gltf(out);
+  std::filesystem::remove(out);
+  ASSERT_EQ(back.vertex_count(), rig.vertex_count());
+  ASSERT_EQ(back.target_names(), rig.target_names());
+  for (std::size_t v = 0; v < rig.vertex_count(); v += 97) EXPECT_EQ(back.positions[v], rig.positions[v]);
+  std::vector<float> w(rig.vertex_count(), 0.0f);
+  for (const Brow& b : p.brows)
+    for (std::size_t k = 0; k < b.vertices.size(); ++k) w[b.vertices[k]] = b.weights[k];
+  std::size_t painted_count = 0, white = 0;
+  for (std::size_t v = 0; v < rig.vertex_count(); ++v) {
+    if (w[v] > 0) {
+      ++painted_count;
+      const glm::vec3 want = glm::vec3(1.0f) + (p.colour - glm::vec3(1.0f)) * w[v];
+      EXPECT_LT(glm::length(back.colors[v] - want), 1e-5f) << "brow vertex " << v;
+    } else if (back.colors[v] == glm::vec3(1.0f)) {
+      ++white;                                     // a primitive that got COLOR_0: 1, the material's colour as it was
+    } else if (back.colors[v] != rig.colors[v]) {  // else: a primitive without brows, untouched
+      ADD_FAILURE() << "vertex " << v << " changed colour outside the brows";
+      return;
+    }
+  }
+  EXPECT_EQ(painted_count, p.brows[0].vertices.size() + p.brows[1].vertices.size());
+  EXPECT_GT(white, painted_count) << "the rest of the painted primitive keeps its colour";
+  // a file that is not the rig's (another vertex count) and a rig without brows: unchanged
+  EXPECT_EQ(glb_with_brows(file, default_rig(), p), file);
+  EXPECT_EQ(glb_with_brows(file, rig, BrowPlacement{}), file);
+}
+
+TEST(ArkitRigs, TheGlbCarriesThePaintedBrows) {
+  REQUIRE_FILE(kIct);
+  expect_painted_glb(kIct, ict());
+  REQUIRE_FILE(kFaceCap);
+  expect_painted_glb(kFaceCap, load_gltf(kFaceCap));
 }
 
 TEST(ArkitRigs, TheDefaultHeadKeepsItsOwnBrows) {

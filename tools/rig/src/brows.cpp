@@ -1,12 +1,14 @@
-// brows.cpp — brows found from a rig's brow targets and painted into its vertex colours
-// (see brows.hpp).
+// brows.cpp — brows found from a rig's brow targets and painted into its vertex colours,
+// or into its .glb's COLOR_0 (see brows.hpp).
 #include "mien/rig/brows.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 #include <nlohmann/json.hpp>
 
 #include "mien/rig_map.hpp"
@@ -187,23 +189,174 @@ void add_brows(Rig& rig, const BrowPlacement& brows) {
     }
 }
 
-std::string brows_json(const BrowPlacement& p, std::size_t vertex_count) {
-  nlohmann::json brows = nlohmann::json::array();
-  for (const auto& b : p.brows) {
-    nlohmann::json line = nlohmann::json::array();
-    for (const auto& q : b.line) line.push_back({q.x, q.y, q.z});
-    brows.push_back({{"side", b.side},
-                     {"line", line},
-                     {"half_height", b.half_height},
-                     {"targets", b.targets},
-                     {"vertices", b.vertices},
-                     {"weights", b.weights}});
+namespace {
+
+std::uint32_t le32(const std::uint8_t* p) {
+  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
+}
+
+void put32(std::vector<std::uint8_t>& out, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) out.push_back(std::uint8_t(v >> (8 * k)));
+}
+
+// One triangle primitive as load_gltf took it: its vertices are rig vertices first..first+count.
+struct Placed {
+  std::size_t mesh, prim;
+  std::uint32_t first, count;
+};
+
+// The triangle primitives of the file's scene in load_gltf's order (gltf.cpp: the default
+// scene's (else scene 0's, else the parentless nodes') trees depth first, a node's mesh
+// before its children, each mesh's primitives in order; points and lines skipped).
+std::vector<Placed> placed_primitives(const nlohmann::json& j) {
+  const auto& nodes = j.value("nodes", nlohmann::json::array());
+  const auto& meshes = j.value("meshes", nlohmann::json::array());
+  const auto& accessors = j.value("accessors", nlohmann::json::array());
+  std::vector<int> roots;
+  if (j.contains("scenes") && j["scenes"].is_array() && !j["scenes"].empty()) {
+    const int n = int(j["scenes"].size());
+    int s = j.value("scene", 0);
+    if (s < 0 || s >= n) s = 0;
+    roots = j["scenes"][std::size_t(s)].value("nodes", std::vector<int>{});
+  } else {
+    std::vector<char> child(nodes.size(), 0);
+    for (const auto& n : nodes)
+      for (int c : n.value("children", std::vector<int>{}))
+        if (c >= 0 && std::size_t(c) < child.size()) child[std::size_t(c)] = 1;
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      if (!child[i]) roots.push_back(int(i));
   }
-  return nlohmann::json{{"source", p.source},
-                        {"colour", {p.colour.r, p.colour.g, p.colour.b}},
-                        {"brows", brows},
-                        {"vertex_count", vertex_count}}
-      .dump();
+  std::vector<Placed> out;
+  std::uint32_t next = 0;
+  std::vector<int> stack(roots.rbegin(), roots.rend());
+  while (!stack.empty()) {
+    const int ni = stack.back();
+    stack.pop_back();
+    if (ni < 0 || std::size_t(ni) >= nodes.size()) return {};
+    const auto& node = nodes[std::size_t(ni)];
+    const int mi = node.value("mesh", -1);
+    if (mi >= 0 && std::size_t(mi) < meshes.size()) {
+      const auto& prims = meshes[std::size_t(mi)].value("primitives", nlohmann::json::array());
+      for (std::size_t p = 0; p < prims.size(); ++p) {
+        const int mode = prims[p].value("mode", 4);
+        if (mode != 4 && mode != 5 && mode != 6) continue;
+        const int a = prims[p].value("attributes", nlohmann::json::object()).value("POSITION", -1);
+        if (a < 0 || std::size_t(a) >= accessors.size()) return {};
+        const auto count = accessors[std::size_t(a)].value("count", std::uint32_t{0});
+        out.push_back({std::size_t(mi), p, next, count});
+        next += count;
+      }
+    }
+    const auto children = node.value("children", std::vector<int>{});
+    stack.insert(stack.end(), children.rbegin(), children.rend());
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> paint_glb(std::span<const std::uint8_t> glb, const Rig& rig, const BrowPlacement& brows) {
+  const std::vector<std::uint8_t> unchanged(glb.begin(), glb.end());
+  if (brows.brows.empty() || glb.size() < 20 || std::memcmp(glb.data(), "glTF", 4) != 0) return unchanged;
+  const std::uint32_t json_len = le32(&glb[12]);
+  if (le32(&glb[16]) != 0x4E4F534Au || 20ull + json_len > glb.size()) return unchanged;
+  nlohmann::json j = nlohmann::json::parse(glb.begin() + 20, glb.begin() + 20 + json_len, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return unchanged;
+  // the binary chunk (buffer 0, no uri), kept as it is; new data goes after it
+  std::vector<std::uint8_t> bin;
+  const std::size_t at = 20 + json_len;
+  if (at + 8 <= glb.size() && le32(&glb[at + 4]) == 0x004E4942u) {
+    const std::uint32_t n = le32(&glb[at]);
+    if (at + 8 + n > glb.size()) return unchanged;
+    bin.assign(glb.begin() + std::ptrdiff_t(at + 8), glb.begin() + std::ptrdiff_t(at + 8 + n));
+  }
+  if (!j.contains("buffers")) j["buffers"] = nlohmann::json::array();
+  auto& buffers = j["buffers"];
+  if (!buffers.is_array()) return unchanged;
+  if (buffers.empty()) buffers.push_back({{"byteLength", 0}});
+  if (buffers[0].contains("uri")) return unchanged;
+
+  const std::vector<Placed> placed = placed_primitives(j);
+  if (placed.empty() || std::size_t(placed.back().first) + placed.back().count != rig.vertex_count()) return unchanged;
+  // each brow vertex's weight, by rig vertex
+  std::vector<float> weight(rig.vertex_count(), 0.0f);
+  for (const Brow& b : brows.brows)
+    for (std::size_t k = 0; k < b.vertices.size() && k < b.weights.size(); ++k)
+      if (b.vertices[k] < weight.size()) weight[b.vertices[k]] = std::max(weight[b.vertices[k]], b.weights[k]);
+
+  auto& meshes = j["meshes"];
+  auto& accessors = j["accessors"];
+  if (!j.contains("bufferViews")) j["bufferViews"] = nlohmann::json::array();
+  auto& views = j["bufferViews"];
+  std::vector<std::pair<std::size_t, std::size_t>> done;  // (mesh, primitive) painted (instanced meshes: once)
+  for (const Placed& pl : placed) {
+    if (std::find(done.begin(), done.end(), std::make_pair(pl.mesh, pl.prim)) != done.end()) continue;
+    if (std::none_of(weight.begin() + pl.first, weight.begin() + pl.first + pl.count, [](float w) { return w > 0; }))
+      continue;
+    auto& prim = meshes[pl.mesh]["primitives"][pl.prim];
+    auto& attrs = prim["attributes"];
+    const int old_colour = attrs.value("COLOR_0", -1);
+    if (old_colour >= 0 &&
+        (std::size_t(old_colour) >= accessors.size() || accessors[std::size_t(old_colour)].value("type", "") != "VEC3"))
+      continue;
+    // the material's base colour factor (what viewers multiply COLOR_0 by) and, as the
+    // loader reads it, whether its vertex colours are the colour itself or a multiplier
+    glm::vec3 factor(1.0f);
+    const int mat = prim.value("material", -1);
+    if (mat >= 0 && j.contains("materials") && std::size_t(mat) < j["materials"].size()) {
+      const auto f = j["materials"][std::size_t(mat)]
+                         .value("pbrMetallicRoughness", nlohmann::json::object())
+                         .value("baseColorFactor", std::vector<float>{1, 1, 1, 1});
+      if (f.size() >= 3) factor = glm::clamp(glm::vec3(f[0], f[1], f[2]), 0.0f, 1.0f);
+    }
+    const bool white =
+        glm::all(glm::greaterThanEqual(factor, glm::vec3(0.999f))) || factor == glm::vec3(0.80f, 0.64f, 0.55f);
+    std::vector<float> colours(std::size_t(pl.count) * 3);
+    for (std::uint32_t i = 0; i < pl.count; ++i) {
+      const std::uint32_t v = pl.first + i;
+      glm::vec3 c(1.0f);
+      if (old_colour >= 0) c = white ? rig.colors[v] : rig.colors[v] / glm::max(factor, glm::vec3(1e-6f));
+      if (weight[v] > 0) c += (brows.colour / glm::max(factor, glm::vec3(1e-6f)) - c) * weight[v];
+      c = glm::clamp(c, 0.0f, 1.0f);
+      for (int k = 0; k < 3; ++k) colours[3 * i + std::size_t(k)] = c[k];
+    }
+    while (bin.size() % 4) bin.push_back(0);
+    const std::size_t offset = bin.size(), bytes = colours.size() * sizeof(float);
+    bin.resize(offset + bytes);
+    std::memcpy(bin.data() + offset, colours.data(), bytes);
+    views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}, {"target", 34962}});
+    accessors.push_back(
+        {{"bufferView", views.size() - 1}, {"componentType", 5126}, {"count", pl.count}, {"type", "VEC3"}});
+    attrs["COLOR_0"] = accessors.size() - 1;
+    done.emplace_back(pl.mesh, pl.prim);
+  }
+  if (done.empty()) return unchanged;
+  while (bin.size() % 4) bin.push_back(0);
+  buffers[0]["byteLength"] = bin.size();
+
+  std::string text = j.dump();
+  while (text.size() % 4) text.push_back(' ');
+  std::vector<std::uint8_t> out;
+  out.reserve(12 + 8 + text.size() + 8 + bin.size());
+  out.insert(out.end(), {'g', 'l', 'T', 'F'});
+  put32(out, 2);
+  put32(out, std::uint32_t(12 + 8 + text.size() + 8 + bin.size()));
+  put32(out, std::uint32_t(text.size()));
+  put32(out, 0x4E4F534Au);
+  out.insert(out.end(), text.begin(), text.end());
+  put32(out, std::uint32_t(bin.size()));
+  put32(out, 0x004E4942u);
+  out.insert(out.end(), bin.begin(), bin.end());
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> glb_with_brows(std::span<const std::uint8_t> glb, const Rig& rig,
+                                         const BrowPlacement& brows) {
+  try {
+    return paint_glb(glb, rig, brows);
+  } catch (const nlohmann::json::exception&) {  // a field of an unexpected type: not a file it can paint
+    return {glb.begin(), glb.end()};
+  }
 }
 
 }  // namespace mien::rig

@@ -24,6 +24,7 @@ struct Rig {
   RigChoice choice;
   std::vector<std::string> targets;
   nlohmann::json eyes;  // eyeballs the page adds (mien::rig::find_eyes, once at set-up)
+  std::vector<std::uint8_t> glb;  // the rig file with brows painted in (rig::glb_with_brows); empty: the file as it is
 };
 
 struct Context {

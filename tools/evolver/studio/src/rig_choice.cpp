@@ -6,6 +6,7 @@
 
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/controls.hpp"
+#include "mien/rig/brows.hpp"
 #include "mien/rig/eyes.hpp"
 #include "mien/rig/gltf.hpp"
 #include "mien/rig/head.hpp"
@@ -21,7 +22,7 @@ void load_rigs(Context& ctx) {
   auto& options = ctx.options;
   if (options.rigs.empty()) options.rigs.push_back({kDefaultRigName, {}});
   for (const auto& c : options.rigs) {
-    Rig r{c, {}, {}};
+    Rig r{c, {}, {}, {}};
     if (c.path.empty()) {
       r.targets = rig::default_rig().target_names();
       if (ctx.default_glb.empty()) ctx.default_glb = rig::glb_bytes(rig::default_rig());
@@ -31,6 +32,13 @@ void load_rigs(Context& ctx) {
       r.targets = loaded.target_names();
       // Where the rig's eyes show nothing (ARKit rigs), the page draws eyeballs here.
       r.eyes = nlohmann::json::parse(rig::eyes_json(rig::find_eyes(loaded, c.path), loaded.vertex_count()));
+      // Where its skin shows no brows (ARKit rigs), the page gets the file with brows
+      // painted along its brow targets as vertex colours (as `render` paints them).
+      if (const rig::BrowPlacement brows = rig::find_brows(loaded); !brows.brows.empty()) {
+        std::vector<std::uint8_t> file = bank::read_file(c.path);
+        r.glb = rig::glb_with_brows(file, loaded, brows);
+        if (r.glb == file) r.glb.clear();  // not a .glb it can paint: served as it is
+      }
     }
     if (r.targets.empty()) throw std::runtime_error(c.path.string() + ": the rig has no morph targets");
     RigFrames check(evolver::default_controls(), r.targets);  // throws when it cannot be mapped
@@ -49,9 +57,10 @@ void select_rig_locked(Context& ctx, const std::string& name) {
 }
 
 std::vector<std::uint8_t> rig_glb_locked(const Context& ctx) {
-  const auto& c = ctx.rig_locked().choice;
-  if (c.path.empty()) return ctx.default_glb;
-  return bank::read_file(c.path);
+  const auto& r = ctx.rig_locked();
+  if (r.choice.path.empty()) return ctx.default_glb;
+  if (!r.glb.empty()) return r.glb;
+  return bank::read_file(r.choice.path);
 }
 
 }  // namespace mien::studio

@@ -16,7 +16,7 @@ namespace mien::studio {
 void load_rigs(Context& ctx);
 // Puts rig `name` on show and stores the choice; ApiError 404 when there is none.
 void select_rig_locked(Context& ctx, const std::string& name);
-// The rig on show as a .glb.
+// The rig on show as a .glb (with the brows painted in where the rig shows none).
 std::vector<std::uint8_t> rig_glb_locked(const Context& ctx);
 
 }  // namespace mien::studio

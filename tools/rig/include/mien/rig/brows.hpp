@@ -5,11 +5,12 @@
 // find_eyes() does for eyes, find_brows() locates each brow from the deltas of the rig's
 // own brow targets, and add_brows() darkens the vertex colours of a strip along it; colours
 // ride with the vertices, so the painted brows follow every brow target in the renderer
-// (and in any viewer that shows vertex colours). brows_json() gives the studio page the
-// same strips (vertices and weights) to paint its copy of the mesh.
+// (and in any viewer that shows vertex colours). glb_with_brows() paints the same strips
+// into the rig file's own .glb as COLOR_0, keeping its materials, for the studio page.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -47,10 +48,19 @@ BrowPlacement find_brows(const Rig& rig);
 // Mixes the brow colour into the colours of each brow's vertices by their weights.
 void add_brows(Rig& rig, const BrowPlacement& brows);
 
-// The placement as JSON for the studio page:
-// {"source": ..., "colour": [r, g, b], "brows": [{"side", "line": [[x, y, z], ...],
-//  "half_height": [...], "targets": [...], "vertices": [...], "weights": [...]}],
-//  "vertex_count": n}   (vertex indices are into the rig's vertices, i.e. glTF order)
-std::string brows_json(const BrowPlacement& brows, std::size_t vertex_count = 0);
+// The .glb `glb` (the file `rig` was loaded from by load_gltf, unpainted) with the brows
+// painted in: each primitive that holds brow vertices gets a COLOR_0 (float RGB), which
+// viewers multiply with the primitive's own material (glTF 2.0, 3.9.2: COLOR_0 "acts as an
+// additional linear multiplier to base color", i.e. to the base colour factor and texture).
+// It is 1 where the primitive had no vertex colours, its own colours where it had them,
+// and at each brow vertex that colour mixed towards brows.colour / the material's base
+// colour factor by the vertex's weight, as add_brows() mixes it into the renderer's
+// colours. Nothing else in the file changes (nodes, materials, textures, targets,
+// animations; the new data is appended to the binary chunk). Returns `glb` unchanged when
+// there are no brows, when it is not a .glb whose first buffer is its binary chunk, or
+// when its triangle primitives, in the loader's order (the scene's node trees depth first,
+// each mesh's primitives in order), do not hold the rig's vertex count; a primitive whose
+// own COLOR_0 has alpha (VEC4) is left unpainted.
+std::vector<std::uint8_t> glb_with_brows(std::span<const std::uint8_t> glb, const Rig& rig, const BrowPlacement& brows);
 
 }  // namespace mien::rig
