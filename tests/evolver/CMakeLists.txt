@@ -26,3 +26,7 @@ add_dependencies(mien_test_evolver_export_gltf mien-evolver)
 mien_add_test(mien_test_evolver_export_livelink SOURCES export_livelink_test.cpp LIBS mien::evolver_core mien::bank_writer)
 target_compile_definitions(mien_test_evolver_export_livelink PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
 add_dependencies(mien_test_evolver_export_livelink mien-evolver)
+# One writer per project: the lock, a SIGKILLed holder, and the CLI's refusals.
+mien_add_test(mien_test_evolver_project_lock SOURCES project_lock_test.cpp LIBS mien::evolver_core)
+target_compile_definitions(mien_test_evolver_project_lock PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
+add_dependencies(mien_test_evolver_project_lock mien-evolver)

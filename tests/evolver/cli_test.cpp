@@ -340,5 +340,7 @@ TEST(Cli, StudioRefusesBadOptionsATakenPortAndAMissingRigWithOneLine) {
   auto taken = run("studio --project " + db + " --port " + std::to_string(port));
   close(fd);
   EXPECT_EQ(taken.code, 1);
-  EXPECT_NE(taken.out.find("127.0.0.1:" + std::to_string(port)), std::string::npos) << taken.out;
+  EXPECT_NE(taken.out.find("cannot listen on 127.0.0.1:" + std::to_string(port) + ": the port is in use"),
+            std::string::npos)
+      << taken.out;
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -46,17 +47,31 @@ StudyRecord small_study() {
   return s;
 }
 
-TEST(StudyStore, AStudyAndItsAnswersSurviveReopeningAndALaterAnswerReplaces) {
+TEST(StudyStore, AStudyAndItsAnswersSurviveReopeningAndAnAnswerIsNeverReplaced) {
   TempDir dir;
   const auto db = dir / "p.db";
   std::int64_t id = 0;
   {
     Store store(db);
     id = store.create_study(small_study());
-    store.save_rating(id, {"p1", 0, Emotion::Disgust, {5, 4, 3, 2}, 1.5});
-    store.save_rating(id, {"p1", 0, Emotion::Anger, {6, 4, 3, 2}, 2.5});  // replaces the first
-    store.save_rating(id, {"p1", 1, std::nullopt, {1, 1, 1, 1}, 0.75});
-    store.save_preference(id, {"p1", 0, ev::Source::Manual});
+    using mien::evolver::AnswerSaved;
+    EXPECT_EQ(store.save_rating(id, {"p1", 0, Emotion::Anger, {6, 4, 3, 2}, 2.5}), AnswerSaved::Added);
+    // The same answer again (a retried request) changes nothing; a different one is refused.
+    EXPECT_EQ(store.save_rating(id, {"p1", 0, Emotion::Anger, {6, 4, 3, 2}, 2.5}), AnswerSaved::AlreadyThere);
+    try {
+      store.save_rating(id, {"p1", 0, Emotion::Disgust, {5, 4, 3, 2}, 1.5});
+      ADD_FAILURE() << "a different answer replaced the stored one";
+    } catch (const mien::evolver::AnswerConflict& e) {
+      EXPECT_FALSE(e.preference);
+      EXPECT_NE(std::string(e.what()).find("participant \"p1\" already answered animation 0 differently (stored: "
+                                           "anger, scales 6 4 3 2, 2.500 s; given: disgust, scales 5 4 3 2, 1.500 s)"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_EQ(store.save_rating(id, {"p1", 1, std::nullopt, {1, 1, 1, 1}, 0.75}), AnswerSaved::Added);
+    EXPECT_EQ(store.save_preference(id, {"p1", 0, ev::Source::Manual}), AnswerSaved::Added);
+    EXPECT_EQ(store.save_preference(id, {"p1", 0, ev::Source::Manual}), AnswerSaved::AlreadyThere);
+    EXPECT_THROW(store.save_preference(id, {"p1", 0, ev::Source::Evolved}), mien::evolver::AnswerConflict);
   }
   Store store(db);
   const auto s = store.study(id);
@@ -214,12 +229,90 @@ TEST(StudyCli, ExportWritesTheExperimentAndImportStoresItsCsvAllOrNothing) {
   EXPECT_TRUE(Store(db).study_ratings(1).empty()) << "a bad file stores nothing, not even the good one";
   r = run("study import --project " + db + " " + good.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("imported 1 ratings and 0 preference choices from 1 file"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("added 1 ratings and 0 preference choices from 1 file; skipped 0 ratings and 0 choices "
+                       "already stored"),
+            std::string::npos)
+      << r.out;
   const auto stored = Store(db).study_ratings(1);
   ASSERT_EQ(stored.size(), 1u);
   EXPECT_EQ(stored[0].participant, "p-7");
   EXPECT_EQ(stored[0].identified, Emotion::Fear);
   EXPECT_DOUBLE_EQ(stored[0].reaction_seconds, 1.5);
+}
+
+// Participant `who`'s answers in the page's CSV format: the rated animation at each
+// position of `positions` of participant 0's order, identified as `identified`.
+std::string answers_csv(const nlohmann::json& study, const std::string& who, const std::vector<int>& positions,
+                        const std::string& identified) {
+  std::string csv =
+      "\"trial_type\",\"mien_task\",\"mien_participant\",\"mien_participant_id\",\"mien_position\","
+      "\"mien_animation\",\"identification\",\"intensity\",\"naturalness\",\"sincerity\",\"credibility\","
+      "\"mien_first_answer_ms\",\"response\"\r\n";
+  for (int k : positions)
+    csv += "\"survey-html-form\",\"rate\",\"0\",\"" + who + "\",\"" + std::to_string(k) + "\",\"" +
+           study["orders"][0]["rated"][k].get<std::string>() + "\",\"" + identified +
+           "\",\"4\",\"5\",\"6\",\"7\",\"1500\",\"{}\"\r\n";
+  return csv;
+}
+
+// An exported study of `db` (3 participants) and its study.json.
+nlohmann::json exported_study(const TempDir& dir, const std::string& db) {
+  const auto bank = (dir / "b.mienbank").string();
+  mien::bank::save_bank(bank, study_bank_spec(2, 2));
+  EXPECT_EQ(run("study create --project " + db + " --bank " + bank + " --participants 3 --seed 4").code, 0);
+  const auto r = run("study export --project " + db + " -o " + (dir / "web").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::ifstream js(dir / "web" / "study.json");
+  return nlohmann::json::parse(js);
+}
+
+TEST(StudyCli, ImportingTheSameAnswersTwiceAddsThemOnceAndSaysSo) {
+  TempDir dir;
+  const auto db = (dir / "p.db").string();
+  const auto study = exported_study(dir, db);
+  const auto csv = dir / "p7.csv";
+  std::ofstream(csv) << answers_csv(study, "p-7", {0, 1, 2}, "Fear");
+  // The same file twice in one import: its second copy is all already there.
+  auto r = run("study import --project " + db + " " + csv.string() + " " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("added 3 ratings and 0 preference choices from 2 files; skipped 3 ratings and 0 choices "
+                       "already stored"),
+            std::string::npos)
+      << r.out;
+  r = run("study import --project " + db + " " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("added 0 ratings and 0 preference choices from 1 file; skipped 3 ratings"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(Store(db).study_ratings(1).size(), 3u);
+  r = run("study list --project " + db);
+  EXPECT_NE(r.out.find("3 ratings and 0 choices so far"), std::string::npos) << r.out;
+}
+
+TEST(StudyCli, AnImportThatWouldChangeAStoredAnswerIsRefusedWholeWithNothingChanged) {
+  TempDir dir;
+  const auto db = (dir / "p.db").string();
+  const auto study = exported_study(dir, db);
+  const auto first = dir / "first.csv", other = dir / "new-participant.csv", changed = dir / "changed.csv";
+  std::ofstream(first) << answers_csv(study, "p-7", {0}, "Fear");
+  std::ofstream(other) << answers_csv(study, "p-8", {0, 1}, "Anger");
+  // p-7 again: position 1 is new, position 0 answered differently from what is stored.
+  std::ofstream(changed) << answers_csv(study, "p-7", {1, 0}, "Disgust");
+  ASSERT_EQ(run("study import --project " + db + " " + first.string()).code, 0);
+  const auto r = run("study import --project " + db + " " + other.string() + " " + changed.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("changed.csv: " + db + ": study 1: participant \"p-7\" already answered animation "),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(" differently (stored: fear, scales 4 5 6 7, 1.500 s; given: disgust, scales 4 5 6 7, "
+                       "1.500 s); nothing imported"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+  // Nothing of the refused import was stored: not p-8's answers, not p-7's new one.
+  const auto stored = Store(db).study_ratings(1);
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored[0].participant, "p-7");
+  EXPECT_EQ(stored[0].identified, Emotion::Fear);
 }
 
 TEST(StudyCli, TooFewManualVariantsAndBadCallsSayWhat) {

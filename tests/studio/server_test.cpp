@@ -321,4 +321,40 @@ TEST(StudioServer, KeptAliveAndPipelinedRequestsAreAllAnswered) {
   EXPECT_EQ(status_of(denied), 403);
 }
 
+// cpp-httplib's default socket options set SO_REUSEPORT, with which a second studio bound
+// the same port and took part of its connections: now a second bind is refused in one line,
+// while a studio restarted on its port (its connections in TIME_WAIT) binds it again.
+TEST(StudioServer, ASecondServerOnTheSamePortIsRefusedAndARestartedOneGetsThePortBack) {
+  TempDir a, b;
+  mien::studio::StudioOptions so;
+  so.project = b / "p.db";
+  so.bank = b / "p.mienbank";
+  mien::studio::Studio other(so);
+  int port = 0;
+  {
+    Running first(a, hostile_options());
+    port = first.port();
+    auto sv = hostile_options();
+    sv.port = port;
+    try {
+      mien::studio::Server second(other, sv);
+      ADD_FAILURE() << "two servers bound 127.0.0.1:" << port;
+    } catch (const std::runtime_error& e) {
+      const std::string why = e.what();
+      EXPECT_EQ(why, "cannot listen on 127.0.0.1:" + std::to_string(port) +
+                         ": the port is in use (another studio? --port 0 takes any free port)");
+    }
+    // Every connection still reaches the first one.
+    for (int i = 0; i < 8; ++i) {
+      auto c = first.client();
+      const auto r = c.Get("/api/state", first.with_token());
+      ASSERT_TRUE(r);
+      EXPECT_EQ(r->status, 200);
+    }
+  }
+  auto sv = hostile_options();
+  sv.port = port;
+  EXPECT_NO_THROW(mien::studio::Server again(other, sv)) << "the port is free again once the first stops";
+}
+
 }  // namespace

@@ -19,6 +19,7 @@
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/params.hpp"
+#include "mien/evolver/project_lock.hpp"
 #include "mien/evolver/store.hpp"
 #include "mien/facs.hpp"
 #include "mien/tools/preview.hpp"
@@ -223,6 +224,41 @@ TEST(StudioApi, BadInputGetsA4xxWithAMessageAndTheServerGoesOn) {
   const auto st = s.state();
   EXPECT_EQ(st["run"]["generation"], 1);
   for (const auto& c : st["run"]["candidates"]) EXPECT_TRUE(c["rating"].is_null());
+}
+
+// One project, one writer: a second studio on the project is refused naming the first
+// (the reproducer had both drive one run, the second's ratings replacing the first's),
+// the first goes on with its run and ratings, and once it stops the project opens again.
+TEST(StudioApi, ASecondStudioOnTheProjectIsRefusedNamingTheFirstWhichKeepsItsRun) {
+  TempDir dir;
+  mien::studio::StudioOptions so;
+  so.project = dir / "p.db";
+  so.bank = dir / "p.mienbank";
+  std::vector<std::string> ids;
+  {
+    Running s(dir);
+    s.ok("/api/run", kSmallRun);
+    ids = ids_of(s.state());
+    for (int i = 0; i < 3; ++i) s.ok("/api/rate", {{"id", ids[static_cast<std::size_t>(i)]}, {"rating", 3}});
+    try {
+      mien::studio::Studio second(so);
+      ADD_FAILURE() << "a second studio opened the project";
+    } catch (const mien::evolver::ProjectBusy& e) {
+      const std::string why = e.what();
+      EXPECT_NE(why.find("the project is open for writing by pid " + std::to_string(::getpid()) + " ("),
+                std::string::npos)
+          << why;
+      EXPECT_NE(why.find(" UTC"), std::string::npos) << why;
+      EXPECT_EQ(why.find('\n'), std::string::npos) << why;
+    }
+    // The first studio's acknowledged ratings are its own.
+    const auto st = s.state();
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(st["run"]["candidates"][i]["rating"], 3) << i;
+  }
+  Running again(dir);
+  const auto st = wait_idle(again);
+  EXPECT_EQ(ids_of(st), ids);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(st["run"]["candidates"][i]["rating"], 3) << i;
 }
 
 TEST(StudioApi, ARestartResumesTheSameGenerationWithItsRatingsSamplesAndSurrogate) {

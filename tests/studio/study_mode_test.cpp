@@ -135,9 +135,20 @@ TEST(StudyMode, AnswersAreStoredAsTheyAreGivenAndAReloadResumesAfterTheLastOne) 
   EXPECT_EQ(p["rated_done"], 5);
   EXPECT_EQ(p["pairs_done"], 1);
 
-  // An answer given twice is refused (409) and the first one kept.
+  // A different answer to a trial answered already is refused (409) and the first one kept;
+  // the same answer again (a retried POST whose reply was lost) is saved as it was.
   const json twice = rate_answer(study, 0, "Fear", 7);
-  EXPECT_EQ(plain(again, link + "answer", &twice).first, 409);
+  const auto [refused, why] = plain(again, link + "answer", &twice);
+  EXPECT_EQ(refused, 409);
+  EXPECT_NE(why.find("answered already (the first answer stays)"), std::string::npos) << why;
+  const json changed_pair = pair_answer(study, 0, "right");
+  EXPECT_EQ(plain(again, link + "answer", &changed_pair).first, 409);
+  const json same = rate_answer(study, 0, "Anger", 3);
+  const auto [retried, reply] = plain(again, link + "answer", &same);
+  ASSERT_EQ(retried, 200) << reply;
+  EXPECT_EQ(json::parse(reply)["saved"], true);
+  EXPECT_EQ(json::parse(reply)["rated_done"], 5);
+  ASSERT_EQ(plain(again, link + "answer", &pair).first, 200);
   mien::evolver::Store store(f.dir / "p.db");
   const auto ratings = store.study_ratings(id);
   ASSERT_EQ(ratings.size(), 5u);

@@ -13,6 +13,7 @@
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/discerning_rater.hpp"
 #include "mien/evolver/params.hpp"
+#include "mien/evolver/project_lock.hpp"
 #include "mien/mien.hpp"
 
 namespace mien::cli {
@@ -23,6 +24,8 @@ int cmd_demo(std::vector<std::string> words) {
   const std::string out = a.get_or("out", "mien-demo.mienbank");
   const std::string project = a.get_or("project", "mien-demo.db");
   const long long seed0 = a.integer("seed").value_or(1);
+  // One writer per project: a demo already writing this project is not wiped under it.
+  const evolver::ProjectLock lock(project);
   // A fresh demo each time: the project database and the bank are the demo's own.
   for (const std::string& f : {out, project, project + "-wal", project + "-shm"}) std::remove(f.c_str());
   std::printf("== evolving variants with the mien strategy (population %d, surrogate-screened, a model of each\n"

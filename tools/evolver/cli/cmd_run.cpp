@@ -17,6 +17,7 @@
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/discerning_rater.hpp"
 #include "mien/evolver/session.hpp"
+#include "mien/evolver/project_lock.hpp"
 #include "mien/evolver/start_faces.hpp"
 #include "mien/evolver/sim_rater.hpp"
 #include "mien/evolver/store.hpp"
@@ -33,7 +34,8 @@ constexpr const char* kHelp = R"(usage: mien-evolver run --emotion E (--rater si
 Evolves variants of one emotion: the surrogate scores the whole population, the rater
 rates the n_s shown each generation, and the run ends when the rater is satisfied,
 aborts, or the generation limit is reached. Everything is recorded in the project
-database P as it happens.
+database P as it happens. One writer per project: while a studio or another run has P
+open, run refuses to start and names it (pid, command, since when).
 
 strategy:
   --strategy mien|seed   mien (default): starts around the emotion's credible FACS faces
@@ -97,6 +99,8 @@ int cmd_run(std::vector<std::string> words) {
 
   // Ctrl-C stops the run where it is (within a fraction of a second), resumable.
   SignalStop signals("run");
+  // One writer per project (a studio or another run on it is refused, naming it).
+  const evolver::ProjectLock lock(*project);
   evolver::Store store(*project);
   RunOutput output;
   output.bank = a.get_or("bank", "");

@@ -28,6 +28,9 @@ start a run, rate eight animations per generation (keyboard 1-8 select, q..p rat
 1..10, Enter next), retrain the surrogate, keep the best in the bank, edit animations
 by hand, and see each run's statistics. Everything is stored in the project as it
 happens; Ctrl-C stops the server and the run resumes when the studio starts again.
+One writer per project: while this studio runs, a second studio, `run` or other command
+that writes P is refused with one line naming this one (pid, command, since when); a
+taken port is refused too (never shared).
 
   --project P   project database (default mien-studio.db, created if missing)
   --bank B      bank file satisfied runs and exports go to (default: P with .mienbank)

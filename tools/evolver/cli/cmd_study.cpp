@@ -20,6 +20,7 @@
 #include "mien/evolver/apex.hpp"
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/evaluation_stats.hpp"
+#include "mien/evolver/project_lock.hpp"
 #include "mien/evolver/store.hpp"
 #include "mien/evolver/study.hpp"
 
@@ -51,11 +52,18 @@ constexpr const char* kUsage =
     "           (participant N opens DIR/index.html?participant=N; docs/evaluation.md); --jatos:\n"
     "           for a JATOS server, which receives each participant's CSV\n"
     "       mien-evolver study import --project P [--study ID] FILE.csv...\n"
-    "           the CSV files the experiment's participants saved, into the study's answers\n"
+    "           the CSV files the experiment's participants saved, into the study's answers, in one\n"
+    "           transaction: answers already stored (the same file again) are skipped and counted;\n"
+    "           a different answer to a question a participant already answered refuses the whole\n"
+    "           import, naming it (stored answers are never replaced)\n"
     "       mien-evolver study samples --project P [--study ID]\n"
     "           a --training study's answers as surrogate training samples of the project: the\n"
     "           intended emotion identified and credibility >= 5 a positive, a wrong identification\n"
-    "           a negative (the animation's strongest key); answers already added are skipped\n";
+    "           a negative (the animation's strongest key); answers already added are skipped\n"
+    "\n"
+    "create, import and samples write the project: one writer per project, so they are refused\n"
+    "(naming the holder) while a studio or run has it open; list, report, answers and export\n"
+    "only read it and work meanwhile.\n";
 
 std::string project_of(const Args& a) {
   const auto p = a.get("project");
@@ -98,6 +106,7 @@ int create(const Args& a) {
   s.participants = static_cast<int>(participants);
   s.training = a.has("training");
   s.bank = ob.bytes;
+  const evolver::ProjectLock lock(project);  // one writer per project
   Store store(project);
   s.id = store.create_study(s);
   std::printf("study %lld '%s' in %s: %zu animations to rate and %zu pairs from %s, %d participants planned%s\n",
@@ -206,6 +215,7 @@ int export_study(std::vector<std::string> words) {
 int import_study(const Args& a) {
   a.allow_only({"project", "study", "participants"});
   if (a.positional().empty()) throw UsageError("no CSV file (study import --project P FILE.csv...)");
+  const evolver::ProjectLock lock(project_of(a));  // one writer per project
   Store store(project_of(a));
   const StudyRecord s = study_of(store, a);
   const int participants = static_cast<int>(a.integer("participants").value_or(s.participants));
@@ -222,20 +232,37 @@ int import_study(const Args& a) {
       throw Failure(file + ": " + e.what());
     }
   }
-  std::size_t ratings = 0, prefs = 0;
+  // One transaction: answers already stored (the same file again) are skipped, and a
+  // different answer to a question already answered refuses the whole import.
+  std::vector<ev::Rating> ratings;
+  std::vector<ev::Preference> prefs;
+  std::vector<std::size_t> ratings_end, prefs_end;  // per file: where its answers end
   for (const ev::JspsychAnswers& ans : all) {
-    for (const ev::Rating& r : ans.ratings) store.save_rating(s.id, r);
-    for (const ev::Preference& p : ans.preferences) store.save_preference(s.id, p);
-    ratings += ans.ratings.size();
-    prefs += ans.preferences.size();
+    ratings.insert(ratings.end(), ans.ratings.begin(), ans.ratings.end());
+    prefs.insert(prefs.end(), ans.preferences.begin(), ans.preferences.end());
+    ratings_end.push_back(ratings.size());
+    prefs_end.push_back(prefs.size());
   }
-  std::printf("%s: imported %zu ratings and %zu preference choices from %zu file%s\n", label_of(s).c_str(), ratings,
-              prefs, a.positional().size(), a.positional().size() == 1 ? "" : "s");
+  evolver::AnswersAdded n;
+  try {
+    n = store.add_answers(s.id, ratings, prefs);
+  } catch (const evolver::AnswerConflict& c) {
+    const auto& ends = c.preference ? prefs_end : ratings_end;
+    std::size_t f = 0;
+    while (f + 1 < ends.size() && ends[f] <= c.index) ++f;
+    throw Failure(a.positional()[f] + ": " + c.what() + "; nothing imported");
+  }
+  const std::size_t files = a.positional().size();
+  std::printf("%s: added %zu ratings and %zu preference choices from %zu file%s; skipped %zu ratings and %zu "
+              "choices already stored\n",
+              label_of(s).c_str(), n.ratings_added, n.preferences_added, files, files == 1 ? "" : "s",
+              n.ratings_skipped, n.preferences_skipped);
   return 0;
 }
 
 int samples(const Args& a) {
   a.allow_only({"project", "study"});
+  const evolver::ProjectLock lock(project_of(a));  // one writer per project
   Store store(project_of(a));
   const StudyRecord s = study_of(store, a);
   const std::string label = label_of(s);

@@ -9,6 +9,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "mien/evolver/controls.hpp"
+#include "mien/evolver/project_lock.hpp"
 #include "mien/evolver/store.hpp"
 #include "mien/evolver/surrogate.hpp"
 
@@ -25,7 +26,8 @@ held-out report (confusion matrix, TPR, FPR, ROC, AUC).
   --emotion E|all    anger, disgust, fear, happiness, sadness, surprise, or all
   --project P        train on P's face samples (starter set added if missing) and
                      store the trained surrogates in P; without it the synthetic
-                     starter set is used and nothing is saved
+                     starter set is used and nothing is saved. With --project it
+                     writes P, so it is refused while a studio or run has P open
   --seed N           split and initial weights (default 1)
   --hidden N         hidden neurons (default 30)
   --epochs N         epoch cap (default 600)
@@ -79,8 +81,12 @@ int cmd_train(std::vector<std::string> words) {
   if (opt.hidden < 1 || opt.max_epochs < 1) throw UsageError("--hidden and --epochs must be >= 1");
 
   const auto& controls = evolver::default_controls();
+  std::unique_ptr<evolver::ProjectLock> lock;  // one writer per project
   std::unique_ptr<evolver::Store> store;
-  if (auto p = a.get("project")) store = std::make_unique<evolver::Store>(*p);
+  if (auto p = a.get("project")) {
+    lock = std::make_unique<evolver::ProjectLock>(*p);
+    store = std::make_unique<evolver::Store>(*p);
+  }
 
   nlohmann::json all = nlohmann::json::array();
   for (Emotion e : emotions) {

@@ -1,7 +1,10 @@
 // store_studies.cpp — the project store's participant evaluations (store.hpp, "participant
 // evaluations"): studies with their design and a copy of their bank, and every answer
-// as it is given. The design is kept as JSON text in the studies table.
+// as it is given, never replaced (an identical answer again is skipped, a different one
+// refused). The design is kept as JSON text in the studies table.
+#include <array>
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 
 #include "mien/evolver/store.hpp"
@@ -118,16 +121,39 @@ evaluation::Design Store::study_design(std::int64_t study_id) {
   return design_from(q.text(0), path_.string() + ": study " + std::to_string(study_id));
 }
 
-void Store::save_rating(std::int64_t study_id, const Rating& r) {
-  evaluation::check(study_design(study_id), r);
+namespace {
+
+std::string identified_text(const std::optional<Emotion>& e) {
+  return e ? std::string(name_of(*e)) : std::string("none");
+}
+
+std::string rating_text(const std::string& identified, const std::array<int, evaluation::kScaleCount>& scale,
+                        double seconds) {
+  std::string t = identified + ", scales";
+  for (int v : scale) t += " " + std::to_string(v);
+  char rt[32];
+  std::snprintf(rt, sizeof rt, ", %.3f s", seconds);
+  return t + rt;
+}
+
+// A participant id in a message: JSON-quoted, so it is one line whatever it holds.
+std::string quoted(const std::string& id) {
+  return nlohmann::json(id).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+}  // namespace
+
+AnswerSaved Store::put_rating(std::int64_t study_id, const Rating& r, std::size_t index) {
+  const std::string identified = identified_text(r.identified);
   Stmt ins(db_,
-           "INSERT OR REPLACE INTO study_ratings(study, participant, stimulus, identified, intensity, naturalness, "
-           "sincerity, credibility, reaction_seconds, answered_unix) VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10)",
+           "INSERT INTO study_ratings(study, participant, stimulus, identified, intensity, naturalness, "
+           "sincerity, credibility, reaction_seconds, answered_unix) VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10) "
+           "ON CONFLICT(study, participant, stimulus) DO NOTHING",
            path_);
   ins.bind(1, study_id)
       .bind(2, r.participant)
       .bind(3, r.stimulus)
-      .bind(4, r.identified ? std::string(name_of(*r.identified)) : std::string("none"))
+      .bind(4, identified)
       .bind(5, r.scale[0])
       .bind(6, r.scale[1])
       .bind(7, r.scale[2])
@@ -135,17 +161,76 @@ void Store::save_rating(std::int64_t study_id, const Rating& r) {
       .bind(9, r.reaction_seconds)
       .bind(10, now_unix());
   ins.run();
+  if (sqlite3_changes(db_) > 0) return AnswerSaved::Added;
+  Stmt q(db_,
+         "SELECT identified, intensity, naturalness, sincerity, credibility, reaction_seconds FROM study_ratings "
+         "WHERE study=?1 AND participant=?2 AND stimulus=?3",
+         path_);
+  q.bind(1, study_id).bind(2, r.participant).bind(3, r.stimulus);
+  if (!q.step()) throw StoreError(path_.string() + ": an answer was neither added nor found");
+  std::array<int, evaluation::kScaleCount> scale{};
+  for (int k = 0; k < 4; ++k) scale[static_cast<std::size_t>(k)] = static_cast<int>(q.i64(1 + k));
+  const std::string old_identified = q.text(0);
+  const double old_seconds = q.dbl(5);
+  if (old_identified == identified && scale == r.scale && old_seconds == r.reaction_seconds)
+    return AnswerSaved::AlreadyThere;
+  throw AnswerConflict(path_.string() + ": study " + std::to_string(study_id) + ": participant " +
+                           quoted(r.participant) + " already answered animation " + std::to_string(r.stimulus) +
+                           " differently (stored: " + rating_text(old_identified, scale, old_seconds) +
+                           "; given: " + rating_text(identified, r.scale, r.reaction_seconds) + ")",
+                       false, index);
 }
 
-void Store::save_preference(std::int64_t study_id, const Preference& p) {
-  evaluation::check(study_design(study_id), p);
+AnswerSaved Store::put_preference(std::int64_t study_id, const Preference& p, std::size_t index) {
+  const std::string chosen(evaluation::name_of(p.chosen));
   Stmt ins(db_,
-           "INSERT OR REPLACE INTO study_preferences(study, participant, pair, chosen, answered_unix) "
-           "VALUES(?1,?2,?3,?4,?5)",
+           "INSERT INTO study_preferences(study, participant, pair, chosen, answered_unix) VALUES(?1,?2,?3,?4,?5) "
+           "ON CONFLICT(study, participant, pair) DO NOTHING",
            path_);
-  ins.bind(1, study_id).bind(2, p.participant).bind(3, p.pair).bind(4, std::string(evaluation::name_of(p.chosen)));
-  ins.bind(5, now_unix());
+  ins.bind(1, study_id).bind(2, p.participant).bind(3, p.pair).bind(4, chosen).bind(5, now_unix());
   ins.run();
+  if (sqlite3_changes(db_) > 0) return AnswerSaved::Added;
+  Stmt q(db_, "SELECT chosen FROM study_preferences WHERE study=?1 AND participant=?2 AND pair=?3", path_);
+  q.bind(1, study_id).bind(2, p.participant).bind(3, p.pair);
+  if (!q.step()) throw StoreError(path_.string() + ": an answer was neither added nor found");
+  const std::string old = q.text(0);
+  if (old == chosen) return AnswerSaved::AlreadyThere;
+  throw AnswerConflict(path_.string() + ": study " + std::to_string(study_id) + ": participant " +
+                           quoted(p.participant) + " already chose in pair " + std::to_string(p.pair) +
+                           " differently (stored: " + old + "; given: " + chosen + ")",
+                       true, index);
+}
+
+AnswerSaved Store::save_rating(std::int64_t study_id, const Rating& r) {
+  evaluation::check(study_design(study_id), r);
+  Transaction t(db_, path_);
+  const AnswerSaved done = put_rating(study_id, r, 0);
+  t.commit();
+  return done;
+}
+
+AnswerSaved Store::save_preference(std::int64_t study_id, const Preference& p) {
+  evaluation::check(study_design(study_id), p);
+  Transaction t(db_, path_);
+  const AnswerSaved done = put_preference(study_id, p, 0);
+  t.commit();
+  return done;
+}
+
+AnswersAdded Store::add_answers(std::int64_t study_id, const std::vector<Rating>& ratings,
+                                const std::vector<Preference>& preferences) {
+  const Design design = study_design(study_id);
+  for (const Rating& r : ratings) evaluation::check(design, r);
+  for (const Preference& p : preferences) evaluation::check(design, p);
+  AnswersAdded n;
+  Transaction t(db_, path_);
+  for (std::size_t i = 0; i < ratings.size(); ++i)
+    ++(put_rating(study_id, ratings[i], i) == AnswerSaved::Added ? n.ratings_added : n.ratings_skipped);
+  for (std::size_t i = 0; i < preferences.size(); ++i)
+    ++(put_preference(study_id, preferences[i], i) == AnswerSaved::Added ? n.preferences_added
+                                                                            : n.preferences_skipped);
+  t.commit();
+  return n;
 }
 
 std::vector<Rating> Store::study_ratings(std::int64_t study_id) {

@@ -1,6 +1,6 @@
 // context.hpp — what the studio's parts share: the options, the one mutex (mu) and
 // condition variable guarding everything below, the state version long polls wait on,
-// the handlers' store connection, and the rigs (rig_choice.cpp loads and picks them).
+// the project's writer lock, the handlers' store connection, and the rigs (rig_choice.cpp loads and picks them).
 // bank_mu serialises read-modify-writes of the bank file; lock order: mu before bank_mu.
 #pragma once
 
@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mien/evolver/project_lock.hpp"
 #include "mien/evolver/store.hpp"
 #include "mien/studio/frames.hpp"
 #include "mien/studio/studio.hpp"
@@ -27,9 +28,10 @@ struct Rig {
 };
 
 struct Context {
-  explicit Context(StudioOptions o) : options(std::move(o)), store(options.project) {}
+  explicit Context(StudioOptions o) : options(std::move(o)), lock(options.project), store(options.project) {}
 
   StudioOptions options;
+  evolver::ProjectLock lock;  // one writer per project, taken before the store is opened
   std::mutex mu;
   std::condition_variable cv;
   std::mutex bank_mu;

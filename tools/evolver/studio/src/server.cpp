@@ -682,6 +682,14 @@ struct Server::Impl {
     // Connections go to the gate (see the top of this file), not to a pool of their own.
     h.new_task_queue = [this] { return new InlineQueue(gate); };
     h.set_payload_max_length(options.max_body);
+    // cpp-httplib's default_socket_options set SO_REUSEPORT, which lets a second studio
+    // bind the same port and take half its connections. SO_REUSEADDR alone: a restarted
+    // studio rebinds a port whose old connections linger in TIME_WAIT, but a port another
+    // socket listens on is refused (EADDRINUSE).
+    h.set_socket_options([](socket_t sock) {
+      int yes = 1;
+      ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+    });
     // What the Keep-Alive header announces; the gate enforces it.
     h.set_keep_alive_timeout(std::max<time_t>(1, options.header_timeout.count() / 1000));
     h.set_keep_alive_max_count(kMaxRequestsPerConnection);
@@ -823,15 +831,19 @@ struct Server::Impl {
 Server::Server(Studio& studio, ServerOptions options) : impl_(std::make_unique<Impl>(studio, std::move(options))) {
   if (impl_->options.token.empty()) impl_->options.token = random_token();
   impl_->routes();
+  errno = 0;
   if (impl_->options.port == 0) {
     impl_->port = impl_->http.bind_to_any_port("127.0.0.1");
   } else {
     impl_->port = impl_->http.bind_to_port("127.0.0.1", impl_->options.port) ? impl_->options.port : -1;
   }
+  const int err = errno;  // what bind() or listen() said (cpp-httplib keeps no error of its own)
   if (impl_->port > 0) impl_->http.widen_backlog();
   if (impl_->port <= 0)
-    throw std::runtime_error("cannot listen on 127.0.0.1:" + std::to_string(impl_->options.port) +
-                             " (in use? try --port 0 for any free port)");
+    throw std::runtime_error("cannot listen on 127.0.0.1:" + std::to_string(impl_->options.port) + ": " +
+                             (err == EADDRINUSE ? std::string("the port is in use (another studio? --port 0 takes any free port)")
+                              : err ? std::string(std::strerror(err)) + " (--port 0 takes any free port)"
+                                    : std::string("in use? (--port 0 takes any free port)")));
   impl_->url = "http://127.0.0.1:" + std::to_string(impl_->port) + "/?token=" + impl_->options.token;
 }
 

@@ -290,20 +290,19 @@ json take_answer(Context& ctx, const std::string& key, const json& body) {
   } catch (const std::invalid_argument& e) {
     bad(e.what());
   }
-  const auto ratings = ctx.store.study_ratings(s.id);
-  const auto prefs = ctx.store.study_preferences(s.id);
-  if (const auto* r = std::get_if<ev::Rating>(&a)) {
-    for (const auto& old : ratings)
-      if (old.participant == p.label && old.stimulus == r->stimulus)
-        throw ApiError(409, "this animation is answered already");
-    ctx.store.save_rating(s.id, *r);
-  } else {
-    const auto& f = std::get<ev::Preference>(a);
-    for (const auto& old : prefs)
-      if (old.participant == p.label && old.pair == f.pair) throw ApiError(409, "this pair is answered already");
-    ctx.store.save_preference(s.id, f);
+  // An answer is never replaced: the same answer again (a retried POST whose reply was
+  // lost) is answered as saved, a different one is 409 and the first one stays.
+  evolver::AnswerSaved saved;
+  try {
+    if (const auto* r = std::get_if<ev::Rating>(&a))
+      saved = ctx.store.save_rating(s.id, *r);
+    else
+      saved = ctx.store.save_preference(s.id, std::get<ev::Preference>(a));
+  } catch (const evolver::AnswerConflict& c) {
+    throw ApiError(409, c.preference ? "this pair is answered already (the first answer stays)"
+                                     : "this animation is answered already (the first answer stays)");
   }
-  ctx.changed_locked();
+  if (saved == evolver::AnswerSaved::Added) ctx.changed_locked();
   const auto done = evolver::study_progress(s.design, shown, p.label, ctx.store.study_ratings(s.id),
                                             ctx.store.study_preferences(s.id));
   return {{"saved", true}, {"rated_done", done.rated_done}, {"pairs_done", done.pairs_done}};

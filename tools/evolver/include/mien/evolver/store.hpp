@@ -32,6 +32,25 @@ struct StoreError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An answer that differs from the one already stored for the same study, participant and
+// animation (or pair): the stored answer stays. what() is one line naming both;
+// `preference` and `index` say which of the answers given was refused.
+struct AnswerConflict : StoreError {
+  AnswerConflict(const std::string& message, bool preference, std::size_t index)
+      : StoreError(message), preference(preference), index(index) {}
+  bool preference;
+  std::size_t index;
+};
+
+// What storing an answer did: added it, or found the very same answer there already.
+enum class AnswerSaved { Added, AlreadyThere };
+
+// What Store::add_answers stored and skipped (identical answers already there).
+struct AnswersAdded {
+  std::size_t ratings_added = 0, ratings_skipped = 0;
+  std::size_t preferences_added = 0, preferences_skipped = 0;
+};
+
 class Store {
  public:
   // Opens (creating if needed) the project database. Throws StoreError.
@@ -107,11 +126,19 @@ class Store {
   std::int64_t create_study(const StudyRecord& s);
   std::vector<StudyRecord> studies();
   std::optional<StudyRecord> study(std::int64_t id);
-  // An answer as it is given, durably; a second answer to the same animation or pair by
-  // the same participant replaces the first. Throws StoreError for an unknown study and
+  // An answer as it is given, durably. An answer is never replaced: the same answer again
+  // (a retried request, a file imported twice) is AlreadyThere and changes nothing; a
+  // different answer to the same animation or pair by the same participant throws
+  // AnswerConflict and the first one stays. Throws StoreError for an unknown study and
   // std::invalid_argument (evaluation::check) for an answer outside its design.
-  void save_rating(std::int64_t study, const evaluation::Rating& r);
-  void save_preference(std::int64_t study, const evaluation::Preference& p);
+  AnswerSaved save_rating(std::int64_t study, const evaluation::Rating& r);
+  AnswerSaved save_preference(std::int64_t study, const evaluation::Preference& p);
+  // Many answers (`study import`) in one transaction, in order (ratings, then
+  // preferences), each as save_rating/save_preference would: identical ones are counted as
+  // skipped, and the first conflicting one (with the store or with an earlier answer given
+  // here) throws AnswerConflict with nothing of the call stored.
+  AnswersAdded add_answers(std::int64_t study, const std::vector<evaluation::Rating>& ratings,
+                           const std::vector<evaluation::Preference>& preferences);
   std::vector<evaluation::Rating> study_ratings(std::int64_t study);
   std::vector<evaluation::Preference> study_preferences(std::int64_t study);
   // The studio's participants of a study (numbered 0, 1, ... in the order added). Throws
@@ -123,6 +150,9 @@ class Store {
  private:
   void exec(const char* sql);
   evaluation::Design study_design(std::int64_t study);  // the design alone (no bank blob)
+  // Insert unless there; compare when there (the caller holds a transaction).
+  AnswerSaved put_rating(std::int64_t study, const evaluation::Rating& r, std::size_t index);
+  AnswerSaved put_preference(std::int64_t study, const evaluation::Preference& p, std::size_t index);
   std::filesystem::path path_;
   sqlite3* db_ = nullptr;
 };

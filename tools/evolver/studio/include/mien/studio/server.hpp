@@ -38,8 +38,9 @@ std::string random_token();
 
 class Server {
  public:
-  // Binds 127.0.0.1:port. Throws std::runtime_error when the port is taken or the web
-  // root is missing.
+  // Binds 127.0.0.1:port (SO_REUSEADDR, never SO_REUSEPORT: a port another socket listens
+  // on is refused). Throws std::runtime_error when the port is taken or the web root is
+  // missing.
   Server(Studio& studio, ServerOptions options);
   ~Server();
   Server(const Server&) = delete;

@@ -55,8 +55,10 @@ class RunController;
 // rest, rig_choice.cpp the rigs); docs/studio.md, "Code layout".
 class Studio {
  public:
-  // Opens the project and the rigs (throws evolver::StoreError / rig::RigError /
-  // std::runtime_error naming the file) and starts resuming the project's active studio
+  // Takes the project's writer lock (evolver::ProjectLock: a second Studio or `run` on the
+  // project throws evolver::ProjectBusy naming the holder; it is released when the Studio
+  // goes away or its process dies), opens the project and the rigs (throws
+  // evolver::StoreError / rig::RigError / std::runtime_error naming the file) and starts resuming the project's active studio
   // run on the run's worker thread: the state says busy "resuming" until its generation
   // is on show, and every request is answered meanwhile.
   explicit Studio(StudioOptions options);
