@@ -6,6 +6,7 @@
 #include "mien/bank/facs_targets.hpp"
 #include "mien/emotion.hpp"
 #include "mien/facs.hpp"
+#include "mien/text.hpp"
 
 namespace mien {
 namespace {
@@ -19,6 +20,19 @@ TEST(Emotion, NamesRoundTripAndAliasesParse) {
   EXPECT_FALSE(parse_emotion("contempt").has_value());
   EXPECT_FALSE(parse_emotion("").has_value());
   EXPECT_FALSE(parse_emotion("angryy").has_value());
+}
+
+// The one trim and iequals every part of mien uses (mien/text.hpp): constexpr, no allocation.
+static_assert(mien::trim(" \t x y \r\n") == "x y");
+static_assert(mien::iequals("Content-Length", "content-LENGTH") && !mien::iequals("AU1", "AU12"));
+
+TEST(Text, TrimDropsAsciiSpaceAtBothEndsOnly) {
+  EXPECT_EQ(mien::trim("  key = value\t\r\n"), "key = value");
+  EXPECT_EQ(mien::trim("\v\f"), "");
+  EXPECT_EQ(mien::trim(""), "");
+  EXPECT_EQ(mien::trim("\xc2\xa0x"), "\xc2\xa0x") << "ASCII only: a UTF-8 no-break space stays";
+  EXPECT_TRUE(mien::iequals("HAPPY", "happy"));
+  EXPECT_FALSE(mien::iequals("\xc3\x89", "\xc3\xa9")) << "ASCII only";
 }
 
 TEST(Facs, DefaultControlsAreTheThirtyNineOfTheDesign) {

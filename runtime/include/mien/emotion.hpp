@@ -8,6 +8,8 @@
 #include <optional>
 #include <string_view>
 
+#include "mien/text.hpp"  // iequals(), which every name match uses
+
 namespace mien {
 
 // Values are part of the bank format (schemas/bank.fbs `Emotion`); never renumber.
@@ -47,9 +49,5 @@ constexpr std::string_view name_of(Emotion e) noexcept {
 // ("Happiness", ...) and the adjectives people type ("happy", "sad", "angry",
 // "afraid"/"scared", "surprised", "disgusted"). Returns nullopt for anything else.
 std::optional<Emotion> parse_emotion(std::string_view text) noexcept;
-
-// ASCII case-insensitive equality, the comparison mien uses for every name it matches
-// (emotions, controls, rig targets).
-bool iequals(std::string_view a, std::string_view b) noexcept;
 
 }  // namespace mien

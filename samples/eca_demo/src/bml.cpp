@@ -26,20 +26,13 @@
 #include <optional>
 #include <set>
 
+#include "mien/text.hpp"
 #include "mien_eca/lexemes_tsv.hpp"
 
 namespace mien::eca {
 namespace {
 
 // ---- small text helpers -------------------------------------------------------------
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r' || s.front() == '\n'))
-    s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n'))
-    s.remove_suffix(1);
-  return s;
-}
 
 // A user's text quoted for a one-line message: control characters become '?', long
 // text is cut.

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "mien/text.hpp"
+
 namespace mien::eca {
 
 std::vector<ScriptLine> parse_script(std::string_view text, const std::string& source) {
@@ -15,13 +17,9 @@ std::vector<ScriptLine> parse_script(std::string_view text, const std::string& s
   std::size_t pos = 0;
   while (pos <= text.size()) {
     const std::size_t nl = text.find('\n', pos);
-    std::string line(text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
+    std::string line(trim(text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos)));
     pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
     ++line_no;
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-    std::size_t b = 0;
-    while (b < line.size() && std::isspace(static_cast<unsigned char>(line[b]))) ++b;
-    line.erase(0, b);
     if (line.empty() || line[0] == '#') continue;
     if (line.rfind("wait", 0) == 0 && (line.size() == 4 || line[4] == ' ')) {
       char* end = nullptr;

@@ -8,14 +8,10 @@
 #include <charconv>
 #include <cstdlib>
 
+#include "mien/text.hpp"
+
 namespace mien::eca {
 namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
 
 float parse_number(std::string_view s, const std::string& where, const char* what) {
   s = trim(s);

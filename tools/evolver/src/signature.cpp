@@ -9,6 +9,7 @@
 #include "mien/evolver/data/signatures_data.hpp"
 #include "mien/evolver/plausibility.hpp"
 #include "mien/facs.hpp"
+#include "mien/text.hpp"
 
 namespace mien::evolver {
 
@@ -24,12 +25,6 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
     at = next + 1;
   }
   return out;
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
 }
 
 }  // namespace

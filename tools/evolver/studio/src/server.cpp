@@ -37,6 +37,7 @@
 
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/store.hpp"
+#include "mien/text.hpp"  // trim, iequals
 
 namespace mien::studio {
 
@@ -215,18 +216,6 @@ void send_refusal(int fd, int status, const char* reason, const std::string& mes
                         "\r\n\r\n" + body;
   [[maybe_unused]] const auto n = ::send(fd, r.data(), r.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
   ::shutdown(fd, SHUT_WR);
-}
-
-bool iequals(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-         });
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
 }
 
 std::string percent_decoded(std::string_view s) {
