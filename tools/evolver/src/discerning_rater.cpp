@@ -36,6 +36,7 @@
 #include "mien/evolver/face_facts.hpp"
 #include "mien/evolver/plausibility.hpp"
 #include "mien/evolver/random.hpp"
+#include "mien/evolver/rater_options.hpp"
 
 namespace mien::evolver {
 
@@ -96,12 +97,6 @@ int legs(const std::vector<float>& track) {
     }
   }
   return n;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return {};
-  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
 }
 
 }  // namespace
@@ -260,43 +255,14 @@ RateReply DiscerningRater::rate(const RateRequest& request) {
 
 DiscerningOptions parse_discerning_spec(const std::string& spec) {
   DiscerningOptions o;
-  if (spec == "discerning") return o;
-  if (spec.rfind("discerning:", 0) != 0)
-    throw std::invalid_argument("a discerning rater is 'discerning' or 'discerning:key=value,...'");
-  const std::string rest = spec.substr(11);
-  std::size_t pos = 0;
-  while (true) {
-    const auto comma = rest.find(',', pos);
-    const std::string item = trim(rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
-    const auto eq = item.find('=');
-    if (eq == std::string::npos) throw std::invalid_argument("discerning option '" + item + "' wants key=value");
-    const std::string k = trim(item.substr(0, eq)), v = trim(item.substr(eq + 1));
-    try {
-      std::size_t used = 0;
-      if (k == "seed") {
-        if (!v.empty() && v[0] == '-') throw std::invalid_argument("negative");
-        o.seed = std::stoull(v, &used);
-      } else if (k == "threshold") o.threshold = std::stoi(v, &used);
-      else if (k == "patience") o.patience = std::stoi(v, &used);
-      else if (k == "noise") o.noise = std::stod(v, &used);
-      else if (k == "duplicates") o.duplicate_distance = std::stod(v, &used);
-      else throw std::invalid_argument("unknown discerning option '" + k +
-                                       "' (seed, threshold, patience, noise, duplicates)");
-      if (used != v.size()) throw std::invalid_argument("bad value");
-    } catch (const std::invalid_argument& e) {
-      if (std::string(e.what()).rfind("unknown discerning option", 0) == 0) throw;
-      throw std::invalid_argument("discerning option " + k + " has a bad value '" + v + "'");
-    } catch (const std::out_of_range&) {
-      throw std::invalid_argument("discerning option " + k + " is out of range");
-    }
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  if (o.threshold < 1 || o.threshold > 10) throw std::invalid_argument("discerning threshold must be 1..10");
-  if (o.patience < 1) throw std::invalid_argument("discerning patience must be >= 1");
-  if (!std::isfinite(o.noise)) throw std::invalid_argument("discerning noise must be a number (< 0: the user's own)");
-  if (!std::isfinite(o.duplicate_distance) || o.duplicate_distance < 0)
-    throw std::invalid_argument("discerning duplicates must be >= 0 (0: no complaints)");
+  const RaterOption options[] = {
+      {.name = "seed", .field = &o.seed},
+      {.name = "threshold", .field = &o.threshold, .min = 1, .max = 10},
+      {.name = "patience", .field = &o.patience, .min = 1},
+      {.name = "noise", .field = &o.noise, .note = "< 0: the user's own"},
+      {.name = "duplicates", .field = &o.duplicate_distance, .min = 0, .note = "0: no complaints"},
+  };
+  parse_rater_options(spec, "discerning", options);
   return o;
 }
 

@@ -8,6 +8,7 @@
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/face_facts.hpp"
 #include "mien/evolver/random.hpp"
+#include "mien/evolver/rater_options.hpp"
 #include "mien/facs.hpp"
 
 namespace mien::evolver {
@@ -125,40 +126,16 @@ RateReply SimRater::rate(const RateRequest& request) {
 
 SimUserOptions parse_sim_spec(const std::string& spec) {
   SimUserOptions o;
-  std::string rest;
-  if (spec == "sim") return o;
-  if (spec.rfind("sim:", 0) != 0) throw std::invalid_argument("a sim rater is 'sim' or 'sim:key=value,...'");
-  rest = spec.substr(4);
-  std::size_t pos = 0;
-  while (pos <= rest.size() && !rest.empty()) {
-    const auto comma = rest.find(',', pos);
-    const std::string item = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    const auto eq = item.find('=');
-    if (eq == std::string::npos) throw std::invalid_argument("sim option '" + item + "' wants key=value");
-    const std::string k = item.substr(0, eq), v = item.substr(eq + 1);
-    try {
-      std::size_t used = 0;
-      if (k == "seed") o.seed = std::stoull(v, &used);
-      else if (k == "threshold") o.threshold = std::stoi(v, &used);
-      else if (k == "patience") o.patience = std::stoi(v, &used);
-      else if (k == "noise") o.noise = std::stod(v, &used);
-      else if (k == "tolerance") o.tolerance = std::stod(v, &used);
-      else if (k == "samples") o.add_samples = std::stoi(v, &used) != 0;
-      else if (k == "retrain") o.retrain = std::stoi(v, &used) != 0;
-      else throw std::invalid_argument("unknown sim option '" + k + "'");
-      if (used != v.size()) throw std::invalid_argument("bad value");
-    } catch (const std::invalid_argument& e) {
-      if (std::string(e.what()).rfind("unknown sim option", 0) == 0) throw;
-      throw std::invalid_argument("sim option " + k + " has a bad value '" + v + "'");
-    } catch (const std::out_of_range&) {
-      throw std::invalid_argument("sim option " + k + " is out of range");
-    }
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  if (o.threshold < 0 || o.threshold > 10) throw std::invalid_argument("sim threshold must be 1..10 (0: the user's own)");
-  if (o.patience < 1) throw std::invalid_argument("sim patience must be >= 1");
-  if (!(o.tolerance > 0)) throw std::invalid_argument("sim tolerance must be > 0");
+  const RaterOption options[] = {
+      {.name = "seed", .field = &o.seed},
+      {.name = "threshold", .field = &o.threshold, .min = 0, .max = 10, .note = "0: the user's own, drawn in 6..8"},
+      {.name = "patience", .field = &o.patience, .min = 1},
+      {.name = "noise", .field = &o.noise, .note = "< 0: the user's own"},
+      {.name = "tolerance", .field = &o.tolerance, .min = 0, .min_exclusive = true},
+      {.name = "samples", .field = &o.add_samples},
+      {.name = "retrain", .field = &o.retrain},
+  };
+  parse_rater_options(spec, "sim", options);
   return o;
 }
 

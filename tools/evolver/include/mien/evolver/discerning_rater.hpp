@@ -65,8 +65,9 @@ class DiscerningRater final : public Rater {
   int complaints_ = 0;
 };
 
-// "discerning", "discerning:seed=3,threshold=8,patience=20,noise=0.5" -> options.
-// Throws std::invalid_argument naming the bad part.
+// "discerning", "discerning:seed=3,threshold=8,patience=20,noise=0.5" -> options, by the
+// raters' one option parser (rater_options.hpp: its rules, its one-line errors as
+// std::invalid_argument).
 DiscerningOptions parse_discerning_spec(const std::string& spec);
 
 }  // namespace mien::evolver

@@ -53,8 +53,9 @@ class SimRater final : public Rater {
   int best_so_far_ = 0;
 };
 
-// "sim", "sim:seed=3", "sim:seed=3,threshold=7,patience=6,samples=1" -> options.
-// Throws std::invalid_argument naming the bad part.
+// "sim", "sim:seed=3", "sim:seed=3,threshold=7,patience=6,samples=1" -> options, by the
+// raters' one option parser (rater_options.hpp: its rules, its one-line errors as
+// std::invalid_argument).
 SimUserOptions parse_sim_spec(const std::string& spec);
 
 }  // namespace mien::evolver
