@@ -90,15 +90,57 @@ TEST(EvaluationDesign, TooFewCandidatesNameTheEmotionAndSource) {
 TEST(EvaluationStats, MeanAndConfidenceIntervalByHand) {
   // {1,2,3,4,5}: mean 3, sd sqrt(2.5), se 0.70711, t(4, 0.975) = 2.776445.
   const std::vector<double> v = {1, 2, 3, 4, 5};
-  const MeanCi m = mean_ci(v);
+  const MeanCi m = mean_ci(v, kScaleBounds);
   EXPECT_EQ(m.n, 5);
   EXPECT_DOUBLE_EQ(m.mean, 3.0);
   EXPECT_DOUBLE_EQ(m.sum, 15.0);
+  EXPECT_TRUE(m.interval);
+  EXPECT_FALSE(m.clipped);  // [1.04, 4.96] lies within 1..7
   EXPECT_NEAR(m.low, 3.0 - 2.776445 * 0.7071068, 1e-5);
   EXPECT_NEAR(m.high, 3.0 + 2.776445 * 0.7071068, 1e-5);
   const std::vector<double> one = {4};
-  EXPECT_EQ(mean_ci(one).low, 4.0);
-  EXPECT_EQ(mean_ci(std::vector<double>{}).n, 0);
+  EXPECT_EQ(mean_ci(one, kScaleBounds).low, 4.0);
+  EXPECT_FALSE(mean_ci(one, kScaleBounds).interval);
+  EXPECT_EQ(mean_ci(std::vector<double>{}, kScaleBounds).n, 0);
+}
+
+TEST(EvaluationStats, TwoAnswersAreTooFewForAnInterval) {
+  // {1, 7}: t(1) would give [-34.12, 42.12]; the report says "n too small" instead.
+  const std::vector<double> v = {1, 7};
+  const MeanCi m = mean_ci(v, kScaleBounds);
+  EXPECT_EQ(m.n, 2);
+  EXPECT_DOUBLE_EQ(m.mean, 4.0);
+  EXPECT_FALSE(m.interval);
+  EXPECT_FALSE(m.clipped);
+  EXPECT_DOUBLE_EQ(m.low, 4.0);
+  EXPECT_DOUBLE_EQ(m.high, 4.0);
+  EXPECT_TRUE(mean_ci(std::vector<double>{1, 4, 7}, kScaleBounds).interval) << "from n = " << kMinIntervalN;
+}
+
+TEST(EvaluationStats, AScaleIntervalIsClippedToOneToSeven) {
+  // {1, 1, 7}: mean 3, sd sqrt(12), se 2, t(2, 0.975) = 4.302653: [-5.61, 11.61] -> [1, 7].
+  const MeanCi m = mean_ci(std::vector<double>{1, 1, 7}, kScaleBounds);
+  EXPECT_TRUE(m.interval);
+  EXPECT_TRUE(m.clipped);
+  EXPECT_DOUBLE_EQ(m.mean, 3.0);
+  EXPECT_DOUBLE_EQ(m.low, 1.0);
+  EXPECT_DOUBLE_EQ(m.high, 7.0);
+  // Only the side that reaches past a bound is cut: {6, 7, 7} is [5.23, 8.10] -> [5.23, 7].
+  const MeanCi top = mean_ci(std::vector<double>{6, 7, 7}, kScaleBounds);
+  EXPECT_TRUE(top.clipped);
+  EXPECT_NEAR(top.low, 20.0 / 3 - 4.302653 * std::sqrt(1.0 / 3) / std::sqrt(3.0), 1e-5);
+  EXPECT_DOUBLE_EQ(top.high, 7.0);
+}
+
+TEST(EvaluationStats, AReactionTimeIntervalNeverGoesBelowZero) {
+  // {0.2, 0.3, 5.0}: mean 1.833, se 1.583, t(2): [-4.98, 8.65] -> [0, 8.65].
+  const std::vector<double> v = {0.2, 0.3, 5.0};
+  const MeanCi m = mean_ci(v, kReactionBounds);
+  EXPECT_TRUE(m.interval);
+  EXPECT_TRUE(m.clipped);
+  EXPECT_DOUBLE_EQ(m.low, 0.0);
+  const double mean = 5.5 / 3, sd = std::sqrt(((0.2 - mean) * (0.2 - mean) + (0.3 - mean) * (0.3 - mean) + (5.0 - mean) * (5.0 - mean)) / 2);
+  EXPECT_NEAR(m.high, mean + 4.302653 * sd / std::sqrt(3.0), 1e-5) << "no upper bound on a reaction time";
 }
 
 TEST(EvaluationStats, ExactBinomialTestByHand) {
@@ -131,8 +173,10 @@ TEST(EvaluationStats, ASmallStudyAnalysedAsComputedByHand) {
   EXPECT_EQ(anger_iga.confusion[0], 1);  // anger
   EXPECT_EQ(anger_iga.confusion[1], 1);  // disgust
   EXPECT_DOUBLE_EQ(anger_iga.scale[3].mean, 5.0);  // credibility (6 + 4) / 2
-  // n = 2: mean 5, sd sqrt(2), se 1, t(1, 0.975) = 12.7062.
-  EXPECT_NEAR(anger_iga.scale[3].high, 5.0 + 12.706205, 1e-5);
+  // n = 2: mean 5, no interval (t(1) would give [-7.71, 17.71]).
+  EXPECT_FALSE(anger_iga.scale[3].interval);
+  EXPECT_DOUBLE_EQ(anger_iga.scale[3].high, 5.0);
+  EXPECT_FALSE(anger_iga.reaction.interval);
   EXPECT_DOUBLE_EQ(anger_iga.reaction.mean, 3.0);
   EXPECT_EQ(r.cells.at(Emotion::Fear)[0].confusion[kNoneOfTheAbove], 1);
   EXPECT_EQ(r.overall[0].presented, 3);
@@ -151,6 +195,9 @@ TEST(EvaluationStats, ASmallStudyAnalysedAsComputedByHand) {
   EXPECT_NE(text.find("       1/2   ( 50%)      6/16  ( 38%)"), std::string::npos) << text;
   EXPECT_NE(text.find("dissertation IGA  6/16 ( 38%)"), std::string::npos) << text;
   EXPECT_NE(text.find("dissertation 4.88"), std::string::npos) << text;  // IGA anger credibility 78/16
+  EXPECT_NE(text.find("n=2     5.00 [n too small  ]  dissertation 4.88"), std::string::npos) << text;
+  // The overall evolved credibility {6, 4, 2}: mean 4, se 1.155, t(2): [-0.97, 8.97] -> [1, 7].
+  EXPECT_NE(text.find("n=3     4.00 [ 1.00,  7.00]*  dissertation"), std::string::npos) << text;
 }
 
 TEST(EvaluationTraining, RightAndCredibleIsPositiveWrongIsNegativeRightButNotCredibleTeachesNothing) {

@@ -217,6 +217,15 @@ TEST(StudyMode, TheReportAndTheCsvAreThoseOfTheStoredAnswers) {
       const json b = pair_answer(study, k, k % 2 ? "left" : "right");
       ASSERT_EQ(plain(s, link + "answer", &b).first, 200);
     }
+    if (who == 0) {  // two answers per emotion and source: too few for an interval, and the page is told so
+      const json early = s.call("/api/study/report?study=" + std::to_string(id)).second;
+      const json& row = early["rows"][0];
+      ASSERT_EQ(row["scales"]["credibility"]["n"], 2) << row.dump();
+      EXPECT_FALSE(row["scales"]["credibility"]["interval"].get<bool>());
+      EXPECT_TRUE(row["scales"]["credibility"]["low"].is_null());
+      EXPECT_TRUE(row["reaction"]["high"].is_null());
+      EXPECT_EQ(early["intervals"]["min_n"], ev::kMinIntervalN);
+    }
   }
   mien::evolver::Store store(f.dir / "p.db");
   const auto rec = store.study(id);
@@ -232,7 +241,7 @@ TEST(StudyMode, TheReportAndTheCsvAreThoseOfTheStoredAnswers) {
   EXPECT_EQ(report["participants"], 2);
   EXPECT_EQ(report["study"]["name"], "pilot");
   EXPECT_EQ(report["choices"].size(), 7u);
-  std::size_t checked = 0;
+  std::size_t checked = 0, clipped = 0;
   for (const auto& row : report["rows"]) {
     const auto& cell = row["emotion"] == "all"
                            ? want.overall[row["source"] == "evolved" ? 0 : 1]
@@ -241,11 +250,22 @@ TEST(StudyMode, TheReportAndTheCsvAreThoseOfTheStoredAnswers) {
     EXPECT_EQ(row["identified"], cell.identified);
     for (std::size_t c = 0; c < ev::kChoiceCount; ++c) EXPECT_EQ(row["confusion"][c], cell.confusion[c]);
     EXPECT_DOUBLE_EQ(row["scales"]["credibility"]["mean"].get<double>(), cell.scale[3].mean);
-    EXPECT_DOUBLE_EQ(row["scales"]["credibility"]["low"].get<double>(), cell.scale[3].low);
+    for (std::size_t k = 0; k < ev::kScaleCount; ++k) {
+      const json& m = row["scales"][std::string(ev::name_of(static_cast<ev::Scale>(k)))];
+      ASSERT_TRUE(m["interval"].get<bool>()) << row.dump();  // 4 answers per emotion and source
+      EXPECT_DOUBLE_EQ(m["low"].get<double>(), cell.scale[k].low);
+      EXPECT_DOUBLE_EQ(m["high"].get<double>(), cell.scale[k].high);
+      EXPECT_GE(m["low"].get<double>(), 1.0) << "a 1-7 scale's interval stays on the scale";
+      EXPECT_LE(m["high"].get<double>(), 7.0);
+      EXPECT_EQ(m["clipped"].get<bool>(), cell.scale[k].clipped);
+      clipped += cell.scale[k].clipped ? 1 : 0;
+    }
     EXPECT_DOUBLE_EQ(row["reaction"]["mean"].get<double>(), cell.reaction.mean);
+    EXPECT_GE(row["reaction"]["low"].get<double>(), 0.0);
     ++checked;
   }
   EXPECT_EQ(checked, 14u);  // 6 emotions x 2 sources, then all x 2
+  EXPECT_GT(clipped, 0u) << "four answers spread over 1..7 give t-intervals past the scale's ends";
   const json& all = report["preference"].back();
   EXPECT_EQ(all["emotion"], "all");
   EXPECT_EQ(all["shown"], 24);
@@ -261,6 +281,24 @@ TEST(StudyMode, TheReportAndTheCsvAreThoseOfTheStoredAnswers) {
   ASSERT_TRUE(csv);
   EXPECT_EQ(csv->status, 200);
   EXPECT_EQ(csv->body, mien::evolver::answers_csv(rec->design, ratings, prefs));
+  // Named by the study, on the download and in what the page is given for its link.
+  EXPECT_EQ(csv->get_header_value("Content-Disposition"), "attachment; filename=\"mien-study-pilot-answers.csv\"");
+  EXPECT_EQ(report["study"]["answers_file"], "mien-study-pilot-answers.csv");
+}
+
+TEST(StudyMode, TheAnswersFileIsNamedByTheStudyInSafeCharacters) {
+  const auto name = [](std::int64_t id, const std::string& n) {
+    mien::evolver::StudyRecord r;
+    r.id = id;
+    r.name = n;
+    return mien::evolver::answers_csv_filename(r);
+  };
+  EXPECT_EQ(name(4, "Pilot (March) #2"), "mien-study-pilot-march-2-answers.csv");
+  EXPECT_EQ(name(4, "../../etc/passwd\"; x=\"y"), "mien-study-etc-passwd-x-y-answers.csv") << "no quote, slash or dot";
+  EXPECT_EQ(name(3, "study 3"), "mien-study-3-answers.csv") << "the default name gives the id once";
+  EXPECT_EQ(name(7, "\xc3\xa9t\xc3\xa9 !!"), "mien-study-t-answers.csv");
+  EXPECT_EQ(name(7, "\xc3\xa9\xc3\xa9"), "mien-study-7-answers.csv") << "nothing kept: the id";
+  EXPECT_EQ(name(7, std::string(100, 'a')), "mien-study-" + std::string(48, 'a') + "-answers.csv");
 }
 
 }  // namespace

@@ -18,21 +18,25 @@
 
 namespace mien::evolver::evaluation {
 
-MeanCi mean_ci(std::span<const double> values, double level) {
+MeanCi mean_ci(std::span<const double> values, Bounds bounds, double level) {
   MeanCi m;
   m.n = static_cast<int>(values.size());
   if (m.n == 0) return m;
   for (double v : values) m.sum += v;
   m.mean = m.sum / m.n;
   m.low = m.high = m.mean;
-  if (m.n < 2) return m;
+  if (m.n < kMinIntervalN) return m;
   double ss = 0;
   for (double v : values) ss += (v - m.mean) * (v - m.mean);
   const double se = std::sqrt(ss / (m.n - 1)) / std::sqrt(double(m.n));
   const boost::math::students_t t(m.n - 1);
   const double q = boost::math::quantile(boost::math::complement(t, (1.0 - level) / 2.0));
+  m.interval = true;
   m.low = m.mean - q * se;
   m.high = m.mean + q * se;
+  if (m.low < bounds.low || m.high > bounds.high) m.clipped = true;
+  m.low = std::max(m.low, bounds.low);
+  m.high = std::min(m.high, bounds.high);
   return m;
 }
 
@@ -58,8 +62,8 @@ struct Values {
 };
 
 void finish(Cell& c, const Values& v) {
-  for (std::size_t s = 0; s < kScaleCount; ++s) c.scale[s] = mean_ci(v.scale[s]);
-  c.reaction = mean_ci(v.reaction);
+  for (std::size_t s = 0; s < kScaleCount; ++s) c.scale[s] = mean_ci(v.scale[s], kScaleBounds);
+  c.reaction = mean_ci(v.reaction, kReactionBounds);
 }
 
 }  // namespace
@@ -133,6 +137,17 @@ const Paper& paper() {
 
 std::string key_of(Emotion e) { return std::string(mien::name_of(e)); }
 
+// "[ 3.10,  6.20]", "[ 1.00,  6.20]*" (clipped to the bounds), "[n too small  ]" (no interval): one width.
+std::string interval_text(const MeanCi& m, int width) {
+  char buf[64];
+  if (!m.interval) {
+    std::snprintf(buf, sizeof buf, "[%-*s]", 2 * width + 3, "n too small");
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf, "[%*.2f, %*.2f]%s", width, m.low, width, m.high, m.clipped ? "*" : " ");
+  return buf;
+}
+
 }  // namespace
 
 std::string format_report(const Report& r) {
@@ -167,12 +182,13 @@ std::string format_report(const Report& r) {
   for (std::size_t k = 0; k < kScaleCount; ++k) {
     const std::string scale(name_of(static_cast<Scale>(k)));
     out += "\n" + std::string(1, static_cast<char>(std::toupper(scale[0]))) + scale.substr(1) +
-           " 1-7 (Tables 23-26: mean [95% CI], dissertation mean)\n";
+           " 1-7 (Tables 23-26: mean [95% CI], dissertation mean; * clipped to 1-7, n < " +
+           std::to_string(kMinIntervalN) + ": no interval)\n";
     auto row = [&](const std::string& label, const std::string& key, const Cell& c, Source s) {
       const auto [pt, pn] = p.total(scale, key, s);
       const MeanCi& m = c.scale[k];
-      std::snprintf(line, sizeof line, "  %-10s %-8s n=%-4d %5.2f [%5.2f, %5.2f]   dissertation %4.2f\n", label.c_str(),
-                    std::string(name_of(s)).c_str(), m.n, m.mean, m.low, m.high, pt / pn);
+      std::snprintf(line, sizeof line, "  %-10s %-8s n=%-4d %5.2f %s  dissertation %4.2f\n", label.c_str(),
+                    std::string(name_of(s)).c_str(), m.n, m.mean, interval_text(m, 5).c_str(), pt / pn);
       out += line;
     };
     for (Emotion e : kChoiceEmotions) {
@@ -183,11 +199,12 @@ std::string format_report(const Report& r) {
     for (std::size_t s = 0; s < kSourceCount; ++s) row("all", "all", r.overall[s], static_cast<Source>(s));
   }
 
-  out += "\nReaction time, seconds from the animation's start to the first answer (mean [95% CI])\n";
+  out += "\nReaction time, seconds from the animation's start to the first answer (mean [95% t-interval, a normal\n"
+         "approximation; * its lower end clipped at 0], n < " + std::to_string(kMinIntervalN) + ": no interval)\n";
   for (std::size_t s = 0; s < kSourceCount; ++s) {
     const MeanCi& m = r.overall[s].reaction;
-    std::snprintf(line, sizeof line, "  %-10s %-8s n=%-4d %6.2f [%6.2f, %6.2f]   (the dissertation reports none)\n",
-                  "all", std::string(name_of(static_cast<Source>(s))).c_str(), m.n, m.mean, m.low, m.high);
+    std::snprintf(line, sizeof line, "  %-10s %-8s n=%-4d %6.2f %s  (the dissertation reports none)\n",
+                  "all", std::string(name_of(static_cast<Source>(s))).c_str(), m.n, m.mean, interval_text(m, 6).c_str());
     out += line;
   }
 

@@ -22,6 +22,20 @@ ev::Candidates study_candidates(const Bank& bank) {
 
 std::string study_label(const StudyRecord& s) { return "study " + std::to_string(s.id) + " '" + s.name + "'"; }
 
+std::string answers_csv_filename(const StudyRecord& s) {
+  constexpr std::size_t kMaxSlug = 48;
+  std::string slug;
+  for (const char c : s.name) {
+    const bool digit = c >= '0' && c <= '9', lower = c >= 'a' && c <= 'z', upper = c >= 'A' && c <= 'Z';
+    if (digit || lower || upper) slug += upper ? static_cast<char>(c - 'A' + 'a') : c;
+    else if (!slug.empty() && slug.back() != '-') slug += '-';
+    if (slug.size() >= kMaxSlug) break;
+  }
+  while (!slug.empty() && slug.back() == '-') slug.pop_back();
+  if (slug.empty() || slug == "study-" + std::to_string(s.id) || slug == "study") slug = std::to_string(s.id);
+  return "mien-study-" + slug + "-answers.csv";
+}
+
 StudyBank open_study_bank(const StudyRecord& s) {
   StudyBank b;
   b.words.resize((s.bank.size() + 7) / 8);

@@ -753,9 +753,10 @@ struct Server::Impl {
       answer(res, [&] { return s.study_report(study_param(req)); });
     });
     h.Get("/api/study/answers.csv", [&s, study_param](const httplib::Request& req, httplib::Response& res) {
-      answer_bytes(res, "text/csv", "mien-study-answers.csv", [&] {
-        const std::string csv = s.study_answers_csv(study_param(req));
-        return std::vector<std::uint8_t>(csv.begin(), csv.end());
+      answer_bytes(res, "text/csv", nullptr, [&] {
+        const auto a = s.study_answers_csv(study_param(req));  // its name is made of [a-z0-9-] only
+        res.set_header("Content-Disposition", "attachment; filename=\"" + a.filename + "\"");
+        return std::vector<std::uint8_t>(a.csv.begin(), a.csv.end());
       });
     });
     // ... and the participant's: their link's key instead of the studio token. The page

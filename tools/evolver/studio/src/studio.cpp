@@ -216,7 +216,7 @@ json Studio::studies() { return studies_view(*ctx_); }
 json Studio::study_create(const json& body) { return studio::study_create(*ctx_, body); }
 json Studio::study_participant(const json& body) { return studio::study_participant(*ctx_, body); }
 json Studio::study_report(std::int64_t study) { return studio::study_report(*ctx_, study); }
-std::string Studio::study_answers_csv(std::int64_t study) { return studio::study_answers_csv(*ctx_, study); }
+Studio::AnswersFile Studio::study_answers_csv(std::int64_t study) { return studio::study_answers_csv(*ctx_, study); }
 json Studio::take_study(const std::string& key) { return studio::take_study(*ctx_, key); }
 json Studio::take_answer(const std::string& key, const json& body) { return studio::take_answer(*ctx_, key, body); }
 std::vector<std::uint8_t> Studio::take_face(const std::string& key) { return studio::take_face(*ctx_, key); }

@@ -15,6 +15,7 @@
 #include "mien/evolver/evaluation_stats.hpp"
 #include "mien/evolver/study.hpp"
 #include "mien/studio/server.hpp"
+#include "mien/text.hpp"
 #include "views.hpp"
 
 namespace mien::studio {
@@ -67,6 +68,7 @@ json summary_locked(Context& ctx, const StudyRecord& s) {
           {"seed", s.seed},
           {"ratings", ratings.size()},
           {"preferences", prefs.size()},
+          {"answers_file", evolver::answers_csv_filename(s)},
           {"participants", people}};
 }
 
@@ -99,7 +101,16 @@ json counts_json(const std::map<Emotion, std::vector<std::string>>& by) {
   return j;
 }
 
-json mean_json(const ev::MeanCi& m) { return {{"n", m.n}, {"mean", m.mean}, {"low", m.low}, {"high", m.high}}; }
+// low, high: null when n is too small for an interval (ev::kMinIntervalN); clipped: the
+// t-interval reached past the measure's bounds and low/high are cut to them.
+json mean_json(const ev::MeanCi& m) {
+  return {{"n", m.n},
+          {"mean", m.mean},
+          {"interval", m.interval},
+          {"low", m.interval ? json(m.low) : json(nullptr)},
+          {"high", m.interval ? json(m.high) : json(nullptr)},
+          {"clipped", m.clipped}};
+}
 
 json cell_json(const std::string& emotion, ev::Source source, const ev::Cell& c) {
   json scales = json::object();
@@ -194,9 +205,7 @@ json study_participant(Context& ctx, const json& body) {
   std::lock_guard lk(ctx.mu);
   const StudyRecord s = study_locked(ctx, *id);
   std::string label;
-  if (body.contains("label") && !body["label"].is_null()) label = string_field(body, "label");
-  label.erase(0, label.find_first_not_of(" \t"));
-  label.erase(label.find_last_not_of(" \t") + 1);
+  if (body.contains("label") && !body["label"].is_null()) label = std::string(mien::trim(string_field(body, "label")));
   const auto people = ctx.store.participants(s.id);
   if (label.empty()) label = "P" + std::to_string(people.size() + 1);
   if (label.size() > kMaxLabel) bad("label is longer than " + std::to_string(kMaxLabel) + " characters");
@@ -240,13 +249,21 @@ json study_report(Context& ctx, std::int64_t id) {
           {"scales", scales},
           {"rows", rows},
           {"preference", preference},
+          // How the means' intervals are made and shown (evaluation_stats.hpp).
+          {"intervals",
+           {{"level", 0.95},
+            {"method", "Student's t (for reaction times a normal approximation)"},
+            {"min_n", ev::kMinIntervalN},
+            {"scale_bounds", {ev::kScaleBounds.low, ev::kScaleBounds.high}},
+            {"reaction_low", ev::kReactionBounds.low}}},
           {"dissertation", json::parse(ev::dissertation_figures_json())}};
 }
 
-std::string study_answers_csv(Context& ctx, std::int64_t id) {
+Studio::AnswersFile study_answers_csv(Context& ctx, std::int64_t id) {
   std::lock_guard lk(ctx.mu);
   const StudyRecord s = study_locked(ctx, id);
-  return evolver::answers_csv(s.design, ctx.store.study_ratings(s.id), ctx.store.study_preferences(s.id));
+  return {evolver::answers_csv_filename(s),
+          evolver::answers_csv(s.design, ctx.store.study_ratings(s.id), ctx.store.study_preferences(s.id))};
 }
 
 // --- the participant's side: /take/<key>/...

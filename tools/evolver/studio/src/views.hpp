@@ -36,7 +36,7 @@ nlohmann::json studies_view(Context& ctx);                                 // GE
 nlohmann::json study_create(Context& ctx, const nlohmann::json& body);     // POST /api/study
 nlohmann::json study_participant(Context& ctx, const nlohmann::json& body);  // POST /api/study/participant
 nlohmann::json study_report(Context& ctx, std::int64_t study);             // GET /api/study/report
-std::string study_answers_csv(Context& ctx, std::int64_t study);           // GET /api/study/answers.csv
+Studio::AnswersFile study_answers_csv(Context& ctx, std::int64_t study);           // GET /api/study/answers.csv
 // ... and the participant's, behind their link's key (/take/<key>/; 404 for an unknown key).
 nlohmann::json take_study(Context& ctx, const std::string& key);           // study.json with the session
 nlohmann::json take_answer(Context& ctx, const std::string& key, const nlohmann::json& body);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <map>
 #include <span>
 #include <string>
@@ -16,14 +17,33 @@
 
 namespace mien::evolver::evaluation {
 
+// What a measure can be: a 1-7 scale, a reaction time of 0 s or more.
+struct Bounds {
+  double low = -std::numeric_limits<double>::infinity();
+  double high = std::numeric_limits<double>::infinity();
+};
+inline constexpr Bounds kScaleBounds{1.0, 7.0};
+inline constexpr Bounds kReactionBounds{0.0, std::numeric_limits<double>::infinity()};
+
+// Fewer values than this give no interval: with n = 2, Student's t(1) puts the 97.5%
+// quantile at 12.71, an interval some 18 standard errors wide ([-27.27, 36.27] for two
+// answers 1 and 7 apart); from n = 3 on (t(2) = 4.30) the interval is reported.
+inline constexpr int kMinIntervalN = 3;
+
 // Mean with its two-sided confidence interval from Student's t (n - 1 degrees of
-// freedom). n = 0: everything 0; n = 1: low = high = mean (no interval).
+// freedom; for reaction times, whose distribution is skewed, a normal approximation).
+// The interval is clipped to the measure's bounds: a t-interval is symmetric around the
+// mean and on a bounded measure with few answers reaches past what can be answered (a
+// scale below 1, a negative reaction time); `clipped` says it was cut. n < kMinIntervalN:
+// no interval (low = high = mean, `interval` false); n = 0: everything 0.
 struct MeanCi {
   int n = 0;
-  double mean = 0, low = 0, high = 0;
-  double sum = 0;  // the dissertation's tables 23 and 25 print sums
+  double mean = 0, low = 0, high = 0;  // low, high: the interval, within the bounds
+  double sum = 0;                      // the dissertation's tables 23 and 25 print sums
+  bool interval = false;               // n >= kMinIntervalN: low, high are the interval
+  bool clipped = false;                // the t-interval reached past a bound and was cut to it
 };
-MeanCi mean_ci(std::span<const double> values, double level = 0.95);
+MeanCi mean_ci(std::span<const double> values, Bounds bounds, double level = 0.95);
 
 // Two-sided exact binomial test of `successes` in `n` against probability `p`: the
 // probability of an outcome at most as likely as the one observed (the method of R's

@@ -38,6 +38,12 @@ StudyBank open_study_bank(const StudyRecord& study);
 // "study N 'name'", as messages name a study.
 std::string study_label(const StudyRecord& study);
 
+// The file name the study's answers CSV downloads as: "mien-study-<name>-answers.csv",
+// the name cut to letters and digits (lower case) with single '-' between runs and at
+// most 48 of them; a name that keeps nothing, or the default "study N", gives the id:
+// "pilot (March)" -> "mien-study-pilot-march-answers.csv", "study 3" -> "mien-study-3-answers.csv".
+std::string answers_csv_filename(const StudyRecord& study);
+
 // Every answer as CSV, one row per rating then per preference choice, with the source
 // and variant the participant did not see: kind, participant, index, emotion, source,
 // variant, identified, the four scales, reaction_seconds, evolved, manual, chosen.

@@ -273,7 +273,9 @@ export class StudyView {
     const rows = r.rows || [];
     const row = (emotion, source) => rows.find((x) => x.emotion === emotion && x.source === source);
     const order = [...EMOTIONS, 'all'];
-    const download = h('a', { id: 'study-answers-csv', href: withToken(`/api/study/answers.csv?study=${encodeURIComponent(id)}`), download: `study-${id}-answers.csv` }, 'Download answers (CSV)');
+    const rules = r.intervals || {};
+    const bounds = rules.scale_bounds || [1, 7];
+    const download = h('a', { id: 'study-answers-csv', href: withToken(`/api/study/answers.csv?study=${encodeURIComponent(id)}`), download: st.answers_file || `mien-study-${id}-answers.csv` }, 'Download answers (CSV)');
     this.results.dataset.study = String(id);
     this.results.dataset.participants = String(r.participants ?? 0);
     this.results.replaceChildren(
@@ -285,8 +287,8 @@ export class StudyView {
         block('Identification', identificationTable(order, row, diss)),
         block('Preference: pairs in which the evolved animation was chosen', preferenceTable(order, r.preference || [], diss)),
         block('Confusion (answers per choice)', confusionTable(order, row, r.choices || [])),
-        block('Reaction time (s): mean [95% CI]', reactionTable(order, row)),
-        block('Scales (1–7): mean [95% CI] · the dissertation\'s mean', scalesTable(order, row, r.scales || [], diss))));
+        block(`Reaction time (s): mean [95% t-interval, a normal approximation] · ${intervalRules(r.intervals, `lower end clipped at ${rules.reaction_low ?? 0}`)}`, reactionTable(order, row)),
+        block(`Scales (${bounds[0]}–${bounds[1]}): mean [95% t-interval] · the dissertation's mean · ${intervalRules(r.intervals, `clipped to ${bounds[0]}–${bounds[1]}`)}`, scalesTable(order, row, r.scales || [], diss))));
   }
 }
 
@@ -296,10 +298,18 @@ function block(title, content) { return h('section', { class: 'study-block' }, h
 
 function pct(x) { return x === null || x === undefined || Number.isNaN(Number(x)) ? '–' : `${Math.round(Number(x) * 100)}%`; }
 
+// A mean with its interval as the server made it (evaluation_stats.hpp): none below
+// min_n ("n too small"), marked * where the t-interval was clipped to the measure's bounds.
 function interval(c) {
   if (!c || !c.n) return '–';
-  const ci = c.low === null || c.low === undefined || c.high === null || c.high === undefined ? '' : ` [${fmt(c.low)}, ${fmt(c.high)}]`;
-  return `${fmt(c.mean)}${ci} (n ${c.n})`;
+  if (!c.interval || c.low === null || c.low === undefined || c.high === null || c.high === undefined)
+    return `${fmt(c.mean)} (n ${c.n}: too small for an interval)`;
+  return `${fmt(c.mean)} [${fmt(c.low)}, ${fmt(c.high)}]${c.clipped ? '*' : ''} (n ${c.n})`;
+}
+
+function intervalRules(rules, clip) {
+  const minN = rules && rules.min_n ? rules.min_n : 3;
+  return `* ${clip}; no interval for n < ${minN}`;
 }
 
 // The dissertation's figure for a cell: its sums are out of `presented` per emotion

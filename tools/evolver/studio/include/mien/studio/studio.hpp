@@ -99,7 +99,11 @@ class Studio {
   nlohmann::json study_create(const nlohmann::json& body);
   nlohmann::json study_participant(const nlohmann::json& body);
   nlohmann::json study_report(std::int64_t study);
-  std::string study_answers_csv(std::int64_t study);
+  struct AnswersFile {
+    std::string filename;  // evolver::answers_csv_filename: "mien-study-<name>-answers.csv"
+    std::string csv;
+  };
+  AnswersFile study_answers_csv(std::int64_t study);
   // ... and a participant's, by their link's key (ApiError 404 for an unknown key).
   nlohmann::json take_study(const std::string& key);
   nlohmann::json take_answer(const std::string& key, const nlohmann::json& body);
