@@ -394,6 +394,7 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
   const intensity = angerEvolved.reduce((a, r) => a + Number(r.intensity), 0) / angerEvolved.length;
   assert.match(await page.textContent('#study-results table.scales tr[data-emotion="anger"][data-source="evolved"] td[data-scale="intensity"] .mean'),
     new RegExp(`^${intensity.toFixed(2).replace('.', '\\.')} `), 'the mean intensity of anger (evolved)');
+  assert.match(await page.textContent('#study-results table.scales tr[data-emotion="anger"][data-source="evolved"] td[data-scale="intensity"] .mean'), new RegExp(`\\(n ${angerEvolved.length}: too small\\)$`), 'fewer than 3 answers give no interval, and the page says so');
   const evolvedChosen = prefs.filter((p) => p.chosen === 'evolved').length;
   assert.equal(await page.getAttribute('#study-results table.preference tr[data-emotion="all"]', 'data-chosen'), String(evolvedChosen));
   assert.equal(await page.getAttribute('#study-results table.preference tr[data-emotion="all"]', 'data-shown'), String(PAIRS));

@@ -303,7 +303,7 @@ function pct(x) { return x === null || x === undefined || Number.isNaN(Number(x)
 function interval(c) {
   if (!c || !c.n) return '–';
   if (!c.interval || c.low === null || c.low === undefined || c.high === null || c.high === undefined)
-    return `${fmt(c.mean)} (n ${c.n}: too small for an interval)`;
+    return `${fmt(c.mean)} (n ${c.n}: too small)`;
   return `${fmt(c.mean)} [${fmt(c.low)}, ${fmt(c.high)}]${c.clipped ? '*' : ''} (n ${c.n})`;
 }
 
