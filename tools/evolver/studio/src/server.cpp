@@ -37,6 +37,7 @@
 
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/store.hpp"
+#include "mien/text.hpp"  // trim, iequals
 
 namespace mien::studio {
 
@@ -215,18 +216,6 @@ void send_refusal(int fd, int status, const char* reason, const std::string& mes
                         "\r\n\r\n" + body;
   [[maybe_unused]] const auto n = ::send(fd, r.data(), r.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
   ::shutdown(fd, SHUT_WR);
-}
-
-bool iequals(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-         });
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
 }
 
 std::string percent_decoded(std::string_view s) {
@@ -772,9 +761,10 @@ struct Server::Impl {
       answer(res, [&] { return s.study_report(study_param(req)); });
     });
     h.Get("/api/study/answers.csv", [&s, study_param](const httplib::Request& req, httplib::Response& res) {
-      answer_bytes(res, "text/csv", "mien-study-answers.csv", [&] {
-        const std::string csv = s.study_answers_csv(study_param(req));
-        return std::vector<std::uint8_t>(csv.begin(), csv.end());
+      answer_bytes(res, "text/csv", nullptr, [&] {
+        const auto a = s.study_answers_csv(study_param(req));  // its name is made of [a-z0-9-] only
+        res.set_header("Content-Disposition", "attachment; filename=\"" + a.filename + "\"");
+        return std::vector<std::uint8_t>(a.csv.begin(), a.csv.end());
       });
     });
     // ... and the participant's: their link's key instead of the studio token. The page
