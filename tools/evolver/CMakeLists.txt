@@ -23,10 +23,22 @@ mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/si
 mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/data/evaluation_dissertation.json"
   HEADER mien/evolver/data/evaluation_dissertation_data.hpp NAMESPACE mien::evolver::data
   NAME kEvaluationDissertationJson)
+# The participant page (the jsPsych study, evaluation_jspsych.hpp): its own files in
+# participant/web and the studio's shared face shading, compiled in so that
+# `evaluation jspsych` / `study export` write them and the studio's /take/<key>/ pages
+# serve them from the binary (jspsych_page.cpp); the libraries come from node_modules.
+mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/participant/web/index.html"
+  HEADER mien/evolver/data/participant_index_html.hpp NAMESPACE mien::evolver::data NAME kParticipantIndexHtml)
+mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/participant/web/study.js"
+  HEADER mien/evolver/data/participant_study_js.hpp NAMESPACE mien::evolver::data NAME kParticipantStudyJs)
+mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/participant/web/study.css"
+  HEADER mien/evolver/data/participant_study_css.hpp NAMESPACE mien::evolver::data NAME kParticipantStudyCss)
+mien_embed_text(TARGET mien_evolver_core FILE "${CMAKE_CURRENT_LIST_DIR}/studio/web/app/face_shading.js"
+  HEADER mien/evolver/data/participant_face_shading_js.hpp NAMESPACE mien::evolver::data NAME kParticipantFaceShadingJs)
 # Student's t and the binomial distribution for the evaluation's statistics (header-only).
 find_package(Boost 1.74 REQUIRED)
 target_link_libraries(mien_evolver_core PRIVATE Boost::headers)
-target_link_libraries(mien_evolver_core PRIVATE mien::rig)  # the jsPsych export's face.glb (evaluation_jspsych)
+target_link_libraries(mien_evolver_core PRIVATE mien::rig)  # the jsPsych study's face.glb (jspsych_face.cpp)
 
 add_subdirectory(studio)
 
