@@ -21,7 +21,7 @@ import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
 import { launchBrowser, readPngInfo, REPO_ROOT, TEST_TIMEOUT_MS } from '../../studio/browser/harness.mjs';
-import { trialIs, atPeak, radioByKeyboard, pageText, assertBlind, shotAtPeak } from '../../studio/browser/study_page.mjs';
+import { trialIs, atPeak, radioByKeyboard, pageText, assertBlind, shotAtPeak, assertTrialFits } from '../../studio/browser/study_page.mjs';
 
 const DIR = process.env.MIEN_JSPSYCH_DIR;
 const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.json': 'application/json', '.glb': 'model/gltf-binary' };
@@ -114,7 +114,7 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
   const browser = await launchBrowser();
   t.after(() => browser.close());
   const page = await browser.newPage();
-  await page.setViewportSize({ width: 1000, height: 1250 });
+  await page.setViewportSize({ width: 1280, height: 900 });  // a common laptop window: a whole trial fits it
   const foreign = [];
   page.on('request', (r) => { if (!r.url().startsWith(server.origin)) foreign.push(r.url()); });
 
@@ -125,6 +125,7 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
       await page.click('#jspsych-html-button-response-btngroup button');  // Start
       for (let k = 0; k < order.rated.length; k++) {
         await trialIs(page, 'rate', k);
+        if (k === 0) await assertTrialFits(page, 'rate', `rated trial ${k}`);
         const a = run.rated[k];
         if (run.input === 'mouse') {
           await click(page, `input[name="identification"][value="${a.identification}"]`);
@@ -156,6 +157,7 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
       for (let k = 0; k < order.pairs.length; k++) {
         await trialIs(page, 'pair', k);
         if (k === 0) {
+          await assertTrialFits(page, 'pair', `pair ${k}`);
           const text = await pageText(page);
           assertBlind(text, script.forbidden, `pair ${k}`);
           assert.ok(text.includes(study.questions.pair), 'the pair question is shown');
@@ -167,7 +169,8 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
         // the picture: the first surprise pair (a strong expression), both faces at their peak
         if (run.participant === 0 && !study.jatos && k === order.pairs.findIndex((p) => p.emotion === 'Surprise')) {
           const moved = await morphsDrawn(page);
-          assert.ok(moved.every((m) => m > 0.003), `both faces are drawn with their morphs: ${moved}`);
+          const lost = await page.evaluate(() => document.querySelector('canvas.mien-face').getContext('webgl2').isContextLost());
+          assert.ok(moved.every((m) => m > 0.003), `both faces are drawn with their morphs: ${moved} (WebGL context lost: ${lost})`);
           await shotAtPeakFor(page, 'evaluation_pair.png');
         }
         if (k === order.pairs.length - 1 && !study.jatos) download = page.waitForEvent('download');

@@ -23,7 +23,7 @@ import {
   REPO_ROOT, startStudio, stopStudio, launchBrowser, api, getState, emotionName, evolverPath, readPngInfo, tmpDir,
   TEST_TIMEOUT_MS,
 } from './harness.mjs';
-import { trialIs, radioByKeyboard, pageText, assertBlind, shotAtPeak } from './study_page.mjs';
+import { trialIs, radioByKeyboard, pageText, assertBlind, shotAtPeak, assertTrialFits } from './study_page.mjs';
 
 const EMOTIONS = ['anger', 'disgust', 'fear', 'happiness', 'sadness', 'surprise'];
 const SOURCES = ['evolved', 'manual'];
@@ -254,7 +254,7 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
   const participant = await launchBrowser();
   t.after(() => participant.close());
   const take = await participant.newPage();
-  await take.setViewportSize({ width: 1000, height: 1250 });
+  await take.setViewportSize({ width: 1280, height: 900 });
   const posted = [];     // the answers it posts
   const asked = [];      // every address it asks for
   const answered = [];   // {url, method} of every response it gets
@@ -282,6 +282,7 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
     await trialIs(take, 'rate', k);
     if (k === 0) {
       assertBlind(await pageText(take), ids, 'the first rated trial');
+      await assertTrialFits(take, 'rate', 'the first rated trial');
       await take.waitForFunction(() => window.mienTrial.strongest[0] > 0.1);
     }
     // the picture: the first clearly moving face, at its peak
@@ -310,7 +311,10 @@ test('study mode: compose, a participant by link (blind, resumes after a reload)
   await take.click(startButton);   // part 2
   for (let k = 0; k < PAIRS; k++) {
     await trialIs(take, 'pair', k);
-    if (k === 0) assertBlind(await pageText(take), ids, 'the first pair');
+    if (k === 0) {
+      assertBlind(await pageText(take), ids, 'the first pair');
+      await assertTrialFits(take, 'pair', 'the first pair');
+    }
     await answerPair(take, k);
   }
   await take.waitForFunction((n) => window.mienSaved === n, RATED - RELOAD_AFTER + PAIRS);

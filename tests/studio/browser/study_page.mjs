@@ -1,7 +1,8 @@
 // study_page.mjs — driving mien's participant page (the jsPsych study of
 // evaluation_jspsych.cpp, exported or served by the studio's Study mode) in the browser
 // tests: waiting for a trial, answering a 1-7 or choice radio group by keyboard, reading
-// the page's text, checking it is blind, and a screenshot with the faces held at their peak.
+// the page's text, checking it is blind, checking a trial fits the window, and a
+// screenshot with the faces held at their peak.
 import assert from 'node:assert/strict';
 
 // Resolves once trial `position` of `task` ("rate" or "pair") is on show and drawn.
@@ -48,4 +49,35 @@ export async function shotAtPeak(page, file) {
   })`);
   await page.screenshot({ path: file });
   await page.evaluate(() => { delete performance.now; });
+}
+
+// The elements a participant needs on the trial on show — the face, the questions and
+// Next (task "rate"), or the faces, the question and Left/Right (task "pair") — each lie
+// wholly inside the window with the page unscrolled, and on a pair the question is above
+// the buttons.
+export async function assertTrialFits(page, task, where) {
+  const need = task === 'rate'
+    ? ['canvas.mien-face', '.mien-question', '#jspsych-survey-html-form-next']
+    : ['canvas.mien-face', '.mien-pair-question', '#jspsych-html-button-response-btngroup button'];
+  const got = await page.evaluate((selectors) => ({
+    scrolled: [document.scrollingElement, document.querySelector('.jspsych-display-element')]
+      .filter(Boolean).map((e) => e.scrollTop),
+    boxes: selectors.map((s) => [...document.querySelectorAll(s)].map((e) => {
+      const r = e.getBoundingClientRect();
+      return { left: r.left, top: r.top, right: r.right, bottom: r.bottom };
+    })),
+    width: window.innerWidth, height: window.innerHeight,
+  }), need);
+  assert.deepEqual(got.scrolled.filter((y) => y !== 0), [], `${where}: the page is not scrolled`);
+  need.forEach((s, i) => {
+    assert.ok(got.boxes[i].length > 0, `${where}: ${s} is shown`);
+    for (const b of got.boxes[i]) {
+      assert.ok(b.left >= 0 && b.top >= 0 && b.right <= got.width && b.bottom <= got.height,
+        `${where}: ${s} (${JSON.stringify(b)}) lies inside the ${got.width}×${got.height} window`);
+    }
+  });
+  if (task === 'pair') {
+    const question = got.boxes[1][0], buttons = got.boxes[2];
+    assert.ok(buttons.every((b) => question.bottom <= b.top), `${where}: the question is above the Left/Right buttons`);
+  }
 }

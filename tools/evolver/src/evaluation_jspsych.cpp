@@ -122,7 +122,7 @@ nlohmann::json study_json(const Design& d, const JspsychOptions& o, const std::v
       {"welcome",
        {"Thank you for taking part. You will see short animations of a face and answer questions about them.",
         "Part 1: " + r + " animations, one at a time. Each plays in a repeating loop with a pause at the end; "
-        "press Replay to see it again from the start. Answer all five questions below the face, then press Next."}},
+        "press Replay to see it again from the start. Answer all five questions about the face, then press Next."}},
       {"part2",
        {"Part 2: " + n + " pairs of animations side by side. The expression they show is named above them.",
         std::string("For each pair, answer the question below the faces with Left or Right: ") + kPairQuestion}},

@@ -1,5 +1,6 @@
-// study.js — the mien participant evaluation as a jsPsych 8 experiment (written by
-// mien's export_jspsych; docs/evaluation.md, "The jsPsych experiment"). One page load is
+// study.js — the mien participant evaluation as a jsPsych 8 experiment (compiled into
+// mien-evolver from tools/evolver/participant/web and written by export_jspsych;
+// docs/evaluation.md, "The jsPsych experiment"). One page load is
 // one participant: ?participant=N picks the order in study.json (a whole number below
 // the number of participants is that index; any other id, e.g. a Pavlovia or
 // Prolific one, is hashed to an index: FNV-1a 32-bit of its UTF-8, modulo the
@@ -8,12 +9,15 @@
 // window.mienStudyCsv. Served by the studio's Study mode, study.json has a "session"
 // (one participant, the trials already answered, where to post answers): answered trials
 // are skipped, each answer is posted as its trial ends (window.mienSaved counts those
-// the server confirmed) and nothing is downloaded.
+// the server confirmed) and nothing is downloaded. The faces are shaded, lit and framed
+// as the studio shows them to the designer: face_shading.js is the studio's module
+// (tools/evolver/studio/web/app/face_shading.js), copied beside this file.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { prepareFaceRig, addFaceLights, configureRenderer } from './face_shading.js';
 
 const SIZE = 360;  // px of one face
-const FOV = 24;
+const FOV = 22;    // the studio's (viewer.js)
 
 function fnv1a(text) {
   let h = 0x811c9dc5;
@@ -39,21 +43,36 @@ const escapeHtml = (s) => String(s).replace(/[&<>"']/g, (c) => `&#${c.charCodeAt
 // The face: a WebGL canvas showing one or two views of the rig side by side, each playing
 // one animation in a loop with a neutral pause at the end. One renderer serves every
 // trial (sized for the trial's views, its canvas moved into the trial's stage), so the
-// rig's shaders are compiled once, not once per trial.
+// rig's shaders are compiled once, not once per trial. The rig is prepared once by the
+// studio's shading (morph normals, crease colours, cavity term, skin material) and every
+// view gets the studio's lights; the camera frames what the studio's 'face' framing
+// does (the box the expression targets move, brows to chin; viewer.js Cell.frame).
 class Face {
   constructor(gltf, pauseSeconds) {
     this.gltf = gltf;
     this.pause = pauseSeconds;
     this.clips = new Map(gltf.animations.map((c) => [c.name, c]));
     this.renderer = null;
-    const box = new THREE.Box3().setFromObject(gltf.scene);
+    gltf.scene.updateMatrixWorld(true);
+    const box = new THREE.Box3().setFromObject(gltf.scene, true);  // the rest pose
+    const { faceBox } = prepareFaceRig(gltf.scene);
     const size = box.getSize(new THREE.Vector3());
-    // from just under the top of the head down to the chin
-    const top = box.max.y - size.y * 0.06;
-    const bottom = box.max.y - size.y * 0.7;
-    this.focus = new THREE.Vector3((box.min.x + box.max.x) / 2, (top + bottom) / 2, (box.min.z + box.max.z) / 2);
+    let fitH, fitW;
+    if (faceBox) {
+      const fs = faceBox.getSize(new THREE.Vector3());
+      this.focus = new THREE.Vector3((faceBox.min.x + faceBox.max.x) / 2, (faceBox.min.y + faceBox.max.y) / 2, (box.min.z + box.max.z) / 2);
+      fitH = fs.y * 1.06;
+      fitW = fs.x * 1.06;
+    } else {
+      // no targets: from under the top of the head down to the chin
+      const top = box.max.y - size.y * 0.08;
+      const bottom = box.max.y - size.y * 0.66;
+      this.focus = new THREE.Vector3((box.min.x + box.max.x) / 2, (top + bottom) / 2, (box.min.z + box.max.z) / 2);
+      fitH = top - bottom;
+      fitW = size.x;
+    }
     const tan = Math.tan(THREE.MathUtils.degToRad(FOV / 2));
-    this.distance = Math.max((top - bottom) / 2 / tan, size.x / 2 / tan) * 1.05 + size.z / 2;
+    this.distance = Math.max(fitH / 2 / tan, fitW / 2 / tan) * 1.04 + size.z / 2;
     this.size = size;
     this.views = [];
     this.start = 0;
@@ -65,12 +84,9 @@ class Face {
     if (!clip) throw new Error(`face.glb has no animation ${name}`);
     const scene = new THREE.Scene();
     const model = this.gltf.scene.clone(true);
+    model.traverse((o) => { if (o.isMesh) o.frustumCulled = false; });  // morphs move past the rest box
     scene.add(model);
-    scene.add(new THREE.AmbientLight(0xffffff, 1.2));
-    const light = new THREE.DirectionalLight(0xffffff, 2.2);
-    light.position.set(this.focus.x + this.size.x, this.focus.y + this.size.y, this.focus.z + 2 * this.size.z + 1);
-    light.target.position.copy(this.focus);
-    scene.add(light, light.target);
+    addFaceLights(scene).place(this.focus, Math.max(this.size.x, this.size.y, this.size.z) * 2);
     const camera = new THREE.PerspectiveCamera(FOV, 1, this.distance / 100, this.distance * 10);
     camera.position.set(this.focus.x, this.focus.y, this.focus.z + this.distance);
     camera.lookAt(this.focus);
@@ -90,8 +106,13 @@ class Face {
     this.stop();
     this.views = names.map((n) => this.view(n));
     if (!this.renderer) {
-      this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+      // as the studio's viewer: no multisampling (a software rasteriser draws a frame in
+      // about half the time), the studio's tone mapping and output colour space
+      this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
       this.renderer.setPixelRatio(1);
+      configureRenderer(this.renderer);
+      // three.js restores its state when a lost context comes back; draw the views again then
+      this.renderer.domElement.addEventListener('webglcontextrestored', () => { this.shownKey = null; });
       this.renderer.setClearColor(0xf2f2f2, 1);
       this.renderer.setScissorTest(true);
       this.renderer.domElement.className = 'mien-face';
@@ -246,6 +267,7 @@ async function main() {
     let first = null;
     return {
       type: jsPsychSurveyHtmlForm,
+      css_classes: ['mien-rate'],  // the face beside the questions on a wide screen (study.css)
       preamble: stageHtml(`<p class="mien-progress">${position + 1} / ${order.rated.length}</p>`),
       html: questionsHtml(q),
       button_label: study.text.next,
@@ -271,9 +293,10 @@ async function main() {
 
   const pairs = order.pairs.map((p, position) => ({
     type: jsPsychHtmlButtonResponse,
-    stimulus: stageHtml(`<p class="mien-progress">${position + 1} / ${order.pairs.length}</p>
-<p class="mien-emotion">${escapeHtml(p.emotion)}</p>`),
-    prompt: `<p class="mien-pair-question">${escapeHtml(q.pair)}</p>`,
+    // the question between the faces and the Left/Right buttons (jsPsych's prompt would go below them)
+    stimulus: `${stageHtml(`<p class="mien-progress">${position + 1} / ${order.pairs.length}</p>
+<p class="mien-emotion">${escapeHtml(p.emotion)}</p>`)}
+<p class="mien-pair-question">${escapeHtml(q.pair)}</p>`,
     choices: [study.text.left, study.text.right],
     data: { mien_task: 'pair', mien_position: position, mien_left: p.left, mien_right: p.right },
     on_load: () => {

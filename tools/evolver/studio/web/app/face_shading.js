@@ -1,5 +1,6 @@
-// face_shading.js — how every view of the studio that draws a face shades it (the
-// generation grid, the bank, the editor; meant for the participant page too). One
+// face_shading.js — how every view that draws a face shades it: the studio's generation
+// grid, bank and editor, and the participant page (tools/evolver/participant/web/study.js;
+// mien-evolver compiles this file in and serves or exports it beside the page). One
 // module so they all read the same.
 //
 // At rig load (prepareFaceRig), once per geometry, nothing per frame:
