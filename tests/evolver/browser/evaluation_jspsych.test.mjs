@@ -71,7 +71,9 @@ const coverage = (page) => page.evaluate(() => {
 });
 
 // Share of each face's pixels that differ between the pause (neutral) and the peak: the
-// morphs are drawn, not just set.
+// morphs are drawn, not just set. Each picture is read in the same call that finds the
+// faces neutral or at their peak, so no frame is drawn in between (a frame of software
+// rendering may take longer than the peak is held).
 async function morphsDrawn(page) {
   const grab = () => {
     const gl = document.querySelector('canvas.mien-face');
@@ -81,11 +83,10 @@ async function morphsDrawn(page) {
     ctx.drawImage(gl, 0, 0);
     return ctx.getImageData(0, 0, c.width, c.height).data;
   };
-  await page.waitForFunction(() => window.mienTrial.now.every((w) => w < 0.01));
-  await page.evaluate(`window.mienNeutral = (${grab})()`);
-  await page.waitForFunction(atPeak);
+  await page.waitForFunction(`window.mienTrial.now.every((w) => w < 0.01) && Boolean(window.mienNeutral = (${grab})())`);
+  await page.waitForFunction(`(${atPeak})() && Boolean(window.mienPeak = (${grab})())`);
   return page.evaluate(`(() => {
-    const a = window.mienNeutral, b = (${grab})();
+    const a = window.mienNeutral, b = window.mienPeak;
     const w = document.querySelector('canvas.mien-face').width, h = document.querySelector('canvas.mien-face').height;
     return [...Array(Math.round(w / h)).keys()].map((v) => {
       let n = 0;

@@ -33,15 +33,16 @@ export function assertBlind(text, forbidden, where) {
   assert.ok(!m, `${where} names a source: "${m && text.slice(Math.max(0, m.index - 60), m.index + 60)}"`);
 }
 
-// A screenshot to `file` with the faces held at their peak: performance.now() (the face
-// player draws by it) is frozen from the first animation frame at the peak until the
-// shot is taken.
+// A screenshot to `file` with the faces held at their peak: once the faces shown are at
+// their peak, performance.now() (the face player draws by it) is frozen at the clock they
+// were drawn for (mienTrial.drawnAt) until the shot is taken, so every later frame is that
+// one, however long a frame takes to draw.
 export async function shotAtPeak(page, file) {
   await page.evaluate(`new Promise((resolve) => {
     const peak = ${atPeak};
     const check = () => {
       if (!peak()) { requestAnimationFrame(check); return; }
-      const t = performance.now();
+      const t = window.mienTrial.drawnAt;
       performance.now = () => t;
       resolve();
     };

@@ -106,9 +106,9 @@ class Face {
     this.stop();
     this.views = names.map((n) => this.view(n));
     if (!this.renderer) {
-      // as the studio's viewer: no multisampling (a software rasteriser draws a frame in
-      // about half the time), the studio's tone mapping and output colour space
-      this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+      // multisampled (one or two faces, not the studio's grid of eight: smooth lips and
+      // lids are worth the cost), the studio's tone mapping and output colour space
+      this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
       this.renderer.setPixelRatio(1);
       configureRenderer(this.renderer);
       // three.js restores its state when a lost context comes back; draw the views again then
@@ -132,7 +132,8 @@ class Face {
   // Draws the baked frame each view is at (the runtime's weights exactly, at the bank's
   // fps; nothing is drawn while no view changes frame, e.g. in the pause).
   draw() {
-    const seconds = (performance.now() - this.start) / 1000;
+    const clock = performance.now();
+    const seconds = (clock - this.start) / 1000;
     const shown = this.views.map((v) => {
       // one cycle (its last frame is neutral, as its first), then the pause at neutral
       const t = seconds % (v.duration + this.pause);
@@ -152,10 +153,12 @@ class Face {
       this.renderer.render(v.scene, v.camera);
     });
     this.frames += 1;
-    // for tests: frames drawn; per view the strongest weight shown now and in its animation
+    // for tests: frames drawn; per view the strongest weight shown now and in its
+    // animation; the clock (performance.now()) the frames shown were drawn for
     if (window.mienTrial) {
       Object.assign(window.mienTrial, {
         frames: this.frames, peak: this.peak, now: this.views.map((v) => v.now), strongest: this.views.map((v) => v.strongest),
+        drawnAt: clock,
       });
     }
   }
