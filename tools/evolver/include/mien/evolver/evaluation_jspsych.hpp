@@ -1,7 +1,8 @@
 // mien/evolver/evaluation_jspsych.hpp — the participant evaluation (evaluation.hpp) as a
 // self-contained jsPsych 8 experiment, and its data back. export_jspsych writes a
 // directory that any static web host (or Pavlovia) serves as is: index.html,
-// study.js, study.css, study.json (each participant's order as blind animation names,
+// study.js, study.css (tools/evolver/participant/web, compiled in), face_shading.js (the
+// studio's face shading, compiled in), study.json (each participant's order as blind animation names,
 // the question wording), face.glb (the rig with one morph animation per rated stimulus
 // and per side of each pair, named "a0".."aN" in a seeded random order) and vendor/
 // (jsPsych, its plugins and three.js, copied from node_modules: no network needed).
@@ -86,7 +87,7 @@ std::vector<std::uint8_t> jspsych_face_glb(std::span<const Bank> banks, const De
 // "participant" their number. Throws std::invalid_argument for a negative number.
 nlohmann::json jspsych_participant_json(const Design& design, const JspsychOptions& options, int number);
 // A file of the page by its path in the export directory (index.html, study.js,
-// study.css, vendor/...; vendored ones read from `node_modules`, std::runtime_error when
+// study.css, face_shading.js, vendor/...; vendored ones read from `node_modules`, std::runtime_error when
 // missing); nullopt for any other path.
 std::optional<std::string> jspsych_page_file(std::string_view path, const std::filesystem::path& node_modules);
 
