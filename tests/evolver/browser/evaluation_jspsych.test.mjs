@@ -21,7 +21,7 @@ import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
 import { launchBrowser, readPngInfo, REPO_ROOT, TEST_TIMEOUT_MS } from '../../studio/browser/harness.mjs';
-import { trialIs, atPeak, radioByKeyboard, pageText, assertBlind, shotAtPeak } from '../../studio/browser/study_page.mjs';
+import { trialIs, atPeak, radioByKeyboard, pageText, assertBlind, shotAtPeak, assertTrialFits } from '../../studio/browser/study_page.mjs';
 
 const DIR = process.env.MIEN_JSPSYCH_DIR;
 const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.json': 'application/json', '.glb': 'model/gltf-binary' };
@@ -71,7 +71,9 @@ const coverage = (page) => page.evaluate(() => {
 });
 
 // Share of each face's pixels that differ between the pause (neutral) and the peak: the
-// morphs are drawn, not just set.
+// morphs are drawn, not just set. Each picture is read in the same call that finds the
+// faces neutral or at their peak, so no frame is drawn in between (a frame of software
+// rendering may take longer than the peak is held).
 async function morphsDrawn(page) {
   const grab = () => {
     const gl = document.querySelector('canvas.mien-face');
@@ -81,11 +83,10 @@ async function morphsDrawn(page) {
     ctx.drawImage(gl, 0, 0);
     return ctx.getImageData(0, 0, c.width, c.height).data;
   };
-  await page.waitForFunction(() => window.mienTrial.now.every((w) => w < 0.01));
-  await page.evaluate(`window.mienNeutral = (${grab})()`);
-  await page.waitForFunction(atPeak);
+  await page.waitForFunction(`window.mienTrial.now.every((w) => w < 0.01) && Boolean(window.mienNeutral = (${grab})())`);
+  await page.waitForFunction(`(${atPeak})() && Boolean(window.mienPeak = (${grab})())`);
   return page.evaluate(`(() => {
-    const a = window.mienNeutral, b = (${grab})();
+    const a = window.mienNeutral, b = window.mienPeak;
     const w = document.querySelector('canvas.mien-face').width, h = document.querySelector('canvas.mien-face').height;
     return [...Array(Math.round(w / h)).keys()].map((v) => {
       let n = 0;
@@ -114,7 +115,7 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
   const browser = await launchBrowser();
   t.after(() => browser.close());
   const page = await browser.newPage();
-  await page.setViewportSize({ width: 1000, height: 1250 });
+  await page.setViewportSize({ width: 1280, height: 900 });  // a common laptop window: a whole trial fits it
   const foreign = [];
   page.on('request', (r) => { if (!r.url().startsWith(server.origin)) foreign.push(r.url()); });
 
@@ -125,6 +126,7 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
       await page.click('#jspsych-html-button-response-btngroup button');  // Start
       for (let k = 0; k < order.rated.length; k++) {
         await trialIs(page, 'rate', k);
+        if (k === 0) await assertTrialFits(page, 'rate', `rated trial ${k}`);
         const a = run.rated[k];
         if (run.input === 'mouse') {
           await click(page, `input[name="identification"][value="${a.identification}"]`);
@@ -156,6 +158,7 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
       for (let k = 0; k < order.pairs.length; k++) {
         await trialIs(page, 'pair', k);
         if (k === 0) {
+          await assertTrialFits(page, 'pair', `pair ${k}`);
           const text = await pageText(page);
           assertBlind(text, script.forbidden, `pair ${k}`);
           assert.ok(text.includes(study.questions.pair), 'the pair question is shown');
@@ -167,7 +170,8 @@ test('a participant goes through the whole jsPsych study by mouse and keyboard',
         // the picture: the first surprise pair (a strong expression), both faces at their peak
         if (run.participant === 0 && !study.jatos && k === order.pairs.findIndex((p) => p.emotion === 'Surprise')) {
           const moved = await morphsDrawn(page);
-          assert.ok(moved.every((m) => m > 0.003), `both faces are drawn with their morphs: ${moved}`);
+          const lost = await page.evaluate(() => document.querySelector('canvas.mien-face').getContext('webgl2').isContextLost());
+          assert.ok(moved.every((m) => m > 0.003), `both faces are drawn with their morphs: ${moved} (WebGL context lost: ${lost})`);
           await shotAtPeakFor(page, 'evaluation_pair.png');
         }
         if (k === order.pairs.length - 1 && !study.jatos) download = page.waitForEvent('download');
