@@ -96,7 +96,8 @@ TEST(Conversation, MoodFadesToNeutralInSilence) {
   EXPECT_FALSE(agent.speaking());
   // The expression is gone; only the living face (blinks, gaze, breathing) still moves.
   for (std::size_t c = 0; c < bank.control_count(); ++c) {
-    if (classify_control(bank.control(c)).role == Role::None) EXPECT_LT(agent.weights()[c], 1e-3f) << bank.control(c);
+    if (classify_control(bank.control(c)).role != Role::None) continue;
+    EXPECT_LT(agent.weights()[c], 1e-3f) << bank.control(c);
   }
 }
 

@@ -25,7 +25,7 @@ std::vector<Expresser> crowd(const Bank& bank, std::size_t n, bool layered = fal
     x.express(kBasicEmotions[i % 6], 0.3f + 0.7f * static_cast<float>(i % 10) / 9.0f);
     if (!layered) continue;
     x.blend(kBasicEmotions[(i + 2) % 6], 0.5f);
-    x.drive(i % bank.control_count(), 0.4f, 0.2f);
+    EXPECT_TRUE(x.drive(i % bank.control_count(), 0.4f, 0.2f).ok());
     x.set_region_gain(Region::Mouth, 0.5f);
     if (i % 2) x.look_at(static_cast<float>(i % 40) - 20.0f, 5.0f);
     x.set_speaking(i % 3 == 0);

@@ -179,7 +179,7 @@ TEST(Blend, RandomMixesStayInRangeAndNeverJump) {
     switch (pick % 41) {
       case 0: x.express(e, amount), ++calls; break;
       case 1: case 2: x.blend(e, amount, 0.05f * static_cast<float>(pick % 9)), ++calls; break;
-      case 3: x.drive((rng >> 12) % f.bank.control_count(), amount, 0.0f), ++calls; break;
+      case 3: static_cast<void>(x.drive((rng >> 12) % f.bank.control_count(), amount, 0.0f)), ++calls; break;  // may be full: allowed
       case 4: x.set_region_gain(static_cast<Region>((rng >> 50) % kRegionCount), amount, 0.0f), ++calls; break;
       default: break;
     }
@@ -234,7 +234,7 @@ TEST(Regions, ARegionGivenAwayReceivesNoWrites) {
   Expresser x = make(f.bank, {.seed = 3, .liveliness = {.enabled = true}});
   x.express(Emotion::Happiness, 0.9f);
   x.blend(Emotion::Surprise, 0.5f);
-  x.drive(static_cast<std::size_t>(f.c("AU26")), 0.6f, 0.1f);
+  EXPECT_TRUE(x.drive(static_cast<std::size_t>(f.c("AU26")), 0.6f, 0.1f).ok());
   x.give_region(Region::Mouth);
   EXPECT_FALSE(x.owns(Region::Mouth));
   EXPECT_TRUE(x.owns(Region::Brows));
@@ -292,7 +292,9 @@ TEST(Layers, SameSeedSameWeightsWithEveryLayer) {
     x.look_at(20.0f, 5.0f);
     for (int i = 0; i < 1200; ++i) {
       if (i == 300) x.set_speaking(true);
-      if (i == 500) x.drive(static_cast<std::size_t>(f.c("AU26")), 0.5f, 0.2f);
+      if (i == 500) {
+        EXPECT_TRUE(x.drive(static_cast<std::size_t>(f.c("AU26")), 0.5f, 0.2f).ok());
+      }
       if (i == 700) x.look_ahead();
       x.update(1.0f / 60.0f);
       trace.insert(trace.end(), x.weights().begin(), x.weights().end());
