@@ -43,8 +43,10 @@ std::vector<SignatureClause> parse_signatures(std::string_view tsv) {
   int line_no = 0;
   for (std::string_view line : split(tsv, '\n')) {
     ++line_no;
-    line = trim(line);
-    if (line.empty() || line.front() == '#') continue;
+    // A line ends at '\n' (or "\r\n"); its tabs are field separators, so only the fields
+    // are trimmed, never the line (a trailing tab is an empty last field).
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (trim(line).empty() || trim(line).front() == '#') continue;
     const auto bad = [&](const std::string& why) {
       return std::invalid_argument("signature table line " + std::to_string(line_no) + ": " + why);
     };
