@@ -465,6 +465,53 @@ TEST(StudioApi, ManualAnimationsAreStoredEditedAndExportedTaggedManual) {
   EXPECT_EQ(s.post("/api/manual/delete", json{{"id", id}}).first, 404);
 }
 
+// Export twice adds one variant (the second answers "already"); the editor's "exported"
+// follows the bank: gone once the variant is deleted there, and a changed animation
+// exports anew.
+TEST(StudioApi, ManualExportOfAnUnchangedAnimationAddsNoDuplicateAndExportedFollowsTheBank) {
+  TempDir dir;
+  Running s(dir);
+  json keys = json::array();
+  for (int k = 0; k < 2; ++k) {
+    json row = json::array();
+    for (int c = 0; c < 39; ++c) row.push_back(c == 9 ? 0.5 : 0.0);
+    keys.push_back(row);
+  }
+  const auto id = s.ok("/api/manual", {{"emotion", "happiness"}, {"name", "smile"}, {"keyframes", keys}})["animation"]["id"];
+  const auto happiness = [&] {
+    const auto spec = mien::bank::load_bank(dir / "p.mienbank");
+    return spec.emotions.contains(mien::Emotion::Happiness) ? spec.emotions.at(mien::Emotion::Happiness).size() : 0u;
+  };
+  const auto exported = [&] { return s.call("/api/manual").second["animations"].at(0)["exported"]; };
+
+  const auto first = s.ok("/api/manual/export", {{"id", id}});
+  EXPECT_FALSE(first["already"].get<bool>());
+  const auto bank_id = first["bank_id"].get<std::string>();
+  const auto version = s.state()["version"];
+  const auto again = s.ok("/api/manual/export", {{"id", id}});
+  EXPECT_TRUE(again["already"].get<bool>());
+  EXPECT_EQ(again["bank_id"], bank_id);
+  EXPECT_NE(again["message"].get<std::string>().find(bank_id), std::string::npos) << again["message"];
+  EXPECT_EQ(happiness(), 1u) << "the second export added nothing";
+  EXPECT_EQ(s.state()["version"], version) << "nothing changed";
+  EXPECT_EQ(exported(), bank_id);
+
+  s.ok("/api/bank/delete", {{"id", bank_id}});
+  EXPECT_TRUE(exported().is_null()) << "deleted from the bank: the editor no longer says it is there";
+  const auto back = s.ok("/api/manual/export", {{"id", id}});
+  EXPECT_FALSE(back["already"].get<bool>()) << "a deleted variant is exported anew";
+  EXPECT_EQ(happiness(), 1u);
+  EXPECT_EQ(exported(), back["bank_id"]);
+
+  keys[1][9] = 1.0;
+  s.ok("/api/manual", {{"id", id}, {"emotion", "happiness"}, {"name", "smile"}, {"keyframes", keys}});
+  EXPECT_TRUE(exported().is_null()) << "changed since its export";
+  const auto changed = s.ok("/api/manual/export", {{"id", id}});
+  EXPECT_FALSE(changed["already"].get<bool>());
+  EXPECT_NE(changed["bank_id"], back["bank_id"]);
+  EXPECT_EQ(happiness(), 2u) << "the changed animation is a second variant";
+}
+
 TEST(StudioApi, FramesAreTheRuntimePreviewTimelineOnTheRig) {
   TempDir dir;
   Running s(dir);

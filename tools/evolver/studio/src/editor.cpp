@@ -1,7 +1,10 @@
 // editor.cpp — the manual editor: the project's hand-made animations (list, save,
 // delete, export to the bank) and the preview of keyframes on the rig on show (see
 // views.hpp).
+#include <filesystem>
 #include <optional>
+#include <set>
+#include <stdexcept>
 #include <string>
 
 #include "fields.hpp"
@@ -18,20 +21,32 @@ using nlohmann::json;
 namespace {
 constexpr std::size_t kMaxNameLength = 100;
 
-json manual_json(const evolver::ManualAnimation& a) {
+// The ids the bank file holds now (none when there is no file yet); nullopt when the
+// file cannot be read (the bank view says why). bank_mu held.
+std::optional<std::set<std::string>> bank_ids_locked(Context& ctx) {
+  std::set<std::string> ids;
+  try {
+    if (!std::filesystem::exists(ctx.options.bank)) return ids;
+    for (const auto& [e, variants] : bank::load_bank(ctx.options.bank).emotions)
+      for (const auto& v : variants) ids.insert(v.id);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  return ids;
+}
+
+// `exported` is the bank variant the animation became, while the bank still has it (a
+// variant deleted from the bank, here or by `mien-evolver bank`, is not shown; an
+// unreadable bank leaves the store's word).
+json manual_json(const evolver::ManualAnimation& a, const std::optional<std::set<std::string>>& in_bank) {
+  const bool shown = !a.exported.empty() && (!in_bank || in_bank->contains(a.exported));
   return {{"id", a.id},
           {"emotion", std::string(name_of(a.emotion))},
           {"name", a.name},
           {"keyframes", keys_json(a.keyframes)},
           {"created_unix", a.created_unix},
           {"updated_unix", a.updated_unix},
-          {"exported", a.exported.empty() ? json() : json(a.exported)}};
-}
-
-json manual_list_locked(Context& ctx) {
-  json list = json::array();
-  for (const auto& a : ctx.store.manual_animations()) list.push_back(manual_json(a));
-  return {{"animations", list}};
+          {"exported", shown ? json(a.exported) : json()}};
 }
 
 Timing default_timing() {
@@ -41,8 +56,16 @@ Timing default_timing() {
 }  // namespace
 
 json manual_list(Context& ctx) {
-  std::lock_guard lk(ctx.mu);
-  return manual_list_locked(ctx);
+  std::vector<evolver::ManualAnimation> all;
+  {
+    std::lock_guard lk(ctx.mu);
+    all = ctx.store.manual_animations();
+  }
+  std::lock_guard bl(ctx.bank_mu);
+  const auto in_bank = bank_ids_locked(ctx);
+  json list = json::array();
+  for (const auto& a : all) list.push_back(manual_json(a, in_bank));
+  return {{"animations", list}};
 }
 
 json manual_save(Context& ctx, const json& body) {
@@ -59,46 +82,48 @@ json manual_save(Context& ctx, const json& body) {
     throw ApiError(404, "no manual animation " + std::to_string(a.id));
   const auto id = ctx.store.save_manual(a);
   ctx.changed_locked();
-  return {{"animation", manual_json(*ctx.store.manual_animation(id))}};
+  return {{"animation", manual_json(*ctx.store.manual_animation(id), std::nullopt)}};
 }
 
 json manual_delete(Context& ctx, const json& body) {
   require_object(body);
   const auto id = int_field(body, "id", 1, (1LL << 53));
   if (!id) bad("id is required");
-  std::lock_guard lk(ctx.mu);
-  if (!ctx.store.delete_manual(*id)) throw ApiError(404, "no manual animation " + std::to_string(*id));
-  ctx.changed_locked();
-  return manual_list_locked(ctx);
+  {
+    std::lock_guard lk(ctx.mu);
+    if (!ctx.store.delete_manual(*id)) throw ApiError(404, "no manual animation " + std::to_string(*id));
+    ctx.changed_locked();
+  }
+  return manual_list(ctx);
 }
 
+// Both locks (mu before bank_mu) for the whole export, so two clicks on Export cannot
+// both find the animation not yet exported.
 json manual_export(Context& ctx, const json& body) {
   require_object(body);
   const auto id = int_field(body, "id", 1, (1LL << 53));
   if (!id) bad("id is required");
-  std::optional<evolver::ManualAnimation> a;
-  {
-    std::lock_guard lk(ctx.mu);
-    a = ctx.store.manual_animation(*id);
-  }
-  if (!a) throw ApiError(404, "no manual animation " + std::to_string(*id));
-  std::string bank_id;
-  {
-    std::lock_guard bl(ctx.bank_mu);
-    try {
-      bank_id = evolver::export_manual(ctx.options.bank, evolver::RunSettings{}, *a);
-    } catch (const bank::BankError& e) {
-      throw ApiError(409, e.what());
-    }
-  }
   std::lock_guard lk(ctx.mu);
+  const auto a = ctx.store.manual_animation(*id);
+  if (!a) throw ApiError(404, "no manual animation " + std::to_string(*id));
+  std::lock_guard bl(ctx.bank_mu);
+  // Unchanged since its export (a save clears `exported`) and still in the bank: nothing
+  // is added (a second copy would count as another manual variant in a study).
+  if (const auto ids = bank_ids_locked(ctx); !a->exported.empty() && ids && ids->contains(a->exported))
+    return {{"bank_id", a->exported},
+            {"already", true},
+            {"message", "\"" + a->name + "\" is unchanged since its export: the bank has it already as " +
+                            a->exported + ", nothing was added"},
+            {"animation", manual_json(*a, std::nullopt)}};
+  std::string bank_id;
+  try {
+    bank_id = evolver::export_manual(ctx.options.bank, evolver::RunSettings{}, *a);
+  } catch (const bank::BankError& e) {
+    throw ApiError(409, e.what());
+  }
   ctx.store.set_manual_exported(*id, bank_id);
   ctx.changed_locked();
-  const auto now = ctx.store.manual_animation(*id);
-  if (!now)
-    throw ApiError(
-        404, "manual animation " + std::to_string(*id) + " was deleted meanwhile (the bank has it as " + bank_id + ")");
-  return {{"bank_id", bank_id}, {"animation", manual_json(*now)}};
+  return {{"bank_id", bank_id}, {"already", false}, {"animation", manual_json(*ctx.store.manual_animation(*id), std::nullopt)}};
 }
 
 json preview(Context& ctx, const json& body) {

@@ -225,7 +225,9 @@ export class EditorView {
 
   async exportToBank(a) {
     const answer = await act('POST', '/api/manual/export', { id: a.id });
-    if (answer && answer.bank_id) showNotice(`Exported to the bank as ${answer.bank_id}.`);
+    // exported again unchanged: the server adds nothing and says so
+    if (answer && answer.already) showNotice(answer.message || `Already in the bank as ${answer.bank_id}: nothing was added.`);
+    else if (answer && answer.bank_id) showNotice(`Exported to the bank as ${answer.bank_id}.`);
     this.refreshList(true);
   }
 
