@@ -1,7 +1,8 @@
 // api.js — every call to the studio server goes through here: the session token
 // (from this page's own URL, ?token=T) travels as the X-Mien-Token header, a non-2xx
 // answer shows its `error` text in #message, and an answer that is a state is handed
-// to onState so the page redraws from it.
+// to onState so the page redraws from it. A refused token (401/403) says so once and
+// disables the page's forms (deny).
 
 export class ApiError extends Error {
   constructor(status, message) {
@@ -15,6 +16,31 @@ export const token = new URLSearchParams(location.search).get('token') || '';
 export const TOKEN_HELP =
   'The session token is missing or wrong: open the address that "mien-evolver studio" ' +
   'printed (http://127.0.0.1:PORT/?token=…).';
+
+// A page whose token worked and is now refused: the server was restarted, and every
+// start makes a new token.
+export const RESTARTED_HELP =
+  'The studio was restarted and has a new session token, so this tab\'s address no longer works: ' +
+  'open the new address "mien-evolver studio" printed when it started (http://127.0.0.1:PORT/?token=…).';
+
+let accepted = false;  // an answer with this page's token came back (the token worked)
+let denied = false;
+
+// The token is refused: says why once, and disables every form of the page (nothing it
+// sends could be accepted); a page that never had a state (so its forms are empty) shows
+// none. Idempotent.
+export function deny(text = accepted ? RESTARTED_HELP : TOKEN_HELP) {
+  if (!denied) showMessage(text);
+  denied = true;
+  document.body.dataset.denied = '1';
+  const main = document.querySelector('main');
+  if (main) {
+    main.inert = true;
+    if (!accepted) main.hidden = true;
+    for (const el of main.querySelectorAll('button, input, select, textarea')) el.disabled = true;
+  }
+}
+export const isDenied = () => denied;
 
 let messageTimer = null;
 
@@ -80,12 +106,17 @@ export async function request(method, path, body, opts = {}) {
         text = j && j.error ? String(j.error) : raw;
       } catch { text = raw; }
     } catch { /* body unreadable */ }
-    if (res.status === 403) text = `${TOKEN_HELP}${text ? ` (server: ${text})` : ''}`;
+    if (res.status === 401 || res.status === 403) {
+      const help = accepted ? RESTARTED_HELP : TOKEN_HELP;
+      deny(help);
+      throw new ApiError(res.status, help);
+    }
     if (!text) text = `${res.status} ${res.statusText}`;
     const err = new ApiError(res.status, text);
-    if (!opts.quiet || res.status === 403) showMessage(text);
+    if (!opts.quiet) showMessage(text);
     throw err;
   }
+  accepted = true;
   if (opts.raw) return res;
   const ct = res.headers.get('Content-Type') || '';
   const answer = ct.includes('json') ? await res.json() : await res.text();

@@ -50,14 +50,21 @@ export class BankView {
         entry.el.dataset.manual = p.manual ? '1' : '0';
         entry.el.dataset.strategy = p.strategy || '';
         const has = (x) => x !== undefined && x !== null && x !== '';
+        // A hand-made variant has no rating and no surrogate score (the bank stores 0
+        // and -1 for them): it shows what it has. A surrogate score < 0 means none.
+        const name = p.manual && p.parameters && typeof p.parameters === 'object' ? p.parameters.name : '';
         entry.meta.replaceChildren(
-          h('div', {}, `rating ${fmt(v.rating, 1)} · natural intensity ${fmt(v.natural_intensity)} · surrogate ${fmt(v.surrogate_score)}`),
+          h('div', { class: 'figures' },
+            p.manual ? '' : `rating ${fmt(v.rating, 1)} · `,
+            `natural intensity ${fmt(v.natural_intensity)}`,
+            !p.manual && v.surrogate_score >= 0 ? ` · surrogate ${fmt(v.surrogate_score)}` : ''),
           h('div', { class: 'provenance' },
-            'strategy ', h('span', { class: 'strategy' }, p.strategy || '–'),
-            p.manual ? h('span', { class: 'manual' }, ' · manual') : '',
+            p.manual
+              ? [h('span', { class: 'manual' }, 'manual'), has(name) ? ` "${name}"` : '']
+              : ['strategy ', h('span', { class: 'strategy' }, p.strategy || '–')],
             has(p.run_id) ? ` · run ${p.run_id}` : '',
             has(p.generation) && !p.manual ? ` · generation ${p.generation}` : '',
-            has(p.rater) ? ` · rater ${p.rater}` : '',
+            has(p.rater) && !p.manual ? ` · rater ${p.rater}` : '',
             has(p.seed) && !p.manual ? ` · seed ${p.seed}` : '',
             ` · ${fmtDate(p.created_unix)}`));
         return entry.el;

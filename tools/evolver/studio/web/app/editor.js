@@ -49,6 +49,7 @@ export class EditorView {
     this.preview = h('div', { id: 'editor-preview', class: 'preview-cell', 'data-ready': '0' }, this.previewView);
     this.cell = this.ctx.viewer.add(this.previewView);
     this.list = h('ul', { id: 'editor-list' });
+    this.listTitle = h('h3', { id: 'editor-list-title' }, 'Saved animations');  // with their count: the list scrolls in its own box
     this.root.append(
       h('h2', {}, 'Manual editor'),
       h('div', { class: 'editor-layout' },
@@ -65,7 +66,7 @@ export class EditorView {
           this.preview,
           h('label', { class: 'hint' }, this.holdKey, ' show the selected key instead of playing'),
           h('div', { class: 'row actions' }, this.btnSave, this.btnNew),
-          h('h3', {}, 'Saved animations'), this.list)));
+          this.listTitle, this.list)));
   }
 
   update(state) {
@@ -248,5 +249,6 @@ export class EditorView {
         h('button', { type: 'button', class: 'delete', onclick: () => this.remove(a) }, 'Delete'),
         h('button', { type: 'button', class: 'export', onclick: () => this.exportToBank(a) }, 'Export to bank')))));
     if (!anims.length) this.list.append(h('li', { class: 'hint empty' }, 'none saved yet'));
+    setText(this.listTitle, anims.length ? `Saved animations (${anims.length})` : 'Saved animations');
   }
 }

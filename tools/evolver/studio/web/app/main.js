@@ -2,7 +2,7 @@
 // authoritative lives here), follows it with a long poll, and redraws every view from
 // each answer. Page-local: which tab, the selected cell and key, the editor's draft.
 import { Viewer } from './viewer.js';
-import { token, TOKEN_HELP, request, get, showMessage, clearMessage, setStateHandler, withToken, ApiError } from './api.js';
+import { token, request, get, showMessage, clearMessage, setStateHandler, withToken, deny, ApiError } from './api.js';
 import { StartView } from './start.js';
 import { GenerationView } from './generation.js';
 import { BankView } from './bank.js';
@@ -72,6 +72,7 @@ function applyState(s) {
   const err = document.getElementById('server-error');
   err.hidden = !s.error;
   err.textContent = s.error ? `server: ${s.error}` : '';
+  document.getElementById('status-line').title = s.error ? `server: ${s.error}` : '';
   if (s.rig && (viewer.rigKey !== rigKeyOf(s))) loadRig(s);
   for (const v of Object.values(views)) {
     try { v.update ? v.update(s, prev) : null; } catch (e) { console.error(e); }
@@ -118,7 +119,7 @@ async function follow() {
       if (s && typeof s.version === 'number' && !state) applyState(s);
       // (answers that are states went through the handler already)
     } catch (e) {
-      if (e instanceof ApiError && e.status === 403) {
+      if (e instanceof ApiError && (e.status === 401 || e.status === 403)) {
         setConn('denied', 'no access');
         return;  // the message says what to do; a wrong token stays wrong
       }
@@ -135,7 +136,7 @@ const initial = location.hash.slice(1);
 showTab(TABS.includes(initial) ? initial : 'start');
 if (!token) {
   setConn('denied', 'no token');
-  showMessage(TOKEN_HELP);
+  deny();
 } else {
   (async () => {
     try {
@@ -145,7 +146,7 @@ if (!token) {
       else if (s.run && initial === 'start') showTab('generation');
       setConn('ok', 'connected');
     } catch (e) {
-      if (e instanceof ApiError && e.status === 403) { setConn('denied', 'no access'); return; }
+      if (e instanceof ApiError && (e.status === 401 || e.status === 403)) { setConn('denied', 'no access'); return; }
     }
     follow();
   })();

@@ -1,5 +1,7 @@
 // start.js — the "Start a run" screen: the strategy, emotion, the GA's numbers, which
-// controls evolve or stay locked (named as FACS names them), the rig; Start → POST /api/run.
+// controls evolve or stay locked (named as FACS names them), the rig; Start run → POST
+// /api/run. The emotion and Start run come first, so the one thing a new user needs is
+// above the fold at 1024×700.
 import { h, fillSelect, setText, controlLabel } from './dom.js';
 import { act } from './api.js';
 
@@ -51,7 +53,7 @@ export class StartView {
       this.inputs[key] = input;
       return h('label', { class: 'field', for: `start-${key}` }, h('span', {}, label), input);
     });
-    this.btnStart = h('button', { type: 'submit', id: 'start-run', class: 'primary' }, 'Start');
+    this.btnStart = h('button', { type: 'submit', id: 'start-run', class: 'primary' }, 'Start run');
     this.btnRecommended = h('button', { type: 'button', id: 'start-recommended', title: 'evolve / lock as recommended for this emotion' }, 'Recommended');
     this.btnRecommended.addEventListener('click', () => this.recommended());
     this.btnAuto = h('button', { type: 'button', id: 'start-all-auto', title: 'every control: auto' }, 'All auto');
@@ -60,19 +62,22 @@ export class StartView {
     this.btnDefaults.addEventListener('click', () => { this.filled = false; this.update(this.ctx.state()); });
     this.table = h('tbody');
     this.form = h('form', { id: 'start-form', onsubmit: (e) => { e.preventDefault(); this.start(); } },
+      h('p', { id: 'start-hint', class: 'start-hint' },
+        'Pick an emotion and press ', h('b', {}, 'Start run'), ': the studio shows eight animations to rate 1–10. ',
+        'Everything below it is optional.'),
+      h('div', { class: 'row start-main' },
+        h('label', { class: 'field', for: 'start-emotion' }, h('span', {}, 'emotion'), this.emotion),
+        h('label', { class: 'field', for: 'start-rig' }, h('span', {}, 'rig'), this.rig),
+        this.btnStart, this.btnDefaults),
       h('div', { class: 'strategy-box' },
         h('label', { class: 'field', for: 'start-strategy' }, h('span', {}, 'Strategy'), this.strategy),
         this.strategyDesc),
-      h('div', { class: 'row' },
-        h('label', { class: 'field', for: 'start-emotion' }, h('span', {}, 'emotion'), this.emotion),
-        h('label', { class: 'field', for: 'start-rig' }, h('span', {}, 'rig'), this.rig)),
       h('div', { class: 'row numbers' }, fields),
       h('h3', {}, 'Controls'),
       h('p', { class: 'hint' }, 'auto: the emotion\'s own AUs plus the random ones evolve (docs/evolver.md); ',
         'evolve: an explicit list (replaces auto); lock: never evolves. The dissertation lets the designer choose ',
         'which AUs evolve and keeps head and eye turns locked: ', this.btnRecommended, ' ', this.btnAuto),
-      h('div', { class: 'controls-table' }, h('table', {}, h('thead', {}, h('tr', {}, h('th', {}, 'control'), h('th', {}, 'evolve?'), h('th', {}, 'control'), h('th', {}, 'evolve?'), h('th', {}, 'control'), h('th', {}, 'evolve?'))), this.table)),
-      h('div', { class: 'row actions' }, this.btnStart, this.btnDefaults));
+      h('div', { class: 'controls-table' }, h('table', {}, h('thead', {}, h('tr', {}, h('th', {}, 'control'), h('th', {}, 'evolve?'), h('th', {}, 'control'), h('th', {}, 'evolve?'), h('th', {}, 'control'), h('th', {}, 'evolve?'))), this.table)));
     this.root.append(h('h2', {}, 'Start a run'), this.elActive, this.form);
     this.describe();
   }
@@ -143,7 +148,7 @@ export class StartView {
           h('a', { href: '#generation', onclick: (e) => { e.preventDefault(); this.ctx.showTab('generation'); } }, 'go to the generation view'), '.'));
     }
     this.btnStart.disabled = !!run || !!state.busy;
-    setText(this.btnStart, state.busy && !run ? `Start (${state.busy}…)` : 'Start');
+    setText(this.btnStart, state.busy && !run ? `Start run (${state.busy}…)` : 'Start run');
   }
 
   setAll({ evolve = [], lock = [] }) {
