@@ -145,6 +145,7 @@ test('rough edges at 1024×700: start screen, no layout shift, editor, manual ex
   assert.doesNotMatch(figures, /rating|surrogate/, `no invented rating or surrogate score: ${figures}`);
   assert.match(figures, /natural intensity \d/);
   assert.match(await page.textContent(`${variant} .provenance`), /manual "smile 1"/);
+  await shot(page, 'bank_1024x700.png');
   await page.click(`${variant} .delete`);
   await page.waitForSelector(variant, { state: 'detached' });
 

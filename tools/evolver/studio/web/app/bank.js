@@ -66,7 +66,7 @@ export class BankView {
             has(p.generation) && !p.manual ? ` · generation ${p.generation}` : '',
             has(p.rater) && !p.manual ? ` · rater ${p.rater}` : '',
             has(p.seed) && !p.manual ? ` · seed ${p.seed}` : '',
-            ` · ${fmtDate(p.created_unix)}`));
+            ' · ', h('span', { class: 'date' }, fmtDate(p.created_unix))));
         return entry.el;
       });
       sections.push(h('section', { class: 'bank-emotion', dataset: { emotion } },
