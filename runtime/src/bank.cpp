@@ -72,7 +72,18 @@ Status check_rules(const fb::Bank& b) {
   if (!timing) return make_error(Errc::Invalid, "bank has no timing");
   if (!std::isfinite(timing->fps()) || timing->fps() < 1.0f || timing->fps() > 1000.0f)
     return make_error(Errc::Invalid, "timing fps %g is not in [1, 1000]", double(timing->fps()));
-  if (timing->frames_per_key() == 0) return make_error(Errc::Invalid, "timing frames_per_key is 0");
+  if (timing->frames_per_key() == 0 || timing->frames_per_key() > kMaxFramesPerKey)
+    return make_error(Errc::Invalid, "timing frames_per_key %u is not in [1, %u]", unsigned(timing->frames_per_key()),
+                      kMaxFramesPerKey);
+  if (timing->hold_frames() > kMaxHoldFrames)
+    return make_error(Errc::Invalid, "timing hold_frames %u is more than %u", unsigned(timing->hold_frames()),
+                      kMaxHoldFrames);
+  if (float(timing->frames_per_key()) / timing->fps() > kMaxKeySeconds)
+    return make_error(Errc::Invalid, "timing: %u frames per key at %g fps is more than %g s from key to key",
+                      unsigned(timing->frames_per_key()), double(timing->fps()), double(kMaxKeySeconds));
+  if (float(timing->hold_frames()) / timing->fps() > kMaxHoldSeconds)
+    return make_error(Errc::Invalid, "timing: a hold of %u frames at %g fps is more than %g s",
+                      unsigned(timing->hold_frames()), double(timing->fps()), double(kMaxHoldSeconds));
   const auto* emotions = b.emotions();
   bool seen[kEmotionCount] = {};
   if (emotions) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "mien/evolver/command_rater.hpp"
 #include "mien/evolver/session.hpp"
@@ -228,6 +229,57 @@ TEST(CommandRater, ARaterThatNeverReadsTimesOutOnTheWrite) {
     EXPECT_NE(what.find("the rater did not reply to generation 1 within 0.3 s"), std::string::npos) << what;
     EXPECT_NE(what.find("stopped reading its input"), std::string::npos) << what;
   }
+}
+
+// Whether process `pid` has ended: gone, or a zombie nobody has reaped yet (a killed
+// grandchild waits for whoever adopted it).
+bool ended(const std::string& pid) {
+  std::ifstream stat("/proc/" + pid + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;
+  const auto close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';
+}
+
+std::vector<std::string> pids_in(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string p; in >> p;) out.push_back(p);
+  return out;
+}
+
+// A rater that ignores SIGTERM (and so does the child it started, inheriting that) is
+// ended by SIGKILL after the grace period once the run gives up on it: nothing outlives
+// the CommandRater, so --rater-timeout bounds the run.
+TEST(CommandRater, ARaterIgnoringSigtermIsKilledWithWhatItStarted) {
+  TempDir dir;
+  const auto pids = dir / "pids";
+  {
+    CommandRater rater(script(dir, "r.sh", "trap '' TERM\nsleep 60 &\necho $$ $! > " + pids.string() + "\nwait\n"), 0.3);
+    EXPECT_THROW(rater.rate(two_candidates()), RaterError);
+  }
+  const auto p = pids_in(pids);
+  ASSERT_EQ(p.size(), 2u) << "the rater wrote its pid and its child's";
+  EXPECT_TRUE(ended(p[0])) << "the rater's shell " << p[0];
+  EXPECT_TRUE(ended(p[1])) << "its background child " << p[1];
+}
+
+// A rater whose shell exits at once but leaves a background child: the child is ended too.
+TEST(CommandRater, ABackgroundChildOfTheRaterDoesNotOutliveIt) {
+  TempDir dir;
+  const auto pids = dir / "pids";
+  {
+    CommandRater rater(script(dir, "r.sh", "sleep 60 </dev/null >/dev/null 2>&1 &\necho $! > " + pids.string() + "\nexit 0\n"), 5);
+    try {
+      rater.rate(two_candidates());
+      ADD_FAILURE() << "a rater that exited replied";
+    } catch (const RaterError& e) {
+      EXPECT_NE(std::string(e.what()).find("exited with status 0"), std::string::npos) << e.what();
+    }
+  }
+  const auto p = pids_in(pids);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_TRUE(ended(p[0])) << "the background child " << p[0];
 }
 
 TEST(CommandRater, ProgramThatCannotStartIsAnError) {

@@ -48,6 +48,10 @@ void check_variants(const mien::Bank& bank, float t_unit) {
   const std::size_t n = bank.control_count();
   std::vector<float> keys;
   std::array<float, mien::kMaxControls> out{};
+  const mien::Timing t = bank.timing();
+  expect(t.frames_per_key >= 1 && t.frames_per_key <= mien::kMaxFramesPerKey && t.hold_frames <= mien::kMaxHoldFrames &&
+             t.key_seconds() <= mien::kMaxKeySeconds && t.hold_seconds() <= mien::kMaxHoldSeconds,
+         "an opened bank's timing is within the bounds of limits.hpp");
   for (mien::Emotion e : mien::kAllEmotions) {
     const std::size_t count = bank.variant_count(e);
     expect(e != mien::Emotion::Neutral || count == 0, "an opened bank has no Neutral variants");

@@ -162,7 +162,8 @@ TEST_F(HostileGltf, ZeroFilledElementsHaveAPerFileBudget) {
 }
 
 TEST_F(HostileGltf, AccessorSharedByManyTargetsIsChargedPerUse) {
-  // 2^16 real vertices, 2049 targets all naming the same accessor: 2^16 * 2050 > 2^27
+  // 2^16 real vertices, 2049 targets all naming the same accessor: 2050 x 2^16 x 12 bytes
+  // decoded (1.5 GiB) > 512 MiB
   auto g = triangle();
   const std::size_t n = 1 << 16;
   g.bin = floats_bytes(std::vector<float>(3 * n, 0.0f));
@@ -171,7 +172,24 @@ TEST_F(HostileGltf, AccessorSharedByManyTargetsIsChargedPerUse) {
   g.json["accessors"][0]["count"] = n;
   g.json["accessors"][0]["max"] = {0, 0, 0};
   for (int k = 0; k < 2049; ++k) g.json["meshes"][0]["primitives"][0]["targets"].push_back({{"POSITION", 0}});
-  expect_refused(put("shared.glb", g), "accessor elements read per file");
+  expect_refused(put("shared.glb", g), "past its budget of 512 MiB");
+}
+
+// hostile-2 item 6: a small file that decodes big. 31 targets share one normalised BYTE
+// accessor of 2^22 vertices (12 MB of file, 1.5 GB as floats; it took 4.15 GB to load),
+// over a zero-filled POSITION: refused on the decoded size before anything is read.
+TEST_F(HostileGltf, ASmallFileThatDecodesBigIsRefusedOnTheDecodedSize) {
+  auto g = triangle();
+  const std::size_t n = std::size_t(1) << 22;
+  g.bin.assign(3 * n, std::uint8_t{1});
+  g.json["buffers"][0]["byteLength"] = g.bin.size();
+  g.json["bufferViews"][0]["byteLength"] = g.bin.size();
+  g.json["accessors"][0] = {{"bufferView", 0}, {"componentType", 5120}, {"normalized", true}, {"count", n}, {"type", "VEC3"}};
+  g.json["accessors"].push_back({{"componentType", 5126}, {"count", n}, {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {0, 0, 0}}});
+  g.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 1;
+  for (int k = 0; k < 31; ++k) g.json["meshes"][0]["primitives"][0]["targets"].push_back({{"POSITION", 0}});
+  ASSERT_LT(g.bin.size(), std::size_t(13) << 20);
+  expect_refused(put("decodes_big.glb", g), "past its budget of 512 MiB");
 }
 
 // D5: the message of a sparse index used to be rebuilt per index, names and all.

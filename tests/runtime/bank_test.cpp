@@ -193,6 +193,35 @@ TEST(Bank, BrokenRulesAreRefusedEvenWithAGoodChecksum) {
     EXPECT_EQ(b.open().error().code, Errc::Invalid);
     EXPECT_NE(b.open().error().what().find("fps"), std::string_view::npos) << b.open().error().what();
   }
+  // Timing a consumer could not play in bounded frames (hostile-2's 7.8 KB bank: fps 1,
+  // 65,535 frames a key, hold 65,535, made the studio allocate > 3 GB): refused.
+  struct BadTiming {
+    float fps;
+    std::uint16_t per_key, hold;
+    const char* says;
+  };
+  for (const BadTiming t : {BadTiming{1.0f, 65535, 65535, "frames_per_key 65535 is not in [1, 240]"},
+                            BadTiming{24.0f, 241, 8, "frames_per_key 241"},
+                            BadTiming{24.0f, 4, 481, "hold_frames 481 is more than 480"},
+                            BadTiming{24.0f, 97, 8, "more than 4 s from key to key"},
+                            BadTiming{24.0f, 4, 241, "more than 10 s"}}) {
+    Blob b(bank::write_bank(small_spec()));
+    auto* timing = fb::GetMutableBank(b.data())->mutable_timing();
+    timing->mutate_fps(t.fps);
+    timing->mutate_frames_per_key(t.per_key);
+    timing->mutate_hold_frames(t.hold);
+    reseal(b);
+    EXPECT_EQ(b.open().error().code, Errc::Invalid) << t.says;
+    EXPECT_NE(b.open().error().what().find(t.says), std::string_view::npos) << b.open().error().what();
+  }
+  {  // the bounds themselves are allowed: 96 frames at 24 fps is 4 s a key, 240 at 24 is 10 s held
+    Blob b(bank::write_bank(small_spec()));
+    auto* timing = fb::GetMutableBank(b.data())->mutable_timing();
+    timing->mutate_frames_per_key(96);
+    timing->mutate_hold_frames(240);
+    reseal(b);
+    EXPECT_TRUE(b.open().ok());
+  }
   {  // a control name with a line break in it (found by fuzz.bank): refused, and no
      // message quotes it, so every message stays one line
     Blob b(bank::write_bank(small_spec()));

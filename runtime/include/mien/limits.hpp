@@ -13,6 +13,17 @@ inline constexpr std::size_t kMaxControls = 64;
 // Keyframes a variant may have (the dissertation's default is 5).
 inline constexpr std::size_t kMaxKeys = 64;
 
+// A bank's timing (mien::Timing): at most this many frames from one keyframe to the next
+// and held on the last, and at most these seconds. A facial action's onset or offset
+// lasts well under a second or two and an apex is held a few seconds, so these bounds
+// leave room for any expression while bounding what a bank can ask of whoever plays it:
+// a variant lasts at most (kMaxKeys - 1) x 4 s + 10 s = 262 s and at most
+// (kMaxKeys - 1) x 240 + 480 = 15,600 frames.
+inline constexpr unsigned kMaxFramesPerKey = 240;
+inline constexpr unsigned kMaxHoldFrames = 480;
+inline constexpr float kMaxKeySeconds = 4.0f;
+inline constexpr float kMaxHoldSeconds = 10.0f;
+
 // Variants one emotion may have (picks are remembered as 16-bit indices).
 inline constexpr std::size_t kMaxVariantsPerEmotion = 0xFFFE;
 

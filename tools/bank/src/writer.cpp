@@ -39,7 +39,14 @@ void validate(const BankSpec& spec) {
     if (!names.insert(c).second) throw BankError("control '" + c + "' appears twice");
   }
   if (!(spec.timing.fps >= 1.0f && spec.timing.fps <= 1000.0f)) throw BankError("timing fps must be in [1, 1000]");
-  if (spec.timing.frames_per_key == 0) throw BankError("timing frames_per_key must be >= 1");
+  if (spec.timing.frames_per_key == 0 || spec.timing.frames_per_key > kMaxFramesPerKey)
+    throw BankError("timing frames_per_key must be in [1, " + std::to_string(kMaxFramesPerKey) + "]");
+  if (spec.timing.hold_frames > kMaxHoldFrames)
+    throw BankError("timing hold_frames must be at most " + std::to_string(kMaxHoldFrames));
+  if (float(spec.timing.frames_per_key) / spec.timing.fps > kMaxKeySeconds)
+    throw BankError("timing: frames_per_key / fps must be at most " + std::to_string(int(kMaxKeySeconds)) + " s");
+  if (float(spec.timing.hold_frames) / spec.timing.fps > kMaxHoldSeconds)
+    throw BankError("timing: hold_frames / fps must be at most " + std::to_string(int(kMaxHoldSeconds)) + " s");
   std::set<std::string> ids;
   for (const auto& [emotion, variants] : spec.emotions) {
     const std::string en = emotion_label(emotion);

@@ -59,38 +59,54 @@ CommandRater::CommandRater(std::string command, double timeout_seconds)
 
 CommandRater::~CommandRater() { close_and_reap(); }
 
+bool CommandRater::leader_ended(int ms) {
+  for (int waited = 0;; waited += 20) {
+    siginfo_t info{};
+    if (waitid(P_PID, pid_, &info, WEXITED | WNOHANG | WNOWAIT) != 0) return true;  // not ours to wait for
+    if (info.si_pid == pid_) return true;
+    if (waited >= ms) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 void CommandRater::close_and_reap() {
   if (to_child_ >= 0) ::close(to_child_);
   to_child_ = -1;
   if (from_child_ >= 0) ::close(from_child_);
   from_child_ = -1;
-  if (pid_ > 0) {
-    // Give the program a moment to finish after its stdin closed, then end it.
-    for (int i = 0; i < 50; ++i) {
-      int st = 0;
-      if (waitpid(pid_, &st, WNOHANG) == pid_) {
-        pid_ = -1;
-        return;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (pid_ <= 0) return;
+  // A moment to finish after its stdin closed; then SIGTERM to the whole group (sent while
+  // the leader is still unreaped, so the group id is still the rater's), children included.
+  leader_ended(1000);
+  kill(-pid_, SIGTERM);
+  // The group's members get kTermGraceMs to end (the leader is reaped once it has; the
+  // group's id stays the rater's while any member is left), then SIGKILL for the rest.
+  int st = 0;
+  bool reaped = false;
+  for (int waited = 0;; waited += 20) {
+    if (!reaped && leader_ended(0)) {
+      waitpid(pid_, &st, 0);
+      reaped = true;
     }
-    kill(-pid_, SIGTERM);  // the rater's process group (see the constructor)
-    int st = 0;
-    waitpid(pid_, &st, 0);
-    pid_ = -1;
+    if (reaped && kill(-pid_, 0) != 0) break;  // nothing of the group is left
+    if (waited >= kTermGraceMs) {
+      kill(-pid_, SIGKILL);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  if (!reaped) waitpid(pid_, &st, 0);
+  pid_ = -1;
 }
 
 std::string CommandRater::exit_description() {
   if (pid_ <= 0) return "the rater is not running";
-  int st = 0;
-  pid_t r = 0;
-  for (int i = 0; i < 25 && (r = waitpid(pid_, &st, WNOHANG)) == 0; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  if (r != pid_) return "the rater closed its output";
-  pid_ = -1;
-  if (WIFEXITED(st)) return "the rater exited with status " + std::to_string(WEXITSTATUS(st));
-  if (WIFSIGNALED(st)) return "the rater was killed by signal " + std::to_string(WTERMSIG(st));
+  if (!leader_ended(500)) return "the rater closed its output";
+  siginfo_t info{};  // read without reaping: close_and_reap() still ends its group
+  waitid(P_PID, pid_, &info, WEXITED | WNOHANG | WNOWAIT);
+  if (info.si_code == CLD_EXITED) return "the rater exited with status " + std::to_string(info.si_status);
+  if (info.si_code == CLD_KILLED || info.si_code == CLD_DUMPED)
+    return "the rater was killed by signal " + std::to_string(info.si_status);
   return "the rater stopped";
 }
 

@@ -271,11 +271,15 @@ class AccessorReader {
                         " zero-filled accessor elements per file");
       zero_filled_ += a.count;
     }
-    if (a.count > L::kAccessorElements - read_)
+    const int nc = std::max(1, tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)));
+    // count <= 2^32 (tinygltf's size_t from JSON) and nc <= 16: no overflow in 64 bits
+    const std::size_t bytes = a.count * static_cast<std::size_t>(nc) * sizeof(float);
+    if (bytes > L::kDecodedBytes - decoded_)
       fail(what_, role + ": accessor " + std::to_string(index) + " (" + std::to_string(a.count) +
-                      " elements) exceeds the budget of " + std::to_string(L::kAccessorElements) +
-                      " accessor elements read per file (a mesh instanced or a target shared many times?)");
-    read_ += a.count;
+                      " elements) would take the data decoded from this file past its budget of " +
+                      std::to_string(L::kDecodedBytes >> 20) +
+                      " MiB (a mesh instanced or a target shared many times?)");
+    decoded_ += bytes;
   }
 
  private:
@@ -390,7 +394,7 @@ class AccessorReader {
 
   const tinygltf::Model& m_;
   const std::string& what_;
-  std::size_t zero_filled_ = 0, read_ = 0;
+  std::size_t zero_filled_ = 0, decoded_ = 0;
 };
 
 // glTF's node hierarchy is a set of disjoint strict trees: every node has at most one

@@ -47,7 +47,16 @@ class CommandRater final : public Rater {
   bool past(Deadline deadline) const;
   std::string timeout_text(int generation) const;
   std::string exit_description();
+  // Whether the rater's shell (its process group's leader) has ended, waiting up to
+  // `ms` for it, without reaping it: an unreaped leader keeps its pid, and so the
+  // group's id, from being reused, so the group can still be signalled safely.
+  bool leader_ended(int ms);
+  // Ends the rater and everything it started (its process group): a moment to finish
+  // after its input closes, then SIGTERM to the group, then after kTermGraceMs SIGKILL
+  // to whatever of the group is left (a rater that ignores SIGTERM, a background child);
+  // reaps the rater (its children are reaped by whoever adopted them).
   void close_and_reap();
+  static constexpr int kTermGraceMs = 2000;
 
   std::string command_;
   double timeout_;

@@ -24,7 +24,11 @@ inline constexpr int kNodeDepth = 256;                         // levels of the 
 inline constexpr std::size_t kVertices = std::size_t(1) << 22;   // of the whole rig
 inline constexpr std::size_t kTriangles = std::size_t(1) << 23;  // of the whole rig
 inline constexpr std::size_t kZeroFilledElements = std::size_t(1) << 24;  // accessors without a bufferView, in all
-inline constexpr std::size_t kAccessorElements = std::size_t(1) << 27;    // read in all, each mesh instance counted
+// Bytes the accessors decode to (as floats: components x 4 bytes an element), in all, each
+// mesh instance and each use of a shared accessor counted: what reading the file costs in
+// memory, however small its own bytes are (31 targets sharing one 2^22-vertex BYTE accessor
+// are 16.8 MB of file and 1.5 GB decoded).
+inline constexpr std::size_t kDecodedBytes = std::size_t(512) << 20;
 inline constexpr std::uintmax_t kFileBytes = std::uintmax_t(1) << 30;     // the file and each file it names
 }  // namespace gltf_limits
 
