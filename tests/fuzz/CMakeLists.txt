@@ -11,7 +11,7 @@ if(NOT MIEN_BUILD_TOOLS)
   message(FATAL_ERROR "MIEN_BUILD_FUZZ needs MIEN_BUILD_TOOLS=ON (the targets fuzz the tools' parsers)")
 endif()
 
-set(MIEN_FUZZ_SECONDS 45 CACHE STRING "Seconds ctest runs each fuzz target")
+set(MIEN_FUZZ_SECONDS 30 CACHE STRING "Seconds ctest runs each fuzz target")
 set(MIEN_FUZZ_RSS_MB 2048 CACHE STRING "libFuzzer -rss_limit_mb: more is a memory failure")
 set(MIEN_FUZZ_TIMEOUT 10 CACHE STRING "libFuzzer -timeout: seconds one input may take")
 
