@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "mien/evolver/command_rater.hpp"
 #include "mien/evolver/session.hpp"
@@ -232,13 +233,18 @@ TEST(CommandRater, ARaterThatNeverReadsTimesOutOnTheWrite) {
 }
 
 // Whether process `pid` has ended: gone, or a zombie nobody has reaped yet (a killed
-// grandchild waits for whoever adopted it).
+// grandchild waits for whoever adopted it). A SIGKILL is delivered asynchronously, so this
+// looks again for a while before it says no (a wait for the signal, not a time bound).
 bool ended(const std::string& pid) {
-  std::ifstream stat("/proc/" + pid + "/stat");
-  std::string line;
-  if (!std::getline(stat, line)) return true;
-  const auto close = line.rfind(')');
-  return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';
+  for (int tries = 0; tries < 500; ++tries) {
+    std::ifstream stat("/proc/" + pid + "/stat");
+    std::string line;
+    if (!std::getline(stat, line)) return true;
+    const auto close = line.rfind(')');
+    if (close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z') return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
 }
 
 std::vector<std::string> pids_in(const std::filesystem::path& file) {

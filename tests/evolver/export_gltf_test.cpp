@@ -275,9 +275,21 @@ TEST_F(ExportGltf, BadInputIsRefusedWithOneLineNamingTheFile) {
     o.emotions = {mien::Emotion::Anger};
     o.variants_per_emotion = 1;
     mien::bank::save_bank(dir_ / "anger_only.mienbank", mien::bank::prototype_bank(o));
-    // 24 variants of 5 keys, 65535 frames per key: about 1.5 GB of weights on the default head
+    // The slowest timing the format allows (240 frames a key at 60 fps, a 480-frame hold)
+    // on 64 keys, 80 variants of each emotion: 15,601 frames a variant, about 1.3 GB of
+    // weights on the default head's targets, beyond export's 1 GiB.
     mien::bank::BankSpec slow = mien::bank::prototype_bank({});
-    slow.timing.frames_per_key = 65535;
+    slow.timing = {60.0f, 240, 480};
+    for (auto& [emotion, variants] : slow.emotions) {
+      const mien::bank::VariantSpec first = variants.at(0);
+      variants.clear();
+      for (int k = 0; k < 80; ++k) {
+        mien::bank::VariantSpec v = first;
+        v.id += "-slow" + std::to_string(k);
+        v.keyframes.resize(64, first.keyframes.back());
+        variants.push_back(v);
+      }
+    }
     mien::bank::save_bank(dir_ / "slow.mienbank", slow);
   }
   const std::string o = " -o \"" + out.string() + "\"";
