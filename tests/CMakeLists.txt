@@ -4,10 +4,9 @@ include(GoogleTest)
 # Where tests find ../shared/assets (real rigs made by others); tests skip when absent.
 get_filename_component(MIEN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
-# mien_add_test(NAME SOURCES... LIBS... [COST SECONDS]): one gtest executable registered
-# with ctest; COST (every test of it) makes ctest start long ones (Chromium) first.
+# mien_add_test(NAME SOURCES... LIBS...): one gtest executable registered with ctest.
 function(mien_add_test name)
-  cmake_parse_arguments(T "" "COST" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main mien::warnings)
   # Test code itself is compiled at -O1 in Release: what it tests (the libraries) keeps
@@ -18,10 +17,7 @@ function(mien_add_test name)
     MIEN_SHARED_DIR="${MIEN_SHARED_DIR}"
     MIEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MIEN_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  if(NOT T_COST)
-    set(T_COST 0)
-  endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${T_COST})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 add_subdirectory(runtime)

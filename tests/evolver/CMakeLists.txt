@@ -16,9 +16,7 @@ mien_add_test(mien_test_evolver_plausibility SOURCES plausibility_test.cpp LIBS 
 mien_add_test(mien_test_evolver_mien SOURCES mien_strategy_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_visible SOURCES visible_test.cpp LIBS mien::evolver_core mien::rig)
 mien_add_test(mien_test_evolver_evaluation SOURCES evaluation_test.cpp LIBS mien::evolver_core)
-# COST: its two Chromium tests took 164 s and 84 s in CI (f8d8f62); ctest starts them first
-mien_add_test(mien_test_evolver_evaluation_jspsych SOURCES evaluation_jspsych_test.cpp LIBS mien::evolver_core mien::rig mien::bank_writer nlohmann_json::nlohmann_json
-  COST 160)
+mien_add_test(mien_test_evolver_evaluation_jspsych SOURCES evaluation_jspsych_test.cpp LIBS mien::evolver_core mien::rig mien::bank_writer nlohmann_json::nlohmann_json)
 mien_add_test(mien_test_evolver_study SOURCES study_test.cpp LIBS mien::evolver_core mien::bank_writer nlohmann_json::nlohmann_json)
 target_compile_definitions(mien_test_evolver_study PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
 add_dependencies(mien_test_evolver_study mien-evolver)
