@@ -7,6 +7,7 @@
 #include "mien/emotion.hpp"
 #include "mien/facs.hpp"
 #include "mien/text.hpp"
+#include "mien/tools/quoted.hpp"
 
 namespace mien {
 namespace {
@@ -26,6 +27,15 @@ TEST(Emotion, NamesRoundTripAndAliasesParse) {
 static_assert(mien::trim(" \t x y \r\n") == "x y");
 static_assert(mien::iequals("Content-Length", "content-LENGTH") && !mien::iequals("AU1", "AU12"));
 
+// The one quoting rule of every message (mien/text.hpp, mien/tools/quoted.hpp).
+constexpr bool quotes_as(std::string_view in, std::string_view want, std::size_t max = 64) {
+  char buf[128] = {};
+  const std::size_t n = mien::quote_into(buf, sizeof buf, in, max);
+  return std::string_view(buf, n) == want;
+}
+static_assert(quotes_as("AU12", "\"AU12\""));
+static_assert(quotes_as("a\nb", "\"a\\nb\""));
+
 TEST(Text, TrimDropsAsciiSpaceAtBothEndsOnly) {
   EXPECT_EQ(mien::trim("  key = value\t\r\n"), "key = value");
   EXPECT_EQ(mien::trim("\v\f"), "");
@@ -33,6 +43,33 @@ TEST(Text, TrimDropsAsciiSpaceAtBothEndsOnly) {
   EXPECT_EQ(mien::trim("\xc2\xa0x"), "\xc2\xa0x") << "ASCII only: a UTF-8 no-break space stays";
   EXPECT_TRUE(mien::iequals("HAPPY", "happy"));
   EXPECT_FALSE(mien::iequals("\xc3\x89", "\xc3\xa9")) << "ASCII only";
+}
+
+TEST(Text, QuotedTextIsOnePrintableLine) {
+  EXPECT_EQ(mien::quoted("jaw\"Open\\"), "\"jaw\\\"Open\\\\\"");
+  EXPECT_EQ(mien::quoted("x\n\r\ty"), "\"x\\n\\r\\ty\"");
+  EXPECT_EQ(mien::quoted(std::string_view("\x1b[31m\0z\x7f", 8)), "\"\\x1b[31m\\x00z\\x7f\"")
+      << "ESC, NUL and DEL reach no terminal raw";
+  EXPECT_EQ(mien::quoted("caf\xc3\xa9 \xe2\x86\x92"), "\"caf\xc3\xa9 \xe2\x86\x92\"") << "UTF-8 stays";
+  EXPECT_EQ(mien::quoted("\xc2\x9b" "2J"), "\"\\u009b2J\"") << "a C1 control (CSI) is escaped";
+  EXPECT_EQ(mien::quoted("\xff\xc3(\xed\xa0\x80"), "\"\\xff\\xc3(\\xed\\xa0\\x80\"")
+      << "broken UTF-8 (a stray byte, a cut sequence, a surrogate) byte by byte";
+  EXPECT_EQ(mien::quoted("abcdef", 3), "\"abc\"...");
+  EXPECT_EQ(mien::quoted("\xe2\x86\x92\xe2\x86\x92", 1), "\"\xe2\x86\x92\"...") << "cut by characters";
+  const std::string huge(16u << 20, '\n');
+  EXPECT_EQ(mien::quoted(huge).size(), 2u + 64 * 2 + 3) << "a 16 MB name costs its first 64 characters";
+}
+
+TEST(Text, QuoteIntoAFixedBufferCutsWholeUnits) {
+  char buf[6];
+  EXPECT_EQ(mien::quote_into(buf, sizeof buf, "ab\x01" "cd"), 3u);
+  EXPECT_STREQ(buf, "\"ab") << "\\x01 did not fit whole, so nothing after it";
+  char tiny[1];
+  EXPECT_EQ(mien::quote_into(tiny, 1, "x"), 0u);
+  EXPECT_STREQ(tiny, "");
+  char utf[5];
+  mien::quote_into(utf, sizeof utf, "a\xe2\x86\x92");
+  EXPECT_STREQ(utf, "\"a") << "a UTF-8 sequence is never cut";
 }
 
 TEST(Facs, DefaultControlsAreTheThirtyNineOfTheDesign) {
