@@ -9,6 +9,9 @@
 //    where the brows only move — the test fails then);
 //  - a symmetric pose shades symmetrically: neutral and happiness are near mirror images
 //    (mean |left − mirrored right| over the face below a bound measured here);
+//  - under the chin reads as a soft shadow, not a dark band: its brightness against the
+//    cheeks' is at least 0.85 × the CPU render's (0.73 against 0.83; 0.53 before the
+//    lights' bounce from below was raised);
 //  - the studio's face framing makes the face fill its cell (and more than the head
 //    framing does).
 // MIEN_WRITE_DOCS=1 writes docs/studio_shading.png (CPU renders above, the studio below).
@@ -143,6 +146,21 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
     // the face's height in the face-framed cell: rows of the cell that show something
     const faceRows = (a) => { const bg = a[0]; let top = -1, bot = -1; for (let y = 0; y < SIZE; ++y) { let any = false; for (let x = 0; x < SIZE; ++x) if (Math.abs(a[y * SIZE + x] - bg) > 6) { any = true; break; } if (any) { if (top < 0) top = y; bot = y; } } return top < 0 ? 0 : bot - top + 1; };
     const faceCell = cellLum(rows['studio face'][0].el);
+    // under the chin: the central strip (40 % of the face box's width) from the chin to
+    // 10 % of the face's height below it, against the same strip at the cheeks' height
+    // (40 % of the face's height above the chin); a surface facing down is lit by the
+    // bounce from below, so it reads as a soft shadow, not as a dark band
+    const [cx0] = proj(fb.min.x + 0.3 * w, 0);
+    const [cx1] = proj(fb.max.x - 0.3 * w, 0);
+    const chin = fb.userData.chinY;
+    const rowOf = (y) => Math.round(proj(0, y)[1]);
+    const strip = (a, y0, y1) => {
+      let s = 0, n = 0;
+      for (let y = Math.max(0, Math.min(y0, y1)); y < Math.min(SIZE, Math.max(y0, y1)); ++y)
+        for (let x = Math.max(0, Math.floor(cx0)); x < Math.min(SIZE, Math.ceil(cx1)); ++x) { s += a[y * SIZE + x]; n++; }
+      return n ? s / n : 0;
+    };
+    const chinBand = (a) => strip(a, rowOf(chin), rowOf(chin - 0.1 * hgt)) / strip(a, rowOf(chin + 0.35 * hgt), rowOf(chin + 0.45 * hgt));
     return {
       region,
       studioAnger: change(studio.neutral, studio.anger),
@@ -154,6 +172,8 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
       coverageHead: coverage(studio.neutral),
       coverageFace: coverage(faceCell),
       faceRows: faceRows(faceCell),
+      studioChin: chinBand(studio.neutral),
+      cpuChin: chinBand(cpuL.neutral),
       rect: box.getBoundingClientRect().toJSON(),
     };
   }, { POSES, SIZE, cpu, poses, targets: state.targets });
@@ -174,6 +194,9 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
     '(measured 1.96 with the crease term, 0.37 without it)');
   for (const [p, e] of Object.entries(result.studioMirror))
     assert.ok(e < 4, `the symmetric ${p} pose shades symmetrically in the studio: mean mirror error ${e.toFixed(2)} grey levels`);
+  assert.ok(result.studioChin >= 0.85 * result.cpuChin,
+    `under the chin reads as a soft shadow, not a dark band: ${result.studioChin.toFixed(2)} of the cheeks' brightness ` +
+    `(the CPU render ${result.cpuChin.toFixed(2)}; 0.53 with the old dark ground bounce, 0.73 with the warm one)`);
   assert.ok(result.coverageFace > 1.3 * result.coverageHead && result.coverageFace > 0.45,
     `the face framing fills the cell (${result.coverageFace.toFixed(2)} of it, head framing ${result.coverageHead.toFixed(2)})`);
 

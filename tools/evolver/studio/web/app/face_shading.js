@@ -20,8 +20,9 @@
 //    (Lambert), both sides drawn with back faces (the inside of the mouth and lids)
 //    dim and unlit, as the CPU renderer shades them (albedo × 0.1; here × 0.3 in linear
 //    light, which shows about as bright after sRGB encoding).
-// Lights (addFaceLights): key above the camera, two equal fills left and right, a dim
-// sky/ground hemisphere (the rim: its sky from above and behind): symmetric, so a
+// Lights (addFaceLights): key above the camera, two equal fills left and right from a
+// little below, a sky/ground hemisphere whose ground is a warm bounce (under the chin and
+// the nose a soft shadow, as the CPU renderer's, not a dark band): symmetric, so a
 // symmetric pose shades symmetrically. Tone mapping: Khronos PBR Neutral, sRGB output (configureRenderer).
 import * as THREE from 'three';
 
@@ -353,7 +354,10 @@ export function addFaceLights(scene) {
   const lights = {
     key: mk(2.8),                       // above the camera, slightly warm
     fillL: mk(0.65), fillR: mk(0.65),   // equal, from both sides
-    sky: new THREE.HemisphereLight(0xdfe6f0, 0x3a3230, 0.5),  // sky above, warm ground bounce below
+    // sky above; below, a warm bounce as from a light floor or a reflector card, so the
+    // surfaces that face down (under the chin, the nose, the lids) read as soft shadow,
+    // not as dark bands
+    sky: new THREE.HemisphereLight(0xdfe6f0, 0xb89c88, 1.0),
   };
   lights.key.color.set(0xfff4ea);
   group.add(lights.sky);
@@ -364,8 +368,8 @@ export function addFaceLights(scene) {
     place(focus, dist) {
       const put = (l, x, y, z) => { l.position.set(focus.x + x * dist, focus.y + y * dist, focus.z + z * dist); l.target.position.copy(focus); };
       put(lights.key, 0, 0.75, 1);
-      put(lights.fillL, -1, -0.1, 0.55);
-      put(lights.fillR, 1, -0.1, 0.55);
+      put(lights.fillL, -1, -0.3, 0.55);
+      put(lights.fillR, 1, -0.3, 0.55);
     },
   };
 }
