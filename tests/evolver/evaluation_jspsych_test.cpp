@@ -325,13 +325,16 @@ std::string as_identified(const std::string& want) {
   return want == "None of the above" ? want : std::string(1, static_cast<char>(std::tolower(want[0]))) + want.substr(1);
 }
 
-// The browser tests run the smallest design the page has: one animation per emotion and
-// source, one pair per emotion (12 + 6). The page's code is the same for any design, the
+// The browser tests run small designs: the page's code is the same for any design, the
 // default 24 + 12 is checked in study.json above and run whole, by mouse and keyboard with
-// a reload, in the studio's Study mode (tests/studio/browser/study.test.mjs); a trial
-// takes a few seconds of software rendering, so the small design keeps CI short.
-Design small_design(const Study& s) {
-  return compose(s.candidates, {.rated_per_emotion_and_source = 1, .pairs_per_emotion = 1, .seed = 3});
+// a reload, in the studio's Study mode (tests/studio/browser/study.test.mjs). A trial
+// takes a few seconds of software rendering, so small designs keep CI short: two emotions
+// (surprise among them, for the pair picture), one animation per emotion and source, one
+// pair per emotion (4 + 2) for the participants here; one emotion (2 + 1) for the JATOS
+// run, which checks what JATOS adds.
+Design small_design(const Study& s, std::vector<Emotion> emotions = {Emotion::Fear, Emotion::Surprise}) {
+  return compose(s.candidates,
+                 {.rated_per_emotion_and_source = 1, .pairs_per_emotion = 1, .seed = 3, .emotions = std::move(emotions)});
 }
 
 TEST_F(EvaluationJspsych, ChromiumRunsTheStudyAndItsCsvImportsAsAnswered) {
@@ -339,8 +342,8 @@ TEST_F(EvaluationJspsych, ChromiumRunsTheStudyAndItsCsvImportsAsAnswered) {
     if (!fs::exists(kSource / "node_modules" / m)) FAIL() << m << " is not installed: run `npm ci` in " << kSource;
   const Design small = small_design(study_);
   const std::size_t rated = small.rated.size(), pairs = small.pairs.size();
-  ASSERT_EQ(rated, 12u);
-  ASSERT_EQ(pairs, 6u);
+  ASSERT_EQ(rated, 4u);
+  ASSERT_EQ(pairs, 2u);
   const fs::path dir = dir_ / "small";
   export_jspsych(dir / "study", std::span(&study_.bank, 1), small, study_.options());
   const nlohmann::json runs = {scripted_run(0, "mouse", rated, pairs), scripted_run(1, "keyboard", rated, pairs)};
@@ -384,7 +387,7 @@ TEST_F(EvaluationJspsych, ChromiumRunsTheStudyAndItsCsvImportsAsAnswered) {
 }
 
 TEST_F(EvaluationJspsych, ChromiumRunsTheJatosExportAndJatosGetsTheCsv) {
-  const Design small = small_design(study_);
+  const Design small = small_design(study_, {Emotion::Anger});
   JspsychOptions o = study_.options();
   o.jatos = true;
   o.participants = 1;  // so JATOS's worker id picks order 0
@@ -394,20 +397,20 @@ TEST_F(EvaluationJspsych, ChromiumRunsTheJatosExportAndJatosGetsTheCsv) {
   EXPECT_EQ(text(dir_ / "study/index.html").find("jatos"), std::string::npos) << "only a --jatos export loads it";
   EXPECT_EQ(nlohmann::json::parse(text(dir / "study/study.json")).value("jatos", false), true);
   fs::copy_file(kSource / "tests/evolver/browser/mock_jatos.js", dir / "study/jatos.js");
-  run_browser(dir, {{"runs", {scripted_run(0, "mouse", 12, 6)}}, {"forbidden", study_.ids}});
+  run_browser(dir, {{"runs", {scripted_run(0, "mouse", small.rated.size(), small.pairs.size())}}, {"forbidden", study_.ids}});
 
   const JspsychAnswers got = import_jspsych_csv(text(dir / "participant-0.csv"), small, kSeed, 1);
-  ASSERT_EQ(got.ratings.size(), 12u);
-  ASSERT_EQ(got.preferences.size(), 6u);
+  ASSERT_EQ(got.ratings.size(), 2u);
+  ASSERT_EQ(got.preferences.size(), 1u);
   const Presentation pr = present(small, kSeed, 0);
-  for (std::size_t k = 0; k < 12; ++k) {
+  for (std::size_t k = 0; k < got.ratings.size(); ++k) {
     EXPECT_EQ(got.ratings[k].participant, "4711") << "the id is JATOS's worker id";
     EXPECT_EQ(got.ratings[k].stimulus, pr.rated_order[k]);
     const auto& id = got.ratings[k].identified;
     EXPECT_EQ(id ? std::string(mien::name_of(*id)) : "None of the above", as_identified(identification(0, k)));
     for (std::size_t s = 0; s < kScaleCount; ++s) EXPECT_EQ(got.ratings[k].scale[s], scale(0, k, s));
   }
-  for (std::size_t k = 0; k < 6; ++k)
+  for (std::size_t k = 0; k < got.preferences.size(); ++k)
     EXPECT_EQ(got.preferences[k].chosen, left(0, k) == pr.evolved_left[k] ? Source::Evolved : Source::Manual);
 }
 
