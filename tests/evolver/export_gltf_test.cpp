@@ -13,8 +13,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <numbers>
 #include <span>
 #include <string>
@@ -247,17 +250,22 @@ TEST_F(ExportGltf, ArkitRigIsDrivenThroughTheRuntimesMapAndUnmappedControlsAreRe
   for (auto c : map.unmapped_controls())
     EXPECT_NE(r.err.find(" " + std::string(rb.bank.control(c))), std::string::npos) << r.err;
 
+  // Face Cap's head (mesh 2) holds the targets; the file's own 4 animations come first
   const Glb g = split_glb(read_bytes(dir_ / "arkit.glb"));
-  EXPECT_EQ(g.json["meshes"][0]["extras"]["targetNames"].get<std::vector<std::string>>(), names);
-  const auto anims = animations(g);
-  ASSERT_EQ(anims.size(), rb.bank.total_variants());
+  EXPECT_EQ(g.json["meshes"][2]["extras"]["targetNames"].get<std::vector<std::string>>(), names);
+  const auto& all = g.json["animations"];
+  ASSERT_EQ(all.size(), 4 + rb.bank.total_variants());
   // surprise/1: the animation after happiness, sadness, anger and fear (2 each) and surprise/0
-  const Animation& an = anims[9];
-  ASSERT_EQ(an.name.rfind("surprise/1 ", 0), 0u) << an.name;
+  const auto& an = all[4 + 9];
+  ASSERT_EQ(an["name"].get<std::string>().rfind("surprise/1 ", 0), 0u) << an["name"];
+  ASSERT_EQ(an["channels"].size(), 1u);
+  EXPECT_EQ(g.json["nodes"][an["channels"][0]["target"]["node"].get<std::size_t>()]["mesh"], 2);
+  const auto& sampler = an["samplers"][an["channels"][0]["sampler"].get<std::size_t>()];
+  const auto times = scalars(g, sampler["input"]), weights = scalars(g, sampler["output"]);
   for (std::size_t f : {3u, 8u, 17u, 27u}) {
-    const auto want = runtime_weights(rb.bank, map, mien::Emotion::Surprise, 1, an.times.at(f));
+    const auto want = runtime_weights(rb.bank, map, mien::Emotion::Surprise, 1, times.at(f));
     for (std::size_t t = 0; t < names.size(); ++t)
-      EXPECT_NEAR(an.weights.at(f * names.size() + t), want[t], 1e-6) << "frame " << f << " " << names[t];
+      EXPECT_NEAR(weights.at(f * names.size() + t), want[t], 1e-6) << "frame " << f << " " << names[t];
   }
 }
 
@@ -324,7 +332,8 @@ TEST_F(ExportGltf, BadInputIsRefusedWithOneLineNamingTheFile) {
 
 // three.js (GLTFLoader + AnimationMixer in Chromium) plays the file as the runtime
 // previews it: this test writes the .glb and what the runtime shows at chosen times
-// (expected.json), then runs browser/export_gltf.test.mjs on them.
+// (expected.json), then runs browser/export_gltf.test.mjs on them; with ../shared, an
+// export onto Face Cap too (its meshes and own clips there, its head playing a variant).
 TEST_F(ExportGltf, ChromiumPlaysTheExportInThreeJsAsTheRuntimePreviews) {
   for (const char* m : {"three", "playwright-core"})
     if (!fs::exists(kSource / "node_modules" / m)) FAIL() << m << " is not installed: run `npm ci` in " << kSource;
@@ -368,11 +377,39 @@ TEST_F(ExportGltf, ChromiumPlaysTheExportInThreeJsAsTheRuntimePreviews) {
                         {"tolerance_lerp", 1e-5}});
     }
   }
-  const nlohmann::json expected = {{"glb", "out.glb"},
-                                   {"targets", names},
-                                   {"animations", bank.total_variants()},
-                                   {"durations", durations},
-                                   {"checks", checks}};
+  nlohmann::json expected = {{"glb", "out.glb"},
+                             {"targets", names},
+                             {"animations", bank.total_variants()},
+                             {"durations", durations},
+                             {"checks", checks}};
+  // A real rig too, when ../shared has it: Face Cap's 4 meshes and its own 4 clips kept,
+  // its head playing a variant at its key frames, the hold and the way back (on frames:
+  // the baked values themselves).
+  const fs::path facecap = kShared / "assets/facecap/facecap_decoded.glb";
+  if (fs::exists(facecap)) {
+    ASSERT_EQ(export_to("--rig \"" + facecap.string() + "\"", dir_ / "facecap_mien.glb").code, 0);
+    const auto fc_names = mien::rig::load_gltf(facecap).target_names();
+    const mien::RigMap fc_map = rig_map(bank, fc_names);
+    const nlohmann::json in = split_glb(read_bytes(facecap)).json;
+    std::vector<std::string> own;
+    for (const auto& a : in["animations"]) own.push_back(a["name"]);
+    nlohmann::json fc_checks = nlohmann::json::array();
+    const mien::VariantView v = bank.variant(mien::Emotion::Happiness, 0);
+    const std::string name = "happiness/0 " + std::string(v.id);
+    for (double frame : {0.0, 4.0, 8.0, 13.0, 20.0, 26.0}) {
+      const float t = static_cast<float>(frame / timing.fps);
+      const auto w = runtime_weights(bank, fc_map, mien::Emotion::Happiness, 0, t);
+      fc_checks.push_back({{"animation", name}, {"time", t}, {"runtime", w}, {"lerp", w},
+                           {"tolerance_runtime", 1e-5}, {"tolerance_lerp", 1e-5}});
+    }
+    expected["rig"] = {{"glb", "facecap_mien.glb"},
+                       {"targets", fc_names},
+                       {"animations", own.size() + bank.total_variants()},
+                       {"own_animations", own},
+                       {"meshes", in["meshes"].size()},
+                       {"durations", {{name, mien::preview_cycle_seconds(v.key_count, timing)}}},
+                       {"checks", fc_checks}};
+  }
   std::ofstream(dir_ / "expected.json") << expected.dump(1);
 
   const std::string cmd = "cd \"" + kSource.string() + "\" && MIEN_EXPORT_GLTF_DIR=\"" + dir_.string() +
@@ -383,6 +420,331 @@ TEST_F(ExportGltf, ChromiumPlaysTheExportInThreeJsAsTheRuntimePreviews) {
   EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << log;
   EXPECT_NE(log.find("# pass 1\n"), std::string::npos) << "the browser test ran and passed (not skipped):\n" << log;
   EXPECT_NE(log.find("# skipped 0\n"), std::string::npos) << log;
+}
+
+// ---- --rig: the user's file kept whole, the variants added ----
+
+// A glTF file's JSON and its buffers' bytes (a .glb's binary chunk, or the files a .gltf names).
+struct GltfFile {
+  nlohmann::json json;
+  std::vector<std::vector<std::uint8_t>> buffers;
+  fs::path dir;
+};
+
+GltfFile read_gltf(const fs::path& p) {
+  GltfFile f;
+  f.dir = p.parent_path();
+  const auto bytes = read_bytes(p);
+  if (p.extension() == ".glb") {
+    Glb g = split_glb(bytes);
+    f.json = std::move(g.json);
+    f.buffers.push_back(std::move(g.bin));
+  } else {
+    f.json = nlohmann::json::parse(bytes.begin(), bytes.end());
+    for (const auto& b : f.json.value("buffers", nlohmann::json::array()))
+      f.buffers.push_back(read_bytes(f.dir / b["uri"].get<std::string>()));
+  }
+  return f;
+}
+
+std::vector<std::uint8_t> view_bytes(const GltfFile& f, std::size_t v) {
+  const auto& bv = f.json["bufferViews"][v];
+  const auto& buf = f.buffers.at(bv.value("buffer", std::size_t(0)));
+  const std::size_t off = bv.value("byteOffset", std::size_t(0)), n = bv["byteLength"];
+  if (off + n > buf.size()) return {};
+  return {buf.begin() + static_cast<std::ptrdiff_t>(off), buf.begin() + static_cast<std::ptrdiff_t>(off + n)};
+}
+
+std::vector<std::uint8_t> image_bytes(const GltfFile& f, std::size_t i) {
+  const auto& im = f.json["images"][i];
+  if (im.contains("bufferView")) return view_bytes(f, im["bufferView"]);
+  return read_bytes(f.dir / im["uri"].get<std::string>());
+}
+
+// A mesh's target names as the loader names them (extras.targetNames, else "target<k>").
+std::vector<std::string> mesh_targets(const nlohmann::json& mesh) {
+  std::vector<std::string> names;
+  const std::size_t n = mesh["primitives"][0].value("targets", nlohmann::json::array()).size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& tn = mesh.value("extras", nlohmann::json::object()).value("targetNames", nlohmann::json::array());
+    names.push_back(k < tn.size() && tn[k].is_string() ? tn[k].get<std::string>() : "target" + std::to_string(k));
+  }
+  return names;
+}
+
+// A copy of a glTF JSON with the values the specification gives as defaults written out
+// where they are left out (accessor and sparse byteOffset 0, normalized false, bufferView
+// byteOffset 0, primitive mode 4 = TRIANGLES, sampler wrapS/wrapT 10497 = REPEAT; glTF 2.0,
+// 5.1, 5.11, 5.24, 5.26), so that files meaning the same compare equal whichever way
+// a writer spells them (tinygltf writes some defaults and leaves others out).
+nlohmann::json with_defaults(nlohmann::json j) {
+  if (j.contains("accessors"))
+    for (auto& a : j["accessors"]) {
+      if (!a.contains("byteOffset")) a["byteOffset"] = 0;
+      if (!a.contains("normalized")) a["normalized"] = false;
+      if (a.contains("sparse"))
+        for (const char* part : {"indices", "values"})
+          if (!a["sparse"][part].contains("byteOffset")) a["sparse"][part]["byteOffset"] = 0;
+    }
+  if (j.contains("bufferViews"))
+    for (auto& v : j["bufferViews"])
+      if (!v.contains("byteOffset")) v["byteOffset"] = 0;
+  if (j.contains("meshes"))
+    for (auto& m : j["meshes"])
+      for (auto& p : m["primitives"])
+        if (!p.contains("mode")) p["mode"] = 4;
+  if (j.contains("samplers"))
+    for (auto& s : j["samplers"])
+      for (const char* w : {"wrapS", "wrapT"})
+        if (!s.contains(w)) s[w] = 10497;
+  return j;
+}
+
+// Everything of `in` is in `out` as it was: the same JSON for the nodes (names, hierarchy,
+// transforms, extras), meshes (primitives, attributes with every TEXCOORD set, targets,
+// target names), materials, textures, samplers, skins, cameras, scenes, the extension lists
+// and the accessors; every bufferView and image with the same bytes; the file's own
+// animations first and unchanged; one buffer, the .glb's binary chunk.
+void expect_kept_whole(const GltfFile& in, const GltfFile& out) {
+  const nlohmann::json i = with_defaults(in.json), o = with_defaults(out.json);
+  for (const char* key : {"asset", "nodes", "meshes", "materials", "textures", "samplers", "skins", "cameras", "scenes",
+                          "scene", "extensionsUsed", "extensionsRequired", "extensions", "extras"})
+    EXPECT_EQ(o.value(key, nlohmann::json()), i.value(key, nlohmann::json())) << key << " kept";
+  const auto& ia = i["accessors"];
+  ASSERT_GE(o["accessors"].size(), ia.size());
+  for (std::size_t a = 0; a < ia.size(); ++a) EXPECT_EQ(o["accessors"][a], ia[a]) << "accessor " << a << " kept";
+  const auto& iv = in.json["bufferViews"];
+  ASSERT_GE(out.json["bufferViews"].size(), iv.size());
+  for (std::size_t v = 0; v < iv.size(); ++v) {
+    // (tinygltf adds a missing `target` hint from the view's use: only the file's own is compared)
+    for (const char* key : {"byteLength", "byteStride", "target", "name", "extras"})
+      if (std::string_view(key) != "target" || iv[v].contains(key))
+        EXPECT_EQ(out.json["bufferViews"][v].value(key, nlohmann::json()), iv[v].value(key, nlohmann::json()))
+            << "bufferView " << v << " " << key;
+    EXPECT_TRUE(view_bytes(out, v) == view_bytes(in, v)) << "bufferView " << v << " holds the same bytes";
+  }
+  const auto images = in.json.value("images", nlohmann::json::array());
+  ASSERT_EQ(out.json.value("images", nlohmann::json::array()).size(), images.size());
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    EXPECT_EQ(out.json["images"][i].value("name", ""), images[i].value("name", ""));
+    if (images[i].contains("mimeType")) EXPECT_EQ(out.json["images"][i]["mimeType"], images[i]["mimeType"]);
+    EXPECT_FALSE(out.json["images"][i].contains("uri")) << "image " << i << " is inside the .glb";
+    const auto b = image_bytes(in, i);
+    EXPECT_FALSE(b.empty());
+    EXPECT_TRUE(image_bytes(out, i) == b) << "image " << i << " holds the same bytes";
+  }
+  const auto anims = in.json.value("animations", nlohmann::json::array());
+  ASSERT_GE(out.json.value("animations", nlohmann::json::array()).size(), anims.size());
+  for (std::size_t a = 0; a < anims.size(); ++a) EXPECT_EQ(out.json["animations"][a], anims[a]) << "animation " << a;
+  ASSERT_EQ(out.json["buffers"].size(), 1u);
+  EXPECT_FALSE(out.json["buffers"][0].contains("uri")) << "one buffer, the .glb's binary chunk";
+}
+
+// The animations added after the file's own: one per variant, in bank order, each with one
+// LINEAR "weights" channel on every node whose mesh has a target the map drives, whose
+// values follow that mesh's own targets by name and equal the runtime's weights at every
+// frame (exactly 0 first and last). Returns the meshes animated.
+std::set<std::size_t> expect_variants_on_every_mesh(const GltfFile& in, const Glb& out, const mien::Bank& bank,
+                                                    const mien::RigMap& map, const std::vector<std::string>& rig_names) {
+  std::vector<bool> driven(rig_names.size(), true);
+  for (auto t : map.undriven_targets()) driven[t] = false;
+  std::set<std::size_t> meshes;
+  std::map<std::size_t, std::vector<int>> slots;  // mesh -> rig target of each of its targets
+  for (std::size_t m = 0; m < in.json["meshes"].size(); ++m)
+    for (const auto& n : mesh_targets(in.json["meshes"][m])) {
+      const auto it = std::find(rig_names.begin(), rig_names.end(), n);
+      const int t = it == rig_names.end() ? -1 : static_cast<int>(it - rig_names.begin());
+      slots[m].push_back(t);
+      if (t >= 0 && driven[static_cast<std::size_t>(t)]) meshes.insert(m);
+    }
+  std::set<int> want_nodes;
+  for (std::size_t n = 0; n < in.json["nodes"].size(); ++n)
+    if (meshes.count(in.json["nodes"][n].value("mesh", std::size_t(-1)))) want_nodes.insert(static_cast<int>(n));
+  EXPECT_FALSE(want_nodes.empty());
+
+  const std::size_t own = in.json.value("animations", nlohmann::json::array()).size();
+  const auto& all = out.json["animations"];
+  EXPECT_EQ(all.size(), own + bank.total_variants());
+  std::size_t a = own;
+  for (mien::Emotion e : mien::kBasicEmotions)
+    for (std::size_t i = 0; i < bank.variant_count(e) && a < all.size(); ++i, ++a) {
+      const auto& an = all[a];
+      EXPECT_EQ(an["name"], std::string(mien::name_of(e)) + "/" + std::to_string(i) + " " +
+                                std::string(bank.variant(e, i).id));
+      std::set<int> nodes;
+      for (const auto& ch : an["channels"]) {
+        EXPECT_EQ(ch["target"]["path"], "weights");
+        const int node = ch["target"]["node"];
+        nodes.insert(node);
+        const auto& s = an["samplers"][ch["sampler"].get<std::size_t>()];
+        EXPECT_EQ(s.value("interpolation", "LINEAR"), "LINEAR");
+        const auto times = scalars(out, s["input"]);
+        const auto w = scalars(out, s["output"]);
+        const std::vector<int>& slot = slots[in.json["nodes"][static_cast<std::size_t>(node)]["mesh"]];
+        EXPECT_EQ(times.size(), cycle_frames(bank.variant(e, i).key_count, bank.timing()));
+        if (w.size() != times.size() * slot.size()) {
+          ADD_FAILURE() << an["name"] << " node " << node << ": " << w.size() << " weights for " << times.size()
+                        << " times x " << slot.size() << " targets";
+          continue;
+        }
+        for (std::size_t f = 0; f < times.size(); ++f) {
+          const auto rt = runtime_weights(bank, map, e, i, times[f]);
+          for (std::size_t k = 0; k < slot.size(); ++k) {
+            const float want = slot[k] < 0 || f == 0 || f + 1 == times.size() ? 0.0f : rt[static_cast<std::size_t>(slot[k])];
+            EXPECT_NEAR(w[f * slot.size() + k], want, 1e-6) << an["name"] << " node " << node << " frame " << f;
+          }
+        }
+      }
+      EXPECT_EQ(nodes, want_nodes) << an["name"] << ": a channel on every node whose mesh has the targets";
+    }
+  return meshes;
+}
+
+// Runs the Khronos validator on `file`; returns its summary line and output.
+std::string validate(const fs::path& file, const fs::path& log, int* status) {
+  const std::string cmd = "node \"" + (kSource / "tools/rig/validate_gltf.mjs").string() + "\" \"" + file.string() +
+                          "\" > \"" + log.string() + "\" 2>&1";
+  const int rc = std::system(cmd.c_str());
+  *status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return text(log);
+}
+
+// The real rigs: Face Cap (13 nodes: head, eyes and teeth meshes, UVs, 4 animations of its
+// own) and ICT-FaceKit (sparse targets) come back whole with the variants added on the
+// mesh that has the targets; the validator finds no error in either.
+TEST_F(ExportGltf, RealRigsAreKeptWholeAndTheVariantsAnimateTheirMorphMeshes) {
+  if (!fs::exists(kSource / "node_modules/gltf-validator"))
+    FAIL() << "gltf-validator is not installed: run `npm ci` in " << kSource;
+  const RuntimeBank rb(bank_);
+  int tried = 0;
+  for (const char* name : {"facecap/facecap_decoded.glb", "ict-facekit/ict_facekit_expressions.glb"}) {
+    const fs::path rig = kShared / "assets" / name;
+    if (!fs::exists(rig)) continue;
+    ++tried;
+    SCOPED_TRACE(rig.string());
+    const fs::path out = dir_ / (rig.stem().string() + "_mien.glb");
+    const CliRun r = export_to("--rig \"" + rig.string() + "\"", out);
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("the file kept whole; each animation drives mesh"), std::string::npos) << r.out;
+    const GltfFile in = read_gltf(rig), got = read_gltf(out);
+    expect_kept_whole(in, got);
+    const auto names = mien::rig::load_gltf(rig).target_names();
+    const auto meshes = expect_variants_on_every_mesh(in, split_glb(read_bytes(out)), rb.bank, rig_map(rb.bank, names), names);
+    EXPECT_EQ(meshes.size(), 1u) << "one mesh of each has morph targets";
+    int status = -1;
+    const std::string log = validate(out, dir_ / "validator.txt", &status);
+    EXPECT_EQ(status, 0) << log;
+    EXPECT_NE(log.find(": 0 errors,"), std::string::npos) << log;
+  }
+  if (tried == 0) GTEST_SKIP() << "../shared/assets has neither facecap nor ict-facekit";
+}
+
+// Several meshes sharing target names (Face Cap with a second morph mesh under its teeth
+// node holding 6 of the head's targets in reverse order, plus a node's extras and a
+// material extension): each variant animates both meshes, each by its own target names.
+TEST_F(ExportGltf, MeshesSharingTargetNamesAreAllAnimatedByEachVariant) {
+  const fs::path facecap = kShared / "assets/facecap/facecap_decoded.glb";
+  if (!fs::exists(facecap)) GTEST_SKIP() << facecap << " is absent";
+  Glb g = split_glb(read_bytes(facecap));
+  nlohmann::json second = g.json["meshes"][2];
+  const auto head_names = mesh_targets(second);
+  nlohmann::json targets = nlohmann::json::array(), names = nlohmann::json::array();
+  for (const char* n : {"jawOpen", "mouthSmile_L", "mouthSmile_R", "mouthFunnel", "eyeBlink_L", "tongueOut"}) {
+    const auto it = std::find(head_names.begin(), head_names.end(), n);
+    ASSERT_NE(it, head_names.end()) << n;
+    targets.insert(targets.begin(), second["primitives"][0]["targets"][static_cast<std::size_t>(it - head_names.begin())]);
+    names.insert(names.begin(), n);
+  }
+  second["name"] = "inner mouth";
+  second["primitives"][0]["targets"] = targets;
+  second["extras"]["targetNames"] = names;
+  second["weights"] = std::vector<double>(names.size(), 0.0);
+  g.json["meshes"].push_back(second);
+  nlohmann::json node = g.json["nodes"][3];
+  node["mesh"] = g.json["meshes"].size() - 1;
+  node["name"] = "inner mouth";
+  node["extras"] = {{"kept", "yes"}, {"n", 3}};
+  g.json["nodes"].push_back(node);
+  g.json["nodes"][9]["children"].push_back(g.json["nodes"].size() - 1);
+  g.json["materials"][0]["extensions"]["KHR_materials_emissive_strength"] = {{"emissiveStrength", 2.0}};
+  g.json["extensionsUsed"] = {"KHR_materials_emissive_strength"};
+  const fs::path rig = dir_ / "two_morph_meshes.glb";
+  mien::rig::test::write_bytes(rig, join_glb(g));
+
+  const fs::path out = dir_ / "two_mien.glb";
+  const CliRun r = export_to("--rig \"" + rig.string() + "\"", out);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("mesh 2, mesh 4 \"inner mouth\" (2 weights channels)"), std::string::npos) << r.out;
+  const GltfFile in = read_gltf(rig), got = read_gltf(out);
+  expect_kept_whole(in, got);
+  const RuntimeBank rb(bank_);
+  const auto rig_names = mien::rig::load_gltf(rig).target_names();
+  const auto meshes = expect_variants_on_every_mesh(in, split_glb(read_bytes(out)), rb.bank, rig_map(rb.bank, rig_names), rig_names);
+  EXPECT_EQ(meshes, (std::set<std::size_t>{2, 4}));
+}
+
+// --map as render takes it: a rig with its own names (Khronos MorphStressTest: "Key 1" ...
+// "Key 8", three textures in PNG files beside it, three animations of its own) is driven by
+// the rows and comes back whole, its images inside the .glb; a bad row is refused by line.
+TEST_F(ExportGltf, MapFileDrivesARigWithOtherNamesAndItsTexturesComeInside) {
+  const fs::path rig = kShared / "assets/MorphStressTest/MorphStressTest.gltf";
+  if (!fs::exists(rig)) GTEST_SKIP() << rig << " is absent";
+  std::ofstream(dir_ / "keys.map") << "# MorphStressTest's keys\nAU12 Key1\nAU26 Key2 0.5\nAU4 Key3\n";
+  const fs::path out = dir_ / "stress.glb";
+  const CliRun r = export_to("--rig \"" + rig.string() + "\" --map \"" + (dir_ / "keys.map").string() + "\"", out);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const GltfFile in = read_gltf(rig), got = read_gltf(out);
+  expect_kept_whole(in, got);
+  EXPECT_EQ(got.json["images"].size(), 3u);
+  const RuntimeBank rb(bank_);
+  const auto names = mien::rig::load_gltf(rig).target_names();
+  const std::vector<std::string_view> views(names.begin(), names.end());
+  const std::vector<mien::MappingRow> rows = {{"AU12", "Key1", 1.0f}, {"AU26", "Key2", 0.5f}, {"AU4", "Key3", 1.0f}};
+  mien::RigMapOptions opt;
+  opt.user = rows;
+  const auto map = mien::RigMap::build(rb.bank, views, opt);
+  ASSERT_TRUE(map);
+  EXPECT_EQ(map->undriven_targets().size(), names.size() - 3);
+  EXPECT_EQ(expect_variants_on_every_mesh(in, split_glb(read_bytes(out)), rb.bank, map.value(), names).size(), 1u);
+  if (fs::exists(kSource / "node_modules/gltf-validator")) {
+    int status = -1;
+    const std::string log = validate(out, dir_ / "validator.txt", &status);
+    EXPECT_EQ(status, 0) << log;
+    EXPECT_NE(log.find(": 0 errors,"), std::string::npos) << log;
+  }
+
+  std::ofstream(dir_ / "bad.map") << "AU12 Key1\nAU26\n";
+  const CliRun bad = export_to("--rig \"" + rig.string() + "\" --map \"" + (dir_ / "bad.map").string() + "\"", dir_ / "bad.glb");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(lines(bad.err), 1u) << bad.err;
+  EXPECT_NE(bad.err.find((dir_ / "bad.map").string() + ":2: expected 'CONTROL TARGET [WEIGHT]'"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad.glb"));
+}
+
+// A rig onto which no control maps (Khronos SimpleMorph and AnimatedMorphCube: unnamed
+// targets, "target0" and "target1" as the loader names them) is refused in one line listing its target names, and nothing is written.
+TEST_F(ExportGltf, ARigOntoWhichNoControlMapsIsRefusedListingItsTargetNames) {
+  struct Case {
+    const char* rig;
+    std::string says;
+  };
+  int tried = 0;
+  for (const Case& c : {Case{"SimpleMorph/SimpleMorph.gltf", "its 2 morph targets \"target0\", \"target1\";"},
+                        Case{"AnimatedMorphCube/AnimatedMorphCube.gltf", "its 2 morph targets \"target0\", \"target1\";"}}) {
+    const fs::path rig = kShared / "assets" / c.rig;
+    if (!fs::exists(rig)) continue;
+    ++tried;
+    const fs::path out = dir_ / "none.glb";
+    const CliRun r = export_to("--rig \"" + rig.string() + "\"", out);
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find(rig.filename().string() + ": no control of the bank maps onto " + c.says), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("--map FILE"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  if (tried == 0) GTEST_SKIP() << "../shared/assets has neither SimpleMorph nor AnimatedMorphCube";
 }
 
 // The writer's own refusals (mien::rig::glb_bytes with animations).

@@ -1,42 +1,53 @@
-// cli/cmd_export_gltf.cpp — `mien-evolver export gltf`: a rig (the default FACS head
-// unless --rig names a .gltf/.glb) written as a .glb with every variant of a bank (or of
-// one emotion) as a named glTF animation of the mesh's morph-target weights. Each
-// animation is one loop cycle of the runtime's preview (mien::sample_preview: neutral,
-// the keys cosine-eased, the hold, back to neutral) baked one key per frame at the bank's
-// fps, the control weights mapped onto the rig's targets by the runtime's RigMap.
+// cli/cmd_export_gltf.cpp — `mien-evolver export gltf`: every variant of a bank (or of
+// one emotion) as a named glTF animation of morph-target weights. Without --rig the file
+// is mien's generated FACS head; with --rig the user's .gltf/.glb is kept whole (every
+// node, mesh, skin, material, texture, animation, extra and extension) and the variants
+// are added as animations on each of its meshes whose targets they drive. Each animation
+// is one loop cycle of the runtime's preview (mien::sample_preview: neutral, the keys
+// cosine-eased, the hold, back to neutral) baked one key per frame at the bank's fps, the
+// control weights mapped onto the rig's targets by the runtime's RigMap (--map: user rows).
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "map_file.hpp"
 #include "open_bank.hpp"
 #include "mien/emotion.hpp"
 #include "mien/rig/gltf.hpp"
 #include "mien/rig/head.hpp"
 #include "mien/rig_map.hpp"
+#include "mien/tools/quoted.hpp"
 #include "mien/tools/preview.hpp"
 
 namespace mien::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: mien-evolver export gltf --bank FILE [--rig R.glb|R.gltf] [--emotion EMOTION] -o OUT.glb\n"
-    "  the rig (default: mien's generated FACS head) as a .glb with every variant of the bank\n"
-    "  (or of --emotion only) as a glTF animation of the mesh's morph-target weights, named\n"
-    "  '<emotion>/<index> <variant id>', e.g. 'anger/0 anger-proto-1': emotions in the order\n"
-    "  happiness sadness anger fear surprise disgust, variants in bank order (index as in\n"
-    "  `render --variant`); a game finds an emotion's animations by the prefix 'anger/'.\n"
+    "usage: mien-evolver export gltf --bank FILE [--rig R.glb|R.gltf [--map MAP.txt]] [--emotion EMOTION] -o OUT.glb\n"
+    "  every variant of the bank (or of --emotion only) as a glTF animation of morph-target\n"
+    "  weights, named '<emotion>/<index> <variant id>', e.g. 'anger/0 anger-proto-1': emotions\n"
+    "  in the order happiness sadness anger fear surprise disgust, variants in bank order (index\n"
+    "  as in `render --variant`); a game finds an emotion's animations by the prefix 'anger/'.\n"
+    "  --rig   your rig, kept whole: every node, mesh, skin, material, texture, UV set, extra,\n"
+    "          extension and animation of it is written back (buffers and images inside the\n"
+    "          .glb), the variants added as animations with one channel on every node whose\n"
+    "          mesh has targets they drive (head, teeth, eyes... move together); default:\n"
+    "          mien's generated FACS head\n"
+    "  --map   control->target table for rigs with other names: lines 'CONTROL TARGET [WEIGHT]'\n"
+    "          (as `render --map`); a rig onto which no control maps is refused\n"
     "  Each animation is one loop of the runtime's preview at the bank's timing: frame 0\n"
     "  neutral, key i at frame (i+1) x frames_per_key, the last key held hold_frames, back to\n"
     "  neutral over one key interval; one LINEAR keyframe per frame at the bank's fps, so\n"
     "  every frame time shows exactly the runtime's cosine-eased weights. Bank controls reach\n"
-    "  the rig's targets through the runtime's RigMap (FACS or ARKit names); controls that\n"
-    "  drive no target are listed on stderr.\n";
+    "  the rig's targets through the runtime's RigMap (FACS or ARKit names, --map rows);\n"
+    "  controls that drive no target are listed on stderr.\n";
 
 // The glTF output holds 4-byte floats; refuse timings that would make a file larger than
 // the loader reads back (a bank's frames_per_key and hold_frames go up to 65535).
@@ -47,6 +58,18 @@ struct Selected {
   std::size_t index;
 };
 
+// "RIG: no control of the bank maps onto its N morph targets "a", "b", ... (K more); ..."
+// with the names quoted and the list cut after about 400 characters.
+std::string nothing_maps(const std::string& rig, const std::vector<std::string>& names) {
+  std::string list;
+  std::size_t shown = 0;
+  for (; shown < names.size() && list.size() < 400; ++shown) list += (shown ? ", " : "") + mien::quoted(names[shown], 40);
+  if (shown < names.size()) list += ", ... (" + std::to_string(names.size() - shown) + " more)";
+  return rig + ": no control of the bank maps onto its " + std::to_string(names.size()) + " morph target" +
+         (names.size() == 1 ? "" : "s") + " " + list +
+         "; name them in a --map FILE (lines 'CONTROL TARGET [WEIGHT]')";
+}
+
 }  // namespace
 
 int export_gltf(std::vector<std::string> words) {
@@ -55,7 +78,7 @@ int export_gltf(std::vector<std::string> words) {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  args.allow_only({"bank", "rig", "emotion", "out", "help"});
+  args.allow_only({"bank", "rig", "map", "emotion", "out", "help"});
   if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional()[0] + "'");
   const auto bank_path = args.get("bank");
   if (!bank_path) throw UsageError("no bank (--bank FILE)");
@@ -91,8 +114,15 @@ int export_gltf(std::vector<std::string> words) {
   if (rig->targets.empty()) throw Failure(rig->name + ": the rig has no morph targets to animate");
   const std::vector<std::string> names = rig->target_names();
   const std::vector<std::string_view> views(names.begin(), names.end());
-  const auto map = RigMap::build(bank, views);
+  const auto map_rows = args.get("map") ? read_map(*args.get("map"))
+                                         : std::vector<std::tuple<std::string, std::string, float>>{};
+  std::vector<MappingRow> rows;
+  for (const auto& [from, to, w] : map_rows) rows.push_back({from, to, w});
+  RigMapOptions map_options;
+  map_options.user = rows;
+  const auto map = RigMap::build(bank, views, map_options);
   if (!map) throw Failure(rig->name + ": cannot map the bank's controls to its targets: " + std::string(map.error().what()));
+  if (map->entries().empty()) throw Failure(nothing_maps(rig->name, names));
   if (!map->unmapped_controls().empty()) {
     std::fprintf(stderr, "mien-evolver export gltf: warning: %zu bank controls drive nothing on %s:",
                  map->unmapped_controls().size(), rig->name.c_str());
@@ -142,8 +172,19 @@ int export_gltf(std::vector<std::string> words) {
     anims.push_back(std::move(a));
   }
 
+  // The bytes: the default head as mien writes it, or the user's file with the animations added.
+  std::vector<std::uint8_t> glb;
+  rig::AnimatedFile added;
   try {
-    rig::write_glb(*rig, *out, anims);
+    if (rig == &loaded) {
+      std::vector<bool> driven(T, true);
+      for (auto t : map->undriven_targets()) driven[t] = false;
+      added = rig::glb_with_animations(*args.get("rig"), loaded, driven, anims);
+      glb = std::move(added.glb);
+    } else {
+      glb = rig::glb_bytes(*rig, anims);
+    }
+    rig::write_glb_bytes(glb, *out);
   } catch (const rig::RigError& e) {
     throw Failure(e.what());
   }
@@ -152,6 +193,12 @@ int export_gltf(std::vector<std::string> words) {
   else std::snprintf(buf, sizeof buf, "%.2f s", double(longest));
   std::printf("wrote %s: %zu animations on %s (%zu morph targets), %g fps, %s each\n", out->c_str(), anims.size(),
               rig->name.c_str(), T, double(timing.fps), buf);
+  if (rig == &loaded) {
+    std::string meshes;
+    for (const auto& m : added.meshes) meshes += (meshes.empty() ? "" : ", ") + m;
+    std::printf("  the file kept whole; each animation drives %s (%zu weights channel%s)\n", meshes.c_str(),
+                added.channels, added.channels == 1 ? "" : "s");
+  }
   return 0;
 }
 

@@ -17,6 +17,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "map_file.hpp"
 #include "open_bank.hpp"
 #include "mien/expresser.hpp"
 #include "mien/bank/writer.hpp"
@@ -154,31 +155,6 @@ std::vector<std::string> default_control_names() {
   std::vector<std::string> v;
   for (const auto& c : facs::kDefaultControls) v.emplace_back(c.code);
   return v;
-}
-
-// A mapping file: one "CONTROL TARGET [WEIGHT]" per line; blank lines and '#' comments
-// are skipped (the same format as the ECA sample's --map).
-std::vector<std::tuple<std::string, std::string, float>> read_map(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Failure(path + ": cannot open mapping file");
-  std::vector<std::tuple<std::string, std::string, float>> rows;
-  std::string line;
-  for (int no = 1; std::getline(in, line); ++no) {
-    if (auto h = line.find('#'); h != std::string::npos) line.erase(h);
-    std::istringstream ls(line);
-    std::string from, to, extra;
-    float w = 1.0f;
-    if (!(ls >> from)) continue;
-    if (!(ls >> to)) throw Failure(path + ":" + std::to_string(no) + ": expected 'CONTROL TARGET [WEIGHT]'");
-    if (ls >> extra) {
-      char* e = nullptr;
-      w = std::strtof(extra.c_str(), &e);
-      if (*e != '\0' || !std::isfinite(w) || (ls >> extra))
-        throw Failure(path + ":" + std::to_string(no) + ": expected 'CONTROL TARGET [WEIGHT]'");
-    }
-    rows.emplace_back(from, to, w);
-  }
-  return rows;
 }
 
 Emotion parse_emotion_arg(const std::string& s) {

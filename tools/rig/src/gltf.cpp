@@ -3,6 +3,8 @@
 // checks every index and byte range itself, because tinygltf leaves that to the caller.
 #include "mien/rig/gltf.hpp"
 
+#include "gltf_model.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -187,6 +189,15 @@ bool fs_write(std::string* err, const std::string&, const std::vector<unsigned c
 bool skip_images(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                  const unsigned char*, int, void*) {
   return true;  // the rig needs geometry only; textures are not decoded
+}
+
+// Keeps an image's encoded bytes as they are (no decoding) where the file does not hold
+// them in a bufferView already (a URI or a data: URI), for writing them back.
+bool keep_encoded_images(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                         const unsigned char* bytes, int size, void*) {
+  if (image->bufferView < 0 && size > 0) image->image.assign(bytes, bytes + size);
+  image->as_is = true;
+  return true;
 }
 
 // Typed access to accessor data with full bounds checking: every byte range is checked
@@ -685,7 +696,7 @@ struct Loader {
 
 }  // namespace
 
-Rig load_gltf(const std::filesystem::path& path) {
+tinygltf::Model detail::load_model(const std::filesystem::path& path, bool keep_images) {
   const std::string what = path.string();
   const Bytes bytes = read_all(path);
   if (bytes.empty()) fail(what, "empty file");
@@ -695,7 +706,7 @@ Rig load_gltf(const std::filesystem::path& path) {
   precheck(bytes, glb, what);
 
   tinygltf::TinyGLTF gltf;
-  gltf.SetImageLoader(skip_images, nullptr);
+  gltf.SetImageLoader(keep_images ? keep_encoded_images : skip_images, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   const std::string base_dir = path.has_parent_path() ? path.parent_path().string() : ".";
@@ -717,8 +728,13 @@ Rig load_gltf(const std::filesystem::path& path) {
     while (!e.empty() && e.back() == ' ') e.pop_back();
     fail(what, "glTF load failed: " + (e.empty() ? std::string("unknown tinygltf error") : e));
   }
-
   check_node_trees(model, what);
+  return model;
+}
+
+Rig load_gltf(const std::filesystem::path& path) {
+  const std::string what = path.string();
+  const tinygltf::Model model = detail::load_model(path, false);
   Loader ld{model, what, AccessorReader{model, what}, {}, {}, false};
   std::vector<int> roots;
   if (!model.scenes.empty()) {
@@ -827,8 +843,10 @@ struct GlbBuilder {
   }
 };
 
+}  // namespace
+
 // Throws RigError unless `a` is a playable weights animation of a rig with `targets` targets.
-void check_animation(const MorphAnimation& a, std::size_t targets, const std::string& what) {
+void detail::check_animation(const MorphAnimation& a, std::size_t targets, const std::string& what) {
   const std::string name = what + ": animation \"" + clip(a.name) + "\"";
   if (targets == 0) fail(name, "the rig has no morph targets to animate");
   if (a.times.empty()) fail(name, "no keyframe times");
@@ -845,11 +863,9 @@ void check_animation(const MorphAnimation& a, std::size_t targets, const std::st
     if (!std::isfinite(w)) fail(name, "a weight is NaN or infinite");
 }
 
-}  // namespace
-
 std::vector<std::uint8_t> glb_bytes(const Rig& rig, std::span<const MorphAnimation> animations) {
   check_rig(rig, rig.name);
-  for (const auto& a : animations) check_animation(a, rig.targets.size(), rig.name);
+  for (const auto& a : animations) detail::check_animation(a, rig.targets.size(), rig.name);
   GlbBuilder b;
   b.m.asset.version = "2.0";
   b.m.asset.generator = "mien rig toolkit";
@@ -961,7 +977,10 @@ std::vector<std::uint8_t> glb_bytes(const Rig& rig, std::span<const MorphAnimati
 }
 
 void write_glb(const Rig& rig, const std::filesystem::path& path, std::span<const MorphAnimation> animations) {
-  const auto bytes = glb_bytes(rig, animations);
+  write_glb_bytes(glb_bytes(rig, animations), path);
+}
+
+void write_glb_bytes(std::span<const std::uint8_t> bytes, const std::filesystem::path& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw RigError(path.string() + ": cannot open for writing");
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));

@@ -66,4 +66,30 @@ std::vector<std::uint8_t> glb_bytes(const Rig& rig, std::span<const MorphAnimati
 // written.
 void write_glb(const Rig& rig, const std::filesystem::path& path, std::span<const MorphAnimation> animations = {});
 
+// Writes the bytes of a .glb to `path`; throws RigError when the file cannot be written.
+void write_glb_bytes(std::span<const std::uint8_t> bytes, const std::filesystem::path& path);
+
+// The user's file with animations added (glb_with_animations).
+struct AnimatedFile {
+  std::vector<std::uint8_t> glb;
+  std::vector<std::string> meshes;  // the meshes animated, as messages name them ("mesh 2 \"head\"")
+  std::size_t channels = 0;         // "weights" channels in each added animation (one per node)
+};
+
+// The glTF file at `path` (.gltf or .glb) kept whole as a .glb, with `animations`
+// appended: every node, mesh, skin, material, texture, image, sampler, camera, scene,
+// animation, extra and extension of the file is written back as tinygltf reads it, its
+// buffers joined into the .glb's binary chunk (bufferView offsets moved accordingly) and
+// its images from URIs or data: URIs moved into bufferViews of that chunk, unchanged.
+// `rig` is load_gltf(path), and the animations' weights are over rig.targets (frame f's
+// weight of target t at f * rig.targets.size() + t, as for glb_bytes). Each animation gets
+// one LINEAR "weights" channel on every node whose mesh has a morph target named like a
+// rig target that `driven` marks (driven.size() == rig.targets.size()); its values follow
+// that mesh's own targets, by name, so meshes sharing target names (head, teeth, eyes) move
+// together. Throws RigError for what load_gltf refuses, an image that cannot be read or
+// whose type is not PNG, JPEG, KTX2 or WebP, no mesh to animate, a bad animation (as
+// glb_bytes), or a result larger than gltf_limits::kFileBytes (checked before it is built).
+AnimatedFile glb_with_animations(const std::filesystem::path& path, const Rig& rig, const std::vector<bool>& driven,
+                                 std::span<const MorphAnimation> animations);
+
 }  // namespace mien::rig
