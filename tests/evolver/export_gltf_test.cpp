@@ -33,6 +33,7 @@
 #include "mien/bank/writer.hpp"
 #include "mien/rig/gltf.hpp"
 #include "mien/rig/head.hpp"
+#include "mien/rig/image.hpp"
 #include "mien/rig_map.hpp"
 #include "mien/tools/preview.hpp"
 
@@ -455,10 +456,39 @@ std::vector<std::uint8_t> view_bytes(const GltfFile& f, std::size_t v) {
   return {buf.begin() + static_cast<std::ptrdiff_t>(off), buf.begin() + static_cast<std::ptrdiff_t>(off + n)};
 }
 
+constexpr std::string_view kBase64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+std::string base64(const std::vector<std::uint8_t>& b) {
+  std::string out;
+  for (std::size_t i = 0; i < b.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, b.size() - i);
+    std::uint32_t v = std::uint32_t(b[i]) << 16;
+    if (n > 1) v |= std::uint32_t(b[i + 1]) << 8;
+    if (n > 2) v |= b[i + 2];
+    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kBase64[(v >> (18 - 6 * k)) & 63] : '=';
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> unbase64(std::string_view s) {
+  std::vector<std::uint8_t> out;
+  std::uint32_t v = 0;
+  int bits = 0;
+  for (char c : s) {
+    const auto p = kBase64.find(c);
+    if (p == std::string_view::npos) break;  // '=' ends it
+    v = v << 6 | static_cast<std::uint32_t>(p);
+    if ((bits += 6) >= 8) out.push_back(static_cast<std::uint8_t>(v >> (bits -= 8)));
+  }
+  return out;
+}
+
 std::vector<std::uint8_t> image_bytes(const GltfFile& f, std::size_t i) {
   const auto& im = f.json["images"][i];
   if (im.contains("bufferView")) return view_bytes(f, im["bufferView"]);
-  return read_bytes(f.dir / im["uri"].get<std::string>());
+  const std::string uri = im["uri"];
+  if (uri.rfind("data:", 0) == 0) return unbase64(std::string_view(uri).substr(uri.find(',') + 1));
+  return read_bytes(f.dir / uri);
 }
 
 // A mesh's target names as the loader names them (extras.targetNames, else "target<k>").
@@ -640,8 +670,9 @@ TEST_F(ExportGltf, RealRigsAreKeptWholeAndTheVariantsAnimateTheirMorphMeshes) {
 }
 
 // Several meshes sharing target names (Face Cap with a second morph mesh under its teeth
-// node holding 6 of the head's targets in reverse order, plus a node's extras and a
-// material extension): each variant animates both meshes, each by its own target names.
+// node holding 6 of the head's targets in reverse order, plus a node's extras, a material
+// extension and a PNG texture from a data: URI): each variant animates both meshes, each
+// by its own target names, and the image comes inside the .glb with the same bytes.
 TEST_F(ExportGltf, MeshesSharingTargetNamesAreAllAnimatedByEachVariant) {
   const fs::path facecap = kShared / "assets/facecap/facecap_decoded.glb";
   if (!fs::exists(facecap)) GTEST_SKIP() << facecap << " is absent";
@@ -666,7 +697,18 @@ TEST_F(ExportGltf, MeshesSharingTargetNamesAreAllAnimatedByEachVariant) {
   node["extras"] = {{"kept", "yes"}, {"n", 3}};
   g.json["nodes"].push_back(node);
   g.json["nodes"][9]["children"].push_back(g.json["nodes"].size() - 1);
+  g.json["materials"][0]["emissiveFactor"] = {0.1, 0.0, 0.0};
   g.json["materials"][0]["extensions"]["KHR_materials_emissive_strength"] = {{"emissiveStrength", 2.0}};
+  // a texture from a data: URI (a 3x2 PNG), on the head's TEXCOORD_0
+  mien::rig::Image png(3, 2, 200, 150, 120);
+  png.at(1, 1)[0] = 10;
+  mien::rig::write_png(png, dir_ / "skin.png");
+  const auto png_bytes = read_bytes(dir_ / "skin.png");
+  ASSERT_EQ(unbase64(base64(png_bytes)), png_bytes);
+  g.json["images"] = {{{"name", "skin"}, {"uri", "data:image/png;base64," + base64(png_bytes)}}};
+  g.json["samplers"] = {{{"magFilter", 9729}}};
+  g.json["textures"] = {{{"source", 0}, {"sampler", 0}}};
+  g.json["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
   g.json["extensionsUsed"] = {"KHR_materials_emissive_strength"};
   const fs::path rig = dir_ / "two_morph_meshes.glb";
   mien::rig::test::write_bytes(rig, join_glb(g));
@@ -677,10 +719,19 @@ TEST_F(ExportGltf, MeshesSharingTargetNamesAreAllAnimatedByEachVariant) {
   EXPECT_NE(r.out.find("mesh 2, mesh 4 \"inner mouth\" (2 weights channels)"), std::string::npos) << r.out;
   const GltfFile in = read_gltf(rig), got = read_gltf(out);
   expect_kept_whole(in, got);
+  ASSERT_EQ(got.json["images"].size(), 1u);
+  EXPECT_EQ(got.json["images"][0]["mimeType"], "image/png") << "told by its signature";
+  EXPECT_TRUE(image_bytes(got, 0) == png_bytes);
   const RuntimeBank rb(bank_);
   const auto rig_names = mien::rig::load_gltf(rig).target_names();
   const auto meshes = expect_variants_on_every_mesh(in, split_glb(read_bytes(out)), rb.bank, rig_map(rb.bank, rig_names), rig_names);
   EXPECT_EQ(meshes, (std::set<std::size_t>{2, 4}));
+  if (fs::exists(kSource / "node_modules/gltf-validator")) {
+    int status = -1;
+    const std::string log = validate(out, dir_ / "validator.txt", &status);
+    EXPECT_EQ(status, 0) << log;
+    EXPECT_NE(log.find(": 0 errors, 0 warnings,"), std::string::npos) << log;
+  }
 }
 
 // --map as render takes it: a rig with its own names (Khronos MorphStressTest: "Key 1" ...
