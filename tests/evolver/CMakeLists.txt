@@ -2,7 +2,7 @@
 mien_add_test(mien_test_evolver_ga SOURCES ga_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_surrogate SOURCES surrogate_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_session SOURCES session_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_store SOURCES store_test.cpp LIBS mien::evolver_core)
+mien_add_test(mien_test_evolver_store SOURCES store_test.cpp LIBS mien::evolver_core PkgConfig::SQLITE3)
 mien_add_test(mien_test_evolver_command_rater SOURCES command_rater_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_experiment SOURCES experiment_test.cpp LIBS mien::evolver_core)
 mien_add_test(mien_test_evolver_cli SOURCES cli_test.cpp LIBS mien::evolver_core mien::bank_writer)

@@ -118,7 +118,10 @@ TEST(Cli, AnExportAKillInterruptedIsFinishedByResumeExactlyOnce) {
   // again adds nothing twice.
   {
     mien::evolver::Store store(db);
-    store.set_pending_export(run_id, {{"bank", bank}, {"top_k", 2}});
+    mien::evolver::PendingExport promise;
+    promise.bank = bank;
+    promise.top_k = 2;
+    store.set_pending_export(run_id, promise);
   }
   r = run("run --resume " + run_id + " --project " + db + " --rater sim");
   ASSERT_EQ(r.code, 0) << r.out;

@@ -448,7 +448,8 @@ TEST(Session, AStoppedRunCanBeEndedAbortedKeepingItsRatings) {
     EXPECT_EQ(out.best->generation, 2);
     const auto rec = store.run(session.run_id());
     EXPECT_EQ(rec->status, RunStatus::Aborted);
-    EXPECT_EQ(rec->result["generations"], 2);
+    ASSERT_TRUE(rec->result);
+    EXPECT_EQ(rec->result->generations, 2);
     EXPECT_THROW(Session::resume(store, session.run_id(), rater), StoreError);
   }
 }

@@ -1,9 +1,12 @@
 // store_test.cpp — the SQLite project store: samples, surrogates and runs round-trip;
-// a process killed with SIGKILL in the middle of a run loses no acknowledged rating,
-// and the run resumes to the same end as an uninterrupted one.
+// the typed records (Draft, PendingExport, RunResult) come back as stored; a project
+// made before them (tests/evolver/data/project-06a77d4.sql) opens unchanged; a process
+// killed with SIGKILL in the middle of a run loses no acknowledged rating, and the run
+// resumes to the same end as an uninterrupted one.
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -57,14 +60,19 @@ TEST(Store, APendingExportSurvivesReopeningUntilCleared) {
     Store st(dir / "p.db");
     a = st.create_run(Emotion::Anger, small_settings(Emotion::Anger, 1).to_json(), "sim", 0);
     b = st.create_run(Emotion::Fear, small_settings(Emotion::Fear, 1).to_json(), "sim", 0);
-    st.set_pending_export(a, {{"bank", "x.mienbank"}, {"top_k", 1}});
-    st.set_pending_export(a, {{"bank", "y.mienbank"}, {"top_k", 2}});
+    PendingExport x;
+    x.bank = "x.mienbank";
+    st.set_pending_export(a, x);
+    PendingExport y;
+    y.bank = "y.mienbank";
+    y.top_k = 2;
+    st.set_pending_export(a, y);
   }
   Store st(dir / "p.db");
   const auto p = st.pending_export(a);
   ASSERT_TRUE(p.has_value());
-  EXPECT_EQ((*p)["bank"], "y.mienbank") << "the latest promise replaces the earlier one";
-  EXPECT_EQ((*p)["top_k"], 2);
+  EXPECT_EQ(p->bank, "y.mienbank") << "the latest promise replaces the earlier one";
+  EXPECT_EQ(p->top_k, 2);
   EXPECT_FALSE(st.pending_export(b).has_value());
   st.clear_pending_export(a);
   EXPECT_FALSE(st.pending_export(a).has_value());
@@ -203,8 +211,11 @@ TEST(Store, DraftsSettingsAndManualAnimationsRoundTripAcrossReopening) {
   {
     Store s(dir / "p.db");
     const auto run = s.create_run(Emotion::Anger, small_settings(Emotion::Anger, 1).to_json(), "studio", 0);
-    s.save_draft(run, 3, {{"ratings", {{"c7", 9}}}});
-    s.save_draft(run, 3, {{"ratings", {{"c7", 4}}}});  // replaced, not added
+    Draft d;
+    d.ratings["c7"] = 9;
+    s.save_draft(run, 3, d);
+    d.ratings["c7"] = 4;
+    s.save_draft(run, 3, d);  // replaced, not added
     s.set_setting("studio.rig", "ict.glb");
     ManualAnimation a;
     a.emotion = Emotion::Sadness;
@@ -216,7 +227,7 @@ TEST(Store, DraftsSettingsAndManualAnimationsRoundTripAcrossReopening) {
   Store s(dir / "p.db");
   const auto run = s.runs().at(0).id;
   ASSERT_TRUE(s.draft(run, 3));
-  EXPECT_EQ((*s.draft(run, 3))["ratings"]["c7"], 4);
+  EXPECT_EQ(s.draft(run, 3)->ratings, (std::map<std::string, int>{{"c7", 4}}));
   EXPECT_FALSE(s.draft(run, 2));
   EXPECT_EQ(s.setting("studio.rig"), "ict.glb");
   EXPECT_FALSE(s.setting("nothing"));
@@ -269,7 +280,7 @@ TEST(Store, RunStatusIsStoredAsItsWordAndRunSamplesNameTheirSource) {
     reply.ratings = {8};
     reply.add_positive = {{"c5", 1}};
     s.save_reply(run, Emotion::Anger, 2, shown, {0.5f}, reply);
-    s.finish_run(run, RunStatus::Aborted, nlohmann::json::object());
+    s.finish_run(run, RunStatus::Aborted, RunResult{});
   }
   Store s(dir / "p.db");
   EXPECT_EQ(s.run(run)->status, RunStatus::Aborted);
@@ -277,4 +288,235 @@ TEST(Store, RunStatusIsStoredAsItsWordAndRunSamplesNameTheirSource) {
   ASSERT_EQ(samples.size(), 1u);
   EXPECT_EQ(samples[0].source, "run:" + run + "/g2/c5/k1");
   EXPECT_EQ(samples[0].w, std::vector<float>(39, 0.7f));
+}
+
+namespace {
+
+GenerationReport report_of(int generation, bool ratings_only) {
+  GenerationReport g;
+  g.generation = generation;
+  g.set_subjective({3, 7, 5});
+  g.ratings_only = ratings_only;
+  if (!ratings_only) {
+    g.best_surrogate = 0.875;
+    g.mean_surrogate = 0.25;
+    g.decision = Decision::Satisfied;
+    g.retrained = true;
+    g.min_distance = 0.125;
+    g.min_visible = 0.0625;
+    g.rated_samples = 8;
+  }
+  return g;
+}
+
+void expect_same(const GenerationReport& a, const GenerationReport& b) {
+  EXPECT_EQ(a.to_json(), b.to_json());
+  EXPECT_EQ(a.ratings_only, b.ratings_only);
+  EXPECT_EQ(a.decision, b.decision);
+}
+
+// The raw text of one column of one row (what is on disk), for comparing forms.
+std::string column_text(const std::filesystem::path& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  std::string out;
+  if (sqlite3_prepare_v2(h, sql.c_str(), -1, &q, nullptr) == SQLITE_OK && sqlite3_step(q) == SQLITE_ROW)
+    out = reinterpret_cast<const char*>(sqlite3_column_text(q, 0));
+  sqlite3_finalize(q);
+  sqlite3_close(h);
+  return out;
+}
+
+}  // namespace
+
+// What the studio's rater, the CLI's `run --bank` and a run's end store comes back the
+// same after the project is closed and opened again.
+TEST(Store, TypedRecordsRoundTripAcrossReopening) {
+  TempDir dir;
+  Draft draft;
+  draft.ratings = {{"c3", 7}, {"c9", 2}};
+  draft.samples = {{"c3", 1, true}, {"c9", 0, false}};
+  draft.surrogate = SurrogateSummary{12, 0.75, 0.125, 0.875, 340};
+  draft.report = report_of(4, false);
+  draft.also = {"c9"};
+  draft.exported = DraftExport{false, {"anger-r1-g4-c3"}, "the bank is read-only"};
+  PendingExport promise;
+  promise.bank = "/projects/a/anger.mienbank";
+  promise.top_k = 3;
+  promise.min_rating = 6;
+  promise.min_distance = 0.2;
+  promise.bank_name = "anger set";
+  RunResult result;
+  result.generations = 4;
+  result.ratings = 32;
+  result.satisfaction = 7;
+  result.best = RatedCandidate{4, "c3", 7, 0.5f, {std::vector<float>(39, 0.25f), std::vector<float>(39, 0.75f)}};
+  result.history = {report_of(1, true), report_of(2, false)};
+  std::string run, failed;
+  {
+    Store s(dir / "p.db");
+    run = s.create_run(Emotion::Anger, small_settings(Emotion::Anger, 1).to_json(), "studio", 0);
+    failed = s.create_run(Emotion::Fear, small_settings(Emotion::Fear, 1).to_json(), "studio", 0);
+    s.save_draft(run, 4, draft);
+    s.set_pending_export(run, promise);
+    s.finish_run(run, RunStatus::Converged, result);
+    s.finish_run(failed, RunStatus::Failed, RunResult::failed("the rig is gone"));
+  }
+  Store s(dir / "p.db");
+  const auto d = s.draft(run, 4);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->ratings, draft.ratings);
+  ASSERT_EQ(d->samples.size(), 2u);
+  EXPECT_EQ(d->samples[1].id, "c9");
+  EXPECT_EQ(d->samples[1].key, 0);
+  EXPECT_FALSE(d->samples[1].positive);
+  ASSERT_TRUE(d->surrogate);
+  EXPECT_EQ(d->surrogate->to_json(), draft.surrogate->to_json());
+  ASSERT_TRUE(d->report);
+  expect_same(*d->report, *draft.report);
+  EXPECT_EQ(d->also, draft.also);
+  ASSERT_TRUE(d->exported);
+  EXPECT_FALSE(d->exported->pending);
+  EXPECT_EQ(d->exported->added, draft.exported->added);
+  EXPECT_EQ(d->exported->error, "the bank is read-only");
+
+  const auto p = s.pending_export(run);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->bank, promise.bank);
+  EXPECT_EQ(p->top_k, 3);
+  EXPECT_EQ(p->min_rating, 6);
+  EXPECT_EQ(p->min_distance, 0.2);
+  EXPECT_EQ(p->bank_name, "anger set");
+
+  const auto rec = s.run(run);
+  ASSERT_TRUE(rec && rec->result);
+  EXPECT_EQ(rec->status, RunStatus::Converged);
+  EXPECT_EQ(rec->result->generations, 4);
+  EXPECT_EQ(rec->result->ratings, 32);
+  EXPECT_EQ(rec->result->satisfaction, 7);
+  EXPECT_EQ(rec->result->error, "");
+  ASSERT_TRUE(rec->result->best);
+  EXPECT_EQ(rec->result->best->id, "c3");
+  EXPECT_EQ(rec->result->best->keyframes, result.best->keyframes);
+  ASSERT_EQ(rec->result->history.size(), 2u);
+  expect_same(rec->result->history[0], result.history[0]);
+  expect_same(rec->result->history[1], result.history[1]);
+  EXPECT_TRUE(rec->result->history[0].ratings_only) << "a report known from its ratings alone stays so";
+
+  const auto f = s.run(failed);
+  ASSERT_TRUE(f && f->result);
+  EXPECT_EQ(f->status, RunStatus::Failed);
+  EXPECT_EQ(f->result->error, "the rig is gone");
+  EXPECT_TRUE(f->result->history.empty());
+  const auto all = s.runs();
+  ASSERT_EQ(all.size(), 2u);
+  ASSERT_TRUE(all[0].result && all[1].result) << "runs() reads them too";
+  EXPECT_EQ(all[0].result->satisfaction, 7);
+  EXPECT_EQ(all[1].result->error, "the rig is gone");
+}
+
+// A project made by the store before the typed records and the split (the rows as that
+// code wrote them: tests/evolver/data/project-06a77d4.sql) opens, reads as it was, goes
+// on, and its rows keep their form when written again.
+TEST(Store, AProjectMadeBeforeTheTypedRecordsOpensUnchanged) {
+  TempDir dir;
+  const auto db = dir / "old.db";
+  {
+    std::ifstream in(std::string(MIEN_SOURCE_DIR) + "/tests/evolver/data/project-06a77d4.sql");
+    ASSERT_TRUE(in) << "the fixture is missing";
+    std::stringstream sql;
+    sql << in.rdbuf();
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+    char* err = nullptr;
+    const int rc = sqlite3_exec(h, sql.str().c_str(), nullptr, nullptr, &err);
+    const std::string message = err ? err : "";
+    sqlite3_free(err);
+    sqlite3_close(h);
+    ASSERT_EQ(rc, SQLITE_OK) << message;
+  }
+  const std::string old_result = column_text(db, "SELECT result FROM runs WHERE id='r3'");
+  const std::string old_draft = column_text(db, "SELECT state FROM drafts WHERE run_id='r3' AND generation=2");
+  const std::string old_spec = column_text(db, "SELECT spec FROM pending_exports WHERE run_id='r3'");
+  ASSERT_FALSE(old_result.empty() || old_draft.empty() || old_spec.empty());
+
+  Store s(db);
+  const auto runs = s.runs();
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[0].id, "r1");
+  EXPECT_EQ(runs[0].status, RunStatus::Failed);
+  EXPECT_EQ(runs[0].rater, "studio");
+  ASSERT_TRUE(runs[0].result);
+  EXPECT_EQ(runs[0].result->error, "run r1 could not be resumed");
+  EXPECT_EQ(runs[1].id, "r2");
+  EXPECT_EQ(runs[1].status, RunStatus::Limit);
+  ASSERT_TRUE(runs[1].result);
+  EXPECT_EQ(runs[1].result->generations, 3);
+  EXPECT_EQ(runs[1].result->ratings, 24);
+  EXPECT_EQ(runs[1].result->satisfaction, 4);
+  ASSERT_TRUE(runs[1].result->best);
+  EXPECT_EQ(runs[1].result->best->id, "c33");
+
+  const auto& r3 = runs[2];
+  ASSERT_EQ(r3.id, "r3");
+  EXPECT_EQ(r3.status, RunStatus::Converged);
+  ASSERT_TRUE(r3.result);
+  EXPECT_EQ(r3.result->generations, 2);
+  EXPECT_EQ(r3.result->ratings, 16);
+  EXPECT_EQ(r3.result->satisfaction, 6);
+  ASSERT_TRUE(r3.result->best);
+  EXPECT_EQ(r3.result->best->id, "c22");
+  EXPECT_EQ(r3.result->best->rating, 6);
+  EXPECT_EQ(r3.result->best->generation, 2);
+  ASSERT_EQ(r3.result->history.size(), 2u);
+  EXPECT_EQ(r3.result->history[1].decision, Decision::Satisfied);
+  EXPECT_FALSE(r3.result->history[1].ratings_only);
+
+  // The run's outcome as the CLI's --json wrote it then (RunOutcome::to_json) is what
+  // the typed result gives back, and the new writer writes the same figures.
+  const auto out = RunOutcome::from_stored(r3, s.rated("r3"));
+  EXPECT_EQ(out.to_json(), nlohmann::json::parse(old_result));
+  EXPECT_EQ(out.rated.size(), 16u);
+  auto figures = nlohmann::json::parse(old_result);
+  figures.erase("run_id");
+  figures.erase("status");
+  EXPECT_EQ(r3.result->to_json(), figures);
+
+  const auto p = s.pending_export("r3");
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->bank, "/tmp/oldproj/b.mienbank");
+  EXPECT_EQ(p->top_k, 2);
+  EXPECT_EQ(p->to_json(), nlohmann::json::parse(old_spec));
+
+  const auto d = s.draft("r3", 2);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->ratings.at("c34"), 6);
+  ASSERT_EQ(d->samples.size(), 1u);
+  EXPECT_EQ(d->samples[0].key, 1);
+  ASSERT_TRUE(d->exported);
+  EXPECT_TRUE(d->exported->pending);
+  EXPECT_EQ(d->also, std::vector<std::string>{"c33"});
+  ASSERT_TRUE(d->report);
+  EXPECT_EQ(d->report->generation, 2);
+  ASSERT_TRUE(d->surrogate);
+  EXPECT_EQ(d->surrogate->samples, 120);
+  EXPECT_EQ(d->to_json(), nlohmann::json::parse(old_draft)) << "the draft is written back in the form it had";
+
+  const auto snap = s.last_generation("r3");
+  ASSERT_TRUE(snap);
+  EXPECT_EQ(snap->generation, 2);
+  EXPECT_EQ(snap->members.size(), 20u);
+  const auto reply = s.reply("r3", 2);
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(reply->reply.decision, Decision::Satisfied);
+  EXPECT_EQ(reply->ids.size(), 8u);
+  EXPECT_EQ(s.rating_count("r2"), 24);
+
+  // It goes on: a new run beside the old ones, and the old draft written again.
+  const auto next = s.create_run(Emotion::Happiness, small_settings(Emotion::Happiness, 1).to_json(), "sim", 0);
+  EXPECT_EQ(next, "r4") << "run ids count the runs";
+  s.save_draft("r3", 2, *d);
+  EXPECT_EQ(nlohmann::json::parse(column_text(db, "SELECT state FROM drafts WHERE run_id='r3' AND generation=2")),
+            nlohmann::json::parse(old_draft));
 }

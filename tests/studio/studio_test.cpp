@@ -622,7 +622,7 @@ TEST(StudioApi, AnExportACrashInterruptedIsFinishedOnOpenWithoutDuplicates) {
   {
     mien::evolver::Store store(dir / "p.db");
     auto d = *store.draft(run, gen);
-    d["export"] = {{"pending", true}};
+    d.exported = mien::evolver::DraftExport{true, {}, {}};
     store.save_draft(run, gen, d);
   }
   { Running s(dir); }
@@ -632,7 +632,7 @@ TEST(StudioApi, AnExportACrashInterruptedIsFinishedOnOpenWithoutDuplicates) {
   {
     mien::evolver::Store store(dir / "p.db");
     auto d = *store.draft(run, gen);
-    d["export"] = {{"pending", true}};
+    d.exported = mien::evolver::DraftExport{true, {}, {}};
     store.save_draft(run, gen, d);
   }
   { Running s(dir); }

@@ -27,22 +27,24 @@ Failure stopped(const std::string& what, const evolver::Session& session, const 
 evolver::RunStop stop_of(SignalStop* signals) { return signals ? evolver::RunStop(signals->token()) : evolver::RunStop(); }
 
 // The bank export a `run --bank` promises, as stored in the project before the run can
-// converge (Store::set_pending_export): a kill between convergence and the bank write
+// converge (ExportStore::set_pending_export): a kill between convergence and the bank write
 // leaves it there, and `--resume` finishes it.
-nlohmann::json pending_spec(const RunOutput& output) {
-  return {{"bank", std::filesystem::absolute(output.bank).string()},
-          {"top_k", output.export_options.top_k},
-          {"min_rating", output.export_options.min_rating},
-          {"min_distance", output.export_options.min_distance},
-          {"bank_name", output.export_options.bank_name}};
+evolver::PendingExport pending_spec(const RunOutput& output) {
+  evolver::PendingExport p;
+  p.bank = std::filesystem::absolute(output.bank).string();
+  p.top_k = output.export_options.top_k;
+  p.min_rating = output.export_options.min_rating;
+  p.min_distance = output.export_options.min_distance;
+  p.bank_name = output.export_options.bank_name;
+  return p;
 }
 
-RunOutput with_pending(RunOutput output, const nlohmann::json& spec) {
-  output.bank = spec.value("bank", std::string());
-  output.export_options.top_k = spec.value("top_k", 1);
-  output.export_options.min_rating = spec.value("min_rating", 1);
-  output.export_options.min_distance = spec.value("min_distance", 0.05);
-  output.export_options.bank_name = spec.value("bank_name", std::string());
+RunOutput with_pending(RunOutput output, const evolver::PendingExport& spec) {
+  output.bank = spec.bank;
+  output.export_options.top_k = spec.top_k;
+  output.export_options.min_rating = spec.min_rating;
+  output.export_options.min_distance = spec.min_distance;
+  output.export_options.bank_name = spec.bank_name;
   return output;
 }
 

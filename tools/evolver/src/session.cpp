@@ -45,32 +45,20 @@ RunSettings RunSettings::from_json(const nlohmann::json& j) {
   return s;
 }
 
-void GenerationReport::set_subjective(const std::vector<int>& ratings) {
-  best_subjective = 0;
-  double sum = 0;
-  for (int r : ratings) {
-    best_subjective = std::max(best_subjective, r);
-    sum += r;
-  }
-  mean_subjective = ratings.empty() ? 0 : sum / static_cast<double>(ratings.size());
-}
-
-nlohmann::json GenerationReport::to_json() const {
-  const auto known = [this](const auto& v) { return ratings_only ? nlohmann::json() : nlohmann::json(v); };
-  return {{"generation", generation}, {"best_subjective", best_subjective},
-          {"mean_subjective", mean_subjective}, {"best_surrogate", known(best_surrogate)},
-          {"mean_surrogate", known(mean_surrogate)}, {"decision", known(to_string(decision))},
-          {"retrained", retrained}, {"min_distance", known(min_distance)}, {"min_visible", known(min_visible)},
-          {"rated_samples", known(rated_samples)}};
+RunResult RunOutcome::result() const {
+  RunResult r;
+  r.generations = generations;
+  r.ratings = ratings;
+  r.satisfaction = satisfaction;
+  r.best = best;
+  r.history = history;
+  return r;
 }
 
 nlohmann::json RunOutcome::to_json() const {
-  nlohmann::json h = nlohmann::json::array();
-  for (const auto& g : history) h.push_back(g.to_json());
-  nlohmann::json j{{"run_id", run_id}, {"status", to_string(status)}, {"generations", generations},
-                   {"ratings", ratings}, {"satisfaction", satisfaction}, {"history", h}};
-  if (best) j["best"] = {{"id", best->id}, {"generation", best->generation}, {"rating", best->rating},
-                         {"surrogate", best->surrogate}, {"keyframes", best->keyframes}};
+  nlohmann::json j = result().to_json();
+  j["run_id"] = run_id;
+  j["status"] = to_string(status);
   return j;
 }
 
@@ -79,16 +67,12 @@ RunOutcome RunOutcome::from_stored(const RunRecord& run, std::vector<RatedCandid
   o.run_id = run.id;
   o.status = run.status;
   o.rated = std::move(rated);
-  const auto& r = run.result;
-  if (!r.is_object()) return o;
-  o.generations = r.value("generations", 0);
-  o.ratings = r.value("ratings", 0);
-  o.satisfaction = r.value("satisfaction", 0);
-  if (r.contains("best")) {
-    const auto& b = r["best"];
-    o.best = RatedCandidate{b.value("generation", o.generations), b.value("id", std::string()), b.value("rating", 0),
-                            b.value("surrogate", -1.0f), b.value("keyframes", std::vector<std::vector<float>>{})};
-  }
+  if (!run.result) return o;
+  o.generations = run.result->generations;
+  o.ratings = run.result->ratings;
+  o.satisfaction = run.result->satisfaction;
+  o.best = run.result->best;
+  o.history = run.result->history;
   return o;
 }
 
@@ -169,7 +153,7 @@ RunOutcome Session::end_aborted(Store& store, const std::string& run_id) {
   if (o.best) o.satisfaction = o.best->rating;
   o.status = RunStatus::Aborted;
   o.ratings = store.rating_count(run_id);
-  store.finish_run(run_id, o.status, o.to_json());
+  store.finish_run(run_id, o.status, o.result());
   return o;
 }
 
@@ -178,7 +162,7 @@ RunOutcome Session::end_aborted() {
   outcome_.status = RunStatus::Aborted;
   if (store_) {
     outcome_.ratings = store_->rating_count(run_id_);
-    store_->finish_run(run_id_, outcome_.status, outcome_.to_json());
+    store_->finish_run(run_id_, outcome_.status, outcome_.result());
   }
   rater_->done(outcome_.to_json());
   return outcome_;
@@ -321,7 +305,7 @@ RunOutcome Session::run(const ProgressFn& progress, const RunStop& stop) {
 
   if (store_) {
     outcome_.ratings = store_->rating_count(run_id_);
-    store_->finish_run(run_id_, outcome_.status, outcome_.to_json());
+    store_->finish_run(run_id_, outcome_.status, outcome_.result());
   }
   rater_->done(outcome_.to_json());
   return outcome_;

@@ -1,16 +1,19 @@
-// sqlite_stmt.hpp — the project store's SQLite helpers (private to tools/evolver/src):
-// a prepared statement that throws StoreError naming the database, and a transaction
-// rolled back unless committed. Used by store.cpp and store_studies.cpp.
+// sqlite_stmt.hpp — the project store's SQLite helpers (private to tools/evolver/src),
+// shared by every record kind's file (store_*.cpp): a prepared statement that throws
+// StoreError naming the database, a transaction rolled back unless committed, the
+// clock the rows are stamped with, and the blob forms of float vectors and keyframes.
 #pragma once
 
 #include <sqlite3.h>
 
+#include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "mien/evolver/store.hpp"
+#include "mien/evolver/store_base.hpp"
 
 namespace mien::evolver {
 
@@ -83,5 +86,58 @@ class Transaction {
   const std::filesystem::path& path_;
   bool done_ = false;
 };
+
+inline std::int64_t now_unix() {
+  return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Little-endian-as-the-host blobs (the store is a local working file, not an exchange format).
+struct BlobWriter {
+  std::vector<unsigned char> b;
+  template <class T> void put(T v) {
+    const auto* p = reinterpret_cast<const unsigned char*>(&v);
+    b.insert(b.end(), p, p + sizeof(T));
+  }
+  void floats(const std::vector<float>& v) {
+    const auto* p = reinterpret_cast<const unsigned char*>(v.data());
+    b.insert(b.end(), p, p + v.size() * sizeof(float));
+  }
+};
+struct BlobReader {
+  const unsigned char* p;
+  std::size_t n, at = 0;
+  const std::string& what;
+  template <class T> T get() {
+    if (at + sizeof(T) > n) throw StoreError(what + ": truncated blob");
+    T v;
+    std::memcpy(&v, p + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  std::vector<float> floats(std::size_t count) {
+    if (at + count * sizeof(float) > n) throw StoreError(what + ": truncated blob");
+    std::vector<float> v(count);
+    std::memcpy(v.data(), p + at, count * sizeof(float));
+    at += count * sizeof(float);
+    return v;
+  }
+};
+
+// [key][control] keyframes: key count, control count, then the floats key by key.
+inline std::vector<unsigned char> keyframes_blob(const std::vector<std::vector<float>>& k) {
+  BlobWriter w;
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(k.size()));
+  w.put<std::uint32_t>(k.empty() ? 0u : static_cast<std::uint32_t>(k[0].size()));
+  for (const auto& key : k) w.floats(key);
+  return w.b;
+}
+
+inline std::vector<std::vector<float>> keyframes_from(const void* data, int size, const std::string& what) {
+  BlobReader r{static_cast<const unsigned char*>(data), static_cast<std::size_t>(size), 0, what};
+  const auto keys = r.get<std::uint32_t>(), controls = r.get<std::uint32_t>();
+  std::vector<std::vector<float>> k;
+  for (std::uint32_t i = 0; i < keys; ++i) k.push_back(r.floats(controls));
+  return k;
+}
 
 }  // namespace mien::evolver

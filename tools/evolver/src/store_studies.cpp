@@ -1,13 +1,14 @@
-// store_studies.cpp — the project store's participant evaluations (store.hpp, "participant
-// evaluations"): studies with their design and a copy of their bank, and every answer
+// store_studies.cpp — the project store's participant evaluations (store_studies.hpp,
+// StudyStore): studies with their design and a copy of their bank, and every answer
 // as it is given, never replaced (an identical answer again is skipped, a different one
 // refused). The design is kept as JSON text in the studies table.
 #include <array>
-#include <chrono>
 #include <cstdio>
 #include <stdexcept>
 
-#include "mien/evolver/store.hpp"
+#include <nlohmann/json.hpp>
+
+#include "mien/evolver/store_studies.hpp"
 #include "sqlite_stmt.hpp"
 
 namespace mien::evolver {
@@ -18,10 +19,6 @@ using evaluation::Design;
 using evaluation::Preference;
 using evaluation::Rating;
 using evaluation::Source;
-
-std::int64_t now_unix() {
-  return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 Source source_from(const std::string& s, const std::string& what) {
   if (s == "evolved") return Source::Evolved;
@@ -82,7 +79,7 @@ StudyRecord study_from(Stmt& q, const std::filesystem::path& path) {
 
 }  // namespace
 
-std::int64_t Store::create_study(const StudyRecord& s) {
+std::int64_t StudyStore::create_study(const StudyRecord& s) {
   if (s.design.rated.empty() && s.design.pairs.empty()) throw StoreError(path_.string() + ": a study needs animations");
   if (s.bank.empty()) throw StoreError(path_.string() + ": a study needs its bank");
   Stmt ins(db_,
@@ -100,21 +97,21 @@ std::int64_t Store::create_study(const StudyRecord& s) {
   return sqlite3_last_insert_rowid(db_);
 }
 
-std::vector<StudyRecord> Store::studies() {
+std::vector<StudyRecord> StudyStore::studies() {
   Stmt q(db_, (std::string(kStudyColumns) + " ORDER BY id").c_str(), path_);
   std::vector<StudyRecord> out;
   while (q.step()) out.push_back(study_from(q, path_));
   return out;
 }
 
-std::optional<StudyRecord> Store::study(std::int64_t id) {
+std::optional<StudyRecord> StudyStore::study(std::int64_t id) {
   Stmt q(db_, (std::string(kStudyColumns) + " WHERE id=?1").c_str(), path_);
   q.bind(1, id);
   if (!q.step()) return std::nullopt;
   return study_from(q, path_);
 }
 
-evaluation::Design Store::study_design(std::int64_t study_id) {
+evaluation::Design StudyStore::study_design(std::int64_t study_id) {
   Stmt q(db_, "SELECT design FROM studies WHERE id=?1", path_);
   q.bind(1, study_id);
   if (!q.step()) throw StoreError(path_.string() + ": no study " + std::to_string(study_id));
@@ -143,7 +140,7 @@ std::string quoted(const std::string& id) {
 
 }  // namespace
 
-AnswerSaved Store::put_rating(std::int64_t study_id, const Rating& r, std::size_t index) {
+AnswerSaved StudyStore::put_answer(std::int64_t study_id, const Rating& r, std::size_t index) {
   const std::string identified = identified_text(r.identified);
   Stmt ins(db_,
            "INSERT INTO study_ratings(study, participant, stimulus, identified, intensity, naturalness, "
@@ -181,7 +178,7 @@ AnswerSaved Store::put_rating(std::int64_t study_id, const Rating& r, std::size_
                        false, index);
 }
 
-AnswerSaved Store::put_preference(std::int64_t study_id, const Preference& p, std::size_t index) {
+AnswerSaved StudyStore::put_answer(std::int64_t study_id, const Preference& p, std::size_t index) {
   const std::string chosen(evaluation::name_of(p.chosen));
   Stmt ins(db_,
            "INSERT INTO study_preferences(study, participant, pair, chosen, answered_unix) VALUES(?1,?2,?3,?4,?5) "
@@ -201,23 +198,20 @@ AnswerSaved Store::put_preference(std::int64_t study_id, const Preference& p, st
                        true, index);
 }
 
-AnswerSaved Store::save_rating(std::int64_t study_id, const Rating& r) {
-  evaluation::check(study_design(study_id), r);
+template <class Answer>
+AnswerSaved StudyStore::save_answer(std::int64_t study_id, const Answer& a) {
+  evaluation::check(study_design(study_id), a);
   Transaction t(db_, path_);
-  const AnswerSaved done = put_rating(study_id, r, 0);
+  const AnswerSaved done = put_answer(study_id, a, 0);
   t.commit();
   return done;
 }
 
-AnswerSaved Store::save_preference(std::int64_t study_id, const Preference& p) {
-  evaluation::check(study_design(study_id), p);
-  Transaction t(db_, path_);
-  const AnswerSaved done = put_preference(study_id, p, 0);
-  t.commit();
-  return done;
-}
+AnswerSaved StudyStore::save_rating(std::int64_t study_id, const Rating& r) { return save_answer(study_id, r); }
 
-AnswersAdded Store::add_answers(std::int64_t study_id, const std::vector<Rating>& ratings,
+AnswerSaved StudyStore::save_preference(std::int64_t study_id, const Preference& p) { return save_answer(study_id, p); }
+
+AnswersAdded StudyStore::add_answers(std::int64_t study_id, const std::vector<Rating>& ratings,
                                 const std::vector<Preference>& preferences) {
   const Design design = study_design(study_id);
   for (const Rating& r : ratings) evaluation::check(design, r);
@@ -225,15 +219,15 @@ AnswersAdded Store::add_answers(std::int64_t study_id, const std::vector<Rating>
   AnswersAdded n;
   Transaction t(db_, path_);
   for (std::size_t i = 0; i < ratings.size(); ++i)
-    ++(put_rating(study_id, ratings[i], i) == AnswerSaved::Added ? n.ratings_added : n.ratings_skipped);
+    ++(put_answer(study_id, ratings[i], i) == AnswerSaved::Added ? n.ratings_added : n.ratings_skipped);
   for (std::size_t i = 0; i < preferences.size(); ++i)
-    ++(put_preference(study_id, preferences[i], i) == AnswerSaved::Added ? n.preferences_added
+    ++(put_answer(study_id, preferences[i], i) == AnswerSaved::Added ? n.preferences_added
                                                                             : n.preferences_skipped);
   t.commit();
   return n;
 }
 
-std::vector<Rating> Store::study_ratings(std::int64_t study_id) {
+std::vector<Rating> StudyStore::study_ratings(std::int64_t study_id) {
   Stmt q(db_,
          "SELECT participant, stimulus, identified, intensity, naturalness, sincerity, credibility, reaction_seconds "
          "FROM study_ratings WHERE study=?1 ORDER BY participant, stimulus",
@@ -254,7 +248,7 @@ std::vector<Rating> Store::study_ratings(std::int64_t study_id) {
   return out;
 }
 
-std::vector<Preference> Store::study_preferences(std::int64_t study_id) {
+std::vector<Preference> StudyStore::study_preferences(std::int64_t study_id) {
   Stmt q(db_, "SELECT participant, pair, chosen FROM study_preferences WHERE study=?1 ORDER BY participant, pair",
          path_);
   q.bind(1, study_id);
@@ -264,7 +258,7 @@ std::vector<Preference> Store::study_preferences(std::int64_t study_id) {
   return out;
 }
 
-StudyParticipant Store::add_participant(std::int64_t study_id, const std::string& label, const std::string& key) {
+StudyParticipant StudyStore::add_participant(std::int64_t study_id, const std::string& label, const std::string& key) {
   const std::string what = path_.string() + ": study " + std::to_string(study_id);
   study_design(study_id);  // throws for an unknown study
   if (label.empty()) throw StoreError(what + ": a participant needs a label");
@@ -295,7 +289,7 @@ StudyParticipant participant_from(Stmt& q) {
 }
 }  // namespace
 
-std::vector<StudyParticipant> Store::participants(std::int64_t study_id) {
+std::vector<StudyParticipant> StudyStore::participants(std::int64_t study_id) {
   Stmt q(db_, (std::string(kParticipantColumns) + " WHERE study=?1 ORDER BY number").c_str(), path_);
   q.bind(1, study_id);
   std::vector<StudyParticipant> out;
@@ -303,7 +297,7 @@ std::vector<StudyParticipant> Store::participants(std::int64_t study_id) {
   return out;
 }
 
-std::optional<StudyParticipant> Store::participant_by_key(const std::string& key) {
+std::optional<StudyParticipant> StudyStore::participant_by_key(const std::string& key) {
   Stmt q(db_, (std::string(kParticipantColumns) + " WHERE key=?1").c_str(), path_);
   q.bind(1, key);
   if (!q.step()) return std::nullopt;

@@ -51,15 +51,15 @@ void RunController::open() {
   auto& store = ctx_.store;
   // Finish exports a crash interrupted (the run is converged, its bank write pending).
   for (const auto& r : store.runs()) {
-    if (r.status != RunStatus::Converged || r.rater != "studio" || !r.result.is_object()) continue;
-    const int gen = r.result.value("generations", 0);
+    if (r.status != RunStatus::Converged || r.rater != "studio" || !r.result) continue;
+    const int gen = r.result->generations;
     const auto stored = store.draft(r.id, gen);
     if (!stored) continue;
-    auto d = Draft::from_json(*stored);
+    Draft d = *stored;
     if (!d.exported || !d.exported->pending) continue;
     const auto out = evolver::RunOutcome::from_stored(r, store.rated(r.id));
     d.exported = export_run(evolver::RunSettings::from_json(r.params), out, d.also, true);
-    store.save_draft(r.id, gen, d.to_json());
+    store.save_draft(r.id, gen, d);
   }
 
   // Resume the project's most recent active studio run, if any; one that cannot go on
@@ -75,7 +75,7 @@ void RunController::open() {
   try {
     settings_ = evolver::RunSettings::from_json(store.run(resume)->params);
   } catch (const std::exception& e) {
-    store.finish_run(resume, RunStatus::Failed, {{"error", e.what()}});
+    store.finish_run(resume, RunStatus::Failed, evolver::RunResult::failed(e.what()));
     error_ = "run " + resume + " could not be resumed and is marked failed: " + e.what();
     return;
   }
@@ -197,7 +197,7 @@ void RunController::failed_locked(const std::string& run_id, const std::string& 
   if (ctx_.stopping) return;  // a Ctrl-C: the run stays stored and resumes next time
   // The run cannot go on: mark it so the project is never stuck on it.
   try {
-    ctx_.store.finish_run(run_id, RunStatus::Failed, {{"error", what}});
+    ctx_.store.finish_run(run_id, RunStatus::Failed, evolver::RunResult::failed(what));
   } catch (const std::exception&) {
   }
   error_ = "run " + run_id + " " + why + ": " + what;
@@ -246,9 +246,9 @@ void RunController::run_on_worker(evolver::Session& s, const evolver::RunStop& s
   // (or resumed) have the surrogate's per-generation figures too.
   auto progress = [this](const evolver::GenerationReport& r) {
     std::lock_guard lk(ctx_.mu);
-    auto d = Draft::from_json(ctx_.store.draft(run_id_, r.generation).value_or(json::object()));
-    d.report = r.to_json();
-    ctx_.store.save_draft(run_id_, r.generation, d.to_json());
+    auto d = ctx_.store.draft(run_id_, r.generation).value_or(Draft{});
+    d.report = r;
+    ctx_.store.save_draft(run_id_, r.generation, d);
   };
   evolver::RunOutcome out;
   std::string err;
@@ -277,12 +277,12 @@ void RunController::run_on_worker(evolver::Session& s, const evolver::RunStop& s
   if (out.status == RunStatus::Converged) {
     // The satisfied generation's draft holds the extra picks and the pending-export
     // mark (stored before the reply); a crash before this point is finished on open.
-    auto d = Draft::from_json(ctx_.store.draft(out.run_id, out.generations).value_or(json::object()));
+    auto d = ctx_.store.draft(out.run_id, out.generations).value_or(Draft{});
     const auto ex = export_run(s.settings(), out, d.also, false);
     result.added = ex.added;
     result.error = ex.error;
     d.exported = ex;
-    ctx_.store.save_draft(out.run_id, out.generations, d.to_json());
+    ctx_.store.save_draft(out.run_id, out.generations, d);
   }
   ended_locked(std::move(result));
 }
@@ -303,7 +303,7 @@ evolver::RateReply RunController::wait_reply(const evolver::RateRequest& req) {
   sh.request = req;
   refresh_surrogate_info_locked();
   shown_ = std::move(sh);
-  draft_ = Draft::from_json(ctx_.store.draft(run_id_, req.generation).value_or(json::object()));
+  draft_ = ctx_.store.draft(run_id_, req.generation).value_or(Draft{});
   compute_figures_locked();
   build_candidates_locked();
   enter_locked(RunPhase::Showing);
@@ -479,7 +479,7 @@ const evolver::Candidate& RunController::candidate_locked(const json& body) cons
 }
 
 void RunController::save_draft_locked(Draft d) {
-  ctx_.store.save_draft(run_id_, shown_->request.generation, d.to_json());  // stored before it is shown
+  ctx_.store.save_draft(run_id_, shown_->request.generation, d);  // stored before it is shown
   draft_ = std::move(d);
   ctx_.changed_locked();
 }
@@ -555,9 +555,9 @@ void RunController::retrain_locked() {
       evolver::StoredSurrogate stored{ctx_.store.save_surrogate(e, net, rep.to_json()), {}, rep.to_json()};
       // Into the generation's stored draft even if the studio is stopping meanwhile
       // (the run resumes with it); into the page's state if it is still on show.
-      auto d = Draft::from_json(ctx_.store.draft(run, generation).value_or(json::object()));
+      auto d = ctx_.store.draft(run, generation).value_or(Draft{});
       d.surrogate = SurrogateSummary::of(stored);
-      ctx_.store.save_draft(run, generation, d.to_json());
+      ctx_.store.save_draft(run, generation, d);
       if (phase_ != RunPhase::Idle && run_id_ == run && shown_ && shown_->request.generation == generation)
         draft_.surrogate = d.surrogate;
       training_ = false;

@@ -16,11 +16,16 @@
 #include <nlohmann/json.hpp>
 
 #include "context.hpp"
-#include "draft.hpp"
+#include "mien/evolver/draft.hpp"
 #include "mien/evolver/rater.hpp"
 #include "mien/evolver/session.hpp"
 
 namespace mien::studio {
+
+using evolver::Draft;
+using evolver::DraftExport;
+using evolver::DraftSample;
+using evolver::SurrogateSummary;
 
 class StudioRater;
 

@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "draft.hpp"
 #include "mien/evolver/session.hpp"
 #include "views.hpp"
 
@@ -23,15 +22,14 @@ json stats_view_locked(Context& ctx) {
     // the stored ratings.
     std::map<int, json> by_generation;
     int satisfaction = 0, generations = 0;
-    const bool ended = r.result.is_object() && r.result.contains("history");
+    const bool ended = r.result && r.result->error.empty();
     if (ended) {
       // (A generation known to the result only from its ratings — rated before a restart —
       // is taken from its draft below when the studio kept one.)
-      for (const auto& h : r.result["history"])
-        if (h.is_object() && !(h.contains("best_surrogate") && h["best_surrogate"].is_null()))
-          by_generation[h.value("generation", 0)] = h;
-      satisfaction = r.result.value("satisfaction", 0);
-      generations = r.result.value("generations", 0);
+      for (const auto& h : r.result->history)
+        if (!h.ratings_only) by_generation[h.generation] = h.to_json();
+      satisfaction = r.result->satisfaction;
+      generations = r.result->generations;
     }
     std::map<int, std::vector<int>> by_gen;
     for (const auto& c : store.rated(r.id)) by_gen[c.generation].push_back(c.rating);
@@ -41,10 +39,9 @@ json stats_view_locked(Context& ctx) {
         generations = gen;
       }
       if (by_generation.count(gen)) continue;
-      const auto stored = store.draft(r.id, gen);
-      const auto d = stored ? Draft::from_json(*stored) : Draft{};
-      if (!d.report.is_null()) {
-        by_generation[gen] = d.report;
+      const auto d = store.draft(r.id, gen);
+      if (d && d->report) {
+        by_generation[gen] = d->report->to_json();
       } else {
         evolver::GenerationReport rep;
         rep.generation = gen;
@@ -79,7 +76,7 @@ json stats_view_locked(Context& ctx) {
   json surrogates = json::object();
   for (Emotion e : kBasicEmotions) {
     if (auto s = store.latest_surrogate(e)) {
-      auto j = SurrogateSummary::of(*s).to_json();
+      auto j = evolver::SurrogateSummary::of(*s).to_json();
       j["roc"] = s->report.value("roc", json::array());
       surrogates[std::string(name_of(e))] = j;
     }

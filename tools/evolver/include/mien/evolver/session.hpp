@@ -38,31 +38,6 @@ struct RunSettings {
   static RunSettings from_json(const nlohmann::json& j);
 };
 
-struct GenerationReport {
-  int generation = 0;
-  int best_subjective = 0;      // over this generation's ratings
-  double mean_subjective = 0;
-  double best_surrogate = 0;    // over the whole population
-  double mean_surrogate = 0;
-  Decision decision = Decision::Continue;
-  bool retrained = false;
-  // Diversity of the eight shown: the smallest apex distance between two of them in AU
-  // space (apex.hpp, L2 over AU weights) and as a viewer sees it (VisibleMeasure: the
-  // largest landmark displacement in face heights; >= kDistinctVisible means no
-  // near-duplicates), and how many rated candidates became surrogate samples (`mien`:
-  // every rating is training data).
-  double min_distance = 0;
-  double min_visible = 0;
-  int rated_samples = 0;
-  // Made from a generation's stored ratings alone (a run still going, or failed): the
-  // surrogate's figures, the decision and the diversity are unknown and written null.
-  bool ratings_only = false;
-  // best_subjective and mean_subjective over `ratings` (0 and 0 when there are none).
-  void set_subjective(const std::vector<int>& ratings);
-  // The one JSON form of a report: a run's history, the studio's drafts and stats.
-  nlohmann::json to_json() const;
-};
-
 struct RunOutcome {
   std::string run_id;                  // "" without a store
   RunStatus status = RunStatus::Running;  // at the end: Converged, Aborted or Limit
@@ -72,8 +47,9 @@ struct RunOutcome {
   std::optional<RatedCandidate> best;  // best rated of the last generation
   std::vector<RatedCandidate> rated;   // every rated candidate of the run, in order
   std::vector<GenerationReport> history;
-  nlohmann::json to_json() const;      // the summary (no keyframes but the best's)
-  // A finished run as stored: its result (to_json()) and every rated candidate.
+  RunResult result() const;            // as stored (RunStore::finish_run)
+  nlohmann::json to_json() const;      // the summary: run_id, status and result().to_json()
+  // A finished run as stored: its result and every rated candidate.
   static RunOutcome from_stored(const RunRecord& run, std::vector<RatedCandidate> rated);
 };
 

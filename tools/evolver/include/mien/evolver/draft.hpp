@@ -1,8 +1,9 @@
-// draft.hpp — the reply in the making for the generation on show (struct Draft): the
-// ratings and face samples given so far, a surrogate retrained meanwhile, the extra
-// picks of a satisfied reply and its bank export, and the generation's report once the
-// reply is in. Stored in the project (Store::save_draft) before any answer shows it;
-// to_json/from_json are its only JSON form, so the keys below are read nowhere else.
+// mien/evolver/draft.hpp — the reply in the making for the generation on show (struct
+// Draft; the studio's interactive rater keeps one): the ratings and face samples given
+// so far, a surrogate retrained meanwhile, the extra picks of a satisfied reply and its
+// bank export, and the generation's report once the reply is in. Stored in the project
+// (DraftStore, store_drafts.hpp) before any answer shows it; to_json/from_json are its
+// only JSON form (the drafts table's text), so the keys below are read nowhere else.
 #pragma once
 
 #include <cstdint>
@@ -15,14 +16,14 @@
 
 #include "mien/evolver/records.hpp"
 
-namespace mien::studio {
+namespace mien::evolver {
 
 // A stored surrogate as the page shows it: "id", "tpr", "fpr", "auc", "samples".
 struct SurrogateSummary {
   std::int64_t id = 0;
   double tpr = 0, fpr = 0, auc = 0;
   int samples = 0;  // trained and held-out samples together
-  static SurrogateSummary of(const evolver::StoredSurrogate& s);
+  static SurrogateSummary of(const StoredSurrogate& s);
   nlohmann::json to_json() const;
   static SurrogateSummary from_json(const nlohmann::json& j);
 };
@@ -48,7 +49,7 @@ struct Draft {
   std::map<std::string, int> ratings;         // "ratings": candidate id -> 1..10
   std::vector<DraftSample> samples;           // "samples", in the order given
   std::optional<SurrogateSummary> surrogate;  // "surrogate": retrained while on show
-  nlohmann::json report;                      // "report": GenerationReport::to_json(), or null
+  std::optional<GenerationReport> report;     // "report": once the reply is in
   std::vector<std::string> also;              // "also": a satisfied reply's extra picks
   std::optional<DraftExport> exported;        // "export"
 
@@ -60,4 +61,4 @@ struct Draft {
   static Draft from_json(const nlohmann::json& j);
 };
 
-}  // namespace mien::studio
+}  // namespace mien::evolver

@@ -1,13 +1,13 @@
 // draft.cpp — the reply in the making and its one JSON form (see draft.hpp).
-#include "draft.hpp"
+#include "mien/evolver/draft.hpp"
 
 #include <algorithm>
 
-namespace mien::studio {
+namespace mien::evolver {
 
 using nlohmann::json;
 
-SurrogateSummary SurrogateSummary::of(const evolver::StoredSurrogate& s) {
+SurrogateSummary SurrogateSummary::of(const StoredSurrogate& s) {
   const auto& r = s.report;
   return {s.id, r.value("tpr", 0.0), r.value("fpr", 0.0), r.value("auc", 0.0),
           r.value("train_samples", 0) + r.value("test_samples", 0)};
@@ -51,7 +51,7 @@ json Draft::to_json() const {
   for (const auto& s : samples) list.push_back({{"id", s.id}, {"key", s.key}, {"positive", s.positive}});
   json j{{"ratings", json(ratings)}, {"samples", list}};
   if (surrogate) j["surrogate"] = surrogate->to_json();
-  if (!report.is_null()) j["report"] = report;
+  if (report) j["report"] = report->to_json();
   if (!also.empty()) j["also"] = also;
   if (exported) j["export"] = exported->to_json();
   return j;
@@ -66,10 +66,10 @@ Draft Draft::from_json(const json& j) {
     for (const auto& s : j["samples"])
       d.samples.push_back({s.at("id").get<std::string>(), s.at("key").get<int>(), s.at("positive").get<bool>()});
   if (j.contains("surrogate") && j["surrogate"].is_object()) d.surrogate = SurrogateSummary::from_json(j["surrogate"]);
-  if (j.contains("report")) d.report = j["report"];
+  if (j.contains("report") && j["report"].is_object()) d.report = GenerationReport::from_json(j["report"]);
   d.also = j.value("also", std::vector<std::string>{});
   if (j.contains("export") && j["export"].is_object()) d.exported = DraftExport::from_json(j["export"]);
   return d;
 }
 
-}  // namespace mien::studio
+}  // namespace mien::evolver
