@@ -11,6 +11,7 @@
 
 #include "mien/evolver/apex.hpp"
 #include "mien/evolver/controls.hpp"
+#include "mien/evolver/credible_faces.hpp"
 #include "mien/evolver/discerning_rater.hpp"
 #include "mien/evolver/mien_population.hpp"
 #include "mien/evolver/motion.hpp"
@@ -288,4 +289,37 @@ TEST(MienStrategy, StartFacesFromTheBankAndSamplesSeedThePopulation) {
   for (const auto& c : pop.members())
     if (apex_pose(controls, c.keyframes())[static_cast<std::size_t>(au_index(controls, 14))] > 0.3f) ++dimpled;
   EXPECT_GT(dimpled, 100) << "about a third of the start comes from the designer's own faces";
+}
+
+TEST(MienStrategy, TheFirstEightShowEveryCredibleFaceTypeAndLaterEightsLookBeyondTheBest) {
+  const auto& controls = default_controls();
+  const auto& vm = visible_measure(controls);
+  for (Emotion e : kBasicEmotions) {
+    MienPopulation pop(mien_params(e, 11, 1000), controls);
+    const auto shown = pop.shown();
+    std::vector<std::vector<float>> poses;
+    for (auto i : shown) poses.push_back(apex_pose(controls, pop.members()[i].keyframes()));
+    // Generation 1 tells which face the designer means: every credible face is shown,
+    // or one a viewer cannot tell from it (anger's two glares are 0.0195 apart).
+    for (const auto* f : credible_faces(e)) {
+      double nearest = 1e9;
+      for (const auto& p : poses) nearest = std::min(nearest, vm.distance(p, to_weights(*f, controls)));
+      EXPECT_LT(nearest, kDistinctVisible) << name_of(e) << ": '" << f->name << "' is not among the first eight";
+    }
+    // One face rated 9, the rest 2: the next eight draws from the trust region around
+    // it (docs/evolver.md: (0.6 + 0.8 (10 - best)/9) x kDistinctVisible as a viewer sees
+    // it) but shows at least one face from beyond it.
+    for (std::size_t k = 0; k < shown.size(); ++k) pop.rate(shown[k], k == 1 ? 9 : 2);
+    const auto best = poses[1];
+    const double radius = (0.6 + 0.8 / 9.0) * kDistinctVisible;
+    pop.next_generation();
+    int near = 0, beyond = 0;
+    for (auto i : pop.shown()) {
+      const double d = vm.distance(apex_pose(controls, pop.members()[i].keyframes()), best);
+      near += d <= radius + 1e-6;
+      beyond += d > radius + 1e-6;
+    }
+    EXPECT_GE(near, 1) << name_of(e) << ": the eight follows the best-rated face";
+    EXPECT_GE(beyond, 1) << name_of(e) << ": and still looks beyond it";
+  }
 }

@@ -27,6 +27,7 @@ constexpr double kAddAu = 0.25;           // a mutation adds one AU ...
 constexpr double kAddExtra = 0.7;         // ... mostly one of the emotion's plausible extras
 constexpr double kFreshExtra = 0.5;       // a fresh start gets one plausible extra
 constexpr int kExploit = 1;               // shown by the model's mean; the rest by expected improvement
+constexpr int kOutsideShown = 1;          // shown from outside the trust region (exploration)
 constexpr float kProbeStep = 0.2f;        // probes of the best: one AU ± this
 // trust radius: (kTrustMin + kTrustSpan × (10 − best)/9) × kDistinctVisible
 constexpr double kTrustMin = 0.6, kTrustSpan = 0.8;
@@ -366,11 +367,14 @@ std::vector<std::size_t> MienPopulation::shown(const RunStop& stop) const {
   };
   // The first shown is the model's best guess (exploitation); the others the highest
   // expected improvement, each visibly different (kDistinctVisible, apex.hpp) from those
-  // already picked (twice that in generation 1, to spread over the credible faces).
+  // already picked. Generation 1 shows every credible face as tabled that is visibly
+  // different from those before it (a face type left out is one its designers never
+  // see: anger's scowl with raised chin was, at twice the threshold), then fills up at
+  // twice the threshold, to spread over the credible faces.
   double thr = kDistinctVisible * (generation_ == 1 ? 2.0 : 1.0);
   if (generation_ == 1 && model_.size() == 0)
     for (std::size_t i = 0; i < plain_ && i < n && picked.size() < want; ++i)
-      if (far_enough(i, thr)) {
+      if (far_enough(i, kDistinctVisible)) {
         picked.push_back(i);
         taken[i] = true;
       }
@@ -383,6 +387,25 @@ std::vector<std::size_t> MienPopulation::shown(const RunStop& stop) const {
       if (!far_enough(i, thr)) continue;
       picked.push_back(i);
       taken[i] = true;
+    }
+  }
+  // One shown from outside the trust region (the highest expected improvement there):
+  // the region follows the best-rated faces, so without it a designer whose first
+  // ratings went to the wrong face form (fear's raised brows for one who wants its
+  // wide eyes and stretched mouth) never again sees the fresh credible starts of
+  // another form (docs/EXPERIMENTS.md, section 1c).
+  if (model_.size() > 0 && !anchors.empty()) {
+    std::vector<std::size_t> outside;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!inside[i] && !taken[i]) outside.push_back(i);
+    std::stable_sort(outside.begin(), outside.end(), [&](std::size_t a, std::size_t b) { return ei[a] > ei[b]; });
+    int added = 0;
+    for (auto i : outside) {
+      if (added >= kOutsideShown || picked.size() >= want) break;
+      if (!far_enough(i, thr)) continue;
+      picked.push_back(i);
+      taken[i] = true;
+      ++added;
     }
   }
   while (picked.size() < want) {
