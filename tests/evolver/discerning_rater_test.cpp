@@ -416,3 +416,36 @@ TEST(DiscerningRater, SpecParsing) {
   EXPECT_NE(msg("discern").find("discerning"), std::string::npos);
   EXPECT_NE(msg("sim:seed=1").find("discerning"), std::string::npos);
 }
+
+TEST(DiscerningRater, LookJudgesTheShapeByWhatAViewerSees) {
+  // look > 0: two faces a viewer cannot tell apart rate alike however far apart their
+  // AU weights are; by AU weights (the default) they do not.
+  const auto& vm = visible_measure(ctl());
+  int alike_by_look = 0, alike_by_weights = 0, n = 0;
+  for (std::uint64_t s = 1; s <= kSeeds; ++s) {
+    DiscerningOptions o;
+    o.seed = s;
+    o.noise = 0;
+    const DiscerningRater by_weights(Emotion::Anger, ctl(), o);
+    o.look = 2 * kDistinctVisible;
+    const DiscerningRater by_look(Emotion::Anger, ctl(), o);
+    ASSERT_EQ(by_look.wanted(), by_weights.wanted()) << "the same person";
+    auto other = by_look.wanted();
+    const int au5 = au_index(ctl(), 5), au7 = au_index(ctl(), 7);
+    for (int i : {au5, au7}) {  // the lids: AUs that barely move the mesh
+      auto& v = other[static_cast<std::size_t>(i)];
+      v = v > 0.5f ? v - 0.25f : v + 0.25f;
+    }
+    if (vm.distance(other, by_look.wanted()) >= kDistinctVisible) continue;
+    ++n;
+    const double own_look = by_look.quality(ramp(by_look.wanted())), own_w = by_weights.quality(ramp(by_look.wanted()));
+    EXPECT_GT(own_look, 0.85) << "seed " << s << ": its own face satisfies it";
+    alike_by_look += by_look.quality(ramp(other)) > 0.8 * own_look;
+    alike_by_weights += by_weights.quality(ramp(other)) > 0.8 * own_w;
+  }
+  ASSERT_GT(n, kSeeds / 2);
+  EXPECT_EQ(alike_by_look, n) << "what a viewer cannot see does not change the rating";
+  EXPECT_LT(alike_by_weights, n / 2) << "by AU weights it does";
+  EXPECT_EQ(parse_discerning_spec("discerning:look=0.04").look, 0.04);
+  EXPECT_EQ(parse_discerning_spec("discerning").look, 0.0);
+}

@@ -29,6 +29,8 @@ converge, satisfaction, and how often the eight shown were all distinct.
   --runs N          users per emotion and strategy (default 100)
   --population N    mien's population (default 2000; seed uses the dissertation's 100)
   --markdown FILE   also write the table as Markdown (docs/EXPERIMENTS.md)
+  --look X          discerning users judge the shape by what a viewer sees, tolerance X
+                    face heights (e.g. 0.04); default 0: by AU weights
 
 --table29: the dissertation's Table 29 (population 20/100, n_r 3/5/7, tournament
 4/6/8, per emotion) and the same final rows with the surrogate off, `seed` strategy,
@@ -117,6 +119,10 @@ int comparison(const Args& a) {
   if (auto v = a.integer("population")) opt.mien_population = static_cast<int>(*v);
   if (auto v = a.integer("threshold")) opt.discerning.threshold = opt.classic.threshold = static_cast<int>(*v);
   if (auto v = a.integer("patience")) opt.discerning.patience = opt.classic.patience = static_cast<int>(*v);
+  if (auto v = a.number("look")) {
+    if (!(*v >= 0)) throw UsageError("--look must be >= 0");
+    opt.discerning.look = *v;
+  }
   if (opt.runs < 1 || opt.jobs < 1 || opt.max_generations < 1 || opt.discerning.patience < 1 ||
       opt.discerning.threshold < 1 || opt.discerning.threshold > 10 || opt.mien_population < 8)
     throw UsageError("--runs, --jobs, --generations, --patience must be >= 1, --threshold 1..10, --population >= 8");
@@ -153,7 +159,7 @@ int cmd_experiment(std::vector<std::string> words) {
     return table29(a);
   }
   a.allow_only({"help", "strategy", "user", "runs", "seed", "jobs", "threshold", "patience", "generations", "emotion",
-                "csv", "json", "markdown", "population"});
+                "csv", "json", "markdown", "population", "look"});
   return comparison(a);
 }
 

@@ -153,6 +153,7 @@ DiscerningRater::DiscerningRater(Emotion emotion, std::vector<std::string> contr
       care_[i] = 1.0f;
     }
   }
+  wanted_look_ = visible_measure(checker_.controls()).project(wanted_);
 }
 
 std::string DiscerningRater::name() const { return "discerning:seed=" + std::to_string(opt_.seed); }
@@ -162,12 +163,18 @@ double DiscerningRater::quality(const std::vector<std::vector<float>>& keyframes
   const std::size_t n = controls_.size();
   // 1. Shape of the apex.
   const auto apex = apex_pose(checker_.fold(), keyframes);  // throws on a wrongly sized key
-  double d = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double diff = static_cast<double>(apex[i]) - wanted_[i];
-    d += care_[i] * diff * diff;
+  double match = 0;
+  if (opt_.look > 0) {  // as a viewer sees it (DiscerningOptions::look)
+    const double dv = VisibleMeasure::between(visible_measure(checker_.controls()).project(apex), wanted_look_);
+    match = std::exp(-(dv * dv) / (opt_.look * opt_.look));
+  } else {
+    double d = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double diff = static_cast<double>(apex[i]) - wanted_[i];
+      d += care_[i] * diff * diff;
+    }
+    match = std::exp(-d / kShapeTolerance);
   }
-  const double match = std::exp(-d / kShapeTolerance);
 
   // The face as seen, key by key, after the neutral start.
   std::vector<std::vector<float>> eff;
@@ -261,6 +268,7 @@ DiscerningOptions parse_discerning_spec(const std::string& spec) {
       {.name = "patience", .field = &o.patience, .min = 1},
       {.name = "noise", .field = &o.noise, .note = "< 0: the user's own"},
       {.name = "duplicates", .field = &o.duplicate_distance, .min = 0, .note = "0: no complaints"},
+      {.name = "look", .field = &o.look, .min = 0, .note = "0: judged by AU weights"},
   };
   parse_rater_options(spec, "discerning", options);
   return o;

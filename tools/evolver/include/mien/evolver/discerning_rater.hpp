@@ -33,6 +33,12 @@ struct DiscerningOptions {
   // Apex poses closer than this as a viewer sees them (VisibleMeasure, apex.hpp: largest
   // landmark displacement, in face heights) are near-duplicates.
   double duplicate_distance = kDistinctVisible;
+  // > 0: the shape match judged by what a viewer sees, exp(−(D/look)²) with D the
+  // VisibleMeasure distance (face heights) of the apex from the wanted face, instead of
+  // the AU-weight distance; 2 × kDistinctVisible = 0.04 makes a face a viewer cannot
+  // tell from the wanted one side by side a satisfying one. 0 (default): AU weights.
+  // An experimental variant, measured in docs/EXPERIMENTS.md, section 1c.
+  double look = 0;
 };
 
 class DiscerningRater final : public Rater {
@@ -59,6 +65,7 @@ class DiscerningRater final : public Rater {
   PlausibilityChecker checker_;  // the table bound to this rig and emotion
   DiscerningOptions opt_;
   std::vector<float> wanted_;
+  std::vector<float> wanted_look_;  // wanted_ as a viewer sees it (VisibleMeasure::project)
   std::vector<float> care_;    // per control: 1 for the wanted face's AUs, 0.6 other AUs, 0 composites
   double onset_ = 0.5;        // preferred fraction of the animation to reach the apex
   double noise_sd_ = 0.5;
