@@ -4,14 +4,19 @@
 // the turn controls as rotations with the app's signs, and one-line errors for bad input.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -195,10 +200,23 @@ TEST(LiveLink, TurnControlsBecomeRotationsWithTheAppsSigns) {
   EXPECT_NEAR(csv.value(r, "HeadYaw"), -22.0 * kDeg, 1e-6);
   EXPECT_NEAR(csv.value(r, "HeadPitch"), 0.0, 1e-12);
   EXPECT_NEAR(csv.value(r, "HeadRoll"), 0.0, 1e-12);
-  for (const char* eye : {"LeftEye", "RightEye"}) {
-    EXPECT_NEAR(csv.value(r, std::string(eye) + "Yaw"), -26.0 * kDeg, 1e-6) << eye;
-    EXPECT_NEAR(csv.value(r, std::string(eye) + "Pitch"), -0.5 * 20.0 * kDeg, 1e-5) << eye;  // 0.5 quantised
-    EXPECT_EQ(csv.value(r, std::string(eye) + "Roll"), 0.0) << eye;
+  // The eyes follow their own EyeLook curves with the scales fitted on the app's takes:
+  // the left eye looks out and the right eye in, so both turn left (negative yaw); both
+  // look up (negative pitch). Neither rolls.
+  const ev::LiveLinkAngles a;
+  EXPECT_NEAR(csv.value(r, "LeftEyeYaw"),
+              a.eye_in * csv.value(r, "EyeLookInLeft") - a.eye_out * csv.value(r, "EyeLookOutLeft"), 1e-6);
+  EXPECT_NEAR(csv.value(r, "RightEyeYaw"),
+              a.eye_out * csv.value(r, "EyeLookOutRight") - a.eye_in * csv.value(r, "EyeLookInRight"), 1e-6);
+  EXPECT_LT(csv.value(r, "LeftEyeYaw"), -0.9 * a.eye_out);
+  EXPECT_LT(csv.value(r, "RightEyeYaw"), -0.9 * a.eye_in);
+  for (const char* eye : {"Left", "Right"}) {
+    const std::string e(eye);
+    EXPECT_NEAR(csv.value(r, e + "EyePitch"),
+                a.eye_down * csv.value(r, "EyeLookDown" + e) - a.eye_up * csv.value(r, "EyeLookUp" + e), 1e-6)
+        << eye;
+    EXPECT_LT(csv.value(r, e + "EyePitch"), 0.0) << eye;
+    EXPECT_EQ(csv.value(r, e + "EyeRoll"), 0.0) << eye;
   }
   // ... and the eye curves agree, as in the app's takes: left eye out, right eye in, up.
   EXPECT_GT(csv.value(r, "EyeLookOutLeft"), 0.9);
@@ -208,18 +226,99 @@ TEST(LiveLink, TurnControlsBecomeRotationsWithTheAppsSigns) {
   EXPECT_EQ(csv.value(csv.rows.size() - 1, "HeadYaw"), 0.0);
 }
 
-TEST(LiveLink, TimecodeIsSmpteWithThousandths) {
+TEST(LiveLink, TimecodeCountsAtTheAppsSixtyWhateverTheRate) {
   EXPECT_EQ(ev::livelink_timecode(0, 60), "00:00:00:00.000");
   EXPECT_EQ(ev::livelink_timecode(59, 60), "00:00:00:59.000");
   EXPECT_EQ(ev::livelink_timecode(61, 60), "00:00:01:01.000");
   EXPECT_EQ(ev::livelink_timecode(60 * 3661 + 7, 60), "01:01:01:07.000");
-  EXPECT_EQ(ev::livelink_timecode(49, 24), "00:00:02:01.000");
+  // 30 fps: the frame field steps 00, 02, ..., 58 as in the app's 30 fps takes.
+  EXPECT_EQ(ev::livelink_timecode(1, 30), "00:00:00:02.000");
+  EXPECT_EQ(ev::livelink_timecode(29, 30), "00:00:00:58.000");
+  EXPECT_EQ(ev::livelink_timecode(30, 30), "00:00:01:00.000");
+  // Rates that do not divide 60: the row's time, with the sub-frame in thousandths.
+  EXPECT_EQ(ev::livelink_timecode(1, 24), "00:00:00:02.500");
+  EXPECT_EQ(ev::livelink_timecode(49, 24), "00:00:02:02.500");
+  EXPECT_EQ(ev::livelink_timecode(1, 25), "00:00:00:02.400");
+  EXPECT_EQ(ev::livelink_timecode(1, 50), "00:00:00:01.200");
+  EXPECT_EQ(ev::livelink_timecode(3, 120), "00:00:00:01.500");
   const OpenBank ob(prototypes());
   ev::LiveLinkOptions o;
   o.fps = 30;
   const Csv csv = parse(csv_text(ev::livelink_take(ob.bank, mien::Emotion::Fear, 0, o)));
   for (std::size_t r = 0; r < csv.rows.size(); ++r) EXPECT_EQ(csv.rows[r][0], ev::livelink_timecode(r, 30));
-  EXPECT_EQ(csv.rows[31][0], "00:00:01:01.000");
+  EXPECT_EQ(csv.rows[31][0], "00:00:01:02.000");
+}
+
+namespace {
+
+struct Timecode {
+  int h = -1, m = -1, s = -1, ff = -1, sub = -1;
+};
+
+// "HH:MM:SS:FF.mmm", every field its exact width; h = -1 when the text is not one.
+Timecode timecode_of(const std::string& t) {
+  Timecode c;
+  if (t.size() != 15 || t[2] != ':' || t[5] != ':' || t[8] != ':' || t[11] != '.') return c;
+  for (std::size_t i : {0, 1, 3, 4, 6, 7, 9, 10, 12, 13, 14})
+    if (t[i] < '0' || t[i] > '9') return c;
+  c = {std::stoi(t.substr(0, 2)), std::stoi(t.substr(3, 2)), std::stoi(t.substr(6, 2)), std::stoi(t.substr(9, 2)),
+       std::stoi(t.substr(12, 3))};
+  return c;
+}
+
+}  // namespace
+
+// A real take, recorded by the app at 30 fps (tests/evolver/data/livelink/SOURCE.md): mien's
+// file has its header byte for byte and its timecode pattern at the same rate.
+TEST(LiveLink, FollowsARealTakesHeaderAndTimecode) {
+  std::ifstream f(std::filesystem::path(MIEN_SOURCE_DIR) / "tests/evolver/data/livelink/S07-001_excerpt.csv");
+  ASSERT_TRUE(f) << "tests/evolver/data/livelink/S07-001_excerpt.csv missing";
+  const std::string real_text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const Csv real = parse(real_text);
+  ASSERT_GE(real.rows.size(), 10u);
+
+  const OpenBank ob(prototypes());
+  ev::LiveLinkOptions o;
+  o.fps = 30;
+  const std::string ours_text = csv_text(ev::livelink_take(ob.bank, mien::Emotion::Anger, 1, o));
+  EXPECT_EQ(ours_text.substr(0, ours_text.find('\n')), real_text.substr(0, real_text.find('\n')));
+  const Csv ours = parse(ours_text);
+  ASSERT_GE(ours.rows.size(), 40u);
+
+  // The pattern of a 30 fps take: every row's timecode well formed, the frame field within
+  // the 60-count, consecutive rows 2 frames apart (mod 60, so across a second too), the
+  // sub-frame the same on every row (the real clock drifts it by a few thousandths).
+  const auto pattern = [](const Csv& csv, int sub_slack, const char* who) {
+    Timecode prev = timecode_of(csv.rows[0][0]);
+    for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+      const Timecode t = timecode_of(csv.rows[r][0]);
+      ASSERT_GE(t.h, 0) << who << " row " << r << ": " << csv.rows[r][0];
+      EXPECT_EQ(csv.rows[r][1], "61") << who << " row " << r;
+      EXPECT_LT(t.ff, 60) << who << " row " << r;
+      EXPECT_LE(std::abs(t.sub - prev.sub), sub_slack) << who << " row " << r;
+      if (r > 0) {
+        EXPECT_EQ((t.ff - prev.ff + 60) % 60, 2) << who << " row " << r << ": " << csv.rows[r][0];
+        EXPECT_EQ((t.h * 3600 + t.m * 60 + t.s) - (prev.h * 3600 + prev.m * 60 + prev.s), t.ff < prev.ff ? 1 : 0)
+            << who << " row " << r;
+      }
+      prev = t;
+    }
+  };
+  pattern(real, 2, "real take");
+  pattern(ours, 0, "mien");
+
+  // The eye rule applied to the real take's curves gives back its angles (pitch within
+  // 0.01 rad, yaw within 0.1: the yaw fit's rms is 0.05).
+  const ev::LiveLinkAngles a;
+  for (std::size_t r = 0; r < real.rows.size(); ++r)
+    for (const char* eye : {"Left", "Right"}) {
+      const std::string e(eye);
+      const double out = real.value(r, "EyeLookOut" + e), in = real.value(r, "EyeLookIn" + e);
+      const double yaw = e == "Left" ? a.eye_in * in - a.eye_out * out : a.eye_out * out - a.eye_in * in;
+      const double pitch = a.eye_down * real.value(r, "EyeLookDown" + e) - a.eye_up * real.value(r, "EyeLookUp" + e);
+      EXPECT_NEAR(real.value(r, e + "EyeYaw"), yaw, 0.1) << eye << " row " << r;
+      EXPECT_NEAR(real.value(r, e + "EyePitch"), pitch, 0.01) << eye << " row " << r;
+    }
 }
 
 TEST(LiveLink, BadInputIsRefusedWithOneLine) {
@@ -280,4 +379,65 @@ TEST(LiveLink, CommandWritesTheFileAndNamesTheFaults) {
   EXPECT_NE(o.find("--fps"), std::string::npos) << o;
   EXPECT_EQ(run("--bank " + bank.string() + " --emotion calm -o " + out.string(), o), 2);
   EXPECT_NE(o.find("calm"), std::string::npos) << o;
+}
+
+// Issue 27 item 12: the file is written safely. A FIFO or a symlink at the output path is
+// refused (exit 1, nothing written through it); a write that fails part-way (a file-size
+// limit, as a full disk would) exits 1 and leaves the good file as it was.
+TEST(LiveLink, CommandRefusesUnsafeTargetsAndKeepsTheGoodFileOnAFailedWrite) {
+  const std::filesystem::path exe = MIEN_EVOLVER_EXE;
+  ASSERT_TRUE(std::filesystem::exists(exe)) << exe << " is not built";
+  TempDir dir;
+  const auto bank = dir / "p.mienbank", good = dir / "good.csv", victim = dir / "victim.txt";
+  mien::bank::save_bank(bank, prototypes());
+  const auto run = [&](const std::filesystem::path& out, std::string& output) {
+    const std::string cmd = exe.string() + " export livelink --bank " + bank.string() + " --emotion anger -o " +
+                            out.string() + " 2>&1";
+    output.clear();
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (p && fgets(buf.data(), buf.size(), p)) output += buf.data();
+    const int st = p ? pclose(p) : -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  };
+  std::string o;
+  const auto fifo = dir / "take.fifo", link = dir / "take.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  { std::ofstream(victim) << "keep me"; }
+  std::filesystem::create_symlink(victim, link);
+  EXPECT_EQ(run(fifo, o), 1) << o;
+  EXPECT_NE(o.find("it is a FIFO, not a regular file"), std::string::npos) << o;
+  EXPECT_TRUE(std::filesystem::is_fifo(std::filesystem::symlink_status(fifo)));
+  EXPECT_EQ(run(link, o), 1) << o;
+  EXPECT_NE(o.find("it is a symbolic link, not a regular file"), std::string::npos) << o;
+  EXPECT_TRUE(std::filesystem::is_symlink(std::filesystem::symlink_status(link)));
+  std::ifstream v(victim);
+  std::string kept((std::istreambuf_iterator<char>(v)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(kept, "keep me");
+
+  ASSERT_EQ(run(good, o), 0) << o;
+  const auto size = std::filesystem::file_size(good);
+  ASSERT_GT(size, 8192u);
+  std::ifstream g0(good);
+  const std::string before((std::istreambuf_iterator<char>(g0)), std::istreambuf_iterator<char>());
+  // The child inherits a 4 KiB file-size limit (and SIGXFSZ ignored): its write fails.
+  struct rlimit old {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = old;
+  small.rlim_cur = 4096;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  const int code = run(good, o);
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(code, 1) << o;
+  EXPECT_NE(o.find("good.csv\": write failed: "), std::string::npos) << o;
+  EXPECT_EQ(std::count(o.begin(), o.end(), '\n'), 1) << o;
+  EXPECT_EQ(o.find("wrote"), std::string::npos) << o;
+  std::ifstream g1(good);
+  const std::string after((std::istreambuf_iterator<char>(g1)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(after, before);
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 5u) << "a temporary file was left behind";  // bank, good, victim, fifo, link
 }

@@ -22,12 +22,15 @@ constexpr const char* kUsage =
     "  columns Timecode, BlendShapeCount (61), the 52 ARKit blendshape curves in the app's\n"
     "  order, then HeadYaw HeadPitch HeadRoll, LeftEyeYaw/Pitch/Roll, RightEyeYaw/Pitch/Roll in\n"
     "  radians; one row per frame at F fps (default 60, the app's rate; 1..240) with the\n"
-    "  timecode HH:MM:SS:FF.mmm counted at F from 00:00:00:00.000.\n"
+    "  timecode HH:MM:SS:FF.mmm from 00:00:00:00.000 counted at 60 as the app counts it (at\n"
+    "  30 fps FF steps 00, 02, ..., 58; .mmm is the sub-frame).\n"
     "  The rows are one play of the runtime's preview at the bank's timing: neutral, the keys\n"
     "  cosine-eased, the hold, back to neutral (first and last rows neutral). Controls reach\n"
     "  the ARKit curves through the runtime's RigMap; the turn controls drive the rotations\n"
-    "  (AU51/52 head yaw 22 deg, AU53/54 pitch 20, AU55/56 roll 20, AU61/62 eyes yaw 26,\n"
-    "  AU63/64 eyes pitch 20 at weight 1). Layout, units and Unreal import: docs/livelink.md.\n";
+    "  (AU51/52 head yaw 22 deg, AU53/54 pitch 20, AU55/56 roll 20 at weight 1); each eye's\n"
+    "  yaw and pitch follow its EyeLook curves with the scales fitted on the app's takes\n"
+    "  (0.727/0.428 rad per unit out/in, 0.448/0.612 up/down). Layout, units, the fit and\n"
+    "  Unreal import: docs/livelink.md.\n";
 
 }  // namespace
 

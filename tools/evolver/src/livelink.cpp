@@ -8,9 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "mien/bank/writer.hpp"
 #include "mien/rig_map.hpp"
 #include "mien/tools/preview.hpp"
+#include "mien/tools/write_file.hpp"
 
 namespace mien::evolver {
 
@@ -42,6 +42,9 @@ constexpr std::array<std::string_view, kLiveLinkCurves> kCurves = {
 constexpr std::size_t kHeadYaw = kLiveLinkBlendShapes, kHeadPitch = kHeadYaw + 1, kHeadRoll = kHeadYaw + 2,
                       kLeftEyeYaw = kHeadYaw + 3, kLeftEyePitch = kHeadYaw + 4, kRightEyeYaw = kHeadYaw + 6,
                       kRightEyePitch = kHeadYaw + 7;
+// The EyeLook curves in kCurves.
+constexpr std::size_t kLookDownLeft = 1, kLookInLeft = 2, kLookOutLeft = 3, kLookUpLeft = 4, kLookDownRight = 8,
+                      kLookInRight = 9, kLookOutRight = 10, kLookUpRight = 11;
 
 // A take longer than this is refused (bounded memory for any bank timing).
 constexpr double kMaxTakeSeconds = 3600.0;
@@ -102,8 +105,7 @@ LiveLinkTake livelink_take(const Bank& bank, Emotion emotion, std::size_t index,
 
   const LiveLinkAngles& a = options.angles;
   const Axis head_yaw = axis(bank, "AU51", "AU52", a.head_yaw), head_pitch = axis(bank, "AU53", "AU54", a.head_pitch),
-             head_roll = axis(bank, "AU55", "AU56", a.head_roll), eye_yaw = axis(bank, "AU61", "AU62", a.eye_yaw),
-             eye_pitch = axis(bank, "AU63", "AU64", a.eye_pitch);
+             head_roll = axis(bank, "AU55", "AU56", a.head_roll);
 
   const std::size_t C = bank.control_count();
   std::vector<float> keys(std::size_t(v.key_count) * C), w(C, 0.0f);
@@ -122,17 +124,27 @@ LiveLinkTake livelink_take(const Bank& bank, Emotion emotion, std::size_t index,
     row[kHeadYaw] = head_yaw.angle(w);
     row[kHeadPitch] = head_pitch.angle(w);
     row[kHeadRoll] = head_roll.angle(w);
-    row[kLeftEyeYaw] = row[kRightEyeYaw] = eye_yaw.angle(w);
-    row[kLeftEyePitch] = row[kRightEyePitch] = eye_pitch.angle(w);
+    // The eyes as the app records them: each eye's angles follow its own EyeLook curves
+    // (fitted scales, docs/livelink.md). Toward the subject's left and up are negative:
+    // the left eye looking out turns left, the right eye looking out turns right.
+    row[kLeftEyeYaw] = a.eye_in * row[kLookInLeft] - a.eye_out * row[kLookOutLeft];
+    row[kRightEyeYaw] = a.eye_out * row[kLookOutRight] - a.eye_in * row[kLookInRight];
+    row[kLeftEyePitch] = a.eye_down * row[kLookDownLeft] - a.eye_up * row[kLookUpLeft];
+    row[kRightEyePitch] = a.eye_down * row[kLookDownRight] - a.eye_up * row[kLookUpRight];
   }
   return take;
 }
 
 std::string livelink_timecode(std::size_t frame, int fps) {
-  const std::size_t rate = fps > 0 ? static_cast<std::size_t>(fps) : 1;
-  const std::size_t s = frame / rate;
+  const std::uint64_t rate = fps > 0 ? static_cast<std::uint64_t>(fps) : 1;
+  // t = frame / fps in thousandths of a timecode frame, exactly (integers, no drift).
+  const std::uint64_t milli = std::uint64_t(frame) * kLiveLinkTimecodeRate * 1000 / rate;
+  const std::uint64_t tc = milli / 1000, s = tc / kLiveLinkTimecodeRate;
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%02zu:%02zu:%02zu:%02zu.000", s / 3600, s / 60 % 60, s % 60, frame % rate);
+  std::snprintf(buf, sizeof buf, "%02llu:%02llu:%02llu:%02llu.%03llu", static_cast<unsigned long long>(s / 3600),
+                static_cast<unsigned long long>(s / 60 % 60), static_cast<unsigned long long>(s % 60),
+                static_cast<unsigned long long>(tc % kLiveLinkTimecodeRate),
+                static_cast<unsigned long long>(milli % 1000));
   return buf;
 }
 
@@ -154,12 +166,7 @@ void write_livelink_csv(std::ostream& out, const LiveLinkTake& take) {
 void save_livelink_csv(const std::filesystem::path& path, const LiveLinkTake& take) {
   std::ostringstream text;
   write_livelink_csv(text, take);
-  const std::string s = text.str();
-  try {
-    bank::save_file_atomic(path, {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()});
-  } catch (const bank::BankError& e) {
-    throw std::runtime_error(e.what());
-  }
+  write_file_atomic(path, text.str());  // mien/tools/write_file.hpp: throws FileWriteError
 }
 
 }  // namespace mien::evolver
