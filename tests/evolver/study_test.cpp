@@ -13,7 +13,9 @@
 #include "../bank/run_command.hpp"
 #include "mien/bank/writer.hpp"
 #include "study_bank_spec.hpp"
+#include "mien/evolver/csv.hpp"
 #include "mien/evolver/store.hpp"
+#include "mien/evolver/study.hpp"
 #include "test_util.hpp"
 
 namespace ev = mien::evolver::evaluation;
@@ -313,6 +315,95 @@ TEST(StudyCli, AnImportThatWouldChangeAStoredAnswerIsRefusedWholeWithNothingChan
   ASSERT_EQ(stored.size(), 1u);
   EXPECT_EQ(stored[0].participant, "p-7");
   EXPECT_EQ(stored[0].identified, Emotion::Fear);
+}
+
+// Issue 27 item 14: text a spreadsheet would run as a formula is written as text.
+TEST(StudyCsv, AFieldASpreadsheetWouldRunIsWrittenAsText) {
+  using mien::evolver::csv_field;
+  EXPECT_EQ(csv_field("=cmd|' /C calc'!A0"), "'=cmd|' /C calc'!A0");
+  EXPECT_EQ(csv_field("=HYPERLINK(\"http://127.0.0.1/x\",\"click\")"),
+            "\"'=HYPERLINK(\"\"http://127.0.0.1/x\"\",\"\"click\"\")\"");
+  EXPECT_EQ(csv_field("+1"), "'+1");
+  EXPECT_EQ(csv_field("-2+3"), "'-2+3");
+  EXPECT_EQ(csv_field("@SUM(A1:A9)"), "'@SUM(A1:A9)");
+  EXPECT_EQ(csv_field("\t=1"), "'\t=1");
+  EXPECT_EQ(csv_field("\r=1"), "\"'\r=1\"");
+  // Ordinary ids are untouched; RFC 4180 quoting as before.
+  EXPECT_EQ(csv_field("p-7"), "p-7");
+  EXPECT_EQ(csv_field("a=b"), "a=b");
+  EXPECT_EQ(csv_field(""), "");
+  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(csv_field("multi\nline"), "\"multi\nline\"");
+  // What the answers CSV holds for such participants, read back as a spreadsheet would.
+  const StudyRecord s = small_study();
+  std::vector<ev::Rating> ratings(2);
+  ratings[0].participant = "=HYPERLINK(\"http://127.0.0.1/x\",\"click\")";
+  ratings[1].participant = "@cmd";
+  for (std::size_t i = 0; i < ratings.size(); ++i) {
+    ratings[i].stimulus = static_cast<int>(i);
+    ratings[i].scale = {4, 4, 4, 4};
+  }
+  std::vector<ev::Preference> prefs(1);
+  prefs[0].participant = "-1+1";
+  prefs[0].pair = 0;
+  const auto records = mien::evolver::parse_csv(mien::evolver::answers_csv(s.design, ratings, prefs));
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_EQ(records[1].fields[1], "'=HYPERLINK(\"http://127.0.0.1/x\",\"click\")");
+  EXPECT_EQ(records[2].fields[1], "'@cmd");
+  EXPECT_EQ(records[3].fields[1], "'-1+1");
+}
+
+// Issue 27 item 9: a CSV mien reads is bounded: rows and bytes, each refusal naming the cap.
+TEST(StudyCsv, AHugeCsvIsRefusedAtItsCap) {
+  using mien::evolver::kMaxCsvRecords;
+  std::string rows;
+  for (std::size_t i = 0; i < kMaxCsvRecords; ++i) rows += "x\n";
+  EXPECT_EQ(mien::evolver::parse_csv(rows).size(), kMaxCsvRecords);
+  try {
+    (void)mien::evolver::parse_csv(rows + "x\n");
+    FAIL() << "100,001 rows read";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "line 100001: more than 100000 rows, the most a CSV may have");
+  }
+  EXPECT_THROW((void)mien::evolver::parse_csv(std::string(mien::evolver::kMaxCsvBytes + 1, 'x')),
+               std::invalid_argument);
+}
+
+TEST(StudyCli, ImportRefusesAFileOverTheCapAndStoresNothing) {
+  TempDir dir;
+  const auto db = (dir / "p.db").string();
+  const auto study = exported_study(dir, db);
+  const auto big = dir / "big.csv";
+  {
+    // A valid file padded with empty lines past 16 MiB (the 10^6-row reproducer is 39 MB).
+    std::ofstream f(big, std::ios::binary);
+    f << answers_csv(study, "p-7", {0}, "Fear");
+    f << std::string(mien::evolver::kMaxCsvBytes, '\n');
+  }
+  const auto r = run("study import --project " + db + " " + big.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("big.csv\": larger than the 16 MiB a study's answers file may be; nothing imported"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+  EXPECT_EQ(Store(db).study_ratings(1).size(), 0u);
+}
+
+TEST(StudyCli, AnswersOfAnInjectingParticipantAreWrittenAsText) {
+  TempDir dir;
+  const auto db = (dir / "p.db").string();
+  const auto study = exported_study(dir, db);
+  const auto csv = dir / "inject.csv";
+  std::ofstream(csv) << answers_csv(study, "=cmd|' /C calc'!A0", {0}, "Fear");
+  ASSERT_EQ(run("study import --project " + db + " " + csv.string()).code, 0);
+  const auto out = dir / "answers.csv";
+  const auto r = run("study answers --project " + db + " --study 1 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(out);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_EQ(row.rfind("rating,'=cmd|' /C calc'!A0,", 0), 0u) << row;
 }
 
 TEST(StudyCli, TooFewManualVariantsAndBadCallsSayWhat) {

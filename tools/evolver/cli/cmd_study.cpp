@@ -19,10 +19,13 @@
 #include "mien/evolver/evaluation_jspsych.hpp"
 #include "mien/evolver/apex.hpp"
 #include "mien/evolver/controls.hpp"
+#include "mien/evolver/csv.hpp"
 #include "mien/evolver/evaluation_stats.hpp"
 #include "mien/evolver/project_lock.hpp"
 #include "mien/evolver/store.hpp"
 #include "mien/evolver/study.hpp"
+#include "mien/tools/quoted.hpp"
+#include "mien/tools/write_file.hpp"
 
 namespace mien::cli {
 namespace {
@@ -149,11 +152,12 @@ int answers(std::vector<std::string> words) {
   const StudyRecord s = study_of(store, a);
   const std::string csv = evolver::answers_csv(s.design, store.study_ratings(s.id), store.study_preferences(s.id));
   if (const auto out = a.get("out")) {
-    std::ofstream f(*out, std::ios::binary);
-    f << csv;
-    f.close();
-    if (!f) throw Failure(*out + ": cannot write");
-    std::fprintf(stderr, "wrote %s\n", out->c_str());
+    try {
+      write_file_atomic(*out, csv);  // mien/tools/write_file.hpp
+    } catch (const FileWriteError& e) {
+      throw Failure(e.what());
+    }
+    std::fprintf(stderr, "wrote %s\n", quoted(*out, 1024).c_str());
   } else {
     std::fputs(csv.c_str(), stdout);
   }
@@ -223,11 +227,17 @@ int import_study(const Args& a) {
   std::vector<ev::JspsychAnswers> all;
   for (const std::string& file : a.positional()) {
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw Failure(file + ": cannot read");
-    std::stringstream text;
-    text << in.rdbuf();
+    if (!in) throw Failure(quoted(file, 1024) + ": cannot read");
+    // At most one byte past the cap is read: a larger file is refused without loading it.
+    std::string text(evolver::kMaxCsvBytes + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (in.bad()) throw Failure(quoted(file, 1024) + ": cannot read");
+    if (text.size() > evolver::kMaxCsvBytes)
+      throw Failure(quoted(file, 1024) + ": larger than the " + std::to_string(evolver::kMaxCsvBytes >> 20) +
+                    " MiB a study's answers file may be; nothing imported");
     try {
-      all.push_back(ev::import_jspsych_csv(text.str(), s.design, s.seed, participants));
+      all.push_back(ev::import_jspsych_csv(text, s.design, s.seed, participants));
     } catch (const std::invalid_argument& e) {
       throw Failure(file + ": " + e.what());
     }

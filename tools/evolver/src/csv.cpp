@@ -15,9 +15,14 @@ namespace {
 }  // namespace
 
 std::vector<CsvRecord> parse_csv(std::string_view s) {
+  if (s.size() > kMaxCsvBytes)
+    throw std::invalid_argument(std::to_string(s.size()) + " bytes, more than the " +
+                                std::to_string(kMaxCsvBytes >> 20) + " MiB a CSV may have");
   std::vector<CsvRecord> out;
   std::size_t i = 0, line = 1;
   while (i < s.size()) {
+    if (out.size() == kMaxCsvRecords)
+      fail(line, "more than " + std::to_string(kMaxCsvRecords) + " rows, the most a CSV may have");
     CsvRecord r;
     r.line = line;
     for (;;) {
@@ -59,6 +64,20 @@ std::vector<CsvRecord> parse_csv(std::string_view s) {
     if (!(r.fields.size() == 1 && r.fields[0].empty())) out.push_back(std::move(r));
   }
   return out;
+}
+
+std::string csv_field(std::string_view v) {
+  std::string s;
+  s.reserve(v.size() + 3);
+  // OWASP, CSV Injection: prefix the cell with a single quote when it starts with a
+  // character a spreadsheet reads as a formula (= + - @) or one that can hide one (tab, CR).
+  if (!v.empty() && (v[0] == '=' || v[0] == '+' || v[0] == '-' || v[0] == '@' || v[0] == '\t' || v[0] == '\r'))
+    s += '\'';
+  s.append(v);
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
 }
 
 }  // namespace mien::evolver

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "mien/evolver/store.hpp"
+#include "mien/tools/quoted.hpp"
 #include "sqlite_stmt.hpp"
 
 namespace mien::evolver {
@@ -134,11 +135,6 @@ std::string rating_text(const std::string& identified, const std::array<int, eva
   char rt[32];
   std::snprintf(rt, sizeof rt, ", %.3f s", seconds);
   return t + rt;
-}
-
-// A participant id in a message: JSON-quoted, so it is one line whatever it holds.
-std::string quoted(const std::string& id) {
-  return nlohmann::json(id).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mien/evolver/csv.hpp"
+
 namespace mien::evolver {
 
 namespace ev = evaluation;
@@ -47,18 +49,6 @@ StudyBank open_study_bank(const StudyRecord& s) {
   return b;
 }
 
-namespace {
-
-// A CSV field, quoted when it holds a separator, a quote or a line break (RFC 4180).
-std::string field(const std::string& v) {
-  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
-  std::string q = "\"";
-  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-}  // namespace
-
 std::string answers_csv(const ev::Design& design, std::span<const ev::Rating> ratings,
                         std::span<const ev::Preference> prefs) {
   std::ostringstream out;
@@ -67,8 +57,8 @@ std::string answers_csv(const ev::Design& design, std::span<const ev::Rating> ra
   for (const ev::Rating& r : ratings) {
     ev::check(design, r);
     const ev::Stimulus& st = design.rated[static_cast<std::size_t>(r.stimulus)];
-    out << "rating," << field(r.participant) << ',' << r.stimulus << ',' << name_of(st.emotion) << ','
-        << ev::name_of(st.source) << ',' << field(st.variant_id) << ','
+    out << "rating," << csv_field(r.participant) << ',' << r.stimulus << ',' << name_of(st.emotion) << ','
+        << ev::name_of(st.source) << ',' << csv_field(st.variant_id) << ','
         << (r.identified ? std::string(name_of(*r.identified)) : std::string("none"));
     for (int v : r.scale) out << ',' << v;
     char rt[32];
@@ -78,8 +68,8 @@ std::string answers_csv(const ev::Design& design, std::span<const ev::Rating> ra
   for (const ev::Preference& p : prefs) {
     ev::check(design, p);
     const ev::Pair& pr = design.pairs[static_cast<std::size_t>(p.pair)];
-    out << "preference," << field(p.participant) << ',' << p.pair << ',' << name_of(pr.emotion) << ",,,,,,,,,"
-        << field(pr.evolved_id) << ',' << field(pr.manual_id) << ',' << ev::name_of(p.chosen) << '\n';
+    out << "preference," << csv_field(p.participant) << ',' << p.pair << ',' << name_of(pr.emotion) << ",,,,,,,,,"
+        << csv_field(pr.evolved_id) << ',' << csv_field(pr.manual_id) << ',' << ev::name_of(p.chosen) << '\n';
   }
   return out.str();
 }
