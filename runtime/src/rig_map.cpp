@@ -179,6 +179,11 @@ std::span<const ArkitRule> arkit_table() noexcept { return {kArkit.rows.data(), 
 
 std::size_t normalize_target_name(std::string_view name, std::span<char> out) noexcept {
   if (out.empty()) return 0;
+  // 0. Only the first 256 bytes count (a longer name is normalised as that prefix, its
+  // suffixes ignored): every step below is then bounded, so a hostile 16 MB name costs
+  // what a 256-byte one does on every lookup (issue 27 item 11).
+  constexpr std::size_t kMaxTargetNameBytes = 256;
+  if (name.size() > kMaxTargetNameBytes) name = name.substr(0, kMaxTargetNameBytes);
   // 1. A numeric copy suffix (Blender's "browDown_L.001") is not part of the name.
   if (const auto dot = name.rfind('.'); dot != std::string_view::npos && dot + 1 < name.size() &&
                                         name.find_first_not_of("0123456789", dot + 1) == std::string_view::npos)

@@ -5,7 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
+#include <string_view>
+
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include "mien/facs.hpp"
 #include "mien/rig_map.hpp"
@@ -313,6 +318,32 @@ TEST(RigMap, NormalisesNames) {
   EXPECT_EQ(norm("AU12"), "au12");
   EXPECT_EQ(norm("blendShape1.browDown.L"), "browdownleft");
   EXPECT_EQ(norm("browDown_L.001"), "browdownleft") << "Blender copy suffix";
+}
+
+// Issue 27 item 11: a 16 MB name is not walked on every lookup. The name's bytes past its
+// first page sit behind an inaccessible page, so reading further than the first 256
+// bytes faults: the test fails by crashing, with no clock involved.
+TEST(RigMap, NormalisingAHugeNameReadsOnlyItsStart) {
+  const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  void* mem = ::mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(mem, MAP_FAILED);
+  char* p = static_cast<char*>(mem);
+  std::memset(p, 'a', page);
+  std::memcpy(p, "browDown_", 9);
+  ASSERT_EQ(::mprotect(p + page, page, PROT_NONE), 0);
+  // The view claims 16 MiB; only its first page is readable.
+  const std::string_view huge(p, std::size_t(16) << 20);
+  char buf[96];
+  const std::size_t n = normalize_target_name(huge, buf);
+  EXPECT_EQ(n, sizeof buf - 1);
+  EXPECT_EQ(std::string(buf, 8), "browdown");
+  // Its first 256 bytes decide: the same as that prefix alone.
+  char prefix_buf[96];
+  const std::size_t m = normalize_target_name(huge.substr(0, 256), prefix_buf);
+  EXPECT_EQ(std::string(buf, n), std::string(prefix_buf, m));
+  // Names of a normal length are untouched by the cut.
+  EXPECT_EQ(std::string(buf, normalize_target_name("blendShape1.browDown_L", buf)), "browdownleft");
+  ::munmap(mem, 2 * page);
 }
 
 }  // namespace
