@@ -3,12 +3,22 @@
 // atomic and reports bad paths; read_bank returns what was written.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "mien/bank/json.hpp"
 #include "mien/bank/prototypes.hpp"
 #include "mien/bank/writer.hpp"
 #include "mien/facs.hpp"
+#include "mien/tools/write_file.hpp"
 #include "run_command.hpp"
 
 namespace fs = std::filesystem;
@@ -108,6 +118,85 @@ TEST(BankFiles, ErrorsNameTheFile) {
   } catch (const bank::BankError& e) {
     EXPECT_NE(std::string(e.what()).find("y.mienbank: cannot open"), std::string::npos) << e.what();
   }
+}
+
+// mien/tools/write_file.hpp, the one writer of every tool file (issue 27 item 12).
+std::string contents(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::size_t files_in(const fs::path& dir) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+  return n;
+}
+
+TEST(SafeWrite, RefusesAFifoASymlinkAndADevice) {
+  const auto dir = temp_dir("safe_refuse");
+  const auto fifo = dir / "out.fifo", link = dir / "out.link", victim = dir / "victim.txt";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  write_file_atomic(victim, "keep me");
+  fs::create_symlink(victim, link);
+  for (const auto& [path, kind] : {std::pair{fifo, "a FIFO"}, std::pair{link, "a symbolic link"},
+                                   std::pair{fs::path("/dev/null"), "a character device"}, std::pair{dir, "a directory"}}) {
+    try {
+      write_file_atomic(path, "new bytes");
+      ADD_FAILURE() << path << " accepted";
+    } catch (const FileWriteError& e) {
+      EXPECT_NE(std::string(e.what()).find(kind), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo)));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_EQ(contents(victim), "keep me");  // nothing written through the link
+  EXPECT_EQ(files_in(dir), 3u);             // no temporary file left behind
+  // A bank through the same helper: refused the same way.
+  EXPECT_THROW(bank::save_bank(link, sample()), bank::BankError);
+  EXPECT_EQ(contents(victim), "keep me");
+  fs::remove_all(dir);
+}
+
+TEST(SafeWrite, AFailedWriteLeavesTheGoodFileAsItWas) {
+  const auto dir = temp_dir("safe_fail");
+  const auto good = dir / "good.glb";
+  write_file_atomic(good, "the good file");
+  // A file-size limit makes the write fail part-way, as a full disk does.
+  struct rlimit old {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = old;
+  small.rlim_cur = 4096;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string error;
+  try {
+    write_file_atomic(good, std::string(1 << 20, 'x'));
+  } catch (const FileWriteError& e) {
+    error = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(error.find("write failed"), std::string::npos) << error;
+  EXPECT_NE(error.find("good.glb"), std::string::npos) << error;
+  EXPECT_EQ(contents(good), "the good file");
+  EXPECT_EQ(files_in(dir), 1u);
+  // ENOSPC is said as a full disk, and the file is untouched then too.
+  try {
+    AtomicFile f(good);
+    f.write("partial");
+    f.fail(ENOSPC);
+  } catch (const FileWriteError& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("disk full"), std::string::npos) << error;
+  EXPECT_EQ(contents(good), "the good file");
+  EXPECT_EQ(files_in(dir), 1u);
+  // And a write that succeeds replaces it whole.
+  write_file_atomic(good, "a new file");
+  EXPECT_EQ(contents(good), "a new file");
+  EXPECT_EQ(files_in(dir), 1u);
+  fs::remove_all(dir);
 }
 
 TEST(Prototypes, AreDeterministicAndVaried) {

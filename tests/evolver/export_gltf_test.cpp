@@ -307,7 +307,7 @@ TEST_F(ExportGltf, BadInputIsRefusedWithOneLineNamingTheFile) {
       {"export gltf" + b + " --rig \"" + (dir_ / "junk.glb").string() + "\"" + o, 1, (dir_ / "junk.glb").string()},
       {"export gltf" + b + " --rig \"" + (dir_ / "none.glb").string() + "\"" + o, 1, (dir_ / "none.glb").string()},
       {"export gltf" + b + " -o \"" + (dir_ / "no/such/dir/x.glb").string() + "\"", 1,
-       (dir_ / "no/such/dir/x.glb").string() + ": cannot open for writing"},
+       (dir_ / "no/such/dir/x.glb").string() + "\": cannot open for writing"},
       {"export gltf" + b + " --frobnicate 1" + o, 2, "unknown option --frobnicate"},
       {"export gltf --bank \"" + (dir_ / "slow.mienbank").string() + "\"" + o, 1,
        (dir_ / "slow.mienbank").string() + ": the animations would take more than 1073741824 bytes"},

@@ -1,10 +1,14 @@
 // cli_test.cpp — `mien-evolver render` as a user runs it: PNG of a pose, contact sheet,
 // GIF with the bank timing, and one-line errors with the documented exit codes.
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
 #include <gif_lib.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <gtest/gtest.h>
 
 #include "rig_test_util.hpp"
@@ -71,6 +75,51 @@ TEST_F(RenderCli, GifFollowsTheBankTiming) {
   EXPECT_EQ(g->ImageCount, 2 * 4 + 8 + 4);
   EXPECT_EQ(g->SWidth, 40);
   DGifCloseFile(g, &err);
+}
+
+// Issue 27 item 12: render -o writes safely (mien/tools/write_file.hpp): a symlink or FIFO at
+// the output path is refused, and a write that fails part-way (a file-size limit, as a
+// full disk would) exits 1 without "wrote" and leaves the good file as it was.
+TEST_F(RenderCli, UnsafeTargetsAreRefusedAndAFailedWriteKeepsTheGoodFile) {
+  const fs::path victim = dir_ / "victim.png", link = dir_ / "link.png", fifo = dir_ / "f.png", good = dir_ / "g.png";
+  ASSERT_EQ(run("--pose AU12=1 --size 48 -o " + victim.string(), dir_ / "log"), 0) << text(dir_ / "log");
+  const std::string victim_bytes = text(victim);
+  fs::create_symlink(victim, link);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  for (const char* what : {"--pose AU12=1", "--sheet", "--gif --keys AU26"}) {
+    EXPECT_EQ(run(std::string(what) + " --size 40 -o " + link.string(), dir_ / "log"), 1) << what;
+    EXPECT_NE(text(dir_ / "log").find("it is a symbolic link, not a regular file"), std::string::npos)
+        << text(dir_ / "log");
+    EXPECT_EQ(run(std::string(what) + " --size 40 -o " + fifo.string(), dir_ / "log"), 1) << what;
+    EXPECT_NE(text(dir_ / "log").find("it is a FIFO, not a regular file"), std::string::npos) << text(dir_ / "log");
+  }
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo)));
+  EXPECT_EQ(text(victim), victim_bytes);
+
+  ASSERT_EQ(run("--prototype anger --size 32 -o " + good.string(), dir_ / "log"), 0) << text(dir_ / "log");
+  const std::string good_bytes = text(good);
+  struct rlimit old {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = old;
+  small.rlim_cur = 1024;  // the log (a line) fits; a 128 px PNG does not
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  const int png = run("--prototype happiness --size 128 -o " + good.string(), dir_ / "log");
+  const std::string png_log = text(dir_ / "log");
+  const int gif = run("--gif --keys AU26 --size 128 -o " + good.string(), dir_ / "log");
+  const std::string gif_log = text(dir_ / "log");
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(png, 1) << png_log;
+  EXPECT_NE(png_log.find("g.png\": write failed: "), std::string::npos) << png_log;
+  EXPECT_EQ(png_log.find("wrote"), std::string::npos) << png_log;
+  EXPECT_EQ(gif, 1) << gif_log;
+  EXPECT_NE(gif_log.find("g.png\": write failed: "), std::string::npos) << gif_log;
+  EXPECT_EQ(text(good), good_bytes);
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++files;
+  EXPECT_EQ(files, 5u) << "a temporary file was left behind";  // victim, link, fifo, good, log
 }
 
 TEST_F(RenderCli, BadInputGivesOneLineAndExitCode) {

@@ -15,6 +15,7 @@
 #include "mien/rig/head.hpp"
 #include "mien/rig/render.hpp"
 #include "mien/rig/sheet.hpp"
+#include "mien/tools/write_file.hpp"
 #include "rules.hpp"
 
 namespace fs = std::filesystem;
@@ -274,7 +275,7 @@ int run(const Options& o) {
   for (const auto& w : agent.warnings()) std::fprintf(stderr, "mien-eca-demo: %s\n", w.c_str());
   if (!stills.empty()) rig::write_png(rig::contact_sheet(stills, labels, 5), o.out / "conversation_sheet.png");
   const std::string transcript = eca::transcript({agent.turns().begin(), agent.turns().end()});
-  std::ofstream(o.out / "transcript.txt") << transcript;
+  mien::write_file_atomic(o.out / "transcript.txt", transcript);  // mien/tools/write_file.hpp
   if (!film.frames.empty()) rig::write_gif(o.out / "conversation.gif", film.frames, 10);
   std::printf("%s", o.interactive ? "" : transcript.c_str());
   std::printf("wrote %s (%zu frames), %s and %s\n", (o.out / "conversation.gif").c_str(), film.frames.size(),

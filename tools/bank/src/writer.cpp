@@ -19,6 +19,7 @@
 #include "mien/facs.hpp"
 #include "mien/limits.hpp"
 #include "mien/schema/bank_generated.h"
+#include "mien/tools/write_file.hpp"
 
 namespace mien::bank {
 namespace {
@@ -202,39 +203,10 @@ std::vector<std::uint8_t> read_file(const std::filesystem::path& path) {
 }
 
 void save_file_atomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::string name = path.filename().string();
-  name.insert(0, 1, '.');
-  name.append(".XXXXXX");
-  std::string tmpl = (dir / name).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw BankError(path.string() + ": cannot create a temporary file (" + std::strerror(errno) + ")");
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmpl.c_str());
-      throw BankError(path.string() + ": write failed (" + std::strerror(err) + ")");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmpl.c_str());
-    throw BankError(path.string() + ": cannot flush (" + std::strerror(err) + ")");
-  }
-  ::chmod(tmpl.c_str(), 0644);
-  if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmpl.c_str());
-    throw BankError(path.string() + ": cannot replace (" + std::strerror(err) + ")");
-  }
-  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY); dfd >= 0) {
-    ::fsync(dfd);  // make the rename itself durable
-    ::close(dfd);
+  try {
+    write_file_atomic(path, bytes.data(), bytes.size());  // mien/tools/write_file.hpp
+  } catch (const FileWriteError& e) {
+    throw BankError(e.what());
   }
 }
 

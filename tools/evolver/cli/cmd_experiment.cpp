@@ -10,6 +10,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "mien/tools/write_file.hpp"
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/experiment.hpp"
 
@@ -55,12 +56,10 @@ namespace {
 template <class Result>
 void write_outputs(const Args& a, const Result& result) {
   if (auto p = a.get("csv")) {
-    std::ofstream f(*p);
-    if (!(f << result.to_csv())) throw Failure(*p + ": cannot write the CSV");
+    write_file_atomic(*p, result.to_csv());  // mien/tools/write_file.hpp
   }
   if (auto p = a.get("json")) {
-    std::ofstream f(*p);
-    if (!(f << result.to_json().dump(2) << '\n')) throw Failure(*p + ": cannot write the JSON");
+    write_file_atomic(*p, result.to_json().dump(2) + '\n');
   }
 }
 
@@ -133,8 +132,7 @@ int comparison(const Args& a) {
   std::fputs(result.to_table().c_str(), stdout);
   write_outputs(a, result);
   if (auto p = a.get("markdown")) {
-    std::ofstream f(*p);
-    if (!(f << result.to_markdown())) throw Failure(*p + ": cannot write the Markdown");
+    write_file_atomic(*p, result.to_markdown());
   }
   return 0;
 }

@@ -8,6 +8,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "mien/tools/write_file.hpp"
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/project_lock.hpp"
 #include "mien/evolver/store.hpp"
@@ -115,8 +116,7 @@ int cmd_train(std::vector<std::string> words) {
     all.push_back(j);
   }
   if (auto path = a.get("json")) {
-    std::ofstream f(*path);
-    if (!(f << all.dump(2) << '\n')) throw Failure(*path + ": cannot write the report");
+    write_file_atomic(*path, all.dump(2) + '\n');  // mien/tools/write_file.hpp
   }
   return 0;
 }

@@ -10,6 +10,7 @@
 #include "args.hpp"
 #include "mien/evolver/start_faces.hpp"
 #include "mien/evolver/surrogate_for_run.hpp"
+#include "mien/tools/write_file.hpp"
 
 namespace mien::cli {
 namespace {
@@ -74,8 +75,7 @@ void export_run(evolver::Store& store, const std::string& project, const std::st
 
 void write_json(const RunOutput& output, const evolver::RunOutcome& out) {
   if (output.json.empty()) return;
-  std::ofstream f(output.json);
-  if (!(f << out.to_json().dump(2) << '\n')) throw Failure(output.json + ": cannot write the result");
+  write_file_atomic(output.json, out.to_json().dump(2) + '\n');  // mien/tools/write_file.hpp
 }
 
 evolver::RunOutcome finish(evolver::Session& session, evolver::Store& store, evolver::Rater& rater,

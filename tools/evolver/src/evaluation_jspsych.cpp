@@ -21,6 +21,8 @@
 #include "jspsych_parts.hpp"
 #include "mien/evolver/csv.hpp"
 #include "mien/evolver/random.hpp"
+#include "mien/tools/quoted.hpp"
+#include "mien/tools/write_file.hpp"
 
 namespace mien::evolver::evaluation {
 
@@ -90,10 +92,8 @@ std::vector<std::string> choice_labels() {
 void write_file(const fs::path& path, std::string_view bytes) {
   std::error_code ec;
   fs::create_directories(path.parent_path(), ec);
-  std::ofstream out(path, std::ios::binary);
-  if (out) out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (ec || !out) throw std::runtime_error(path.string() + ": cannot write");
+  if (ec) throw FileWriteError(quoted(path.parent_path().string(), 1024) + ": cannot create the folder: " + ec.message());
+  write_file_atomic(path, bytes);  // mien/tools/write_file.hpp
 }
 
 // study.json: every participant's order, or (only >= 0) participant `only`'s alone.

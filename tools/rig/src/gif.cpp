@@ -12,6 +12,7 @@
 #include <gif_lib.h>
 
 #include "mien/rig/rig.hpp"
+#include "mien/tools/write_file.hpp"
 
 namespace mien::rig {
 
@@ -22,17 +23,37 @@ void write_gif(const std::filesystem::path& path, const std::vector<Image>& fram
   for (const auto& f : frames)
     if (f.width != w || f.height != h) throw RigError(what + ": GIF frames differ in size");
   int err = 0;
-  // open(2) ourselves so the file gets the usual 0644 (less umask); giflib closes it
-  const int fd = ::open(what.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  // Written as every tool file is (mien/tools/write_file.hpp): a temporary file next to
+  // the target, renamed over it only once complete. giflib gets a dup of its descriptor
+  // and closes that one.
+  std::unique_ptr<AtomicFile> file;
+  try {
+    file = std::make_unique<AtomicFile>(path);
+  } catch (const FileWriteError& e) {
+    throw RigError(e.what());
+  }
+  const int fd = ::dup(file->fd());
   if (fd < 0) throw RigError(what + ": cannot create GIF: " + std::strerror(errno));
   GifFileType* gif = EGifOpenFileHandle(fd, &err);
   if (!gif) {
     ::close(fd);
     throw RigError(what + ": cannot create GIF: " + GifErrorString(err));
   }
+  // A failed write says why (a full disk as "disk full"); other faults name the step.
+  const auto write_failed = [&](int code, int saved_errno) {
+    // giflib says DISK_IS_FULL for any short write: errno tells what it was.
+    if (code != E_GIF_ERR_WRITE_FAILED && code != E_GIF_ERR_DISK_IS_FULL && code != E_GIF_ERR_CLOSE_FAILED) return;
+    try {
+      file->fail(saved_errno ? saved_errno : code == E_GIF_ERR_DISK_IS_FULL ? ENOSPC : EIO);
+    } catch (const FileWriteError& e) {
+      throw RigError(e.what());
+    }
+  };
   auto fail = [&](const char* step) {
-    const std::string msg = what + ": GIF " + step + " failed: " + GifErrorString(gif->Error);
+    const int saved_errno = errno, code = gif->Error;
+    const std::string msg = what + ": GIF " + step + " failed: " + GifErrorString(code);
     EGifCloseFile(gif, &err);
+    write_failed(code, saved_errno);
     throw RigError(msg);
   };
   EGifSetGifVersion(gif, true);
@@ -73,7 +94,16 @@ void write_gif(const std::filesystem::path& path, const std::vector<Image>& fram
     for (int y = 0; y < h; ++y)
       if (EGifPutLine(gif, idx.data() + static_cast<std::size_t>(y) * w, w) == GIF_ERROR) fail("pixel data");
   }
-  if (EGifCloseFile(gif, &err) == GIF_ERROR) throw RigError(what + ": closing GIF failed: " + GifErrorString(err));
+  errno = 0;
+  if (EGifCloseFile(gif, &err) == GIF_ERROR) {
+    write_failed(err, errno);
+    throw RigError(what + ": closing GIF failed: " + GifErrorString(err));
+  }
+  try {
+    file->commit();
+  } catch (const FileWriteError& e) {
+    throw RigError(e.what());
+  }
 }
 
 }  // namespace mien::rig

@@ -20,6 +20,7 @@
 #include <glm/mat4x4.hpp>
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
+#include "mien/tools/write_file.hpp"
 
 namespace mien::rig {
 namespace {
@@ -962,10 +963,11 @@ std::vector<std::uint8_t> glb_bytes(const Rig& rig, std::span<const MorphAnimati
 
 void write_glb(const Rig& rig, const std::filesystem::path& path, std::span<const MorphAnimation> animations) {
   const auto bytes = glb_bytes(rig, animations);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw RigError(path.string() + ": cannot open for writing");
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw RigError(path.string() + ": write failed");
+  try {
+    write_file_atomic(path, bytes.data(), bytes.size());  // mien/tools/write_file.hpp
+  } catch (const FileWriteError& e) {
+    throw RigError(e.what());
+  }
 }
 
 }  // namespace mien::rig

@@ -2,10 +2,12 @@
 #include "mien/rig/image.hpp"
 
 #include <algorithm>
+#include <string>
 
 #include <stb/stb_image_write.h>
 
 #include "mien/rig/rig.hpp"
+#include "mien/tools/write_file.hpp"
 
 namespace mien::rig {
 
@@ -22,8 +24,17 @@ void write_png(const Image& image, const std::filesystem::path& path) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3)
     throw RigError(path.string() + ": cannot write an empty or malformed image");
-  if (!stbi_write_png(path.string().c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3))
-    throw RigError(path.string() + ": cannot write PNG");
+  std::string png;
+  const auto append = [](void* to, void* data, int size) {
+    static_cast<std::string*>(to)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+  };
+  if (!stbi_write_png_to_func(append, &png, image.width, image.height, 3, image.rgb.data(), image.width * 3))
+    throw RigError(path.string() + ": cannot encode PNG");
+  try {
+    write_file_atomic(path, png);  // mien/tools/write_file.hpp
+  } catch (const FileWriteError& e) {
+    throw RigError(e.what());
+  }
 }
 
 void blit(Image& dst, const Image& src, int x, int y) {

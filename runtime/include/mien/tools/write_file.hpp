@@ -81,8 +81,9 @@ class AtomicFile {
     if (fd_ < 0) {
       const int err = errno;
       temp_.clear();
-      throw FileWriteError(detail::path_in_message(target_) + ": cannot create a file in its folder: " +
-                           detail::write_errno_text(err));
+      throw FileWriteError(detail::path_in_message(target_) +
+                           ": cannot open for writing (no file can be made in its folder: " +
+                           detail::write_errno_text(err) + ")");
     }
   }
   AtomicFile(const AtomicFile&) = delete;
