@@ -22,6 +22,7 @@
 #include <glm/mat4x4.hpp>
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
+#include "mien/tools/write_file.hpp"
 
 namespace mien::rig {
 namespace {
@@ -981,10 +982,11 @@ void write_glb(const Rig& rig, const std::filesystem::path& path, std::span<cons
 }
 
 void write_glb_bytes(std::span<const std::uint8_t> bytes, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw RigError(path.string() + ": cannot open for writing");
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw RigError(path.string() + ": write failed");
+  try {
+    write_file_atomic(path, bytes.data(), bytes.size());  // mien/tools/write_file.hpp
+  } catch (const FileWriteError& e) {
+    throw RigError(e.what());
+  }
 }
 
 }  // namespace mien::rig
