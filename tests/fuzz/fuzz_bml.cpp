@@ -1,9 +1,11 @@
 // tests/fuzz/fuzz_bml.cpp — libFuzzer target for the ECA sample's BML parser and player
 // (samples/eca_demo/src/bml.cpp, bml_player.cpp): any bytes either parse into blocks
 // whose behaviours keep their promises (amounts in [0, 1], AU 1..99, known lexemes,
-// start <= attackPeak <= relax <= end within an hour) or are refused with one BmlError
-// line starting with the source name; any other exception traps. Parsed blocks are
-// played for a few seconds on an Expresser over a prototype bank, every weight in [0, 1].
+// start <= attackPeak <= relax <= end within the limit, speech marks inside their speech)
+// with every warning one line naming the source, or are refused with one BmlError line
+// starting with the source name; any other exception traps. Parsed blocks are played for
+// a few seconds on an Expresser over a prototype bank, every weight in [0, 1], every
+// feedback line one line, the block's end reported once.
 // The same bytes (the first 128) are also spoken by the text-timed Speech layer: mouth
 // weights in [0, 1], no other control written, per-frame change within its speed limit.
 #include <algorithm>
@@ -51,6 +53,10 @@ const Face& face() {
 
 void check_block(const mien::eca::BmlBlock& b) {
   expect(!b.id.empty(), "a block has an id");
+  for (const auto& w : b.warnings) {
+    expect_one_line(w.text(), "a BML warning");
+    expect(w.text().rfind("fuzz.bml:", 0) == 0 && w.line >= 1, "a BML warning names the source and a line");
+  }
   for (const auto& x : b.behaviours) {
     expect(x.amount >= 0.0f && x.amount <= 1.0f, "amounts are in [0, 1]");
     const auto& t = x.times;
@@ -61,6 +67,11 @@ void check_block(const mien::eca::BmlBlock& b) {
     if (x.kind == mien::eca::BehaviourKind::Facs) expect(x.au >= 1 && x.au <= 99, "au in 1..99");
     if (x.kind == mien::eca::BehaviourKind::Lexeme) expect(mien::eca::find_lexeme(x.lexeme) != nullptr, "known lexeme");
     if (x.kind == mien::eca::BehaviourKind::Emotion) expect(x.emotion != mien::Emotion::Neutral, "a basic emotion");
+    if (x.kind == mien::eca::BehaviourKind::Speech) expect(!x.text.empty(), "a speech has text");
+    for (const auto& m : x.marks)
+      expect(m.time >= t.start - 1e-4f && m.time <= t.end + 1e-4f, "a speech mark is within its speech");
+    if (x.kind == mien::eca::BehaviourKind::Gaze)
+      expect(std::isfinite(x.yaw) && std::isfinite(x.pitch), "gaze angles are finite");
   }
 }
 
@@ -68,7 +79,9 @@ void play(const mien::eca::BmlBlock& b) {
   auto made = mien::Expresser::create(face().bank);
   if (!made.ok()) mien::fuzz::broken("an Expresser binds to the prototype bank");
   mien::Expresser expresser = made.value();
-  mien::eca::BmlPlayer player(b, expresser, face().bank);
+  mien::eca::BmlPlayer player(b, expresser, face().bank, [](const mien::eca::FaceBehaviour& s, float late) {
+    expect(!s.text.empty() && late >= 0.0f, "speech is said with text, on time or late");
+  });
   for (const std::string& w : player.warnings()) expect_one_line(w, "BmlPlayer warning");
   const float dt = 1.0f / 30.0f;
   for (int k = 0; k <= 120; ++k) {  // four seconds
@@ -80,6 +93,12 @@ void play(const mien::eca::BmlBlock& b) {
   expresser.update(0.5f);
   mien::fuzz::expect_unit_weights(expresser.weights(), "the BML player's expresser after the end");
   expect(player.done(), "every event is issued by the end");
+  std::size_t ends = 0;
+  for (const auto& f : player.feedback()) {
+    expect_one_line(f.text(), "BML feedback");
+    ends += f.kind == mien::eca::BmlFeedback::Kind::BlockEnd;
+  }
+  expect(ends == 1, "a block's end is reported once");
 }
 
 void speak(std::string_view text) {
@@ -124,7 +143,9 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   speak(text);
   std::vector<mien::eca::BmlBlock> blocks;
   try {
-    blocks = mien::eca::parse_bml(text, "fuzz.bml");
+    mien::eca::BmlOptions options;
+    options.scene.targets = {{"camera", 0.0f, 0.0f}, {"door", 30.0f, -10.0f}};
+    blocks = mien::eca::parse_bml(text, "fuzz.bml", options);
   } catch (const mien::eca::BmlError& e) {
     expect_one_line(e.what(), "parse_bml");
     expect(std::strncmp(e.what(), "fuzz.bml:", 9) == 0, "a BML error names the source");

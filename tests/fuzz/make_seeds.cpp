@@ -156,6 +156,12 @@ void bml_seeds(const fs::path& dir, const fs::path& greeting_bml) {
 </bml>
 <bml id="b2"><faceFacs au="4" end="0.5"/></bml>)");
   put(dir, "cycle", head + R"(<faceFacs id="a" au="1" start="b:end"/><faceFacs id="b" au="2" start="a:end"/></bml>)");
+  // The partial realizer: speech marks as sync points, gaze, head, blink, a SmartBody act.
+  put(dir, "speech_gaze_head", head + R"(<speech id="s"><text>Hi <sync id="m"/>there</text></speech>
+<gaze target="door" start="s:m" offsetAngle="10" offsetDirection="UPLEFT"/><head lexeme="NOD" repetition="2" start="s:end"/>
+<mien:blink start="s:m+0.1"/><gesture lexeme="BEAT"/></bml>)");
+  put(dir, "act", R"(<?xml version="1.0"?><act><participant id="x"/><bml><speech id="sp" type="application/ssml+xml"><mark name="T0"/>hello<mark name="T1"/></speech>
+<head type="SHAKE" ready="sp:T0" relax="sp:T1" repeats="0.5"/><face type="facs" au="2" ready="sp:T0" relax="sp:T1"/><sbm:animation stroke="sp:T0"/></bml></act>)");
 }
 
 void rater_seeds(const fs::path& dir) {

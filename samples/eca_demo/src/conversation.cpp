@@ -92,12 +92,7 @@ Turn Agent::say(const std::string& line) {
   mix(turn);
   // The reply is spoken: the speech layer takes the mouth, the mood's mouth stays under
   // it as a baseline, blinks come faster and the gaze leaves the listener more often.
-  speech_.start(rule.reply);
-  speech_start_ = clock_;
-  talking_ = true;
-  face_.set_speaking(true);
-  face_.give_region(Region::Mouth);
-  face_.set_region_gain(Region::Mouth, kSpeakingMouthGain, 0.2f);
+  speak(rule.reply, 0.0f);
   if (rule.look) {
     face_.look_at(rule.look->yaw, rule.look->pitch);
     look_until_ = clock_ + rule.look->seconds;
@@ -108,14 +103,26 @@ Turn Agent::say(const std::string& line) {
   return *turn;
 }
 
+void Agent::speak(const std::string& text, float late) {
+  speech_.start(text);
+  speech_start_ = clock_ - static_cast<double>(late);
+  talking_ = true;
+  face_.set_speaking(true);
+  face_.give_region(Region::Mouth);
+  face_.set_region_gain(Region::Mouth, kSpeakingMouthGain, 0.2f);
+}
+
 void Agent::perform(const std::vector<BmlBlock>& blocks) {
   double start = clock_;
   for (const auto& p : performances_) start = std::max(start, p.start + p.player->duration());
   for (const BmlBlock& b : blocks) {
-    auto player = std::make_unique<BmlPlayer>(b, face_, bank_);
+    auto player = std::make_unique<BmlPlayer>(b, face_, bank_, [this](const FaceBehaviour& s, float late) {
+      speak(s.text, late);
+    });
+    for (const auto& w : b.warnings) warnings_.push_back(w.text());
     for (const auto& w : player->warnings()) warnings_.push_back(w);
     const float length = player->duration();
-    performances_.push_back({std::move(player), start});
+    performances_.push_back({std::move(player), start, 0});
     start += length;
   }
 }
@@ -144,8 +151,12 @@ void Agent::play(float seconds, const FrameSink& sink) {
     // do not re-pick while the same emotion merely decays.
     if (now != showing_ && !(now == Emotion::Neutral && showing_ == Emotion::Neutral)) show(now, mood_.intensity(), nullptr);
     mix(nullptr);
-    for (auto& p : performances_)
+    for (auto& p : performances_) {
       if (clock_ >= p.start) p.player->advance(static_cast<float>(clock_ - p.start));
+      const auto& fb = p.player->feedback();
+      if (clock_ >= p.start)
+        for (; p.fed < fb.size(); ++p.fed) feedback_.push_back(fb[p.fed]);
+    }
     std::erase_if(performances_, [](const Performance& p) { return p.player->done(); });
     if (look_until_ >= 0 && clock_ >= look_until_) {
       face_.look_ahead();

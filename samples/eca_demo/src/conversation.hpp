@@ -75,6 +75,9 @@ class Agent {
   void play(float seconds, const FrameSink& sink);
   // Warnings from the BML played so far (AUs the bank lacks, sides it cannot show).
   const std::vector<std::string>& warnings() const { return warnings_; }
+  // BML feedback so far, every block's in order: what the parser skipped (warnings, as
+  // a block is performed), block starts and ends, sync points as they pass.
+  const std::vector<BmlFeedback>& feedback() const { return feedback_; }
   // Whether the speech layer is still saying the last reply.
   bool speaking() const { return talking_; }
 
@@ -88,12 +91,15 @@ class Agent {
 
  private:
   void show(Emotion e, float intensity, Turn* turn);
+  // The speech layer says `text` from `late` seconds into it (a reply, a BML <speech>).
+  void speak(const std::string& text, float late);
   void mix(Turn* turn);
   void compose();
 
   struct Performance {
     std::unique_ptr<BmlPlayer> player;
     double start = 0;
+    std::size_t fed = 0;  // the player's feedback copied so far
   };
 
   const Rules& rules_;
@@ -111,6 +117,7 @@ class Agent {
   double look_until_ = -1;
   std::vector<Performance> performances_;
   std::vector<std::string> warnings_;
+  std::vector<BmlFeedback> feedback_;
   std::vector<float> frame_;
   std::deque<Turn> turns_;
 };

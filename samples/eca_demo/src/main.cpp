@@ -1,6 +1,7 @@
 // main.cpp — mien-eca-demo: a rule-based conversational agent whose face is driven
 // by the mien runtime. With no arguments it plays the shipped conversation and
 // writes an animated GIF of the face (with the dialogue under it) and a transcript.
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -39,13 +40,19 @@ constexpr const char* kUsage =
     "  --interactive      chat in the terminal; the face is rendered to OUT/face.png after every reply\n"
     "  --rules FILE       dialogue rules (default: the shipped data/rules.txt)\n"
     "  --script FILE      conversation to play (default: the shipped data/conversation.txt)\n"
-    "  --bml FILE         instead of a conversation, perform the BML 1.0 blocks of FILE one after another\n"
-    "                     (faceLexeme, faceFacs, mien:emotion); write OUT/performance.gif\n"
+    "  --bml FILE         instead of a conversation, perform the BML blocks of FILE one after another as a\n"
+    "                     partial realizer: faceLexeme, faceFacs, face/faceShift, gaze/gazeShift (targets\n"
+    "                     camera, user, listener), head NOD/SHAKE/TILT, speech, blink, mien:emotion play;\n"
+    "                     anything else is skipped with a warning; BML feedback goes to stdout;\n"
+    "                     write OUT/performance.gif\n"
     "  --bank FILE        variant bank (default: the bank built with the sample)\n"
     "  --rig FILE         any .gltf/.glb with morph targets (default: mien's FACS head)\n"
     "  --map FILE         control->target table for rigs with other names: lines 'CONTROL TARGET [WEIGHT]'\n"
     "  --out DIR          output folder (default: eca_demo_out)\n"
     "  --seed N           runtime seed (default 1); --size PX face size (default 240)\n";
+
+// The most memory the GIF's frames of a BML performance may take.
+constexpr std::size_t kMaxFilmBytes = std::size_t{512} << 20;
 
 struct Options {
   std::string rules_path, script_path, bank_path = MIEN_ECA_DEFAULT_BANK, rig_path, map_path, bml_path;
@@ -231,14 +238,26 @@ int run(const Options& o) {
   };
 
   if (!o.bml_path.empty()) {
-    // A BML performance: the blocks one after another, then a second of rest.
-    const auto blocks = eca::parse_bml(read_text(o.bml_path), o.bml_path);
-    agent.perform(blocks);
+    // A BML performance: the blocks one after another, then a second of rest. The
+    // agent's scene: where the gaze targets it knows are (degrees; the viewer ahead).
+    eca::BmlOptions bml_options;
+    bml_options.scene.targets = {{"camera", 0.0f, 0.0f}, {"user", 0.0f, 0.0f}, {"listener", 0.0f, 0.0f}};
+    const auto blocks = eca::parse_bml(read_text(o.bml_path), o.bml_path, bml_options);
     float total = 1.0f;
     for (const auto& b : blocks) total += b.duration();
+    // The GIF's frames are kept until it is written: refuse what would not fit the budget.
+    const double frame_bytes = 3.0 * o.size * (o.size + 60);
+    const double frames = std::ceil(double(total) * 10.0) + 1.0;
+    if (frames * frame_bytes > kMaxFilmBytes)
+      throw std::runtime_error(o.bml_path + ": a " + std::to_string(static_cast<int>(total)) + " s performance at --size " +
+                               std::to_string(o.size) + " needs " + std::to_string(static_cast<long long>(frames * frame_bytes / 1048576.0)) +
+                               " MiB of GIF frames, more than " + std::to_string(kMaxFilmBytes >> 20) +
+                               " MiB (the limit; a smaller --size fits more)");
+    agent.perform(blocks);
     std::fprintf(stderr, "mien-eca-demo: performing %zu BML block(s), %.1f s\n", blocks.size(), double(total));
-    for (const auto& w : agent.warnings()) std::fprintf(stderr, "mien-eca-demo: %s\n", w.c_str());
     agent.play(total, sink);
+    // BML feedback, as a realizer sends it: warnings, block and sync-point progress.
+    for (const auto& f : agent.feedback()) std::printf("bml: %s\n", f.text().c_str());
     rig::write_gif(o.out / "performance.gif", film.frames, 10);
     std::printf("wrote %s (%zu frames)\n", (o.out / "performance.gif").c_str(), film.frames.size());
     return 0;

@@ -193,12 +193,17 @@ Rules parse_rules(std::string_view text, const std::string& source) {
           if (!(v[2] > 0.0f && v[2] <= 30.0f)) throw RulesError(where + ": look's seconds must be in (0, 30]");
           rule->look = Look{v[0], v[1], v[2]};
         } else if (key == "bml") {
-          // One or more <bml> blocks on this line; their errors point at this line.
+          // One or more <bml> blocks on this line; their errors point at this line. The
+          // rules are written for mien: what a partial realizer would skip is refused here.
           try {
             rule->bml = parse_bml(value, source);
           } catch (const BmlError& e) {
             throw RulesError(where + ": bml: " + e.message);
           }
+          for (const BmlBlock& b : rule->bml)
+            if (!b.warnings.empty())
+              throw RulesError(where + ": bml: " + (b.warnings[0].element.empty() ? "" : "<" + b.warnings[0].element + "> ") +
+                               b.warnings[0].message);
         } else {
           throw RulesError(where + ": unknown key '" + key + "' (match, reply, event, emotion, look, bml)");
         }

@@ -116,6 +116,7 @@ void Speech::start(std::string_view text, float rate) {
   const float letter = 1.0f / rate;
   segments_.clear();
   samples_.clear();
+  letter_time_.assign(text.size(), 0.0f);
   duration_ = 0;
 
   // 1. Letters to timed visemes; spaces to gaps, punctuation to pauses.
@@ -135,6 +136,7 @@ void Speech::start(std::string_view text, float rate) {
     }
   };
   for (std::size_t i = 0; i < text.size(); ++i) {
+    letter_time_[i] = segments_.empty() ? 0.0f : segments_.back().end;
     const auto u = static_cast<unsigned char>(text[i]);
     const char c = static_cast<char>(u >= 'A' && u <= 'Z' ? u + ('a' - 'A') : u);
     const char next = i + 1 < text.size() ? static_cast<char>(std::tolower(static_cast<unsigned char>(text[i + 1]))) : '\0';
@@ -159,7 +161,11 @@ void Speech::start(std::string_view text, float rate) {
     // anything else (quotes, apostrophes, brackets, symbols) is silent and takes no time
   }
   while (!segments_.empty() && (last() == Viseme::Gap || last() == Viseme::Rest)) segments_.pop_back();
-  if (segments_.empty()) return;
+  if (segments_.empty()) {
+    letter_time_.assign(text.size(), 0.0f);
+    return;
+  }
+  for (float& t : letter_time_) t = std::min(t, segments_.back().end);
 
   // 2. Each segment's shape: its viseme's, leaning toward its neighbours'.
   const std::size_t n = segments_.size();
@@ -249,6 +255,11 @@ void Speech::mouth(float t, std::span<float> controls, std::span<const float> ba
     }
     controls[c] = std::clamp(value, 0.0f, 1.0f);
   }
+}
+
+float Speech::time_of(std::size_t offset) const {
+  if (offset >= letter_time_.size()) return segments_.empty() ? 0.0f : segments_.back().end;
+  return letter_time_[offset];
 }
 
 }  // namespace mien::eca

@@ -58,6 +58,10 @@ class Speech {
   // A `controls` (or non-empty `baseline`) shorter than the bank's controls writes nothing.
   void mouth(float t, std::span<float> controls, std::span<const float> baseline = {}) const;
 
+  // Seconds from the start of speech at which the byte at `offset` of the text given to
+  // start() is reached (a BML <sync> mark there); past the text, when the last letter ends.
+  float time_of(std::size_t offset) const;
+
   const std::vector<Segment>& segments() const { return segments_; }
   const std::vector<std::size_t>& mouth_controls() const { return mouth_; }
 
@@ -77,6 +81,7 @@ class Speech {
   std::vector<bool> mouth_opens_;                 // per mouth control: AU25/AU26/AU27
   std::array<int, kChannels> channel_control_{};  // bank index per channel, -1 none
   std::vector<Segment> segments_;
+  std::vector<float> letter_time_;                // per byte of the text: when it is reached
   std::vector<std::array<float, kChannels>> samples_;  // at kSampleRate from t = 0
   float duration_ = 0;
 };

@@ -1,0 +1,6 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<act>
+  <bml>
+    <head type="nod"/>
+  </bml>
+</act>
