@@ -21,3 +21,10 @@ add_test(NAME eca_demo.bad_bml_names_file_and_line
   COMMAND mien-eca-demo --bml "${CMAKE_CURRENT_BINARY_DIR}/bad.bml" --out "${CMAKE_CURRENT_BINARY_DIR}/bml_out")
 set_tests_properties(eca_demo.bad_bml_names_file_and_line PROPERTIES
   PASS_REGULAR_EXPRESSION "bad\\.bml:2: .*WINK")
+# A real SmartBody file (tests/eca_demo/data/bml_real): what mien cannot perform is
+# skipped with a warning, the rest plays, and the BML feedback reaches the speech marks.
+add_test(NAME eca_demo.performs_real_bml
+  COMMAND mien-eca-demo --bml "${CMAKE_CURRENT_LIST_DIR}/data/bml_real/smartbody_test-events.xml"
+          --out "${CMAKE_CURRENT_BINARY_DIR}/bml_real_out" --size 64)
+set_tests_properties(eca_demo.performs_real_bml PROPERTIES
+  PASS_REGULAR_EXPRESSION "<event> skipped: .*syncPointProgress \"bml1\":\"sp1\":T9 .*wrote .*performance\\.gif \\(28 frames\\)")

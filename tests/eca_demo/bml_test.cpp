@@ -837,6 +837,10 @@ TEST(BmlPartial, HostileInputIsBoundedAndQuoted) {
   const auto w = warnings_of(block("\x1b[2Jhello<faceFacs au=\"1\" \nspeed=\"\x1b]0;x\x07\"/>"));
   ASSERT_FALSE(w.empty());
   for (const std::string& x : w) EXPECT_EQ(x.find('\x1b'), std::string::npos) << x;
+  // Broken UTF-8 in an element's name and a control byte in a mark's id are escaped too.
+  const auto bad = warnings_of(block("<\xff\xfe/><speech id=\"s\"><text>a<sync id=\"&#27;\"/>b</text></speech>"));
+  ASSERT_EQ(bad.size(), 1u) << ::testing::PrintToString(bad);
+  EXPECT_EQ(bad[0], "b.bml:2: <\"\\xff\\xfe\"> skipped: not a behaviour mien knows");
   // Attributes in quotes that hold '=' and '>' are not miscounted.
   EXPECT_EQ(parse_bml(block(R"(<speech id="s"><text>a = b > c</text></speech>)"), "b.bml").at(0).behaviours.size(), 1u);
 }

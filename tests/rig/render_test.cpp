@@ -139,6 +139,13 @@ TEST(Gif, HasOneImagePerFrameAndLoops) {
   EXPECT_LT(c.Red, 50);
   DGifCloseFile(g, &err);
   EXPECT_THROW(write_gif(dir / "b.gif", {Image(4, 4), Image(5, 5)}, 4), RigError);
+  // Frame by frame (a long animation in one frame of memory): the same file.
+  GifWriter w(dir / "c.gif", 40, 30, 4);
+  for (const Image& f : frames) w.add(f);
+  EXPECT_THROW(w.add(Image(4, 4)), RigError);
+  w.finish();
+  EXPECT_EQ(w.frames(), 3u);
+  EXPECT_EQ(test::read_bytes(dir / "c.gif"), test::read_bytes(dir / "a.gif"));
 }
 
 

@@ -160,6 +160,12 @@ std::string_view name_of(HeadLexeme h) {
   return "NOD";
 }
 
+std::string name_for_message(std::string_view name) {
+  for (char c : name)
+    if (c <= ' ' || c > '~') return quoted(name);
+  return name.empty() ? quoted(name) : std::string(name);
+}
+
 std::string BmlWarning::text() const {
   std::string s = file + ":" + std::to_string(line) + ": ";
   if (!element.empty()) s += "<" + element + "> ";
@@ -387,7 +393,7 @@ class BlockParser {
       } catch (const Skip& s) {
         std::string m = "skipped: " + s.message;
         if (required) m += " (inside <required>: BML 1.0 would fail the block; mien plays the rest)";
-        warn(s.line, e->Name(), m);
+        warn(s.line, name_for_message(e->Name()), m);
         if (id && !trim(id).empty() && !repeated_id) skipped_.insert(std::string(trim(id)));
       }
     }
@@ -447,7 +453,7 @@ class BlockParser {
     bool shift = false;
     p.b.kind = kind_of(e, shift);
     p.b.shift = shift;
-    p.b.element = e.Name();
+    p.b.element = name_for_message(e.Name());
     p.b.line = e.GetLineNum();
     const BehaviourKind k = p.b.kind;
     std::optional<float> amount, intensity;
@@ -539,7 +545,7 @@ class BlockParser {
     if (!ignored.empty()) {
       std::string list;
       for (const std::string& s : ignored) list += (list.empty() ? "" : ", ") + s;
-      warn(e, e.Name(), "attribute" + std::string(ignored.size() > 1 ? "s " : " ") + list + " ignored");
+      warn(e, p.b.element, "attribute" + std::string(ignored.size() > 1 ? "s " : " ") + list + " ignored");
     }
     if (k == BehaviourKind::Lexeme && !have_lexeme) skip(e, "no lexeme");
     if (k == BehaviourKind::Facs && !have_au) skip(e, "no au");
@@ -554,9 +560,10 @@ class BlockParser {
     if (k == BehaviourKind::Speech) {
       speech(e, p);
     } else if (k != BehaviourKind::Gaze) {
-      if (e.FirstChildElement()) warn(e, e.Name(), "child elements ignored (<" + std::string(e.FirstChildElement()->Name()) + ">, ...)");
+      if (e.FirstChildElement())
+        warn(e, p.b.element, "child elements ignored (<" + name_for_message(e.FirstChildElement()->Name()) + ">, ...)");
     } else if (const tinyxml2::XMLElement* c = e.FirstChildElement()) {
-      warn(e, e.Name(), "child elements ignored (<" + std::string(c->Name()) + ">, ...)");
+      warn(e, p.b.element, "child elements ignored (<" + name_for_message(c->Name()) + ">, ...)");
     }
     return p;
   }
@@ -621,7 +628,7 @@ class BlockParser {
         } else if (mark) {
           const std::string id(trim(mark));
           if (!valid_id(id) || slot_of(BehaviourKind::Speech, id) >= 0 || !seen.insert(id).second) {
-            warn(*c, c->Name(), "mark " + quoted(mark) + " ignored (empty, a repeat, holds ':' or '+', or named start/end)");
+            warn(*c, name_for_message(c->Name()), "mark " + quoted(mark) + " ignored (empty, a repeat, holds ':' or '+', or named start/end)");
             continue;
           }
           if (marks.size() >= kMaxSpeechMarks)
@@ -1077,7 +1084,7 @@ std::vector<BmlBlock> parse_bml(std::string_view text, const std::string& source
         continue;
       }
       if (name != "bml") {
-        loose.push_back({source, line, std::string(name), "skipped: not a <bml> block (mien performs BML only)"});
+        loose.push_back({source, line, name_for_message(name), "skipped: not a <bml> block (mien performs BML only)"});
         continue;
       }
       if (out.size() >= kMaxBmlBlocks)

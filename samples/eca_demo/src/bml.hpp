@@ -155,6 +155,10 @@ struct BmlOptions {
 // <bml> block, or a limit below exceeded.
 std::vector<BmlBlock> parse_bml(std::string_view text, const std::string& source, const BmlOptions& options = {});
 
+// A name from the file (element, sync mark) for a message: as is when it is plain
+// printable ASCII, else mien::quoted (control bytes and broken UTF-8 escaped).
+std::string name_for_message(std::string_view name);
+
 // Bounds for hostile input (a refusal names the limit).
 inline constexpr float kMaxBmlTime = 600.0f;              // any sync point, seconds from its block's start
 inline constexpr float kMaxPerformanceSeconds = 600.0f;   // all blocks of a document, one after another

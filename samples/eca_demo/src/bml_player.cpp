@@ -79,7 +79,7 @@ std::string BmlFeedback::text() const {
     case Kind::SyncPoint: break;
   }
   return "syncPointProgress " + quoted(block) + ":" + (behaviour.empty() ? "<" + element + ">" : quoted(behaviour)) + ":" +
-         sync + " at " + std::to_string(time) + " s";
+         name_for_message(sync) + " at " + std::to_string(time) + " s";
 }
 
 BmlPlayer::BmlPlayer(BmlBlock block, Expresser& face, const Bank& bank, SpeakHook speak)

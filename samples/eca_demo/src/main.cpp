@@ -1,7 +1,6 @@
 // main.cpp — mien-eca-demo: a rule-based conversational agent whose face is driven
 // by the mien runtime. With no arguments it plays the shipped conversation and
 // writes an animated GIF of the face (with the dialogue under it) and a transcript.
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -50,9 +49,6 @@ constexpr const char* kUsage =
     "  --map FILE         control->target table for rigs with other names: lines 'CONTROL TARGET [WEIGHT]'\n"
     "  --out DIR          output folder (default: eca_demo_out)\n"
     "  --seed N           runtime seed (default 1); --size PX face size (default 240)\n";
-
-// The most memory the GIF's frames of a BML performance may take.
-constexpr std::size_t kMaxFilmBytes = std::size_t{512} << 20;
 
 struct Options {
   std::string rules_path, script_path, bank_path = MIEN_ECA_DEFAULT_BANK, rig_path, map_path, bml_path;
@@ -148,7 +144,11 @@ class Film {
     return out;
   }
 
-  std::vector<rig::Image> frames;
+  int width() const { return size_; }
+  int height() const { return size_ + kCaption; }
+
+  std::vector<rig::Image> frames;   // kept until written (the conversation's GIF)
+  rig::GifWriter* stream = nullptr; // else frames go straight to this writer (a BML performance)
 
  private:
   static constexpr int kCaption = 60;
@@ -234,7 +234,10 @@ int run(const Options& o) {
     if (f.turn != last_turn) turn_start = f.time, still_taken = false;
     last_turn = f.turn;
     if (f.turn && !still_taken && f.time - turn_start >= kStillAt) take_still(f), still_taken = true;
-    if (frame_no++ % 3 == 0) film.frames.push_back(film.frame(f.weights, f.turn));  // 10 fps GIF
+    if (frame_no++ % 3 == 0) {  // 10 fps GIF
+      if (film.stream) film.stream->add(film.frame(f.weights, f.turn));
+      else film.frames.push_back(film.frame(f.weights, f.turn));
+    }
   };
 
   if (!o.bml_path.empty()) {
@@ -245,21 +248,16 @@ int run(const Options& o) {
     const auto blocks = eca::parse_bml(read_text(o.bml_path), o.bml_path, bml_options);
     float total = 1.0f;
     for (const auto& b : blocks) total += b.duration();
-    // The GIF's frames are kept until it is written: refuse what would not fit the budget.
-    const double frame_bytes = 3.0 * o.size * (o.size + 60);
-    const double frames = std::ceil(double(total) * 10.0) + 1.0;
-    if (frames * frame_bytes > kMaxFilmBytes)
-      throw std::runtime_error(o.bml_path + ": a " + std::to_string(static_cast<int>(total)) + " s performance at --size " +
-                               std::to_string(o.size) + " needs " + std::to_string(static_cast<long long>(frames * frame_bytes / 1048576.0)) +
-                               " MiB of GIF frames, more than " + std::to_string(kMaxFilmBytes >> 20) +
-                               " MiB (the limit; a smaller --size fits more)");
     agent.perform(blocks);
     std::fprintf(stderr, "mien-eca-demo: performing %zu BML block(s), %.1f s\n", blocks.size(), double(total));
+    // The frames go to the GIF as they are made: a long performance needs one in memory.
+    rig::GifWriter gif(o.out / "performance.gif", film.width(), film.height(), 10);
+    film.stream = &gif;
     agent.play(total, sink);
+    gif.finish();
     // BML feedback, as a realizer sends it: warnings, block and sync-point progress.
     for (const auto& f : agent.feedback()) std::printf("bml: %s\n", f.text().c_str());
-    rig::write_gif(o.out / "performance.gif", film.frames, 10);
-    std::printf("wrote %s (%zu frames)\n", (o.out / "performance.gif").c_str(), film.frames.size());
+    std::printf("wrote %s (%zu frames)\n", (o.out / "performance.gif").c_str(), gif.frames());
     return 0;
   }
   if (o.interactive) {

@@ -15,65 +15,107 @@
 
 namespace mien::rig {
 
+struct GifWriter::State {
+  std::string what;
+  int w = 0, h = 0, delay_cs = 0;
+  GifFileType* gif = nullptr;
+  std::vector<GifByteType> r, g, b, idx;
+
+  [[noreturn]] void fail(const char* step) {
+    const std::string msg = what + ": GIF " + step + " failed: " + GifErrorString(gif->Error);
+    int err = 0;
+    EGifCloseFile(gif, &err);
+    gif = nullptr;
+    throw RigError(msg);
+  }
+};
+
+GifWriter::GifWriter(const std::filesystem::path& path, int width, int height, int delay_cs)
+    : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.what = path.string();
+  s.w = width, s.h = height, s.delay_cs = delay_cs;
+  if (width <= 0 || height <= 0) throw RigError(s.what + ": GIF frames need a size");
+  int err = 0;
+  // open(2) ourselves so the file gets the usual 0644 (less umask); giflib closes it
+  const int fd = ::open(s.what.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw RigError(s.what + ": cannot create GIF: " + std::strerror(errno));
+  s.gif = EGifOpenFileHandle(fd, &err);
+  if (!s.gif) {
+    ::close(fd);
+    throw RigError(s.what + ": cannot create GIF: " + GifErrorString(err));
+  }
+  EGifSetGifVersion(s.gif, true);
+  if (EGifPutScreenDesc(s.gif, width, height, 8, 0, nullptr) == GIF_ERROR) s.fail("screen descriptor");
+  // NETSCAPE2.0 application extension: loop forever.
+  unsigned char app[] = {'N', 'E', 'T', 'S', 'C', 'A', 'P', 'E', '2', '.', '0'};
+  unsigned char loop[] = {1, 0, 0};
+  if (EGifPutExtensionLeader(s.gif, APPLICATION_EXT_FUNC_CODE) == GIF_ERROR ||
+      EGifPutExtensionBlock(s.gif, sizeof app, app) == GIF_ERROR ||
+      EGifPutExtensionBlock(s.gif, sizeof loop, loop) == GIF_ERROR || EGifPutExtensionTrailer(s.gif) == GIF_ERROR)
+    s.fail("loop extension");
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  s.r.resize(n), s.g.resize(n), s.b.resize(n), s.idx.resize(n);
+}
+
+GifWriter::~GifWriter() {
+  if (state_ && state_->gif) {
+    int err = 0;
+    EGifCloseFile(state_->gif, &err);
+  }
+}
+
+void GifWriter::add(const Image& f) {
+  State& s = *state_;
+  if (!s.gif) throw RigError(s.what + ": the GIF is already closed");
+  if (f.width != s.w || f.height != s.h) throw RigError(s.what + ": GIF frames differ in size");
+  const std::size_t n = s.r.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    s.r[i] = f.rgb[3 * i];
+    s.g[i] = f.rgb[3 * i + 1];
+    s.b[i] = f.rgb[3 * i + 2];
+  }
+  GifColorType colors[256];
+  int size = 256;
+  if (GifQuantizeBuffer(static_cast<unsigned>(s.w), static_cast<unsigned>(s.h), &size, s.r.data(), s.g.data(),
+                        s.b.data(), s.idx.data(), colors) == GIF_ERROR)
+    s.fail("colour quantisation");
+  GraphicsControlBlock gcb{};
+  gcb.DisposalMode = DISPOSE_DO_NOT;
+  gcb.UserInputFlag = false;
+  gcb.DelayTime = s.delay_cs;
+  gcb.TransparentColor = NO_TRANSPARENT_COLOR;
+  GifByteType ext[4];
+  const std::size_t len = EGifGCBToExtension(&gcb, ext);
+  if (EGifPutExtension(s.gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(len), ext) == GIF_ERROR) s.fail("frame timing");
+  ColorMapObject* map = GifMakeMapObject(256, colors);
+  if (!map) s.fail("colour map");
+  const int rc = EGifPutImageDesc(s.gif, 0, 0, s.w, s.h, false, map);
+  GifFreeMapObject(map);
+  if (rc == GIF_ERROR) s.fail("image descriptor");
+  for (int y = 0; y < s.h; ++y)
+    if (EGifPutLine(s.gif, s.idx.data() + static_cast<std::size_t>(y) * s.w, s.w) == GIF_ERROR) s.fail("pixel data");
+  ++frames_;
+}
+
+void GifWriter::finish() {
+  State& s = *state_;
+  if (!s.gif) return;
+  int err = 0;
+  const int rc = EGifCloseFile(s.gif, &err);
+  s.gif = nullptr;
+  if (rc == GIF_ERROR) throw RigError(s.what + ": closing GIF failed: " + GifErrorString(err));
+}
+
 void write_gif(const std::filesystem::path& path, const std::vector<Image>& frames, int delay_cs) {
   const std::string what = path.string();
   if (frames.empty()) throw RigError(what + ": no frames to write");
   const int w = frames[0].width, h = frames[0].height;
   for (const auto& f : frames)
     if (f.width != w || f.height != h) throw RigError(what + ": GIF frames differ in size");
-  int err = 0;
-  // open(2) ourselves so the file gets the usual 0644 (less umask); giflib closes it
-  const int fd = ::open(what.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw RigError(what + ": cannot create GIF: " + std::strerror(errno));
-  GifFileType* gif = EGifOpenFileHandle(fd, &err);
-  if (!gif) {
-    ::close(fd);
-    throw RigError(what + ": cannot create GIF: " + GifErrorString(err));
-  }
-  auto fail = [&](const char* step) {
-    const std::string msg = what + ": GIF " + step + " failed: " + GifErrorString(gif->Error);
-    EGifCloseFile(gif, &err);
-    throw RigError(msg);
-  };
-  EGifSetGifVersion(gif, true);
-  if (EGifPutScreenDesc(gif, w, h, 8, 0, nullptr) == GIF_ERROR) fail("screen descriptor");
-  // NETSCAPE2.0 application extension: loop forever.
-  unsigned char app[] = {'N', 'E', 'T', 'S', 'C', 'A', 'P', 'E', '2', '.', '0'};
-  unsigned char loop[] = {1, 0, 0};
-  if (EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) == GIF_ERROR ||
-      EGifPutExtensionBlock(gif, sizeof app, app) == GIF_ERROR ||
-      EGifPutExtensionBlock(gif, sizeof loop, loop) == GIF_ERROR || EGifPutExtensionTrailer(gif) == GIF_ERROR)
-    fail("loop extension");
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  std::vector<GifByteType> r(n), g(n), b(n), idx(n);
-  GifColorType colors[256];
-  for (const auto& f : frames) {
-    for (std::size_t i = 0; i < n; ++i) {
-      r[i] = f.rgb[3 * i];
-      g[i] = f.rgb[3 * i + 1];
-      b[i] = f.rgb[3 * i + 2];
-    }
-    int size = 256;
-    if (GifQuantizeBuffer(static_cast<unsigned>(w), static_cast<unsigned>(h), &size, r.data(), g.data(), b.data(),
-                          idx.data(), colors) == GIF_ERROR)
-      fail("colour quantisation");
-    GraphicsControlBlock gcb{};
-    gcb.DisposalMode = DISPOSE_DO_NOT;
-    gcb.UserInputFlag = false;
-    gcb.DelayTime = delay_cs;
-    gcb.TransparentColor = NO_TRANSPARENT_COLOR;
-    GifByteType ext[4];
-    const std::size_t len = EGifGCBToExtension(&gcb, ext);
-    if (EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(len), ext) == GIF_ERROR) fail("frame timing");
-    ColorMapObject* map = GifMakeMapObject(256, colors);
-    if (!map) fail("colour map");
-    const int rc = EGifPutImageDesc(gif, 0, 0, w, h, false, map);
-    GifFreeMapObject(map);
-    if (rc == GIF_ERROR) fail("image descriptor");
-    for (int y = 0; y < h; ++y)
-      if (EGifPutLine(gif, idx.data() + static_cast<std::size_t>(y) * w, w) == GIF_ERROR) fail("pixel data");
-  }
-  if (EGifCloseFile(gif, &err) == GIF_ERROR) throw RigError(what + ": closing GIF failed: " + GifErrorString(err));
+  GifWriter out(path, w, h, delay_cs);
+  for (const auto& f : frames) out.add(f);
+  out.finish();
 }
 
 }  // namespace mien::rig
