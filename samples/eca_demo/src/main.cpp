@@ -40,8 +40,11 @@ constexpr const char* kUsage =
     "  --interactive      chat in the terminal; the face is rendered to OUT/face.png after every reply\n"
     "  --rules FILE       dialogue rules (default: the shipped data/rules.txt)\n"
     "  --script FILE      conversation to play (default: the shipped data/conversation.txt)\n"
-    "  --bml FILE         instead of a conversation, perform the BML 1.0 blocks of FILE one after another\n"
-    "                     (faceLexeme, faceFacs, mien:emotion); write OUT/performance.gif\n"
+    "  --bml FILE         instead of a conversation, perform the BML blocks of FILE one after another as a\n"
+    "                     partial realizer: faceLexeme, faceFacs, face/faceShift, gaze/gazeShift (targets\n"
+    "                     camera, user, listener), head NOD/SHAKE/TILT, speech, blink, mien:emotion play;\n"
+    "                     anything else is skipped with a warning; BML feedback goes to stdout;\n"
+    "                     write OUT/performance.gif\n"
     "  --bank FILE        variant bank (default: the bank built with the sample)\n"
     "  --rig FILE         any .gltf/.glb with morph targets (default: mien's FACS head)\n"
     "  --map FILE         control->target table for rigs with other names: lines 'CONTROL TARGET [WEIGHT]'\n"
@@ -142,7 +145,11 @@ class Film {
     return out;
   }
 
-  std::vector<rig::Image> frames;
+  int width() const { return size_; }
+  int height() const { return size_ + kCaption; }
+
+  std::vector<rig::Image> frames;   // kept until written (the conversation's GIF)
+  rig::GifWriter* stream = nullptr; // else frames go straight to this writer (a BML performance)
 
  private:
   static constexpr int kCaption = 60;
@@ -228,20 +235,30 @@ int run(const Options& o) {
     if (f.turn != last_turn) turn_start = f.time, still_taken = false;
     last_turn = f.turn;
     if (f.turn && !still_taken && f.time - turn_start >= kStillAt) take_still(f), still_taken = true;
-    if (frame_no++ % 3 == 0) film.frames.push_back(film.frame(f.weights, f.turn));  // 10 fps GIF
+    if (frame_no++ % 3 == 0) {  // 10 fps GIF
+      if (film.stream) film.stream->add(film.frame(f.weights, f.turn));
+      else film.frames.push_back(film.frame(f.weights, f.turn));
+    }
   };
 
   if (!o.bml_path.empty()) {
-    // A BML performance: the blocks one after another, then a second of rest.
-    const auto blocks = eca::parse_bml(read_text(o.bml_path), o.bml_path);
-    agent.perform(blocks);
+    // A BML performance: the blocks one after another, then a second of rest. The
+    // agent's scene: where the gaze targets it knows are (degrees; the viewer ahead).
+    eca::BmlOptions bml_options;
+    bml_options.scene.targets = {{"camera", 0.0f, 0.0f}, {"user", 0.0f, 0.0f}, {"listener", 0.0f, 0.0f}};
+    const auto blocks = eca::parse_bml(read_text(o.bml_path), o.bml_path, bml_options);
     float total = 1.0f;
     for (const auto& b : blocks) total += b.duration();
+    agent.perform(blocks);
     std::fprintf(stderr, "mien-eca-demo: performing %zu BML block(s), %.1f s\n", blocks.size(), double(total));
-    for (const auto& w : agent.warnings()) std::fprintf(stderr, "mien-eca-demo: %s\n", w.c_str());
+    // The frames go to the GIF as they are made: a long performance needs one in memory.
+    rig::GifWriter gif(o.out / "performance.gif", film.width(), film.height(), 10);
+    film.stream = &gif;
     agent.play(total, sink);
-    rig::write_gif(o.out / "performance.gif", film.frames, 10);
-    std::printf("wrote %s (%zu frames)\n", (o.out / "performance.gif").c_str(), film.frames.size());
+    gif.finish();
+    // BML feedback, as a realizer sends it: warnings, block and sync-point progress.
+    for (const auto& f : agent.feedback()) std::printf("bml: %s\n", f.text().c_str());
+    std::printf("wrote %s (%zu frames)\n", (o.out / "performance.gif").c_str(), gif.frames());
     return 0;
   }
   if (o.interactive) {
