@@ -168,7 +168,7 @@ AnswerSaved StudyStore::put_answer(std::int64_t study_id, const Rating& r, std::
   if (old_identified == identified && scale == r.scale && old_seconds == r.reaction_seconds)
     return AnswerSaved::AlreadyThere;
   throw AnswerConflict(path_.string() + ": study " + std::to_string(study_id) + ": participant " +
-                           quoted(r.participant) + " already answered animation " + std::to_string(r.stimulus) +
+                           mien::quoted(r.participant) + " already answered animation " + std::to_string(r.stimulus) +
                            " differently (stored: " + rating_text(old_identified, scale, old_seconds) +
                            "; given: " + rating_text(identified, r.scale, r.reaction_seconds) + ")",
                        false, index);
@@ -189,7 +189,7 @@ AnswerSaved StudyStore::put_answer(std::int64_t study_id, const Preference& p, s
   const std::string old = q.text(0);
   if (old == chosen) return AnswerSaved::AlreadyThere;
   throw AnswerConflict(path_.string() + ": study " + std::to_string(study_id) + ": participant " +
-                           quoted(p.participant) + " already chose in pair " + std::to_string(p.pair) +
+                           mien::quoted(p.participant) + " already chose in pair " + std::to_string(p.pair) +
                            " differently (stored: " + old + "; given: " + chosen + ")",
                        true, index);
 }
