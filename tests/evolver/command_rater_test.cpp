@@ -102,10 +102,68 @@ TEST(CommandRater, ParsesGoodRepliesAndNamesEveryFault) {
   EXPECT_NE(error_of(R"({"ratings":[7,"x"],"decision":"continue"})").find("not a number"), std::string::npos);
   EXPECT_NE(error_of(R"({"ratings":[7,3]})").find("no \"decision\""), std::string::npos);
   EXPECT_NE(error_of(R"({"ratings":[7,3],"decision":"maybe"})").find("\"maybe\""), std::string::npos);
-  EXPECT_NE(error_of(R"({"ratings":[7,3],"decision":"continue","add_positive":[{"id":"c9","key":0}]})").find("unknown candidate 'c9'"), std::string::npos);
+  EXPECT_NE(error_of(R"({"ratings":[7,3],"decision":"continue","add_positive":[{"id":"c9","key":0}]})").find("unknown candidate \"c9\""), std::string::npos);
   EXPECT_NE(error_of(R"({"ratings":[7,3],"decision":"continue","add_negative":[{"id":"c1","key":2}]})").find("key 2"), std::string::npos);
   EXPECT_NE(error_of(R"({"ratings":[7,3],"decision":"continue","retrain":"yes"})").find("retrain"), std::string::npos);
   EXPECT_NE(error_of("{}").find("generation 3"), std::string::npos) << "errors name the generation";
+}
+
+// Issue 27 item 13: a refusal quoting the rater's text is one printable line, whatever
+// the text holds (a decision "x\n" used to print a two-line refusal; NUL cut the message,
+// \r and ESC reached the terminal raw).
+TEST(CommandRater, ARefusalQuotingTheReplyIsOnePrintableLine) {
+  struct Case {
+    std::string reply, says;
+  };
+  const std::vector<Case> cases = {
+      {R"({"ratings":[7,3],"decision":"x\n"})", R"(decision "x\n" is not continue)"},
+      {R"({"ratings":[7,3],"decision":"satisfied\nforged second line"})", R"("satisfied\nforged second line")"},
+      {R"({"ratings":[7,3],"decision":"a\u0000b"})", R"("a\x00b")"},
+      {R"({"ratings":[7,3],"decision":"a\rb\u001b[31m"})", R"("a\rb\x1b[31m")"},
+      {R"({"ratings":[7,"\u001b]0;x\u0007"],"decision":"continue"})", R"(rating "\x1b]0;x\x07" is not a number)"},
+      {R"({"ratings":[7,3],"decision":"continue","add_positive":[{"id":"c\n9","key":0}]})", R"(unknown candidate "c\n9")"},
+      {"{\"ratings\":[7,3],\"decision\":\"continue\"\n\x1b[2J", "not JSON"},
+  };
+  for (const auto& k : cases) {
+    const auto e = error_of(k.reply);
+    EXPECT_NE(e.find(k.says), std::string::npos) << e;
+    EXPECT_NE(e.find("rater reply for generation 3: "), std::string::npos) << e;
+    for (const unsigned char ch : e) EXPECT_TRUE(ch >= 0x20 && ch != 0x7f) << "a control byte in: " << e;
+  }
+  // A long text is cut: the refusal stays short.
+  const auto cut = error_of(R"({"ratings":[7,3],"decision":")" + std::string(100000, 'y') + R"("})");
+  EXPECT_LT(cut.size(), 300u) << cut.substr(0, 300);
+}
+
+// Issue 27 item 10: without --rater-timeout an endless reply line grew until bad_alloc;
+// now a line is refused at kMaxReplyBytes, in one line naming the cap.
+TEST(CommandRater, AReplyLineLongerThanTheCapIsRefusedWithoutATimeout) {
+  CommandRater rater("cat /dev/zero");  // no timeout; one endless line of NUL bytes
+  try {
+    rater.rate(two_candidates());
+    FAIL() << "an endless line was taken as a reply";
+  } catch (const RaterError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what, "rater reply for generation 3: a reply line longer than " +
+                        std::to_string(CommandRater::kMaxReplyBytes) + " bytes refused (one JSON line per generation)");
+  }
+}
+
+// ... and a stop (Ctrl-C) while the evolver waits for the rater ends the wait saying so,
+// not "stopped while writing the project".
+TEST(CommandRater, AStopWhileWaitingForTheRaterSaysSo) {
+  std::stop_source stop;
+  CommandRater rater("sleep 60", 0, stop.get_token());  // reads nothing, never replies
+  std::jthread ctrl_c([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    stop.request_stop();
+  });
+  try {
+    rater.rate(two_candidates());
+    FAIL() << "a rater that never replied gave a reply";
+  } catch (const RaterError& e) {
+    EXPECT_EQ(std::string(e.what()), "stopped while waiting for the rater's reply to generation 3");
+  }
 }
 
 TEST(CommandRater, IntegerFieldsAreRangeCheckedNotWrapped) {

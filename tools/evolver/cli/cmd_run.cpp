@@ -122,7 +122,8 @@ int cmd_run(std::vector<std::string> words) {
         throw UsageError(std::string("--rater: ") + ex.what());
       }
     }
-    return std::make_unique<evolver::CommandRater>(*a.get("rater-cmd"), a.number("rater-timeout").value_or(0));
+    return std::make_unique<evolver::CommandRater>(*a.get("rater-cmd"), a.number("rater-timeout").value_or(0),
+                                                   signals.token());  // Ctrl-C ends a wait for it
   };
 
   if (auto resume = a.get("resume")) {

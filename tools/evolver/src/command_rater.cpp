@@ -16,10 +16,12 @@
 #include <cstring>
 #include <thread>
 
+#include "mien/tools/quoted.hpp"
+
 namespace mien::evolver {
 
-CommandRater::CommandRater(std::string command, double timeout_seconds)
-    : command_(std::move(command)), timeout_(timeout_seconds) {
+CommandRater::CommandRater(std::string command, double timeout_seconds, std::stop_token stop)
+    : command_(std::move(command)), timeout_(timeout_seconds), stop_(std::move(stop)) {
   // A rater that dies must give an error, not kill the evolver with SIGPIPE.
   ::signal(SIGPIPE, SIG_IGN);
   int in[2], out[2];
@@ -130,6 +132,20 @@ RaterError CommandRater::reply_error(int generation, const std::string& problem)
 
 namespace {
 
+std::string too_long_text() {
+  return "a reply line longer than " + std::to_string(CommandRater::kMaxReplyBytes) +
+         " bytes refused (one JSON line per generation)";
+}
+
+// A JSON value of a reply in a refusal, by the one quoting rule: a string quoted, a
+// number as written, an array or object only named (it may be any size).
+std::string value_text(const nlohmann::json& v) {
+  if (v.is_string()) return mien::quoted(v.get_ref<const std::string&>());
+  if (v.is_array()) return "an array";
+  if (v.is_object()) return "an object";
+  return v.dump();
+}
+
 std::string seconds_text(double s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", s);
@@ -140,7 +156,7 @@ std::string seconds_text(double s) {
 // (get<int>() alone would wrap 4294967296 to 0).
 int integer_in(const nlohmann::json& v, const std::string& field, long long lo, long long hi, int generation) {
   const auto refuse = [&] {
-    return CommandRater::reply_error(generation, field + " " + v.dump() + " is not in " + std::to_string(lo) + ".." +
+    return CommandRater::reply_error(generation, field + " " + value_text(v) + " is not in " + std::to_string(lo) + ".." +
                                                      std::to_string(hi));
   };
   if (v.is_number_unsigned()) {
@@ -159,18 +175,18 @@ RateReply parse_reply_json(const std::string& line, const RateRequest& request) 
   try {
     j = nlohmann::json::parse(line);
   } catch (const nlohmann::json::parse_error& e) {
-    throw refuse(std::string("not JSON (") + e.what() + ")");
+    throw refuse("not JSON: " + mien::quoted(e.what(), 160));
   } catch (const nlohmann::json::out_of_range& e) {
-    throw refuse(std::string("a number is out of range (") + e.what() + ")");
+    throw refuse("a number is out of range: " + mien::quoted(e.what(), 160));
   }
   if (!j.is_object()) throw refuse("not a JSON object");
   RateReply reply;
   if (!j.contains("ratings") || !j["ratings"].is_array()) throw refuse("no \"ratings\" array");
   for (const auto& v : j["ratings"]) {
-    if (!v.is_number()) throw refuse("rating " + v.dump() + " is not a number");
+    if (!v.is_number()) throw refuse("rating " + value_text(v) + " is not a number");
     const double d = v.get<double>();
-    if (d != std::floor(d)) throw refuse("rating " + v.dump() + " is not a whole number");
-    if (d < 1 || d > 10) throw refuse("rating " + v.dump() + " is not in 1..10");
+    if (d != std::floor(d)) throw refuse("rating " + value_text(v) + " is not a whole number");
+    if (d < 1 || d > 10) throw refuse("rating " + value_text(v) + " is not in 1..10");
     reply.ratings.push_back(static_cast<int>(d));
   }
   if (!j.contains("decision") || !j["decision"].is_string()) throw refuse("no \"decision\" string");
@@ -178,7 +194,7 @@ RateReply parse_reply_json(const std::string& line, const RateRequest& request) 
   if (d == "continue") reply.decision = Decision::Continue;
   else if (d == "satisfied") reply.decision = Decision::Satisfied;
   else if (d == "abort") reply.decision = Decision::Abort;
-  else throw refuse("decision \"" + d + "\" is not continue, satisfied or abort");
+  else throw refuse("decision " + mien::quoted(d) + " is not continue, satisfied or abort");
   // A key is range-checked against the most keys a candidate of this request has (which
   // candidate's keys it may name is check_reply's).
   std::size_t max_keys = 0;
@@ -217,7 +233,7 @@ RateReply CommandRater::parse_reply(const std::string& line, const RateRequest& 
   } catch (const RaterError&) {
     throw;
   } catch (const std::exception& e) {  // anything else the JSON library raises: still one path
-    throw reply_error(request.generation, e.what());
+    throw reply_error(request.generation, mien::quoted(e.what(), 160));
   }
 }
 
@@ -234,6 +250,17 @@ CommandRater::Deadline CommandRater::deadline_from_now() const {
 }
 
 bool CommandRater::past(Deadline deadline) const { return timeout_ > 0 && Clock::now() >= deadline; }
+
+int CommandRater::poll_ms(Deadline deadline) const {
+  const int ms = wait_ms(deadline);
+  if (!stop_.stop_possible()) return ms;
+  return ms < 0 ? kStopPollMs : std::min(ms, kStopPollMs);
+}
+
+void CommandRater::check_stop(int generation) const {
+  if (stop_.stop_requested())
+    throw RaterError("stopped while waiting for the rater's reply to generation " + std::to_string(generation));
+}
 
 std::string CommandRater::timeout_text(int generation) const {
   return "the rater did not reply to generation " + std::to_string(generation) + " within " +
@@ -257,8 +284,9 @@ bool CommandRater::write_line(const std::string& line, Deadline deadline) {
       throw RaterError("cannot write to the rater (" + exit_description() + ")");
     // The pipe is full: the rater is not reading. Wait for room, no longer than the deadline.
     if (past(deadline)) return false;
+    if (stop_.stop_requested()) throw RaterError("stopped while writing a request to the rater");
     pollfd pfd{to_child_, POLLOUT, 0};
-    if (poll(&pfd, 1, wait_ms(deadline)) < 0 && errno != EINTR)
+    if (poll(&pfd, 1, poll_ms(deadline)) < 0 && errno != EINTR)
       throw RaterError("cannot wait for the rater: " + std::string(std::strerror(errno)));
   }
   return true;
@@ -268,15 +296,18 @@ std::string CommandRater::read_line(int generation, Deadline deadline) {
   for (;;) {
     const auto nl = buffer_.find('\n');
     if (nl != std::string::npos) {
+      if (nl > kMaxReplyBytes) throw reply_error(generation, too_long_text());
       std::string line = buffer_.substr(0, nl);
       buffer_.erase(0, nl + 1);
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines are skipped
       return line;
     }
+    if (buffer_.size() > kMaxReplyBytes) throw reply_error(generation, too_long_text());
     if (past(deadline)) throw RaterError(timeout_text(generation));
+    check_stop(generation);
     pollfd pfd{from_child_, POLLIN, 0};
-    const int pr = poll(&pfd, 1, wait_ms(deadline));
+    const int pr = poll(&pfd, 1, poll_ms(deadline));
     if (pr < 0 && errno == EINTR) continue;
     if (pr == 0) continue;  // the deadline check above reports it
     char buf[65536];

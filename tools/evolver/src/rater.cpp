@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "mien/tools/quoted.hpp"
+
 namespace mien::evolver {
 
 const char* to_string(Decision d) {
@@ -28,10 +30,10 @@ void check_reply(const RateRequest& request, const RateReply& reply) {
     auto it = std::find_if(request.candidates.begin(), request.candidates.end(),
                            [&](const Candidate& c) { return c.id == r.id; });
     if (it == request.candidates.end())
-      throw RaterError(std::string(list) + " names unknown candidate '" + r.id + "'");
+      throw RaterError(std::string(list) + " names unknown candidate " + mien::quoted(r.id));
     if (r.key < 0 || r.key >= static_cast<int>(it->keyframes.size()))
-      throw RaterError(std::string(list) + " asks for key " + std::to_string(r.key) + " of '" + r.id +
-                       "', which has " + std::to_string(it->keyframes.size()) + " keys");
+      throw RaterError(std::string(list) + " asks for key " + std::to_string(r.key) + " of " + mien::quoted(r.id) +
+                       ", which has " + std::to_string(it->keyframes.size()) + " keys");
   };
   for (const auto& r : reply.add_positive) check_ref(r, "add_positive");
   for (const auto& r : reply.add_negative) check_ref(r, "add_negative");

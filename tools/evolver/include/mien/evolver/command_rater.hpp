@@ -4,10 +4,14 @@
 // back; at the end a {"type":"done",...} line is written and the pipe is closed.
 // A malformed reply, a wrong count, a rating outside 1..10, an unknown candidate or
 // key, a timeout (writing the request or reading the reply), or the program dying raise
-// RaterError naming the problem and the generation.
+// RaterError naming the problem and the generation. A reply line is at most
+// kMaxReplyBytes (with or without a timeout); a stop requested while the evolver waits
+// for the rater ends the wait with a RaterError saying so.
 #pragma once
 
 #include <chrono>
+#include <cstddef>
+#include <stop_token>
 #include <string>
 #include <sys/types.h>
 
@@ -19,7 +23,8 @@ class CommandRater final : public Rater {
  public:
   // Starts `command` with /bin/sh -c. timeout_seconds <= 0: wait for ever; else each
   // generation's exchange (writing the request, reading the reply) must end within it.
-  explicit CommandRater(std::string command, double timeout_seconds = 0);
+  // `stop` (e.g. Ctrl-C's) ends a wait for the rater within kStopPollMs.
+  explicit CommandRater(std::string command, double timeout_seconds = 0, std::stop_token stop = {});
   ~CommandRater() override;
   CommandRater(const CommandRater&) = delete;
   CommandRater& operator=(const CommandRater&) = delete;
@@ -35,6 +40,9 @@ class CommandRater final : public Rater {
   static RateReply parse_reply(const std::string& line, const RateRequest& request);
   // The one form of a refused reply: "rater reply for generation G: <problem>".
   static RaterError reply_error(int generation, const std::string& problem);
+  // The longest reply line read (a reply for the studio's largest generation is a few KB).
+  static constexpr std::size_t kMaxReplyBytes = 4u << 20;
+  static constexpr int kStopPollMs = 100;
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -45,6 +53,8 @@ class CommandRater final : public Rater {
   Deadline deadline_from_now() const;     // one generation's exchange starts
   int wait_ms(Deadline deadline) const;  // for poll(): -1 without a timeout
   bool past(Deadline deadline) const;
+  int poll_ms(Deadline deadline) const;  // wait_ms, but never longer than kStopPollMs when a stop can come
+  void check_stop(int generation) const;
   std::string timeout_text(int generation) const;
   std::string exit_description();
   // Whether the rater's shell (its process group's leader) has ended, waiting up to
@@ -60,6 +70,7 @@ class CommandRater final : public Rater {
 
   std::string command_;
   double timeout_;
+  std::stop_token stop_;
   pid_t pid_ = -1;
   int to_child_ = -1;
   int from_child_ = -1;
