@@ -302,6 +302,93 @@ TEST(StudioServer, HeadersThatDoNotArriveInTimeAreRefusedAndIdleConnectionsClose
   EXPECT_EQ(idle.read_to_end(), "");  // closed without a word
 }
 
+// Issue 27 item 4: request bodies dripping a byte at a time used to hold a worker each
+// for as long as they dripped, so four of them stalled every page without the token.
+// Bodies are read by the triage like headers: more slow bodies than workers (with and
+// without the token) keep neither the page, a participant's study.json nor the API from
+// their answers, a body sent in pieces still reaches its route whole, and a body that does
+// not arrive within the header timeout is refused (408) and its connection closed.
+TEST(StudioServer, SlowRequestBodiesBeyondThePoolDoNotDelayARequestAndAreRefusedAtTheDeadline) {
+  TempDir dir;
+  {
+    Running s(dir, hostile_options());  // 2 + 2 workers, a request may take 10 minutes
+    const std::string key(32, 'a');
+    std::vector<std::unique_ptr<Socket>> slow;
+    for (int i = 0; i < 12; ++i) {
+      slow.push_back(std::make_unique<Socket>(s.port()));
+      ASSERT_TRUE(slow.back()->connected());
+      const std::string target = i % 3 == 0 ? "/api/rate" : "/take/" + key + "/answer";
+      const std::string token = i % 3 == 0 ? "X-Mien-Token: " + s.token() + "\r\n" : "";
+      ASSERT_TRUE(slow.back()->send("POST " + target + " HTTP/1.1\r\nHost: " + s.host() + "\r\n" + token +
+                                    "Content-Type: application/json\r\nContent-Length: 100000\r\n\r\n{"));
+    }
+    for (const auto& c : slow) ASSERT_TRUE(c->send(" "));  // a drip more
+    auto c = s.client();
+    auto page = c.Get("/");
+    ASSERT_TRUE(page) << "the page got no answer behind 12 slow request bodies";
+    EXPECT_EQ(page->status, 200);
+    auto study = c.Get("/take/" + key + "/study.json");
+    ASSERT_TRUE(study) << "a participant's study.json got no answer behind 12 slow request bodies";
+    EXPECT_EQ(study->status, 404) << study->body;  // no study has this key
+    EXPECT_TRUE(json::parse(study->body, nullptr, false).contains("error")) << study->body;
+    auto api = c.Get("/api/state", s.with_token());
+    ASSERT_TRUE(api) << "a request with the token got no answer behind 12 slow request bodies";
+    EXPECT_EQ(api->status, 200);
+    // A body that comes in pieces reaches its route whole.
+    Socket pieces(s.port());
+    const json run = {{"emotion", "anger"}, {"population", 30}, {"genes", 3}, {"max_generations", 4}, {"seed", 7}};
+    const std::string body = run.dump();
+    ASSERT_TRUE(pieces.send("POST /api/run HTTP/1.1\r\nHost: " + s.host() + "\r\nX-Mien-Token: " + s.token() +
+                            "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                            "\r\n\r\n" + body.substr(0, 10)));
+    ASSERT_TRUE(pieces.send(body.substr(10)));
+    const auto started = pieces.read_answer();
+    EXPECT_EQ(status_of(started), 200) << started.substr(0, 300);
+    for (const auto& c : slow) EXPECT_FALSE(c->readable_now());  // still open, still waited for
+  }
+  auto o = hostile_options();
+  o.header_timeout = 300ms;
+  Running s(dir, o);
+  Socket drip(s.port());
+  ASSERT_TRUE(drip.send("POST /take/" + std::string(32, 'b') + "/answer HTTP/1.1\r\nHost: " + s.host() +
+                        "\r\nContent-Type: application/json\r\nContent-Length: 100000\r\n\r\n{"));
+  const auto a = drip.read_to_end();  // (kClientWaitS is far above the 300 ms)
+  EXPECT_EQ(status_of(a), 408) << a;
+  EXPECT_NE(body_of(a)["error"].get<std::string>().find("the request's body did not arrive within 300 ms"),
+            std::string::npos) << a;
+}
+
+// What the triage refuses of a request before any of its body is read: two Host headers
+// (issue 27 item 15: the valid one first used to be answered 200), a body without a length,
+// a length that is not a number, and a body longer than the limit; each in one line.
+TEST(StudioServer, TwoHostHeadersAndBodiesItCannotBoundAreRefusedBeforeTheBody) {
+  TempDir dir;
+  Running s(dir, hostile_options());
+  struct Case {
+    std::string headers;
+    int status;
+    std::string says;
+  };
+  const std::string host = "Host: " + s.host() + "\r\n";
+  const std::vector<Case> cases = {
+      {host + "Host: evil.example\r\n", 400, "2 Host headers"},
+      {host + host, 400, "2 Host headers"},
+      {host + "Transfer-Encoding: chunked\r\n", 411, "Content-Length"},
+      {host + "Content-Length: 12abc\r\n", 400, "Content-Length"},
+      {host + "Content-Length: 5\r\nContent-Length: 6\r\n", 400, "Content-Length"},
+      {host + "Content-Length: 2000000\r\n", 413, "larger than 1048576 bytes"},
+  };
+  for (const auto& k : cases) {
+    Socket c(s.port());
+    ASSERT_TRUE(c.send("POST /api/rate HTTP/1.1\r\nX-Mien-Token: " + s.token() + "\r\n" + k.headers + "\r\n"));
+    const auto a = c.read_to_end();
+    EXPECT_EQ(status_of(a), k.status) << k.headers << a;
+    const auto e = body_of(a)["error"].get<std::string>();
+    EXPECT_NE(e.find(k.says), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+}
+
 TEST(StudioServer, KeptAliveAndPipelinedRequestsAreAllAnswered) {
   TempDir dir;
   Running s(dir, hostile_options());

@@ -1,14 +1,16 @@
-// server.cpp — the studio's HTTP server (see server.hpp, docs/studio.md).
+// server.cpp — the studio's HTTP server (see server.hpp, docs/studio.md): its connection
+// handling; the route table is server_routes.cpp's.
 //
 // Connections do not go to cpp-httplib's thread pool. The accept loop hands each socket
-// to a Gate (an inline task queue), whose one triage thread reads every connection's
-// request headers with poll() under a deadline, holding no worker while a client idles
-// or trickles. A complete request is then refused there (a foreign Host), parked (a long
-// poll, answered when the state moves or its time is up), or queued for one of two small
-// pools: one for requests carrying the token, one for the rest, so a request with the
-// token never waits behind ones without it. Workers run cpp-httplib's own request
-// processing (Server::process_request) over a Stream on the connection, then hand a
-// kept-alive connection back to the triage.
+// to a Gate, whose one triage thread reads every connection's request (headers, then a
+// body of Content-Length bytes) with poll() under one deadline, holding no worker while a
+// client idles, trickles or drips a body. A complete request is then refused there (a
+// foreign or second Host, a body it cannot bound), parked (a long poll, answered when the
+// state moves or its time is up), or queued for one of two small pools: one for requests
+// carrying the token, one for the rest, so a request with the token never waits behind
+// ones without it. Workers run cpp-httplib's own request processing
+// (Server::process_request) over the bytes the triage read, then hand a kept-alive
+// connection back to the triage.
 #include "mien/studio/server.hpp"
 
 #include <httplib.h>
@@ -23,108 +25,46 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <condition_variable>
-#include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <random>
 #include <string_view>
 #include <thread>
+#include <vector>
 
-#include "mien/bank/writer.hpp"
-#include "mien/evolver/store.hpp"
 #include "mien/text.hpp"  // trim, iequals
+#include "mien/tools/quoted.hpp"
+#include "server_routes.hpp"
 
 namespace mien::studio {
+namespace detail {
 
 using nlohmann::json;
 
-std::filesystem::path default_web_root() { return MIEN_STUDIO_WEB_DIR; }
-
-std::string random_token() {
-  std::random_device rd;
-  static const char* hex = "0123456789abcdef";
-  std::string t;
-  for (int i = 0; i < 32; ++i) t.push_back(hex[rd() & 15u]);
-  return t;
-}
-
-namespace {
-
-constexpr const char* kTokenHeader = "X-Mien-Token";
-
-bool same(const std::string& a, const std::string& b) {  // constant-time for equal lengths
+bool same(const std::string& a, const std::string& b) {
   if (a.size() != b.size()) return false;
   unsigned char d = 0;
   for (std::size_t i = 0; i < a.size(); ++i) d |= static_cast<unsigned char>(a[i] ^ b[i]);
   return d == 0;
 }
 
-void send_json(httplib::Response& res, int status, const json& j) {
-  res.status = status;
-  res.set_header("Cache-Control", "no-store");
-  res.set_content(j.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
-}
-
-void send_error(httplib::Response& res, int status, const std::string& message) {
-  send_json(res, status, {{"error", message}});
-}
-
-json parse_body(const httplib::Request& req) {
-  if (req.body.find_first_not_of(" \t\r\n") == std::string::npos) return json::object();
-  try {
-    return json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    throw ApiError(400, std::string("malformed JSON: ") + e.what());
-  }
-}
-
-// Runs `f` and answers with its JSON, or with the error it throws.
-template <class F>
-void answer(httplib::Response& res, F&& f) {
-  try {
-    send_json(res, 200, f());
-  } catch (const ApiError& e) {
-    send_error(res, e.status, e.what());
-  } catch (const evolver::StoreError& e) {
-    send_error(res, 500, std::string("project store: ") + e.what());
-  } catch (const bank::BankError& e) {
-    send_error(res, 500, std::string("bank: ") + e.what());
-  } catch (const json::exception& e) {
-    send_error(res, 400, std::string("bad request: ") + e.what());
-  } catch (const std::exception& e) {
-    send_error(res, 500, e.what());
-  }
-}
-
-template <class F>
-void answer_bytes(httplib::Response& res, const char* type, const char* filename, F&& f) {
-  try {
-    const std::vector<std::uint8_t> bytes = f();
-    res.status = 200;
-    res.set_header("Cache-Control", "no-store");
-    if (filename) res.set_header("Content-Disposition", std::string("attachment; filename=\"") + filename + "\"");
-    res.set_content(reinterpret_cast<const char*>(bytes.data()), bytes.size(), type);
-  } catch (const ApiError& e) {
-    send_error(res, e.status, e.what());
-  } catch (const std::exception& e) {
-    send_error(res, 500, e.what());
-  }
-}
-
-// --- the gate: connections between requests, the long polls, the two pools -------------
+namespace {
 
 using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t kMaxHeaderBytes = 32 * 1024;  // a request line and headers, at most
-constexpr int kMaxRequestsPerConnection = 1000;
+constexpr std::chrono::milliseconds kLinger{1000};   // a refused request's body is dropped this long
 
-// Set by the error handler on the worker that writes an error answer: the connection
-// closes after it (a refused request's body may still be unread).
+// Set (close_after_answer) by the error handler on the worker that writes an error
+// answer: the connection closes after it.
 thread_local bool t_close_after = false;
 
 // One client connection: owned by the gate while its next request's headers arrive or
@@ -135,6 +75,12 @@ struct Conn {
   std::string buf;            // bytes read and not yet consumed by a request
   std::size_t used = 0;       // bytes of buf the running request has consumed
   std::size_t scanned = 0;    // bytes of buf already searched for the headers' end
+  std::size_t need = 0;       // once the headers are in: the bytes of buf the whole
+                              // request (headers and body) takes; 0 before
+  bool draining = false;      // refused: the body it still sends is read and dropped (at
+                              // most kLinger), so the refusal is not lost to a reset (a
+                              // close with unread bytes sends RST)
+  std::size_t drain_left = 0; // the bytes of that body still to come (SIZE_MAX: unknown)
   Clock::time_point deadline;
   int requests = 0;
   std::uint64_t since = 0;    // a parked long poll: the version it waits to pass
@@ -231,11 +177,17 @@ std::string percent_decoded(std::string_view s) {
   return out;
 }
 
-// What the triage needs of a request: its line, Host, and where the token may be.
+// What the triage needs of a request: its line, Host, where the token may be, and how
+// long its body is.
 struct Head {
   std::string_view method, path, query;
   std::optional<std::string_view> host, token;
-  bool body = false;  // it declares a body
+  int hosts = 0;                // Host headers seen (more than one is refused)
+  std::size_t body = 0;         // Content-Length
+  int lengths = 0;              // Content-Length headers seen
+  bool bad_length = false;      // a Content-Length that is not a whole number
+  bool chunked = false;         // a Transfer-Encoding (refused: the triage needs the length)
+  bool expect_continue = false; // Expect: 100-continue
 };
 
 Head parse_head(std::string_view h) {
@@ -259,10 +211,22 @@ Head parse_head(std::string_view h) {
     if (colon == std::string_view::npos) continue;
     const auto name = trim(l.substr(0, colon));
     const auto value = trim(l.substr(colon + 1));
-    if (iequals(name, "Host") && !r.host) r.host = value;
-    else if (iequals(name, kTokenHeader) && !r.token) r.token = value;
-    else if (iequals(name, "Content-Length") && value != "0") r.body = true;
-    else if (iequals(name, "Transfer-Encoding")) r.body = true;
+    if (iequals(name, "Host")) {
+      if (!r.hosts++) r.host = value;
+    } else if (iequals(name, kTokenHeader) && !r.token) {
+      r.token = value;
+    } else if (iequals(name, "Content-Length")) {
+      std::size_t n = 0;
+      const bool digits = !value.empty() && value.size() <= 18 && value.find_first_not_of("0123456789") == value.npos;
+      if (digits) n = std::stoull(std::string(value));
+      if (!digits || (r.lengths && n != r.body)) r.bad_length = true;
+      r.body = n;
+      ++r.lengths;
+    } else if (iequals(name, "Transfer-Encoding")) {
+      r.chunked = true;
+    } else if (iequals(name, "Expect") && iequals(value, "100-continue")) {
+      r.expect_continue = true;
+    }
   }
   return r;
 }
@@ -282,11 +246,12 @@ std::optional<std::string> query_param(std::string_view query, std::string_view 
 
 class Gate;
 
-// cpp-httplib's server with its request processing opened to the gate's workers and its
-// per-connection processing replaced by handing the socket to the gate.
+// cpp-httplib's server with its per-connection processing replaced by handing the socket
+// to the gate, and its request processing opened to the gate's workers.
 class HttpCore final : public httplib::Server {
  public:
-  Gate* gate = nullptr;
+  // Connections go to a gate from now on (before listening). The references outlive it.
+  void use_gate(Studio& studio, const ServerOptions& options, const std::string& token, const int& port);
   bool serve(httplib::Stream& s, bool close, bool& closed) { return process_request(s, close, closed, nullptr); }
   // cpp-httplib 0.11 listens with a backlog of 5: a burst of connections would wait out
   // SYN retries (a second or more) before the accept loop saw them.
@@ -294,8 +259,10 @@ class HttpCore final : public httplib::Server {
 
  private:
   bool process_and_close_socket(socket_t sock) override;
+  std::unique_ptr<Gate> gate_;
 };
 
+// The triage, the pools and the long polls (see the top of this file); owned by the HttpCore.
 class Gate {
  public:
   Gate(HttpCore& http, Studio& studio, const ServerOptions& o, const std::string& token, const int& port)
@@ -453,16 +420,71 @@ class Gate {
     return false;
   }
 
-  // On the triage thread: a request's headers are in; refuse, park or queue it.
-  void dispatch(ConnPtr c, std::size_t end) {
-    const Head h = parse_head(std::string_view(c->buf).substr(0, end));
-    if (!h.host || !host_ok(*h.host)) {
-      std::string shown = h.host ? std::string(h.host->substr(0, 100)) : std::string();
-      return refuse(std::move(c), 421, "Misdirected Request",
-                    (h.host ? "Host \"" + shown + "\"" : std::string("a request without a Host header")) +
-                        " refused: this studio answers only localhost, 127.0.0.1 or [::1] on port " +
-                        std::to_string(port_));
+  // On the triage thread: what came of c's request so far. Its headers, then its body
+  // (Content-Length bytes) are read here, under one deadline, so that no worker waits on a
+  // slow client; once the whole request is in it is refused, parked or queued. Gives c
+  // back while more is to be read.
+  ConnPtr advance(ConnPtr c) {
+    if (!c->need) {
+      const auto e = head_end(*c);
+      if (e == std::string::npos) {
+        if (c->buf.size() <= kMaxHeaderBytes) return c;
+        refuse(std::move(c), 431, "Request Header Fields Too Large",
+               "the request's headers are larger than " + std::to_string(kMaxHeaderBytes) + " bytes");
+        return nullptr;
+      }
+      const Head h = parse_head(std::string_view(c->buf).substr(0, e + 4));
+      // A refusal from here on: the client may still be sending its body.
+      const auto refuse_draining = [&](int status, const char* reason, const std::string& message) -> ConnPtr {
+        const std::size_t have = c->buf.size() - (e + 4);
+        const std::size_t left = h.chunked || h.bad_length ? SIZE_MAX : h.body > have ? h.body - have : 0;
+        if (left == 0) {
+          refuse(std::move(c), status, reason, message);
+          return nullptr;
+        }
+        send_refusal(c->fd, status, reason, message);
+        c->draining = true;
+        c->drain_left = left;
+        c->deadline = std::min(c->deadline, Clock::now() + kLinger);
+        c->buf.clear();
+        c->buf.shrink_to_fit();
+        return std::move(c);
+      };
+      if (h.hosts > 1) {
+        return refuse_draining(400, "Bad Request",
+               "a request with " + std::to_string(h.hosts) + " Host headers refused: one is allowed");
+      }
+      if (!h.host || !host_ok(*h.host)) {
+        return refuse_draining(421, "Misdirected Request",
+               (h.host ? "Host " + mien::quoted(*h.host, 100) : std::string("a request without a Host header")) +
+                   " refused: this studio answers only localhost, 127.0.0.1 or [::1] on port " +
+                   std::to_string(port_));
+      }
+      if (h.chunked) {
+        return refuse_draining(411, "Length Required",
+               "a request body without Content-Length (Transfer-Encoding) refused: send its length");
+      }
+      if (h.bad_length) {
+        return refuse_draining(400, "Bad Request", "a request whose Content-Length is not one whole number refused");
+      }
+      if (h.body > o_.max_body) {
+        return refuse_draining(413, "Payload Too Large",
+               "the request body is larger than " + std::to_string(o_.max_body) + " bytes");
+      }
+      c->need = e + 4 + h.body;
+      if (c->buf.size() < c->need && h.expect_continue) {
+        static constexpr char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
+        [[maybe_unused]] const auto n = ::send(c->fd, kContinue, sizeof kContinue - 1, MSG_DONTWAIT | MSG_NOSIGNAL);
+      }
     }
+    if (c->buf.size() < c->need) return c;
+    route(std::move(c));
+    return nullptr;
+  }
+
+  // On the triage thread: c's whole request is in; park or queue it.
+  void route(ConnPtr c) {
+    const Head h = parse_head(std::string_view(c->buf).substr(0, c->need));
     bool authorised = h.token && same(std::string(*h.token), token_);
     if (!authorised && h.path.substr(0, 5) == "/api/")
       if (auto t = query_param(h.query, "token")) authorised = same(*t, token_);
@@ -487,7 +509,7 @@ class Gate {
   void triage_loop() {
     std::vector<ConnPtr> reading;
     std::vector<pollfd> fds;
-    char chunk[4096];
+    std::vector<char> chunk(64 * 1024);
     for (;;) {
       std::vector<ConnPtr> fresh;
       {
@@ -496,8 +518,7 @@ class Gate {
         fresh.swap(incoming_);
       }
       for (auto& c : fresh) {  // a kept-alive connection may hold its next request already
-        if (const auto e = head_end(*c); e != std::string::npos) dispatch(std::move(c), e + 4);
-        else reading.push_back(std::move(c));
+        if (auto more = advance(std::move(c))) reading.push_back(std::move(more));
       }
       fds.assign(1, pollfd{wake_fd_, POLLIN, 0});
       auto next = Clock::time_point::max();
@@ -520,27 +541,30 @@ class Gate {
       for (std::size_t i = 0; i < reading.size(); ++i) {
         ConnPtr c = std::move(reading[i]);
         if (fds[i + 1].revents) {
-          const auto n = ::recv(c->fd, chunk, sizeof chunk, MSG_DONTWAIT);
+          const auto n = ::recv(c->fd, chunk.data(), chunk.size(), MSG_DONTWAIT);
           if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
             close_conn(std::move(c));
             continue;
           }
-          if (n > 0) c->buf.append(chunk, static_cast<std::size_t>(n));
-          if (const auto e = head_end(*c); e != std::string::npos) {
-            dispatch(std::move(c), e + 4);
-            continue;
+          if (n > 0 && c->draining && c->drain_left != SIZE_MAX) {
+            c->drain_left -= std::min(c->drain_left, static_cast<std::size_t>(n));
+          } else if (n > 0 && !c->draining) {
+            c->buf.append(chunk.data(), static_cast<std::size_t>(n));
+            c = advance(std::move(c));
+            if (!c) continue;
           }
-          if (c->buf.size() > kMaxHeaderBytes) {
-            refuse(std::move(c), 431, "Request Header Fields Too Large",
-                   "the request's headers are larger than " + std::to_string(kMaxHeaderBytes) + " bytes");
-            continue;
-          }
+        }
+        if (c->draining) {
+          if (c->drain_left == 0 || c->deadline <= now) close_conn(std::move(c));
+          else still.push_back(std::move(c));
+          continue;
         }
         if (c->deadline <= now) {
           if (c->buf.find_first_not_of("\r\n") == std::string::npos) close_conn(std::move(c));  // idle
           else refuse(std::move(c), 408, "Request Timeout",
-                      "the request's headers did not arrive within " +
-                          std::to_string(o_.header_timeout.count()) + " ms");
+                      std::string(c->need ? "the request's body" : "the request's headers") +
+                          " did not arrive within " + std::to_string(o_.header_timeout.count()) +
+                          " ms (headers and body share that limit)");
           continue;
         }
         still.push_back(std::move(c));
@@ -603,7 +627,7 @@ class Gate {
     const bool last = ++c->requests >= kMaxRequestsPerConnection;
     const bool ok = http_.serve(s, last, closed);
     c->buf.erase(0, c->used);
-    c->used = c->scanned = 0;
+    c->used = c->scanned = c->need = 0;
     if (!ok || closed || last || t_close_after) return close_conn(std::move(c));
     c->deadline = Clock::now() + o_.header_timeout;
     {
@@ -632,8 +656,14 @@ class Gate {
   Pool api_, public_;
 };
 
+}  // namespace
+
+void close_after_answer() { t_close_after = true; }
+
+namespace {
+
 bool HttpCore::process_and_close_socket(socket_t sock) {
-  gate->admit(sock);
+  gate_->admit(sock);
   return true;
 }
 
@@ -648,179 +678,56 @@ class InlineQueue final : public httplib::TaskQueue {
   Gate& g_;
 };
 
+void HttpCore::use_gate(Studio& studio, const ServerOptions& options, const std::string& token, const int& port) {
+  gate_.reset(new Gate(*this, studio, options, token, port));
+  new_task_queue = [this] { return new InlineQueue(*gate_); };
+}
+
 }  // namespace
+
+}  // namespace detail
+
+std::filesystem::path default_web_root() { return MIEN_STUDIO_WEB_DIR; }
+
+std::string random_token() {
+  std::random_device rd;
+  static const char* hex = "0123456789abcdef";
+  std::string t;
+  for (int i = 0; i < 32; ++i) t.push_back(hex[rd() & 15u]);
+  return t;
+}
 
 struct Server::Impl {
   Studio& studio;
   ServerOptions options;
-  HttpCore http;
+  detail::HttpCore http;
   int port = 0;
   std::string url;
-  Gate gate{http, studio, options, options.token, port};
 
-  Impl(Studio& s, ServerOptions o) : studio(s), options(std::move(o)) { http.gate = &gate; }
+  Impl(Studio& s, ServerOptions o) : studio(s), options(std::move(o)) {}
 
-  bool authorised(const httplib::Request& req) const {
-    if (req.has_header(kTokenHeader)) return same(req.get_header_value(kTokenHeader), options.token);
-    if (req.has_param("token")) return same(req.get_param_value("token"), options.token);
-    return false;
-  }
-
-  void routes() {
-    auto& h = http;
-    // Connections go to the gate (see the top of this file), not to a pool of their own.
-    h.new_task_queue = [this] { return new InlineQueue(gate); };
-    h.set_payload_max_length(options.max_body);
+  void setup() {
+    // Connections go to the gate (the top of this file), not to a pool of their own.
+    http.use_gate(studio, options, options.token, port);
+    http.set_payload_max_length(options.max_body);  // (the gate refuses a longer body first)
     // cpp-httplib's default_socket_options set SO_REUSEPORT, which lets a second studio
     // bind the same port and take half its connections. SO_REUSEADDR alone: a restarted
     // studio rebinds a port whose old connections linger in TIME_WAIT, but a port another
     // socket listens on is refused (EADDRINUSE).
-    h.set_socket_options([](socket_t sock) {
+    http.set_socket_options([](socket_t sock) {
       int yes = 1;
       ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
     });
     // What the Keep-Alive header announces; the gate enforces it.
-    h.set_keep_alive_timeout(std::max<time_t>(1, options.header_timeout.count() / 1000));
-    h.set_keep_alive_max_count(kMaxRequestsPerConnection);
-    h.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-      if (req.path.rfind("/api/", 0) != 0) return httplib::Server::HandlerResponse::Unhandled;
-      if (authorised(req)) return httplib::Server::HandlerResponse::Unhandled;
-      send_error(res, 403, "this studio needs its session token: open the URL it printed (with ?token=...)");
-      return httplib::Server::HandlerResponse::Handled;
-    });
-    h.set_error_handler(httplib::Server::HandlerWithResponse([this](const httplib::Request&, httplib::Response& res) {
-      // An error answer ends the connection: a refused request's body may still be unread.
-      t_close_after = true;
-      res.set_header("Connection", "close");
-      if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-      std::string m = res.status == 413 ? "the request body is larger than " + std::to_string(options.max_body) + " bytes"
-                    : res.status == 404 ? "not found"
-                    : "HTTP " + std::to_string(res.status);
-      send_error(res, res.status, m);
-      return httplib::Server::HandlerResponse::Handled;
-    }));
-    h.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-      try {
-        if (ep) std::rethrow_exception(ep);
-      } catch (const std::exception& e) {
-        send_error(res, 500, e.what());
-        return;
-      }
-      send_error(res, 500, "unknown failure");
-    });
-
-    Studio& s = studio;
-    h.Get("/api/state", [&s](const httplib::Request& req, httplib::Response& res) {
-      answer(res, [&] {
-        if (!req.has_param("since")) return s.state();
-        const auto v = req.get_param_value("since");
-        if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || v.size() > 18)
-          throw ApiError(400, "since must be a state version (a whole number)");
-        return s.wait_state(std::stoull(v), std::chrono::milliseconds(0));  // the gate waited
-      });
-    });
-    auto post = [&h](const char* path, std::function<json(const json&)> f) {
-      h.Post(path, [f](const httplib::Request& req, httplib::Response& res) {
-        answer(res, [&] { return f(parse_body(req)); });
-      });
-    };
-    post("/api/run", [&s](const json& b) { return s.start_run(b); });
-    post("/api/rate", [&s](const json& b) { return s.rate(b); });
-    post("/api/sample", [&s](const json& b) { return s.add_sample(b); });
-    post("/api/sample/remove", [&s](const json& b) { return s.remove_sample(b); });
-    post("/api/retrain", [&s](const json&) { return s.retrain(); });
-    post("/api/next", [&s](const json&) { return s.next(); });
-    post("/api/satisfied", [&s](const json& b) { return s.satisfied(b); });
-    post("/api/abort", [&s](const json&) { return s.abort(); });
-    post("/api/rig", [&s](const json& b) { return s.choose_rig(b); });
-    post("/api/bank/delete", [&s](const json& b) { return s.bank_delete(b); });
-    post("/api/manual", [&s](const json& b) { return s.manual_save(b); });
-    post("/api/manual/delete", [&s](const json& b) { return s.manual_delete(b); });
-    post("/api/manual/export", [&s](const json& b) { return s.manual_export(b); });
-    post("/api/preview", [&s](const json& b) { return s.preview(b); });
-    h.Get("/api/bank", [&s](const httplib::Request&, httplib::Response& res) { answer(res, [&] { return s.bank(); }); });
-    h.Get("/api/stats", [&s](const httplib::Request&, httplib::Response& res) { answer(res, [&] { return s.stats(); }); });
-    h.Get("/api/manual", [&s](const httplib::Request&, httplib::Response& res) { answer(res, [&] { return s.manual(); }); });
-    h.Get("/api/rig.glb", [&s](const httplib::Request&, httplib::Response& res) {
-      answer_bytes(res, "model/gltf-binary", nullptr, [&] { return s.rig_glb(); });
-    });
-    h.Get("/api/bank/file", [&s](const httplib::Request&, httplib::Response& res) {
-      answer_bytes(res, "application/octet-stream", "mien.mienbank", [&] { return s.bank_file(); });
-    });
-    // Study mode: the designer's side.
-    auto study_param = [](const httplib::Request& req) -> std::int64_t {
-      const auto v = req.has_param("study") ? req.get_param_value("study") : std::string();
-      if (v.empty() || v.size() > 18 || v.find_first_not_of("0123456789") != std::string::npos)
-        throw ApiError(400, "study must be a study id (a whole number)");
-      return std::stoll(v);
-    };
-    h.Get("/api/studies", [&s](const httplib::Request&, httplib::Response& res) { answer(res, [&] { return s.studies(); }); });
-    post("/api/study", [&s](const json& b) { return s.study_create(b); });
-    post("/api/study/participant", [&s](const json& b) { return s.study_participant(b); });
-    h.Get("/api/study/report", [&s, study_param](const httplib::Request& req, httplib::Response& res) {
-      answer(res, [&] { return s.study_report(study_param(req)); });
-    });
-    h.Get("/api/study/answers.csv", [&s, study_param](const httplib::Request& req, httplib::Response& res) {
-      answer_bytes(res, "text/csv", nullptr, [&] {
-        const auto a = s.study_answers_csv(study_param(req));  // its name is made of [a-z0-9-] only
-        res.set_header("Content-Disposition", "attachment; filename=\"" + a.filename + "\"");
-        return std::vector<std::uint8_t>(a.csv.begin(), a.csv.end());
-      });
-    });
-    // ... and the participant's: their link's key instead of the studio token. The page
-    // and its libraries, study.json (their order and what they answered) and face.glb,
-    // and each answer as it is given.
-    h.Get(R"(/take/([0-9a-f]{32}))", [](const httplib::Request& req, httplib::Response& res) {
-      res.set_redirect(req.path + "/");
-    });
-    h.Get(R"(/take/([0-9a-f]{32})/study\.json)", [&s](const httplib::Request& req, httplib::Response& res) {
-      answer(res, [&] { return s.take_study(req.matches[1]); });
-    });
-    h.Get(R"(/take/([0-9a-f]{32})/face\.glb)", [&s](const httplib::Request& req, httplib::Response& res) {
-      answer_bytes(res, "model/gltf-binary", nullptr, [&] { return s.take_face(req.matches[1]); });
-    });
-    h.Post(R"(/take/([0-9a-f]{32})/answer)", [&s](const httplib::Request& req, httplib::Response& res) {
-      answer(res, [&] { return s.take_answer(req.matches[1], parse_body(req)); });
-    });
-    h.Get(R"(/take/([0-9a-f]{32})/(.*))", [&s](const httplib::Request& req, httplib::Response& res) {
-      const std::string path = req.matches[2];
-      try {
-        const auto text = s.take_file(req.matches[1], path);
-        if (!text) return send_error(res, 404, "not found");
-        const auto dot = path.rfind('.');
-        const std::string ext = path.empty() ? "html" : dot == std::string::npos ? "" : path.substr(dot + 1);
-        const char* type = ext == "html" ? "text/html" : ext == "js" ? "text/javascript" : ext == "css" ? "text/css"
-                         : ext == "json" ? "application/json" : "text/plain";
-        res.set_header("Cache-Control", "no-store");
-        res.set_content(*text, type);
-      } catch (const ApiError& e) {
-        send_error(res, e.status, e.what());
-      } catch (const std::exception& e) {
-        send_error(res, 500, e.what());
-      }
-    });
-
-    // Unknown API paths: a JSON 404 (static files never shadow /api/).
-    h.Get("/api/.*", [](const httplib::Request& req, httplib::Response& res) { send_error(res, 404, "no API " + req.path); });
-    h.Post("/api/.*", [](const httplib::Request& req, httplib::Response& res) { send_error(res, 404, "no API " + req.path); });
-
-    // Static files. cpp-httplib refuses paths with ".." segments and serves index.html for "/".
-    const auto root = options.web_root.empty() ? default_web_root() : options.web_root;
-    if (!std::filesystem::exists(root / "index.html"))
-      throw std::runtime_error(root.string() + ": no index.html (the studio's web root; build target mien_studio_web)");
-    const auto vendor = std::filesystem::exists(root / "vendor") ? root / "vendor" : default_web_root() / "vendor";
-    if (!std::filesystem::exists(vendor / "three" / "three.module.js"))
-      throw std::runtime_error(vendor.string() + ": three.js is missing (npm ci, then build target mien_studio_web)");
-    h.set_file_extension_and_mimetype_mapping("js", "text/javascript");
-    h.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
-    if (!h.set_mount_point("/vendor", vendor.string()) || !h.set_mount_point("/", root.string()))
-      throw std::runtime_error(root.string() + ": cannot serve the web root");
+    http.set_keep_alive_timeout(std::max<time_t>(1, options.header_timeout.count() / 1000));
+    http.set_keep_alive_max_count(detail::kMaxRequestsPerConnection);
+    detail::add_routes(http, studio, options);
   }
 };
 
 Server::Server(Studio& studio, ServerOptions options) : impl_(std::make_unique<Impl>(studio, std::move(options))) {
   if (impl_->options.token.empty()) impl_->options.token = random_token();
-  impl_->routes();
+  impl_->setup();
   errno = 0;
   if (impl_->options.port == 0) {
     impl_->port = impl_->http.bind_to_any_port("127.0.0.1");
