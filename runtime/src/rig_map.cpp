@@ -9,6 +9,7 @@
 
 #include "mien/data/arkit_map_data.hpp"
 #include "mien/facs.hpp"
+#include "mien/text.hpp"
 #include "table_text.hpp"
 
 namespace mien {
@@ -206,6 +207,23 @@ std::size_t normalize_target_name(std::string_view name, std::span<char> out) no
   return n;
 }
 
+namespace {
+
+// A refused mapping row, its names quoted by the one rule (mien/text.hpp): a row holding
+// a line break or an escape still gives a one-line message. `name` (if any) follows
+// `problem`, quoted too. Each quote is cut to fit the message's fixed buffer.
+Error row_error(const MappingRow& row, const char* problem, const std::string_view* name) noexcept {
+  constexpr std::size_t kQuote = 49, kChars = 40;  // 3 quotes + the fixed text fit Error::message
+  char from[kQuote], to[kQuote], named[kQuote];
+  quote_into(from, sizeof from, row.from, kChars);
+  quote_into(to, sizeof to, row.to, kChars);
+  named[0] = '\0';
+  if (name) quote_into(named, sizeof named, *name, kChars);
+  return make_error(Errc::Invalid, "mapping row %s -> %s: %s%s", from, to, problem, named);
+}
+
+}  // namespace
+
 Result<RigMap> RigMap::build(std::span<const std::string_view> controls, std::span<const std::string_view> targets,
                              const RigMapOptions& options) noexcept {
   if (controls.size() > kMaxControls)
@@ -225,17 +243,13 @@ Result<RigMap> RigMap::build(std::span<const std::string_view> controls, std::sp
   // User rows first: a row naming a target the rig lacks is a data error worth failing on.
   for (const MappingRow& row : options.user) {
     if (!std::isfinite(row.weight))
-      return make_error(Errc::Invalid, "mapping row %.*s -> %.*s: the weight is not a finite number",
-                        static_cast<int>(row.from.size()), row.from.data(), static_cast<int>(row.to.size()),
-                        row.to.data());
+      return row_error(row, "the weight is not a finite number", nullptr);
     // The target exists if the row would reach it: exactly, or as its _L/_R pair.
     RigMap::Entries probe_entries{};
     std::uint16_t probe_count = 0;
     Builder probe(targets, {}, probe_entries, probe_count);
     if (probe.add_by_name(0, row.to, 1.0f) == 0) {
-      return make_error(Errc::Invalid, "mapping row %.*s -> %.*s: the rig has no target '%.*s'",
-                        static_cast<int>(row.from.size()), row.from.data(), static_cast<int>(row.to.size()),
-                        row.to.data(), static_cast<int>(row.to.size()), row.to.data());
+      return row_error(row, "the rig has no target ", &row.to);
     }
   }
 
@@ -268,9 +282,7 @@ Result<RigMap> RigMap::build(std::span<const std::string_view> controls, std::sp
   for (std::size_t r = 0; r < options.user.size(); ++r) {
     if (b.used(r)) continue;
     const MappingRow& row = options.user[r];
-    return make_error(Errc::Invalid, "mapping row %.*s -> %.*s: the bank has no control '%.*s'",
-                      static_cast<int>(row.from.size()), row.from.data(), static_cast<int>(row.to.size()),
-                      row.to.data(), static_cast<int>(row.from.size()), row.from.data());
+    return row_error(row, "the bank has no control ", &row.from);
   }
 
   for (std::size_t t = 0; t < targets.size(); ++t) {

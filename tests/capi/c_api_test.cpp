@@ -428,11 +428,20 @@ TEST(CApi, RigMapAppliesLikeTheCppRigMap) {
   ro.user = typo_cpp;
   const auto typo_want = RigMap::build(b.cpp, names, ro);
   ASSERT_FALSE(typo_want.ok());
-  EXPECT_STREQ(typo_want.error().message, "mapping row AU99 -> jawOpen: the bank has no control 'AU99'");
+  EXPECT_STREQ(typo_want.error().message, R"(mapping row "AU99" -> "jawOpen": the bank has no control "AU99")");
   co.user_rows = typo_c;
   co.user_row_count = 2;
   EXPECT_EQ(mien_rig_map_build(b.c, cnames.data(), cnames.size(), &co, &map, &err), MIEN_ERR_INVALID);
   EXPECT_STREQ(err.message, typo_want.error().message);
+  EXPECT_EQ(map, nullptr);
+  // A row name holding a line break or an escape still gives one printable line (issue 27
+  // item 13: it used to return a two-line mien_error).
+  const mien_mapping_row nl_c[] = {{"AU12\nforged \x1b[2J", "jawOpen", 1.0f}};
+  co.user_rows = nl_c;
+  co.user_row_count = 1;
+  EXPECT_EQ(mien_rig_map_build(b.c, cnames.data(), cnames.size(), &co, &map, &err), MIEN_ERR_INVALID);
+  EXPECT_STREQ(err.message,
+               R"(mapping row "AU12\nforged \x1b[2J" -> "jawOpen": the bank has no control "AU12\nforged \x1b[2J")");
   EXPECT_EQ(map, nullptr);
   cnames[2] = nullptr;
   EXPECT_EQ(mien_rig_map_build(b.c, cnames.data(), cnames.size(), nullptr, &map, &err), MIEN_ERR_INVALID_ARGUMENT);

@@ -265,12 +265,31 @@ TEST(RigMap, UserRowNamingAControlTheBankLacksIsAnError) {
   const auto r = RigMap::build(controls, rig, {.user = typo});
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, Errc::Invalid);
-  EXPECT_EQ(r.error().what(), "mapping row AU260 -> JawOpen: the bank has no control 'AU260'");
+  EXPECT_EQ(r.error().what(), R"(mapping row "AU260" -> "JawOpen": the bank has no control "AU260")");
   const std::vector<std::string_view> few = {"AU12", "Happiness"};
   const MappingRow via_composite[] = {{"AU6", "Smile", 1.0f}};  // only Happiness (AU6 + AU12) holds AU6
   EXPECT_TRUE(RigMap::build(few, rig, {.user = via_composite}).ok());
   EXPECT_FALSE(RigMap::build(few, rig, {.expand_composites = false, .user = via_composite}).ok())
       << "without composite expansion nothing reaches AU6";
+}
+
+// A row's names are quoted by the one rule (issue 27 item 13): a line break, an escape or
+// a long name still gives one short printable line.
+TEST(RigMap, ARefusedRowIsQuotedOnOneLine) {
+  const std::vector<std::string_view> rig = {"Smile"};
+  const auto controls = default_controls();
+  const MappingRow nl[] = {{"AU12", "Smi\nle\x1b]0;x\x07", 1.0f}};
+  const auto r = RigMap::build(controls, rig, {.user = nl});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().what(), R"(mapping row "AU12" -> "Smi\nle\x1b]0;x\x07": the rig has no target "Smi\nle\x1b]0;x\x07")");
+  const std::string long_name(500, 'x');
+  const MappingRow longer[] = {{long_name, "Smile", 1.0f}};
+  const auto l = RigMap::build(controls, rig, {.user = longer});
+  ASSERT_FALSE(l.ok());
+  const std::string_view m = l.error().what();
+  EXPECT_EQ(m.rfind("mapping row \"xxxx", 0), 0u) << m;
+  EXPECT_NE(m.find("the bank has no control \""), std::string_view::npos) << m;
+  for (const unsigned char c : m) EXPECT_GE(c, 0x20) << m;
 }
 
 TEST(RigMap, UserRowsReachSidedTargetsAndRejectBadWeights) {
