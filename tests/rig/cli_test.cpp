@@ -83,7 +83,7 @@ TEST_F(RenderCli, BadInputGivesOneLineAndExitCode) {
     EXPECT_EQ(run("--rig " + (kAssets / "facecap/facecap.glb").string() + " --sheet -o " + (dir_ / "x.png").string(),
                   dir_ / "log"),
               1);
-    EXPECT_NE(text(dir_ / "log").find("unsupported required extension EXT_meshopt_compression"), std::string::npos)
+    EXPECT_NE(text(dir_ / "log").find("unsupported required extension \"EXT_meshopt_compression\""), std::string::npos)
         << text(dir_ / "log");
   }
   EXPECT_FALSE(fs::exists(dir_ / "x.png"));

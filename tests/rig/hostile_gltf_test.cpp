@@ -112,12 +112,21 @@ TEST_F(HostileGltf, NodeWithTwoParentsIsRefusedByName) {
   g.json["nodes"] = json::parse(R"([{"children": [1, 2]}, {"children": [3]}, {"children": [3]},
                                    {"name": "Head", "mesh": 0}])");
   expect_refused(put("two.glb", g), "node 3 \"Head\" has two parents (1 and 2); glTF nodes form disjoint trees");
+  // a name is quoted by the one rule (issue 27 item 13): control bytes escaped, one line
+  g.json["nodes"][3]["name"] = "He\nad\x1b[2J";
+  expect_refused(put("two.glb", g), R"(node 3 "He\nad\x1b[2J" has two parents)");
 }
 
 TEST_F(HostileGltf, CyclesAreRefused) {
   auto g = triangle();
   g.json["nodes"][0]["children"] = {0};  // its own child: the mesh was loaded 257 times
   expect_refused(put("self.glb", g), "node 0 is its own child");
+  // (issue 27 item 15) an index past int is refused as written, not wrapped to node 0
+  auto w = triangle();
+  w.json["nodes"] = json::parse(R"([{"mesh": 0, "children": [4294967296]}])");
+  expect_refused(put("wrap.glb", w), "node 0: child node index 4294967296 out of range (1 nodes)");
+  w.json["nodes"] = json::parse(R"([{"mesh": 0, "children": [-1]}])");
+  expect_refused(put("neg.glb", w), "node 0: child node index -1 out of range (1 nodes)");
   auto h = triangle();
   h.json["nodes"] = json::parse(R"([{"mesh": 0}, {"children": [2]}, {"children": [3]}, {"children": [1]}])");
   expect_refused(put("ring.glb", h), "is its own ancestor");
@@ -265,6 +274,7 @@ TEST_F(RigFolder, DotDotIsRefused) {
 }
 
 TEST_F(RigFolder, AbsolutePathIsRefused) {
+  expect_refused(gltf(""), "refused buffer/image URI \"\": an empty URI");
   expect_refused(gltf((dir_ / "outside.bin").string()), "an absolute path");
   expect_refused(gltf("/etc/passwd"), "an absolute path");
 }

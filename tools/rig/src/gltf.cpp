@@ -21,6 +21,8 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include "mien/tools/quoted.hpp"
+
 namespace mien::rig {
 namespace {
 
@@ -46,15 +48,9 @@ std::uint32_t le32(const std::uint8_t* p) {
          std::uint32_t(p[3]) << 24;
 }
 
-// A name as quoted in a message: long names are cut, so messages stay short and building
-// them costs nothing however long the names in a file are.
-std::string clip(const std::string& name) {
-  return name.size() <= 64 ? name : name.substr(0, 64) + "...";
-}
-
 std::string node_name(const tinygltf::Model& m, int node) {
   const std::string& n = m.nodes[static_cast<std::size_t>(node)].name;
-  return "node " + std::to_string(node) + (n.empty() ? std::string() : " \"" + clip(n) + "\"");
+  return "node " + std::to_string(node) + (n.empty() ? std::string() : " " + mien::quoted(n));
 }
 
 // Extensions whose presence in extensionsRequired does not stop us reading geometry.
@@ -112,10 +108,25 @@ void precheck(const Bytes& bytes, bool glb, const std::string& what) {
   check_json_depth(json_text, what);
   const nlohmann::json j = nlohmann::json::parse(json_text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) fail(what, "the glTF JSON is malformed (truncated file?)");
+  // Child indices as written: tinygltf reads them into an int, so 4294967296 would wrap to
+  // 0 and be reported as "node 0 is its own child" (check_node_trees checks the rest).
+  if (auto nodes = j.find("nodes"); nodes != j.end() && nodes->is_array())
+    for (std::size_t i = 0; i < nodes->size(); ++i) {
+      const auto& node = (*nodes)[i];
+      if (!node.is_object()) continue;
+      const auto children = node.find("children");
+      if (children == node.end() || !children->is_array()) continue;
+      for (const auto& c : *children) {
+        if (!c.is_number_unsigned() || c.get<std::uint64_t>() >= nodes->size())  // (unsigned: not negative)
+          fail(what, "node " + std::to_string(i) + ": child node index " +
+                         (c.is_number() ? c.dump() : std::string("of type ") + c.type_name()) + " out of range (" +
+                         std::to_string(nodes->size()) + " nodes)");
+      }
+    }
   if (auto it = j.find("extensionsRequired"); it != j.end() && it->is_array())
     for (const auto& e : *it)
       if (e.is_string() && !extension_supported(e.get<std::string>()))
-        fail(what, "unsupported required extension " + e.get<std::string>() +
+        fail(what, "unsupported required extension " + mien::quoted(e.get<std::string>()) +
                        " (decode the file first, e.g. gltfpack/gltf-transform without it)");
 }
 
@@ -131,7 +142,7 @@ struct RigFolder {
 };
 
 bool refuse_uri(RigFolder& f, const std::string& uri, const std::string& why) {
-  if (f.refused.empty()) f.refused = "refused buffer/image URI \"" + clip(uri) + "\": " + why;
+  if (f.refused.empty()) f.refused = "refused buffer/image URI " + mien::quoted(uri) + ": " + why;
   return false;
 }
 
@@ -142,7 +153,9 @@ bool confined(const std::string& path, RigFolder& f) {
   if (path.compare(0, prefix.size(), prefix) != 0) return false;  // the working-directory fallback
   const std::string uri = path.substr(prefix.size());
   const fs::path u(uri);
-  if (uri.empty() || uri.front() == '/' || uri.front() == '\\' || u.has_root_name() || u.is_absolute())
+  if (uri.empty())
+    return refuse_uri(f, uri, "an empty URI (a buffer or image names its file relative to the rig's folder)");
+  if (uri.front() == '/' || uri.front() == '\\' || u.has_root_name() || u.is_absolute())
     return refuse_uri(f, uri, "an absolute path (only paths relative to the rig's folder are read)");
   for (const auto& part : u)
     if (part == "..") return refuse_uri(f, uri, "\"..\" leaves the rig's folder " + f.canonical.string());
@@ -500,7 +513,7 @@ struct Loader {
       fail(what, "mesh index " + std::to_string(mesh_index) + " out of range");
     const tinygltf::Mesh& mesh = m.meshes[static_cast<std::size_t>(mesh_index)];
     const std::string mname =
-        mesh.name.empty() ? "mesh " + std::to_string(mesh_index) : "mesh '" + clip(mesh.name) + "'";
+        mesh.name.empty() ? "mesh " + std::to_string(mesh_index) : "mesh " + mien::quoted(mesh.name);
     std::vector<std::string> names;
     if (mesh.extras.Has("targetNames")) {
       const auto& tn = mesh.extras.Get("targetNames");
@@ -562,7 +575,7 @@ struct Loader {
       for (std::size_t k = 0; k < ntargets; ++k)
         for (const auto& [attr, acc] : prim.targets[k])
           if (attr == "POSITION" || attr == "NORMAL")
-            same_count(acc, pname + " target " + std::to_string(k) + " ('" + clip(names[k]) + "') " + attr);
+            same_count(acc, pname + " target " + std::to_string(k) + " (" + mien::quoted(names[k]) + ") " + attr);
       const std::size_t nidx = prim.indices >= 0 ? rd.count(prim.indices, pname + " indices") : nv;
       const std::size_t ntris = mode == TINYGLTF_MODE_TRIANGLES ? nidx / 3 : (nidx >= 2 ? nidx - 2 : 0);
       if (ntris > gltf_limits::kTriangles - rig.triangles.size() / 3)
@@ -645,7 +658,7 @@ struct Loader {
 
       for (std::size_t k = 0; k < ntargets; ++k) {
         const auto& tgt = prim.targets[k];
-        const std::string tname = pname + " target " + std::to_string(k) + " ('" + clip(names[k]) + "')";
+        const std::string tname = pname + " target " + std::to_string(k) + " (" + mien::quoted(names[k]) + ")";
         std::vector<float> dp(pos.size(), 0.0f), dn;
         if (auto it = tgt.find("POSITION"); it != tgt.end()) {
           dp = rd.floats(it->second, 3, tname + " POSITION");
@@ -829,7 +842,7 @@ struct GlbBuilder {
 
 // Throws RigError unless `a` is a playable weights animation of a rig with `targets` targets.
 void check_animation(const MorphAnimation& a, std::size_t targets, const std::string& what) {
-  const std::string name = what + ": animation \"" + clip(a.name) + "\"";
+  const std::string name = what + ": animation " + mien::quoted(a.name);
   if (targets == 0) fail(name, "the rig has no morph targets to animate");
   if (a.times.empty()) fail(name, "no keyframe times");
   for (std::size_t i = 0; i < a.times.size(); ++i) {
