@@ -77,12 +77,15 @@ void CommandRater::close_and_reap() {
   if (from_child_ >= 0) ::close(from_child_);
   from_child_ = -1;
   if (pid_ <= 0) return;
-  // A moment to finish after its stdin closed; then SIGTERM to the whole group (sent while
-  // the leader is still unreaped, so the group id is still the rater's), children included.
-  leader_ended(1000);
+  // A moment to finish after its stdin closed (none when the run was stopped: Ctrl-C's
+  // grace is shorter); then SIGTERM to the whole group (sent while the leader is still
+  // unreaped, so the group id is still the rater's), children included.
+  if (!stop_.stop_requested()) leader_ended(1000);
   kill(-pid_, SIGTERM);
   // The group's members get kTermGraceMs to end (the leader is reaped once it has; the
   // group's id stays the rater's while any member is left), then SIGKILL for the rest.
+  // (A stopped run's grace is short: Ctrl-C's last words come SignalStop::kGrace after it.)
+  const int grace = stop_.stop_requested() ? kStopGraceMs : kTermGraceMs;
   int st = 0;
   bool reaped = false;
   for (int waited = 0;; waited += 20) {
@@ -91,7 +94,7 @@ void CommandRater::close_and_reap() {
       reaped = true;
     }
     if (reaped && kill(-pid_, 0) != 0) break;  // nothing of the group is left
-    if (waited >= kTermGraceMs) {
+    if (waited >= grace) {
       kill(-pid_, SIGKILL);
       break;
     }

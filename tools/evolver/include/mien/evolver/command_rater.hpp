@@ -67,6 +67,7 @@ class CommandRater final : public Rater {
   // reaps the rater (its children are reaped by whoever adopted them).
   void close_and_reap();
   static constexpr int kTermGraceMs = 2000;
+  static constexpr int kStopGraceMs = 200;  // the same after a stop (Ctrl-C)
 
   std::string command_;
   double timeout_;
