@@ -18,13 +18,13 @@ namespace mien::studio {
 struct ServerOptions {
   int port = 8480;                    // 0: any free port
   std::filesystem::path web_root;     // empty: the build tree's web root
-  std::size_t max_body = 1 << 20;     // bytes; larger bodies get 413
+  std::size_t max_body = 1 << 20;     // bytes; larger bodies get 413 before they are read
   std::string token;                  // empty: a fresh random token
   // Limits against a hostile or broken client (docs/studio.md, "Limits and hostile clients").
-  std::chrono::milliseconds header_timeout{10'000};  // a request's headers must arrive within
-                                                     // this (also how long a kept-alive
-                                                     // connection may idle)
-  std::chrono::milliseconds io_timeout{5'000};       // each wait to read a body or write an answer
+  std::chrono::milliseconds header_timeout{10'000};  // a request's headers and body must
+                                                     // arrive within this (also how long a
+                                                     // kept-alive connection may idle)
+  std::chrono::milliseconds io_timeout{5'000};       // each wait to write an answer
   std::chrono::milliseconds long_poll{20'000};       // GET /api/state?since=V waits at most this
   int max_connections_per_client = 64;  // open connections from one address; more get 503
   int api_threads = 4;                  // workers for requests that carry the token
