@@ -74,7 +74,7 @@ TEST(RaterOptions, AnUnknownKeyIsNamedWithTheKnownOnes) {
   EXPECT_EQ(sim_error("sim:colour=blue"),
             "unknown sim option 'colour' (seed, threshold, patience, noise, tolerance, samples, retrain)");
   EXPECT_EQ(discerning_error("discerning:tolerance=1"),
-            "unknown discerning option 'tolerance' (seed, threshold, patience, noise, duplicates)")
+            "unknown discerning option 'tolerance' (seed, threshold, patience, noise, duplicates, look)")
       << "a sim option is not a discerning one";
 }
 

@@ -138,4 +138,24 @@ TEST_F(RenderCli, BadInputGivesOneLineAndExitCode) {
   EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
+// Issue 27 item 8: what one render may cost is bounded: a single image at most 2048 px, a
+// sheet's cells and a GIF's frames at most 1024 px, a GIF at most 1800 frames' worth of
+// 320 px pixels (refused before anything is rendered or written).
+TEST_F(RenderCli, SizesAndGifLengthAreBoundedBeforeRendering) {
+  EXPECT_EQ(run("--pose AU12=1 --size 4096 -o " + (dir_ / "x.png").string(), dir_ / "log"), 2);
+  EXPECT_NE(text(dir_ / "log").find("--size must be 16..2048"), std::string::npos) << text(dir_ / "log");
+  EXPECT_EQ(run("--sheet --size 2048 -o " + (dir_ / "x.png").string(), dir_ / "log"), 2);
+  EXPECT_NE(text(dir_ / "log").find("--size must be 16..1024 with --sheet or --gif"), std::string::npos)
+      << text(dir_ / "log");
+  std::string keys;
+  for (int k = 0; k < 50; ++k) keys += k ? ";AU12" : "AU12";
+  // 50 keys x 4 frames + the hold (8) + the return (4) = 212 frames > 175 at 1024 px
+  EXPECT_EQ(run("--gif --keys '" + keys + "' --size 1024 -o " + (dir_ / "x.gif").string(), dir_ / "log"), 1);
+  EXPECT_NE(text(dir_ / "log").find("one cycle is 212 frames, more than the 175 a GIF of 1024 px may have"),
+            std::string::npos)
+      << text(dir_ / "log");
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "x.gif"));
+}
+
 }  // namespace

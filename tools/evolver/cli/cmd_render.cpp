@@ -25,6 +25,7 @@
 #include "mien/evolver/apex.hpp"
 #include "mien/facs.hpp"
 #include "mien/tools/preview.hpp"
+#include "mien/tools/quoted.hpp"
 #include "mien/rig/brows.hpp"
 #include "mien/rig/eyes.hpp"
 #include "mien/rig/gif.hpp"
@@ -36,6 +37,14 @@
 
 namespace mien::cli {
 namespace {
+
+// Bounds on what one render command does (docs/reliability.md, hostile-2 item 8): the
+// renderer needs ~200 bytes a pixel, so a single image is at most 2048 px (0.83 GB), a
+// sheet's cells and a GIF's frames at most 1024 px each; a GIF's frames times their
+// pixels at most 1800 frames at 320 px (a minute at 30 fps; a few minutes of rendering).
+constexpr long long kMaxImageSize = 2048;
+constexpr long long kMaxSheetOrGifSize = 1024;
+constexpr long long kMaxGifPixels = 1800LL * 320 * 320;
 
 constexpr const char* kUsage =
     "usage: mien-evolver render [--rig R.glb [--map MAP.txt] [--eyes auto|none|EYES.json]] -o OUT (--pose AU12=1,AU6=0.8 | --prototype EMOTION |\n"
@@ -245,8 +254,11 @@ int cmd_render(std::vector<std::string> words) {
   }
 
   rig::RenderOptions ro;
-  const long long size = args.integer("size").value_or(args.has("sheet") ? 320 : (args.has("gif") ? 320 : 512));
-  if (size < 16 || size > 4096) throw UsageError("--size must be 16..4096");
+  const bool many = args.has("sheet") || args.has("gif");
+  const long long size = args.integer("size").value_or(many ? 320 : 512);
+  const long long max_size = many ? kMaxSheetOrGifSize : kMaxImageSize;
+  if (size < 16 || size > max_size)
+    throw UsageError("--size must be 16.." + std::to_string(max_size) + (many ? " with --sheet or --gif" : ""));
   ro.width = ro.height = static_cast<int>(size);
   ro.yaw_deg = static_cast<float>(args.number("yaw").value_or(0.0));
 
@@ -379,15 +391,23 @@ int cmd_render(std::vector<std::string> words) {
       // segments, easing and hold an Expresser plays): neutral, keys, hold, back.
       std::vector<float> flat;
       for (const auto& k : keys) flat.insert(flat.end(), k.begin(), k.end());
-      const int n_frames = static_cast<int>(std::lround(mien::preview_cycle_seconds(keys.size(), timing) * timing.fps));
+      const long long n_frames = std::lround(mien::preview_cycle_seconds(keys.size(), timing) * timing.fps);
+      const long long max_frames = kMaxGifPixels / (static_cast<long long>(ro.width) * ro.height);
+      if (n_frames > max_frames)
+        throw Failure(mien::quoted(*out, 200) + ": one cycle is " + std::to_string(n_frames) + " frames, more than the " +
+                      std::to_string(max_frames) + " a GIF of " + std::to_string(ro.width) +
+                      " px may have (a smaller --size, fewer keys, or a --sheet)");
+      // Frame by frame into the file (one frame in memory), each rendered at --size.
       std::vector<float> cw(controls.size());
-      std::vector<rig::Image> frames;
-      for (int f = 0; f < n_frames; ++f) {
-        mien::sample_preview(flat, keys.size(), controls.size(), timing, static_cast<float>(f) / timing.fps, true, cw);
-        frames.push_back(rig::render(*rig, poser.from_controls(cw), ro));
-      }
       const int delay = std::max(2, static_cast<int>(std::lround(100.0 / std::max(1.0f, timing.fps))));
-      rig::write_gif(*out, frames, delay);
+      rig::GifWriter gif(*out, ro.width, ro.height, delay);
+      for (long long f = 0; f < std::max(1LL, n_frames); ++f) {
+        mien::sample_preview(flat, keys.size(), controls.size(), timing, static_cast<float>(f) / timing.fps, true, cw);
+        gif.add(rig::render(*rig, poser.from_controls(cw), ro));
+        if (n_frames >= 300 && (f + 1) % (n_frames / 10) == 0)
+          std::fprintf(stderr, "render: frame %lld of %lld\n", f + 1, n_frames);
+      }
+      gif.finish();
     } else if (args.has("sheet")) {
       std::vector<rig::Image> cells;
       std::vector<std::string> labels;
