@@ -561,10 +561,14 @@ class Gate {
         }
         if (c->deadline <= now) {
           if (c->buf.find_first_not_of("\r\n") == std::string::npos) close_conn(std::move(c));  // idle
-          else refuse(std::move(c), 408, "Request Timeout",
-                      std::string(c->need ? "the request's body" : "the request's headers") +
-                          " did not arrive within " + std::to_string(o_.header_timeout.count()) +
-                          " ms (headers and body share that limit)");
+          else {
+            // the message first: the connection is moved into refuse() (arguments are
+            // evaluated in no fixed order)
+            std::string why = std::string(c->need ? "the request's body" : "the request's headers") +
+                              " did not arrive within " + std::to_string(o_.header_timeout.count()) +
+                              " ms (headers and body share that limit)";
+            refuse(std::move(c), 408, "Request Timeout", std::move(why));
+          }
           continue;
         }
         still.push_back(std::move(c));
