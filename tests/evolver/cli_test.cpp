@@ -21,6 +21,7 @@
 #include "mien/bank/writer.hpp"
 #include "mien/evolver/store.hpp"
 #include "test_util.hpp"
+#include "../bank/run_command.hpp"
 
 using mien::evolver::test::TempDir;
 
@@ -31,16 +32,10 @@ struct Result {
   std::string out;
 };
 
+// The command's exit code and what it wrote (stdout, then stderr).
 Result run(const std::string& args) {
-  const std::string cmd = std::string(MIEN_EVOLVER_EXE) + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const auto r = mien::test::run_command(std::string(MIEN_EVOLVER_EXE) + " " + args);
+  return {r.exit_code, r.out + r.err};
 }
 
 }  // namespace

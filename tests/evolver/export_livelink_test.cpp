@@ -28,6 +28,7 @@
 #include "mien/rig_map.hpp"
 #include "mien/tools/preview.hpp"
 #include "test_util.hpp"
+#include "../bank/run_command.hpp"
 
 using mien::evolver::test::TempDir;
 namespace ev = mien::evolver;
@@ -353,13 +354,9 @@ TEST(LiveLink, CommandWritesTheFileAndNamesTheFaults) {
   const auto bank = dir / "p.mienbank", out = dir / "anger.csv";
   mien::bank::save_bank(bank, prototypes());
   const auto run = [&](const std::string& args, std::string& output) {
-    const std::string cmd = exe.string() + " export livelink " + args + " 2>&1";
-    output.clear();
-    FILE* p = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    while (p && fgets(buf.data(), buf.size(), p)) output += buf.data();
-    const int st = p ? pclose(p) : -1;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    const auto r = mien::test::run_command(exe.string() + " export livelink " + args);
+    output = r.out + r.err;
+    return r.exit_code;
   };
   std::string o;
   ASSERT_EQ(run("--bank " + bank.string() + " --emotion angry --variant 3 -o " + out.string(), o), 0) << o;
@@ -391,14 +388,10 @@ TEST(LiveLink, CommandRefusesUnsafeTargetsAndKeepsTheGoodFileOnAFailedWrite) {
   const auto bank = dir / "p.mienbank", good = dir / "good.csv", victim = dir / "victim.txt";
   mien::bank::save_bank(bank, prototypes());
   const auto run = [&](const std::filesystem::path& out, std::string& output) {
-    const std::string cmd = exe.string() + " export livelink --bank " + bank.string() + " --emotion anger -o " +
-                            out.string() + " 2>&1";
-    output.clear();
-    FILE* p = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    while (p && fgets(buf.data(), buf.size(), p)) output += buf.data();
-    const int st = p ? pclose(p) : -1;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    const auto r = mien::test::run_command(exe.string() + " export livelink --bank " + bank.string() +
+                                           " --emotion anger -o " + out.string());
+    output = r.out + r.err;
+    return r.exit_code;
   };
   std::string o;
   const auto fifo = dir / "take.fifo", link = dir / "take.csv";
