@@ -603,6 +603,32 @@ TEST(StudioApi, StaticFilesComeFromTheWebRootAndNothingOutsideIt) {
   }
 }
 
+// Chromium offers "gzip, deflate, br"; Debian's cpp-httplib would answer Brotli at its
+// highest quality, seconds of CPU for three.js on every page load (server_routes.cpp,
+// set_body). Files and API answers go out as they are, with one Content-Type.
+TEST(StudioApi, AnswersGoOutUncompressedWhateverTheBrowserOffers) {
+  TempDir dir;
+  Running s(dir);
+  auto c = s.client();
+  c.set_decompress(false);
+  const httplib::Headers offer{{"Accept-Encoding", "gzip, deflate, br"}};
+  for (const std::string& path : {std::string("/vendor/three/three.module.js"), std::string("/app/main.js"),
+                                  std::string("/"), "/api/state?token=" + s.token()}) {
+    auto r = c.Get(path.c_str(), offer);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 200) << path;
+    EXPECT_FALSE(r->has_header("Content-Encoding")) << path << ": " << r->get_header_value("Content-Encoding");
+    EXPECT_EQ(r->get_header_value_count("Content-Type"), 1u) << path;
+    EXPECT_EQ(r->get_header_value("Content-Length"), std::to_string(r->body.size())) << path;
+  }
+  EXPECT_NE(c.Get("/vendor/three/three.module.js", offer)->body.find("three"), std::string::npos);
+  EXPECT_TRUE(json::parse(c.Get(("/api/state?token=" + s.token()).c_str(), offer)->body).contains("version"));
+  // a route's own error answer is kept (not replaced by the generic one)
+  auto nope = c.Get(("/api/nope?token=" + s.token()).c_str(), offer);
+  EXPECT_EQ(nope->status, 404);
+  EXPECT_NE(nope->body.find("no API"), std::string::npos) << nope->body;
+}
+
 TEST(StudioApi, AnExportACrashInterruptedIsFinishedOnOpenWithoutDuplicates) {
   TempDir dir;
   std::string run;

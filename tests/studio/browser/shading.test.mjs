@@ -13,7 +13,9 @@
 //    cheeks' is at least 0.85 × the CPU render's (0.73 against 0.83; 0.53 before the
 //    lights' bounce from below was raised);
 //  - the studio's face framing makes the face fill its cell (and more than the head
-//    framing does).
+//    framing does);
+//  - the morph slots (face_shading.js: only a pose's non-zero targets are read) draw the
+//    same pixels as three.js's own morph loops.
 // MIEN_WRITE_DOCS=1 writes docs/studio_shading.png (CPU renders above, the studio below).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -161,7 +163,32 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
       return n ? s / n : 0;
     };
     const chinBand = (a) => strip(a, rowOf(chin), rowOf(chin - 0.1 * hgt)) / strip(a, rowOf(chin + 0.35 * hgt), rowOf(chin + 0.45 * hgt));
+
+    // the morph slots (face_shading.js) draw what three.js's own morph loops draw: the
+    // same cells again with the slots off, pixel by pixel
+    const slotsOf = (cell) => { let n; cell.model.traverse((o) => { if (o.isMesh && n === undefined && o.morphTargetInfluences) n = o.material.defines.MIEN_MORPH_SLOTS; }); return n; };
+    const slotted = rows.studio.filter((r) => slotsOf(r.cell) !== undefined).map((r) => r.p);
+    const shading = await import('/app/face_shading.js');
+    shading.SHADING.morphSlots = false;
+    for (const r of rows.studio) r.cell.restart();
+    await new Promise((resolve, reject) => {
+      const t0 = performance.now();
+      const check = () => {
+        if (rows.studio.every((r) => r.cell.shownKey === r.cell.pose)) resolve();
+        else if (performance.now() - t0 > 120000) reject(new Error('cells never drawn again'));
+        else requestAnimationFrame(check);
+      };
+      check();
+    });
+    shading.SHADING.morphSlots = true;
+    ctx.drawImage(gl, 0, 0);
+    let slotDiffMax = 0, slotDiffSum = 0, slotN = 0;
+    for (const r of rows.studio) {
+      const b = cellLum(r.el), a = studio[r.p];
+      for (let i = 0; i < a.length; ++i) { const d = Math.abs(a[i] - b[i]); slotDiffMax = Math.max(slotDiffMax, d); slotDiffSum += d; slotN++; }
+    }
     return {
+      slotted, slotDiffMax, slotDiffMean: slotDiffSum / slotN,
       region,
       studioAnger: change(studio.neutral, studio.anger),
       cpuAnger: change(cpuL.neutral, cpuL.anger),
@@ -200,6 +227,9 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
   assert.ok(result.coverageFace > 1.3 * result.coverageHead && result.coverageFace > 0.45,
     `the face framing fills the cell (${result.coverageFace.toFixed(2)} of it, head framing ${result.coverageHead.toFixed(2)})`);
 
+  assert.ok(result.slotted.length >= 4, `most prototypes draw through the morph slots (${result.slotted})`);
+  assert.ok(result.slotDiffMax <= 3 && result.slotDiffMean < 0.05,
+    `the morph slots draw what three.js's morph loops draw: largest difference ${result.slotDiffMax.toFixed(2)} grey levels, mean ${result.slotDiffMean.toFixed(4)}`);
   assert.deepEqual(browser.errors, [], 'no uncaught errors in the page');
   await browser.close();
   await stopStudio(studio);

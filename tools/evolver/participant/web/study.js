@@ -14,7 +14,7 @@
 // (tools/evolver/studio/web/app/face_shading.js), copied beside this file.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import { prepareFaceRig, addFaceLights, configureRenderer } from './face_shading.js';
+import { prepareFaceRig, addFaceLights, configureRenderer, ownSkins } from './face_shading.js';
 
 const SIZE = 360;  // px of one face
 const FOV = 22;    // the studio's (viewer.js)
@@ -85,6 +85,7 @@ class Face {
     const scene = new THREE.Scene();
     const model = this.gltf.scene.clone(true);
     model.traverse((o) => { if (o.isMesh) o.frustumCulled = false; });  // morphs move past the rest box
+    ownSkins(model);  // its own materials: each view's morph slots are its own
     scene.add(model);
     addFaceLights(scene).place(this.focus, Math.max(this.size.x, this.size.y, this.size.z) * 2);
     const camera = new THREE.PerspectiveCamera(FOV, 1, this.distance / 100, this.distance * 10);

@@ -3,8 +3,10 @@
 // as {"error": "..."}). Connections reach these through server.cpp's triage.
 #include "server_routes.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,10 +20,27 @@ using nlohmann::json;
 
 namespace {
 
+// Sets an answer's body as it is, uncompressed. Debian's cpp-httplib (0.11, built with
+// Brotli) compresses every text answer with Brotli at its highest quality when the
+// browser offers "br", as Chromium does: 2.4 s of CPU for three.js's 1.4 MB core module,
+// on every page load. A studio on this machine or its network gains nothing from that.
+// cpp-httplib leaves alone a body of known length that a content provider gives.
+void set_body(httplib::Response& res, std::string body, const std::string& type) {
+  auto shared = std::make_shared<const std::string>(std::move(body));
+  res.body.clear();
+  res.headers.erase("Content-Type");  // set_content_provider sets it (once)
+  res.set_content_provider(shared->size(), type,
+                           [shared](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             if (offset < shared->size())
+                               sink.write(shared->data() + offset, std::min(length, shared->size() - offset));
+                             return true;
+                           });
+}
+
 void send_json(httplib::Response& res, int status, const json& j) {
   res.status = status;
   res.set_header("Cache-Control", "no-store");
-  res.set_content(j.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+  set_body(res, j.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
 void send_error(httplib::Response& res, int status, const std::string& message) {
@@ -62,7 +81,7 @@ void answer_bytes(httplib::Response& res, const char* type, const char* filename
     res.status = 200;
     res.set_header("Cache-Control", "no-store");
     if (filename) res.set_header("Content-Disposition", std::string("attachment; filename=\"") + filename + "\"");
-    res.set_content(reinterpret_cast<const char*>(bytes.data()), bytes.size(), type);
+    set_body(res, std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()), type);
   } catch (const ApiError& e) {
     send_error(res, e.status, e.what());
   } catch (const std::exception& e) {
@@ -89,7 +108,7 @@ void add_routes(httplib::Server& h, Studio& studio, const ServerOptions& options
     // An error answer ends the connection: a refused request's body may still be unread.
     close_after_answer();
     res.set_header("Connection", "close");
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    if (res.has_header("Content-Type")) return httplib::Server::HandlerResponse::Unhandled;  // a route's own answer
     std::string m = res.status == 413 ? "the request body is larger than " + std::to_string(max_body) + " bytes"
                   : res.status == 404 ? "not found"
                   : "HTTP " + std::to_string(res.status);
@@ -189,7 +208,7 @@ void add_routes(httplib::Server& h, Studio& studio, const ServerOptions& options
       const char* type = ext == "html" ? "text/html" : ext == "js" ? "text/javascript" : ext == "css" ? "text/css"
                        : ext == "json" ? "application/json" : "text/plain";
       res.set_header("Cache-Control", "no-store");
-      res.set_content(*text, type);
+      set_body(res, *text, type);
     } catch (const ApiError& e) {
       send_error(res, e.status, e.what());
     } catch (const std::exception& e) {
@@ -212,6 +231,10 @@ void add_routes(httplib::Server& h, Studio& studio, const ServerOptions& options
   h.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
   if (!h.set_mount_point("/vendor", vendor.string()) || !h.set_mount_point("/", root.string()))
     throw std::runtime_error(root.string() + ": cannot serve the web root");
+  // the file cpp-httplib read, served uncompressed (set_body)
+  h.set_file_request_handler([](const httplib::Request&, httplib::Response& res) {
+    set_body(res, std::move(res.body), res.get_header_value("Content-Type"));
+  });
 }
 
 }  // namespace mien::studio::detail

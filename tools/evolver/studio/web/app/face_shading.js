@@ -33,6 +33,7 @@ export const SHADING = {
   cavityDepth: 0.08,     // depth below the front envelope (share of the face's width) at full cavity
   backFace: 0.6,         // back faces: albedo × this, unlit
   vertexColoursSRGB: true, // vertex colours are display values, as the CPU renderer shows them
+  morphSlots: true,       // false: three.js's own morph loops always (the same picture, slower)
 };
 
 // IEC 61966-2-1 (sRGB) decoding
@@ -223,6 +224,50 @@ function skinMaterial(old, vertexColors) {
     alphaTest: old ? old.alphaTest || 0 : 0,
   });
   if (old && old.name) m.name = old.name;
+  m.userData.mienSkin = true;
+  return shadeSkin(m);
+}
+
+// Gives every mesh under `root` (a clone of a prepared rig: clones share materials) its
+// own skin materials, so one view's morph slots (below) never switch another view's
+// program. Call once per clone.
+export function ownSkins(root) {
+  const own = (m) => (m && m.userData && m.userData.mienSkin ? shadeSkin(m.clone()) : m);
+  root.traverse((o) => {
+    if (o.isMesh) o.material = Array.isArray(o.material) ? o.material.map(own) : own(o.material);
+  });
+}
+
+// Releases what ownSkins made (the geometry and textures stay: they are the rig's).
+export function disposeOwnSkins(root) {
+  root.traverse((o) => {
+    if (o.isMesh) (Array.isArray(o.material) ? o.material : [o.material]).forEach((m) => m && m.userData && m.userData.mienSkin && m.dispose());
+  });
+}
+
+// Morph targets through a few slots. three.js's vertex shader visits every morph target
+// of every vertex in three loops (position, normal, colour), skipping weight 0 with a
+// branch; a software rasteriser (SwiftShader: tests, machines without a GPU) pays for
+// every visit: with the default head's 39 targets that was three quarters of a face's
+// drawing time (docs/studio.md, "Drawing cost"). A pose moves a mesh with few targets at
+// once (4–7 in a generation's animations), so the shader reads only the non-zero ones of
+// those that move the mesh, listed per draw as (index, weight) slots; 0, 4 or 8 slots,
+// by the pose; a pose with more draws with three.js's own loops. The programs are
+// compiled once and cached.
+export const MORPH_SLOTS = [0, 4, 8];
+const SLOTS_MAX = MORPH_SLOTS[MORPH_SLOTS.length - 1];
+const slotLoop = (what, offset, expr) => `
+  for ( int k = 0; k < MIEN_MORPH_SLOTS; k ++ ) {
+    int texel = gl_VertexID * MORPHTARGETS_TEXTURE_STRIDE + ${offset};
+    int y = texel / morphTargetsTextureSize.x;
+    ${what} += ${expr}( texelFetch( morphTargetsTexture, ivec3( texel - y * morphTargetsTextureSize.x, y, mienMorphIndex[ k ] ), 0 ) ) * mienMorphWeight[ k ];
+  }`;
+
+// The shading hooks of a skin material (back faces; morph slots). Returns m.
+function shadeSkin(m) {
+  const index = { value: new Int32Array(SLOTS_MAX) };
+  const weight = { value: new Float32Array(SLOTS_MAX) };
+  m.defines = { ...(m.defines || {}) };
   m.onBeforeCompile = (shader) => {
     shader.uniforms.backFace = { value: SHADING.backFace };
     shader.fragmentShader = shader.fragmentShader
@@ -230,8 +275,47 @@ function skinMaterial(old, vertexColors) {
       // back faces (the inside of the mouth and lids): albedo × backFace, unlit, as the
       // CPU renderer draws them, so the mouth reads as a dim cavity, not a black hole
       .replace('#include <opaque_fragment>', '\tif ( ! gl_FrontFacing ) outgoingLight = diffuseColor.rgb * backFace;\n#include <opaque_fragment>');
+    if (!('MIEN_MORPH_SLOTS' in m.defines)) return;  // three.js's own loops
+    shader.uniforms.mienMorphIndex = index;
+    shader.uniforms.mienMorphWeight = weight;
+    shader.vertexShader = shader.vertexShader
+      .replace('#include <morphtarget_pars_vertex>', `#include <morphtarget_pars_vertex>
+#ifdef USE_MORPHTARGETS
+  uniform int mienMorphIndex[ ${SLOTS_MAX} ];
+  uniform float mienMorphWeight[ ${SLOTS_MAX} ];
+#endif`)
+      .replace('#include <morphtarget_vertex>', `#ifdef USE_MORPHTARGETS
+  transformed *= morphTargetBaseInfluence;${slotLoop('transformed', 0, 'vec3')}
+#endif`)
+      .replace('#include <morphnormal_vertex>', `#ifdef USE_MORPHNORMALS
+  objectNormal *= morphTargetBaseInfluence;${slotLoop('objectNormal', 1, 'vec3')}
+#endif`)
+      .replace('#include <morphcolor_vertex>', `#if defined( USE_MORPHCOLORS ) && defined( USE_COLOR_ALPHA )
+  vColor *= morphTargetBaseInfluence;${slotLoop('vColor', 2, 'vec4')}
+#elif defined( USE_MORPHCOLORS ) && defined( USE_COLOR )
+  vColor.rgb *= morphTargetBaseInfluence;${slotLoop('vColor.rgb', 2, 'vec3')}
+#endif`);
   };
-  m.customProgramCacheKey = () => 'mien-skin';
+  m.customProgramCacheKey = () => `mien-skin-${m.defines.MIEN_MORPH_SLOTS ?? 'all'}`;
+  // Per draw, after the caller set the object's influences and before three.js uploads
+  // this material's uniforms (every draw does: each mesh of a view has its own material).
+  m.onBeforeRender = (renderer, scene, camera, geometry, object) => {
+    const inf = object.morphTargetInfluences;
+    if (!inf) return;
+    const moves = geometry.userData.mienMoves;
+    let k = 0;
+    for (let i = 0; i < inf.length; i++) {
+      if (inf[i] === 0 || (moves && !moves[i])) continue;
+      if (k < SLOTS_MAX) { index.value[k] = i; weight.value[k] = inf[i]; }
+      k++;
+    }
+    for (let j = k; j < SLOTS_MAX; j++) { index.value[j] = 0; weight.value[j] = 0; }
+    const slots = SHADING.morphSlots ? MORPH_SLOTS.find((n) => k <= n) : undefined;
+    if (slots !== m.defines.MIEN_MORPH_SLOTS) {
+      if (slots === undefined) delete m.defines.MIEN_MORPH_SLOTS; else m.defines.MIEN_MORPH_SLOTS = slots;
+      m.needsUpdate = true;
+    }
+  };
   return m;
 }
 
@@ -331,6 +415,12 @@ export function prepareFaceRig(scene) {
       });
     }
     geo.setAttribute('color', new THREE.BufferAttribute(base, itemSize));
+    // which targets move this geometry at all (relative targets: the morph slots skip the
+    // others; absolute ones always count)
+    if (rel && morphs.length) {
+      geo.userData.mienMoves = Uint8Array.from(morphs, (_, t) => ['position', 'normal', 'color']
+        .some((k) => geo.morphAttributes[k] && geo.morphAttributes[k][t] && geo.morphAttributes[k][t].array.some((v) => v !== 0)));
+    }
   }
   for (const mesh of meshes) {
     const mats = Array.isArray(mesh.material) ? mesh.material : [mesh.material];

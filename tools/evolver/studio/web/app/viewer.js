@@ -14,7 +14,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { clone as cloneSkinned } from 'three/addons/utils/SkeletonUtils.js';
-import { prepareFaceRig, addFaceLights, configureRenderer } from './face_shading.js';
+import { prepareFaceRig, addFaceLights, configureRenderer, ownSkins, disposeOwnSkins } from './face_shading.js';
 
 const CELL_BG = new THREE.Color(0x2b2f36);
 const FOV = 22;
@@ -151,7 +151,10 @@ export class Cell {
   }
 
   attachModel(rig) {
-    if (this.model) this.scene.remove(this.model);
+    if (this.model) {
+      this.scene.remove(this.model);
+      disposeOwnSkins(this.model);
+    }
     for (const e of this.eyes) this.scene.remove(e);
     this.model = null;
     this.eyes = [];
@@ -159,6 +162,7 @@ export class Cell {
     if (rig) {
       this.model = rig.skinned ? cloneSkinned(rig.scene) : rig.scene.clone(true);
       this.model.traverse((o) => { if (o.isMesh) o.frustumCulled = false; });
+      ownSkins(this.model);
       this.scene.add(this.model);
       this.eyes = (rig.eyes || []).map((e) => {
         const c = e.clone(true);
@@ -262,7 +266,10 @@ export class Cell {
     this.camera.updateProjectionMatrix();
   }
 
-  dispose() { this.viewer.remove(this); }
+  dispose() {
+    if (this.model) disposeOwnSkins(this.model);
+    this.viewer.remove(this);
+  }
 }
 
 export class Viewer {
