@@ -7,6 +7,15 @@ option(MIEN_BUILD_TOOLS "Build the evolver, rig toolkit and the ECA sample" ON)
 option(MIEN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MIEN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MIEN_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; the fuzz preset)" OFF)
+# Unity builds for the tools' libraries (docs/reliability.md, "CI time"): most of their
+# sources instantiate nlohmann::json's parser and serializer, ~4.5 s of -O2 each; one
+# unity file of several sources instantiates them once.
+option(MIEN_UNITY_BUILD "Compile the tools' libraries as unity builds" ON)
+function(mien_unity target)
+  if(MIEN_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
+  endif()
+endfunction()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

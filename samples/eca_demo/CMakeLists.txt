@@ -5,6 +5,7 @@
 find_package(tinyxml2 REQUIRED)                   # Debian libtinyxml2-dev: the BML parser
 add_library(mien_eca STATIC src/rules.cpp src/emotional_state.cpp src/conversation.cpp
   src/bml.cpp src/bml_player.cpp src/speech.cpp)
+mien_unity(mien_eca)
 target_include_directories(mien_eca PUBLIC "${CMAKE_CURRENT_LIST_DIR}/src")
 target_link_libraries(mien_eca PUBLIC mien::runtime PRIVATE tinyxml2::tinyxml2 mien::warnings)
 # The BML 1.0 faceLexeme lexicon (lexeme -> FACS AUs), compiled in; parsed by bml.cpp.

@@ -1,33 +1,28 @@
-# tests/evolver — GoogleTest suites for mien::evolver_core and the mien-evolver CLI.
-mien_add_test(mien_test_evolver_ga SOURCES ga_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_surrogate SOURCES surrogate_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_session SOURCES session_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_store SOURCES store_test.cpp LIBS mien::evolver_core PkgConfig::SQLITE3)
-mien_add_test(mien_test_evolver_command_rater SOURCES command_rater_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_experiment SOURCES experiment_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_cli SOURCES cli_test.cpp LIBS mien::evolver_core mien::bank_writer)
-target_compile_definitions(mien_test_evolver_cli PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
-add_dependencies(mien_test_evolver_cli mien-evolver)
-mien_add_test(mien_test_evolver_bank_edit SOURCES bank_edit_test.cpp LIBS mien::evolver_core mien::bank_writer)
-mien_add_test(mien_test_evolver_sim_rater SOURCES sim_rater_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_discerning SOURCES discerning_rater_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_rater_options SOURCES rater_options_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_plausibility SOURCES plausibility_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_mien SOURCES mien_strategy_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_visible SOURCES visible_test.cpp LIBS mien::evolver_core mien::rig)
-mien_add_test(mien_test_evolver_evaluation SOURCES evaluation_test.cpp LIBS mien::evolver_core)
-mien_add_test(mien_test_evolver_evaluation_jspsych SOURCES evaluation_jspsych_test.cpp LIBS mien::evolver_core mien::rig mien::bank_writer nlohmann_json::nlohmann_json)
-mien_add_test(mien_test_evolver_study SOURCES study_test.cpp LIBS mien::evolver_core mien::bank_writer nlohmann_json::nlohmann_json)
-target_compile_definitions(mien_test_evolver_study PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
-add_dependencies(mien_test_evolver_study mien-evolver)
-# export gltf: the CLI, the Khronos validator and three.js in Chromium (browser/export_gltf.test.mjs, fed by the test)
-mien_add_test(mien_test_evolver_export_gltf SOURCES export_gltf_test.cpp LIBS mien::rig mien::bank_writer nlohmann_json::nlohmann_json)
-target_compile_definitions(mien_test_evolver_export_gltf PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
-add_dependencies(mien_test_evolver_export_gltf mien-evolver)
-mien_add_test(mien_test_evolver_export_livelink SOURCES export_livelink_test.cpp LIBS mien::evolver_core mien::bank_writer)
-target_compile_definitions(mien_test_evolver_export_livelink PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
-add_dependencies(mien_test_evolver_export_livelink mien-evolver)
-# One writer per project: the lock, a SIGKILLed holder, and the CLI's refusals.
-mien_add_test(mien_test_evolver_project_lock SOURCES project_lock_test.cpp LIBS mien::evolver_core)
-target_compile_definitions(mien_test_evolver_project_lock PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
-add_dependencies(mien_test_evolver_project_lock mien-evolver)
+# tests/evolver — GoogleTest suites for mien::evolver_core and the mien-evolver CLI, in
+# one executable compiled as three unity files (docs/reliability.md, "CI time": each of the
+# 21 files instantiates GoogleTest and nlohmann::json, and each linked the static tool
+# libraries on its own). ctest still runs every test in its own process
+# (gtest_discover_tests), so a test that sets a process limit or an environment variable
+# (export_livelink_test.cpp's RLIMIT_FSIZE, cli_test.cpp's kill switch) affects only itself.
+mien_add_test(mien_test_evolver
+  SOURCES
+    ga_test.cpp surrogate_test.cpp session_test.cpp store_test.cpp command_rater_test.cpp
+    experiment_test.cpp cli_test.cpp bank_edit_test.cpp sim_rater_test.cpp discerning_rater_test.cpp
+    rater_options_test.cpp plausibility_test.cpp mien_strategy_test.cpp visible_test.cpp
+    evaluation_test.cpp evaluation_jspsych_test.cpp study_test.cpp
+    export_gltf_test.cpp   # the CLI, the Khronos validator and three.js in Chromium (browser/export_gltf.test.mjs, fed by the test)
+    export_livelink_test.cpp
+    project_lock_test.cpp  # one writer per project: the lock, a SIGKILLed holder, the CLI's refusals
+  LIBS mien::evolver_core mien::rig mien::bank_writer nlohmann_json::nlohmann_json PkgConfig::SQLITE3)
+# Three unity files; a group holds files whose file-local helpers do not share names.
+if(MIEN_UNITY_BUILD)
+  set_target_properties(mien_test_evolver PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(ga_test.cpp surrogate_test.cpp session_test.cpp store_test.cpp command_rater_test.cpp
+    experiment_test.cpp cli_test.cpp export_livelink_test.cpp PROPERTIES UNITY_GROUP evolver_a)
+  set_source_files_properties(bank_edit_test.cpp sim_rater_test.cpp discerning_rater_test.cpp rater_options_test.cpp
+    plausibility_test.cpp mien_strategy_test.cpp visible_test.cpp export_gltf_test.cpp PROPERTIES UNITY_GROUP evolver_b)
+  set_source_files_properties(evaluation_test.cpp evaluation_jspsych_test.cpp study_test.cpp project_lock_test.cpp
+    PROPERTIES UNITY_GROUP evolver_c)
+endif()
+target_compile_definitions(mien_test_evolver PRIVATE MIEN_EVOLVER_EXE="$<TARGET_FILE:mien-evolver>")
+add_dependencies(mien_test_evolver mien-evolver)

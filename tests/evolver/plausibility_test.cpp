@@ -383,9 +383,7 @@ std::vector<float> face_of(const std::vector<std::pair<int, float>>& aus) {
   return f;
 }
 
-float at(const std::vector<float>& f, int au) {
-  return f[static_cast<std::size_t>(mien::evolver::au_index(mien::evolver::default_controls(), au))];
-}
+using mien::evolver::at;  // the weight of AU `au` in a face (above)
 
 }  // namespace
 

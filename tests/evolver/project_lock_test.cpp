@@ -87,7 +87,7 @@ TEST(ProjectLock, ASecondWriterIsRefusedInOneLineNamingTheHolder) {
     const std::string why = refusal(db);
     ASSERT_FALSE(why.empty()) << "a second lock in the same process is refused too";
     EXPECT_NE(why.find("pid " + std::to_string(::getpid()) + " ("), std::string::npos) << why;
-    EXPECT_NE(why.find("mien_test_evolver_project_lock"), std::string::npos) << "names the command: " << why;
+    EXPECT_NE(why.find("mien_test_evolver"), std::string::npos) << "names the command (this test program): " << why;
     EXPECT_NE(why.find(" since 20"), std::string::npos) << "says since when: " << why;
     EXPECT_NE(why.find(" UTC"), std::string::npos) << why;
     EXPECT_EQ(why.find('\n'), std::string::npos) << why;

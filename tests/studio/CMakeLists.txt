@@ -1,8 +1,10 @@
 # tests/studio — the studio: its HTTP API in process (GoogleTest + the cpp-httplib
 # client) and the page in Debian's Chromium (Node's test runner + playwright-core).
-mien_add_test(mien_test_studio SOURCES studio_test.cpp LIBS mien::studio mien::bank_writer PkgConfig::HTTPLIB)
-mien_add_test(mien_test_studio_server SOURCES server_test.cpp LIBS mien::studio PkgConfig::HTTPLIB)
-mien_add_test(mien_test_studio_study SOURCES study_mode_test.cpp LIBS mien::studio mien::bank_writer PkgConfig::HTTPLIB)
+# The API, the server's connection handling and study mode: one executable, one unity
+# file (docs/reliability.md, "CI time").
+mien_add_test(mien_test_studio SOURCES studio_test.cpp server_test.cpp study_mode_test.cpp
+  LIBS mien::studio mien::bank_writer PkgConfig::HTTPLIB)
+mien_unity(mien_test_studio)
 
 find_program(MIEN_NODE node REQUIRED)
 # One ctest test per page test file (studio.browser.<name>), so they run beside the others

@@ -45,9 +45,9 @@ mien::studio::ServerOptions hostile_options() {
 }
 
 // A studio and its server on a free port, serving on a thread.
-class Running {
+class HostileRunning {
  public:
-  Running(const TempDir& dir, mien::studio::ServerOptions sv) {
+  HostileRunning(const TempDir& dir, mien::studio::ServerOptions sv) {
     mien::studio::StudioOptions so;
     so.project = dir / "p.db";
     so.bank = dir / "p.mienbank";
@@ -56,7 +56,7 @@ class Running {
     thread_ = std::thread([this] { server_->run(); });
     while (!server_->running()) std::this_thread::sleep_for(1ms);
   }
-  ~Running() {
+  ~HostileRunning() {
     studio_->shutdown();
     server_->stop();
     thread_.join();
@@ -157,7 +157,7 @@ json body_of(const std::string& answer) {
 
 TEST(StudioServer, AForeignHostIsRefusedAndTheLoopbackNamesAreServed) {
   TempDir dir;
-  Running s(dir, hostile_options());
+  HostileRunning s(dir, hostile_options());
   auto c = s.client();
   const std::string port = std::to_string(s.port());
   const std::vector<std::string> foreign = {"evil.example", "evil.example:" + port, "localhost:1", "127.0.0.1",
@@ -200,7 +200,7 @@ TEST(StudioServer, AForeignHostIsRefusedAndTheLoopbackNamesAreServed) {
 
 TEST(StudioServer, IdleAndTricklingConnectionsBeyondThePoolDoNotDelayARequest) {
   TempDir dir;
-  Running s(dir, hostile_options());  // 2 + 2 workers, headers may take 10 minutes
+  HostileRunning s(dir, hostile_options());  // 2 + 2 workers, headers may take 10 minutes
   std::vector<std::unique_ptr<Socket>> idle;
   for (int i = 0; i < 40; ++i) {
     idle.push_back(std::make_unique<Socket>(s.port()));
@@ -224,7 +224,7 @@ TEST(StudioServer, IdleAndTricklingConnectionsBeyondThePoolDoNotDelayARequest) {
 
 TEST(StudioServer, ManyLongPollsDoNotDelayARequestAndAllFollowTheChange) {
   TempDir dir;
-  Running s(dir, hostile_options());  // long polls may wait 10 minutes
+  HostileRunning s(dir, hostile_options());  // long polls may wait 10 minutes
   auto c = s.client();
   auto first = c.Get("/api/state", s.with_token());
   ASSERT_TRUE(first);
@@ -258,7 +258,7 @@ TEST(StudioServer, TheConnectionCapRefusesTheExtraConnections) {
   TempDir dir;
   auto o = hostile_options();
   o.max_connections_per_client = 4;
-  Running s(dir, o);
+  HostileRunning s(dir, o);
   std::vector<std::unique_ptr<Socket>> held;
   for (int i = 0; i < 4; ++i) {
     held.push_back(std::make_unique<Socket>(s.port()));
@@ -293,7 +293,7 @@ TEST(StudioServer, HeadersThatDoNotArriveInTimeAreRefusedAndIdleConnectionsClose
   TempDir dir;
   auto o = hostile_options();
   o.header_timeout = 300ms;
-  Running s(dir, o);
+  HostileRunning s(dir, o);
   Socket trickle(s.port());
   ASSERT_TRUE(trickle.send("GET / HTTP/1.1\r\nHost: " + s.host() + "\r\n"));
   const auto a = trickle.read_to_end();  // (kClientWaitS is far above the 300 ms)
@@ -311,7 +311,7 @@ TEST(StudioServer, HeadersThatDoNotArriveInTimeAreRefusedAndIdleConnectionsClose
 TEST(StudioServer, SlowRequestBodiesBeyondThePoolDoNotDelayARequestAndAreRefusedAtTheDeadline) {
   TempDir dir;
   {
-    Running s(dir, hostile_options());  // 2 + 2 workers, a request may take 10 minutes
+    HostileRunning s(dir, hostile_options());  // 2 + 2 workers, a request may take 10 minutes
     const std::string key(32, 'a');
     std::vector<std::unique_ptr<Socket>> slow;
     for (int i = 0; i < 12; ++i) {
@@ -348,7 +348,7 @@ TEST(StudioServer, SlowRequestBodiesBeyondThePoolDoNotDelayARequestAndAreRefused
   }
   auto o = hostile_options();
   o.header_timeout = 300ms;
-  Running s(dir, o);
+  HostileRunning s(dir, o);
   Socket drip(s.port());
   ASSERT_TRUE(drip.send("POST /take/" + std::string(32, 'b') + "/answer HTTP/1.1\r\nHost: " + s.host() +
                         "\r\nContent-Type: application/json\r\nContent-Length: 100000\r\n\r\n{"));
@@ -363,7 +363,7 @@ TEST(StudioServer, SlowRequestBodiesBeyondThePoolDoNotDelayARequestAndAreRefused
 // a length that is not a number, and a body longer than the limit; each in one line.
 TEST(StudioServer, TwoHostHeadersAndBodiesItCannotBoundAreRefusedBeforeTheBody) {
   TempDir dir;
-  Running s(dir, hostile_options());
+  HostileRunning s(dir, hostile_options());
   struct Case {
     std::string headers;
     int status;
@@ -391,7 +391,7 @@ TEST(StudioServer, TwoHostHeadersAndBodiesItCannotBoundAreRefusedBeforeTheBody) 
 
 TEST(StudioServer, KeptAliveAndPipelinedRequestsAreAllAnswered) {
   TempDir dir;
-  Running s(dir, hostile_options());
+  HostileRunning s(dir, hostile_options());
   Socket k(s.port());
   const std::string get = "GET /api/state HTTP/1.1\r\nHost: " + s.host() + "\r\nX-Mien-Token: " + s.token() + "\r\n\r\n";
   ASSERT_TRUE(k.send(get));
@@ -419,7 +419,7 @@ TEST(StudioServer, ASecondServerOnTheSamePortIsRefusedAndARestartedOneGetsThePor
   mien::studio::Studio other(so);
   int port = 0;
   {
-    Running first(a, hostile_options());
+    HostileRunning first(a, hostile_options());
     port = first.port();
     auto sv = hostile_options();
     sv.port = port;

@@ -3,6 +3,7 @@
 # runtime's own tests and benchmarks can make banks even without the other tools.
 add_library(mien_bank_writer STATIC src/writer.cpp src/json.cpp src/prototypes.cpp)
 add_library(mien::bank_writer ALIAS mien_bank_writer)
+mien_unity(mien_bank_writer)
 target_include_directories(mien_bank_writer PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include")
 target_link_libraries(mien_bank_writer PUBLIC mien::runtime PRIVATE mien::schema flatbuffers::flatbuffers
   mien::warnings)

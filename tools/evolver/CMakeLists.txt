@@ -2,6 +2,7 @@
 # (mien::studio, studio/) and the mien-evolver command-line program (cli/).
 file(GLOB _core_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/src/*.cpp")
 add_library(mien_evolver_core STATIC ${_core_sources})
+mien_unity(mien_evolver_core)
 add_library(mien::evolver_core ALIAS mien_evolver_core)
 target_include_directories(mien_evolver_core PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include")
 target_link_libraries(mien_evolver_core
@@ -44,6 +45,7 @@ add_subdirectory(studio)
 
 file(GLOB _cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/cli/*.cpp")
 add_executable(mien-evolver ${_cli_sources})
+mien_unity(mien-evolver)
 target_include_directories(mien-evolver PRIVATE "${CMAKE_CURRENT_LIST_DIR}/cli")
 target_link_libraries(mien-evolver PRIVATE mien::evolver_core mien::rig mien::studio mien::runtime
   mien::bank_writer nlohmann_json::nlohmann_json mien::warnings)

@@ -7,6 +7,7 @@ find_package(GIF REQUIRED)                          # Debian libgif-dev: giflib
 
 file(GLOB _rig_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/src/*.cpp")
 add_library(mien_rig STATIC ${_rig_sources})
+mien_unity(mien_rig)
 add_library(mien::rig ALIAS mien_rig)
 target_include_directories(mien_rig PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include")
 target_link_libraries(mien_rig

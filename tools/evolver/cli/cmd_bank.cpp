@@ -17,7 +17,7 @@
 namespace mien::cli {
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kBankUsage =
     "usage: mien-evolver bank inspect FILE      controls, emotions, variant counts, ratings\n"
     "       mien-evolver bank verify FILE...    check each file; exit 1 if any is bad\n"
     "       mien-evolver bank lint FILE         implausible faces (the plausibility table) in every\n"
@@ -189,7 +189,7 @@ int remove(const Args& a) {
 
 int cmd_bank(std::vector<std::string> words) {
   if (words.empty() || words[0] == "--help" || words[0] == "-h") {
-    std::fputs(kUsage, words.empty() ? stderr : stdout);
+    std::fputs(kBankUsage, words.empty() ? stderr : stdout);
     return words.empty() ? 2 : 0;
   }
   const std::string sub = words[0];

@@ -17,7 +17,7 @@
 namespace mien::cli {
 
 namespace {
-constexpr const char* kHelp = R"(usage: mien-evolver experiment [--strategy mien|seed|seed,mien] [options]
+constexpr const char* kExperimentHelp = R"(usage: mien-evolver experiment [--strategy mien|seed|seed,mien] [options]
        mien-evolver experiment --table29 [options]
 
 Strategy comparison (default): N simulated discerning designers per emotion run each
@@ -148,7 +148,7 @@ int comparison(const Args& a) {
 int cmd_experiment(std::vector<std::string> words) {
   Args a(std::move(words), {"help", "table29"});
   if (a.has("help")) {
-    std::fputs(kHelp, stdout);
+    std::fputs(kExperimentHelp, stdout);
     return 0;
   }
   if (a.has("table29")) {

@@ -11,7 +11,7 @@ namespace mien::cli {
 
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kExportUsage =
     "usage: mien-evolver export <format> [options]   (mien-evolver export <format> --help)\n"
     "\n"
     "formats:\n"
@@ -22,13 +22,13 @@ constexpr const char* kUsage =
 
 int cmd_export(std::vector<std::string> args) {
   if (args.empty()) {
-    std::fputs(kUsage, stderr);
+    std::fputs(kExportUsage, stderr);
     return 2;
   }
   const std::string format = args.front();
   args.erase(args.begin());
   if (format == "--help" || format == "-h" || format == "help") {
-    std::fputs(kUsage, stdout);
+    std::fputs(kExportUsage, stdout);
     return 0;
   }
   if (format == "gltf") return export_gltf(std::move(args));

@@ -29,7 +29,7 @@
 namespace mien::cli {
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kExportGltfUsage =
     "usage: mien-evolver export gltf --bank FILE [--rig R.glb|R.gltf [--map MAP.txt]] [--emotion EMOTION] -o OUT.glb\n"
     "  every variant of the bank (or of --emotion only) as a glTF animation of morph-target\n"
     "  weights, named '<emotion>/<index> <variant id>', e.g. 'anger/0 anger-proto-1': emotions\n"
@@ -75,7 +75,7 @@ std::string nothing_maps(const std::string& rig, const std::vector<std::string>&
 int export_gltf(std::vector<std::string> words) {
   const Args args(with_short_out(std::move(words)), {"help"});
   if (args.has("help")) {
-    std::fputs(kUsage, stdout);
+    std::fputs(kExportGltfUsage, stdout);
     return 0;
   }
   args.allow_only({"bank", "rig", "map", "emotion", "out", "help"});

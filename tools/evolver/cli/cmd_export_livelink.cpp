@@ -16,7 +16,7 @@
 namespace mien::cli {
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kExportLivelinkUsage =
     "usage: mien-evolver export livelink --bank FILE --emotion EMOTION [--variant N] -o OUT.csv [--fps F]\n"
     "  one variant (default 0, in bank order as in `render --variant`) as a Live Link Face CSV:\n"
     "  columns Timecode, BlendShapeCount (61), the 52 ARKit blendshape curves in the app's\n"
@@ -37,7 +37,7 @@ constexpr const char* kUsage =
 int export_livelink(std::vector<std::string> words) {
   const Args args(with_short_out(std::move(words)), {"help"});
   if (args.has("help")) {
-    std::fputs(kUsage, stdout);
+    std::fputs(kExportLivelinkUsage, stdout);
     return 0;
   }
   args.allow_only({"bank", "emotion", "variant", "out", "fps", "help"});

@@ -46,7 +46,7 @@ constexpr long long kMaxImageSize = 2048;
 constexpr long long kMaxSheetOrGifSize = 1024;
 constexpr long long kMaxGifPixels = 1800LL * 320 * 320;
 
-constexpr const char* kUsage =
+constexpr const char* kRenderUsage =
     "usage: mien-evolver render [--rig R.glb [--map MAP.txt] [--eyes auto|none|EYES.json]] -o OUT (--pose AU12=1,AU6=0.8 | --prototype EMOTION |\n"
     "         --sheet | --gif | --mix [LIST]) [--size PIXELS] [--yaw DEGREES]\n"
     "         [--bank FILE --emotion EMOTION [--variant N]] [--keys 'AU12=1;AU12=0.5,AU6=1']\n"
@@ -219,7 +219,7 @@ int cmd_render(std::vector<std::string> words) {
     }
   const Args args(words, {"sheet", "gif", "help", "mix"});
   if (args.has("help")) {
-    std::fputs(kUsage, stdout);
+    std::fputs(kRenderUsage, stdout);
     return 0;
   }
   args.allow_only({"rig", "map", "eyes", "pose", "prototype", "sheet", "gif", "size", "yaw", "bank", "emotion", "variant", "keys",

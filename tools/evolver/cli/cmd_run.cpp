@@ -27,7 +27,7 @@ namespace mien::cli {
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: mien-evolver run --emotion E (--rater sim[:seed=N,...] | --rater-cmd 'PROGRAM')
+constexpr const char* kRunHelp = R"(usage: mien-evolver run --emotion E (--rater sim[:seed=N,...] | --rater-cmd 'PROGRAM')
                         --project P [--bank OUT.mienbank] [parameters]
        mien-evolver run --resume RUN --project P (--rater ... | --rater-cmd ...) [--bank ...]
 
@@ -86,7 +86,7 @@ int int_opt(const Args& a, const char* name, int fallback) {
 int cmd_run(std::vector<std::string> words) {
   Args a(std::move(words), {"help", "no-surrogate", "mutation-same-value", "no-clone-ratings"});
   if (a.has("help")) {
-    std::fputs(kHelp, stdout);
+    std::fputs(kRunHelp, stdout);
     return 0;
   }
   a.allow_only({"help", "no-surrogate", "mutation-same-value", "no-clone-ratings", "emotion", "rater",

@@ -20,7 +20,7 @@ namespace mien::cli {
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: mien-evolver studio [--project P] [--bank B] [--rig R] [--port N] [--web DIR]
+constexpr const char* kStudioHelp = R"(usage: mien-evolver studio [--project P] [--bank B] [--rig R] [--port N] [--web DIR]
 
 Serves the studio, the designer's web UI, on http://127.0.0.1:N/ and prints its URL
 with the session token (every API call must carry it). Open the URL in a browser:
@@ -45,7 +45,7 @@ taken port is refused too (never shared).
 int cmd_studio(std::vector<std::string> words) {
   Args a(std::move(words), {"help"});
   if (a.has("help")) {
-    std::fputs(kHelp, stdout);
+    std::fputs(kStudioHelp, stdout);
     return 0;
   }
   a.allow_only({"help", "project", "bank", "rig", "port", "web"});

@@ -34,7 +34,7 @@ namespace ev = mien::evolver::evaluation;
 using mien::evolver::Store;
 using mien::evolver::StudyRecord;
 
-constexpr const char* kUsage =
+constexpr const char* kStudyUsage =
     "usage: mien-evolver study create --project P --bank B [--name N] [--participants 8] [--seed 1]\n"
     "                                 [--rated 2] [--pairs 2] [--training]\n"
     "           a study drawn from the bank: per basic emotion --rated evolved and --rated manual\n"
@@ -311,13 +311,13 @@ int samples(const Args& a) {
 
 int cmd_study(std::vector<std::string> args) {
   if (args.empty()) {
-    std::fputs(kUsage, stderr);
+    std::fputs(kStudyUsage, stderr);
     return 2;
   }
   const std::string what = args.front();
   args.erase(args.begin());
   if (what == "--help" || what == "-h" || what == "help") {
-    std::fputs(kUsage, stdout);
+    std::fputs(kStudyUsage, stdout);
     return 0;
   }
   if (what == "answers") return answers(std::move(args));

@@ -18,7 +18,7 @@ namespace mien::cli {
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: mien-evolver train --emotion E|all [options]
+constexpr const char* kTrainHelp = R"(usage: mien-evolver train --emotion E|all [options]
 
 Trains one FANN classifier per emotion (inputs: all rig controls, 30 hidden, 1 output,
 sigmoid, RPROP, to MSE 0.001 or the epoch cap) on an 80/20 split and prints the
@@ -59,7 +59,7 @@ void print_report(const evolver::SurrogateReport& r, bool roc) {
 int cmd_train(std::vector<std::string> words) {
   Args a(std::move(words), {"help", "roc"});
   if (a.has("help")) {
-    std::fputs(kHelp, stdout);
+    std::fputs(kTrainHelp, stdout);
     return 0;
   }
   a.allow_only({"help", "roc", "emotion", "project", "seed", "hidden", "epochs", "mse", "json"});

@@ -4,6 +4,7 @@
 
 file(GLOB _studio_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/src/*.cpp")
 add_library(mien_studio STATIC ${_studio_sources})
+mien_unity(mien_studio)
 add_library(mien::studio ALIAS mien_studio)
 target_include_directories(mien_studio PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include")
 target_link_libraries(mien_studio

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mien/rig_map.hpp"
+#include "glb_bytes.hpp"
 #include "target_lookup.hpp"
 
 namespace mien::rig {
@@ -191,13 +192,8 @@ void add_brows(Rig& rig, const BrowPlacement& brows) {
 
 namespace {
 
-std::uint32_t le32(const std::uint8_t* p) {
-  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
-}
-
-void put32(std::vector<std::uint8_t>& out, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) out.push_back(std::uint8_t(v >> (8 * k)));
-}
+using detail::le32;
+using detail::put32;
 
 // One triangle primitive as load_gltf took it: its vertices are rig vertices first..first+count.
 struct Placed {

@@ -88,15 +88,15 @@ std::vector<std::uint32_t> components(const Rig& rig) {
   return parent;
 }
 
-struct Lids {
+struct BlinkLids {
   bool found = false;
   glm::vec3 centre{0.0f};  // centre of the lid opening (x, y) at the front of the lids (z)
   float width = 0.0f;      // width of the strongly moving lid region
   std::vector<char> moved;  // per vertex: the blink moves it
 };
 
-Lids lids_of(const Rig& rig, int blink) {
-  Lids l;
+BlinkLids lids_of(const Rig& rig, int blink) {
+  BlinkLids l;
   if (blink < 0) return l;
   const MorphTarget& t = rig.targets[static_cast<std::size_t>(blink)];
   float most = 0.0f;
@@ -204,7 +204,7 @@ EyePlacement find_eyes(const Rig& rig, const std::filesystem::path& rig_path, co
     p.source = "none: the rig has no eyeBlink targets to find its eyes by";
     return p;
   }
-  const Lids lids[2] = {lids_of(rig, blink[0]), lids_of(rig, blink[1])};
+  const BlinkLids lids[2] = {lids_of(rig, blink[0]), lids_of(rig, blink[1])};
   if (!lids[0].found || !lids[1].found) {
     p.source = "none: the eyeBlink targets move nothing";
     return p;
@@ -216,7 +216,7 @@ EyePlacement find_eyes(const Rig& rig, const std::filesystem::path& rig_path, co
   int fitted = 0;
   const char* sides[2] = {"left", "right"};
   for (int s = 0; s < 2; ++s) {
-    const Lids& l = lids[s];
+    const BlinkLids& l = lids[s];
     Eyeball eye;
     eye.side = sides[s];
     // The rig's own eyeball: a component behind the lids, spanning the opening, that no

@@ -3,6 +3,7 @@
 // checks every index and byte range itself, because tinygltf leaves that to the caller.
 #include "mien/rig/gltf.hpp"
 
+#include "glb_bytes.hpp"
 #include "gltf_model.hpp"
 
 #include <algorithm>
@@ -31,9 +32,7 @@ namespace {
 
 using Bytes = std::vector<std::uint8_t>;
 
-[[noreturn]] void fail(const std::string& what, const std::string& msg) {
-  throw RigError(what + ": " + msg);
-}
+using detail::fail;
 
 Bytes read_all(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -46,10 +45,7 @@ Bytes read_all(const std::filesystem::path& path) {
   return b;
 }
 
-std::uint32_t le32(const std::uint8_t* p) {
-  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
-         std::uint32_t(p[3]) << 24;
-}
+using detail::le32;
 
 std::string node_name(const tinygltf::Model& m, int node) {
   const std::string& n = m.nodes[static_cast<std::size_t>(node)].name;

@@ -15,7 +15,7 @@
 namespace mien::rig {
 namespace {
 
-[[noreturn]] void fail(const std::string& what, const std::string& msg) { throw RigError(what + ": " + msg); }
+using detail::fail;
 
 std::size_t pad4(std::size_t n) { return (n + 3) / 4 * 4; }
 

@@ -1,5 +1,5 @@
 // gltf_model.hpp — what gltf.cpp shares with gltf_append.cpp (internal to mien::rig):
-// the checked tinygltf load and the animation checks of the writer.
+// the checked tinygltf load, the animation checks of the writer, their error.
 #pragma once
 
 #include <cstddef>
@@ -11,6 +11,9 @@
 #include "mien/rig/gltf.hpp"
 
 namespace mien::rig::detail {
+
+// Throws RigError "what: msg".
+[[noreturn]] inline void fail(const std::string& what, const std::string& msg) { throw RigError(what + ": " + msg); }
 
 // The file as tinygltf reads it, after every check load_gltf makes before it walks the
 // scene (size, JSON depth, required extensions, URIs confined to the file's folder,
