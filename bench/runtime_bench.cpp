@@ -152,6 +152,52 @@ void BM_CrowdFrameAllLayers(benchmark::State& state) {
 }
 BENCHMARK(BM_CrowdFrameAllLayers)->Unit(benchmark::kMicrosecond);
 
+// The same crowd through the per-agent path (update() on each, in order): what the
+// batched update_all (living-face filters in SIMD lanes, prefetching ahead) saves.
+void BM_CrowdFrameAllLayersEachAgent(benchmark::State& state) {
+  auto agents = make_crowd(kCrowd, true);
+  for (auto _ : state) {
+    for (auto& a : agents) a.update(1.0f / 60.0f);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(kCrowd));
+}
+BENCHMARK(BM_CrowdFrameAllLayersEachAgent)->Unit(benchmark::kMicrosecond);
+
+// Where the layered crowd's time goes, by leaving layers out: the living face alone
+// (blinks, gaze, breathing, drift; no mix, drive, gain or look-at), and the composition
+// alone (two mixed emotions, a driven control, the mouth's gain; no living face, no
+// look-at, so the living face never runs).
+std::vector<mien::Expresser> make_partial_crowd(bool living, bool composed) {
+  std::vector<mien::Expresser> agents;
+  agents.reserve(kCrowd);
+  for (std::size_t i = 0; i < kCrowd; ++i) {
+    agents.push_back(mien::Expresser::create(setup().bank, crowd_options(i, living)).value());
+    mien::Expresser& x = agents.back();
+    x.express(mien::kBasicEmotions[i % 6], 0.5f + 0.05f * static_cast<float>(i % 10));
+    if (composed) {
+      x.blend(mien::kBasicEmotions[(i + 1) % 6], 0.5f, 0.4f);
+      x.blend(mien::kBasicEmotions[(i + 3) % 6], 0.3f, 0.4f);
+      (void)x.drive(static_cast<std::size_t>(setup().bank.find_control("AU26")), 0.4f, 0.3f);
+      x.set_region_gain(mien::Region::Mouth, 0.6f, 0.3f);
+    }
+    x.update(0.013f * static_cast<float>(i % 97));
+  }
+  return agents;
+}
+void crowd_partial(benchmark::State& state, bool living, bool composed) {
+  auto agents = make_partial_crowd(living, composed);
+  for (auto _ : state) {
+    mien::update_all(agents, 1.0f / 60.0f);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(kCrowd));
+}
+void BM_CrowdFrameLivingFaceOnly(benchmark::State& state) { crowd_partial(state, true, false); }
+BENCHMARK(BM_CrowdFrameLivingFaceOnly)->Unit(benchmark::kMicrosecond);
+void BM_CrowdFrameCompositionOnly(benchmark::State& state) { crowd_partial(state, false, true); }
+BENCHMARK(BM_CrowdFrameCompositionOnly)->Unit(benchmark::kMicrosecond);
+
 // The floor: same agents, same memory, almost no arithmetic. Per agent it reads and
 // writes the time accumulator in the agent's hot state, reads the two keyframe rows
 // an update between keys reads from the shared bank (the agent's `keys_` pointer is

@@ -107,8 +107,9 @@ mien_embed_text(TARGET mien_runtime FILE "${CMAKE_CURRENT_LIST_DIR}/data/control
   HEADER mien/data/controls_data.hpp NAMESPACE mien::data NAME kControlsTsv)
 mien_embed_text(TARGET mien_runtime FILE "${CMAKE_CURRENT_LIST_DIR}/data/blend_priorities.tsv"
   HEADER mien/data/blend_priorities_data.hpp NAMESPACE mien::data NAME kBlendPrioritiesTsv)
-# The runtime never throws and never uses RTTI.
-target_compile_options(mien_runtime PRIVATE -fno-exceptions -fno-rtti)
+# The runtime never throws and never uses RTTI. No fused multiply-add contraction: the
+# crowd update's SIMD lanes and the per-agent path must round alike (src/lanes.hpp).
+target_compile_options(mien_runtime PRIVATE -fno-exceptions -fno-rtti -ffp-contract=off)
 if(TARGET mien::warnings)
   target_link_libraries(mien_runtime PRIVATE $<BUILD_INTERFACE:mien::warnings>)
 else()

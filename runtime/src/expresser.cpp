@@ -15,6 +15,7 @@
 // moving at most kShareRate per second; gains, mix amounts and driven controls ease over >= kMinEaseSeconds.
 #include "mien/expresser.hpp"
 
+#include "lanes.hpp"
 #include "liveliness_engine.hpp"
 #include "mien/data/blend_priorities_data.hpp"
 #include "playback_kernels.hpp"
@@ -131,7 +132,7 @@ void Expresser::Ease::start(float now, float target, float secs) noexcept {
 
 // The living-face state lives in opaque storage so the public header does not carry
 // the engine's internals.
-static_assert(sizeof(live::State) <= 160 && alignof(live::State) <= 8, "grow Expresser::live_state_");
+static_assert(sizeof(live::State) <= 256 && alignof(live::State) <= 16, "grow Expresser::live_state_");
 static_assert(sizeof(live::Controls) <= 64 && alignof(live::Controls) <= 8, "grow Expresser::live_controls_");
 #define MIEN_LIVE_STATE(x) (*std::launder(reinterpret_cast<live::State*>((x).live_state_.data())))
 #define MIEN_LIVE_STATE_C(x) (*std::launder(reinterpret_cast<const live::State*>((x).live_state_.data())))
@@ -566,6 +567,16 @@ void Expresser::retarget_shares() noexcept {
 }
 
 void Expresser::compose(float dt) noexcept {
+  if (!compose_layers(dt)) return;
+  live::filters(MIEN_LIVE_STATE(*this));
+  apply_living_face();
+}
+
+void Expresser::apply_living_face() noexcept {
+  live::apply(MIEN_LIVE_STATE_C(*this), options_.liveliness, MIEN_LIVE_CONTROLS(*this), out_.data());
+}
+
+bool Expresser::compose_layers(float dt) noexcept {
   const std::size_t C = control_count_;
   bool mult_dirty = false;
   // Region gains, cached in gain_now_ while they ease.
@@ -688,15 +699,67 @@ void Expresser::compose(float dt) noexcept {
     ctx.look_at = look_;
     ctx.look_yaw = look_yaw_;
     ctx.look_pitch = look_pitch_;
-    live::step(ls, options_.liveliness, ctx, dt);
-    live::apply(ls, options_.liveliness, lc, out);
-  } else if (!has_overlay_ && !shares_moving_ && layers_idle()) {
-    layered_ = false;  // out_ equals pose_ now: weights() may read it again
+    live::prepare(ls, options_.liveliness, ctx, dt);  // then the filters and apply (compose, update_all)
+    return true;
   }
+  if (!has_overlay_ && !shares_moving_ && layers_idle()) layered_ = false;  // out_ equals pose_: weights() may read it again
+  return false;
 }
 
+// The cache lines an update reads and writes, a few agents ahead: a layered agent's
+// state is spread over ~1 KB of a 3 KB object (pose, composed weights, per-control
+// gains, overlay, the living face), too scattered for the hardware prefetcher to follow.
+constexpr std::size_t kPrefetchAhead = 3;
+template <class T>
+void prefetch_range(const T& x) noexcept {
+  const char* p = reinterpret_cast<const char*>(&x);
+  for (std::size_t b = 0; b < sizeof(T); b += 64) __builtin_prefetch(p + b, 1);
+}
+void Expresser::prefetch_hot(const Expresser& a) noexcept {
+  __builtin_prefetch(&a, 1);
+  __builtin_prefetch(reinterpret_cast<const char*>(&a) + 64, 1);
+  const std::size_t bytes = a.control_count_ * sizeof(float);
+  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(reinterpret_cast<const char*>(a.pose_.data()) + b, 1);
+  if (!a.layered_) return;
+  for (std::size_t b = 0; b < bytes; b += 64) {
+    __builtin_prefetch(reinterpret_cast<const char*>(a.out_.data()) + b, 1);
+    __builtin_prefetch(reinterpret_cast<const char*>(a.mult_.data()) + b, 0);
+    __builtin_prefetch(reinterpret_cast<const char*>(a.overlay_.data()) + b, 0);
+  }
+  __builtin_prefetch(&a.gains_moving_, 1);  // the layers' flags
+  __builtin_prefetch(&a.given_, 1);
+  prefetch_range(a.live_state_);
+  prefetch_range(a.live_controls_);
+}
+
+// update() on every agent, except that the living face's filters of lanes::kWidth
+// agents at a time run in SIMD lanes (live::filters_wide) between their prepare() and
+// apply(): agents are independent, so deferring an agent's filters and apply() past the
+// next agents' updates changes nothing.
 void update_all(std::span<Expresser> agents, float dt) noexcept {
-  for (Expresser& a : agents) a.update(dt);
+  if (!(dt > 0.0f && std::isfinite(dt))) dt = 0.0f;  // as update() does
+  constexpr std::size_t W = lanes::kWidth;
+  Expresser* pending[W];
+  live::State* states[W];
+  std::size_t n = 0;
+  const std::size_t count = agents.size();
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i + kPrefetchAhead < count) Expresser::prefetch_hot(agents[i + kPrefetchAhead]);
+    Expresser& a = agents[i];
+    if (a.control_count_ == 0) continue;  // unbound
+    a.play_primary(dt);
+    if (!a.layered_ || !a.compose_layers(dt)) continue;
+    pending[n] = &a;
+    states[n] = &MIEN_LIVE_STATE(a);
+    if (++n < W) continue;
+    live::filters_wide(states);
+    for (Expresser* p : pending) p->apply_living_face();
+    n = 0;
+  }
+  for (std::size_t i = 0; i < n; ++i) {  // the last few: one at a time, the same filters
+    live::filters(*states[i]);
+    pending[i]->apply_living_face();
+  }
 }
 
 }  // namespace mien

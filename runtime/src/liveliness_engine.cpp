@@ -58,6 +58,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lanes.hpp"
 #include "random.hpp"
 
 namespace mien::live {
@@ -80,7 +81,6 @@ constexpr double kTwoPi = 6.283185307179586;
 float clamp01(float x) noexcept { return x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f; }  // NaN -> 0
 float nonneg(float x) noexcept { return x > 0.0f && x < 1e30f ? x : 0.0f; }        // NaN, inf -> 0
 float duration(float x) noexcept { return x > kTinyTime && x < 1e30f ? x : kTinyTime; }
-float clamp_abs(float x, float limit) noexcept { return x > limit ? limit : (x < -limit ? -limit : x); }
 float finite_or_zero(float x) noexcept { return std::isfinite(x) ? x : 0.0f; }
 
 using kernels::ease;  // the same easing as every transition (playback_kernels.hpp)
@@ -153,38 +153,28 @@ void new_fixation(State& s, const LivelinessOptions& o, const Context& c, float 
   s.away_pitch = kAwayPitchShare * size * static_cast<float>(std::sin(dir));
 }
 
-// Critically damped second order toward `target` (omega = 1 / tau), implicit Euler:
-// v = (v + w^2 dt (target - x)) / (1 + w dt (2 + w dt)), with a = w^2 dt and
-// b = 1 / (1 + w dt (2 + w dt)) computed once per dt (refresh()).
-void damp2(float& x, float& v, float target, float a, float b, float dt) noexcept {
-  v = (v + a * (target - x)) * b;
-  x += v * dt;
-}
-
 float per_degree(float range) noexcept { return range > 0.0f && range < 1e30f ? 1.0f / range : 0.0f; }
 
 // The per-step coefficients for this dt and these options.
 void refresh(State& s, const LivelinessOptions& o, float dt) noexcept {
   const GazeOptions& g = o.gaze_options;
   s.coef_dt = dt;
-  s.k_drift = dt / (kDriftSeconds + dt);
-  s.k_eye = dt / (nonneg(g.eye_seconds) + dt);
-  s.k_breath = dt / (kBreathGainSeconds + dt);
+  s.f[kKDrift] = dt / (kDriftSeconds + dt);
+  s.f[kKEye] = dt / (nonneg(g.eye_seconds) + dt);
+  s.f[kKBreath] = dt / (kBreathGainSeconds + dt);
+  // The head: critically damped second order toward its target (omega = 1 / tau),
+  // implicit Euler: v = (v + w^2 dt (target - x)) / (1 + w dt (2 + w dt)), x += v dt,
+  // with a = w^2 dt and b = 1 / (1 + w dt (2 + w dt)).
   const float w = 1.0f / duration(g.head_seconds);
   const float wdt = w * dt;
-  s.head_a = w * wdt;
-  s.head_b = 1.0f / (1.0f + wdt * (2.0f + wdt));
-  s.breath_step = dt * nonneg(o.breaths_per_minute) * (1.0f / 60.0f);
+  s.f[kHeadA] = w * wdt;
+  s.f[kHeadB] = 1.0f / (1.0f + wdt * (2.0f + wdt));
+  s.f[kBreathStep] = dt * nonneg(o.breaths_per_minute) * (1.0f / 60.0f);
   s.blink_step = dt * (1.0f / 60.0f) / (1.0f + clamp01(o.blinks.double_share));
   s.inv_eye_yaw = per_degree(g.eye_yaw_degrees);
   s.inv_eye_pitch = per_degree(g.eye_pitch_degrees);
   s.inv_head_yaw = per_degree(g.head_yaw_degrees);
   s.inv_head_pitch = per_degree(g.head_pitch_degrees);
-}
-
-float head_share(float gaze, float comfort, float head_range) noexcept {
-  const float a = std::min(std::max(std::fabs(gaze) - comfort, 0.0f), head_range);
-  return gaze < 0.0f ? -a : a;
 }
 
 // Adds `offset` (weight units, + toward `pos`) to a signed pair of controls. Where the
@@ -251,15 +241,88 @@ void init(State& s, std::uint64_t seed, const LivelinessOptions& o) noexcept {
   s.fixation_wait = rnd::uniform01(s.rng) * fixation_seconds(s.rng, o.gaze_options);
   s.micro_wait = rnd::uniform01(s.rng) * (kMicroMinSeconds + kMicroMeanSeconds);
   s.drift_wait = rnd::uniform01(s.rng) * (kDriftMinWait + kDriftWaitSpread);
-  s.drift_target = 2.0f * rnd::uniform01(s.rng) - 1.0f;
-  s.breath_phase = rnd::uniform01(s.rng);
-  s.breath_gain = dials_of(o).breathing;
+  s.f[kDriftTarget] = 2.0f * rnd::uniform01(s.rng) - 1.0f;
+  s.f[kBreathPhase] = rnd::uniform01(s.rng);
+  s.f[kBreathGain] = dials_of(o).breathing;
   s.eye_contact = true;
-  s.active = o.enabled;
-  s.turns_active = o.enabled;
+  s.f[kActive] = o.enabled ? 1.0f : 0.0f;
+  s.f[kTurns] = o.enabled ? 1.0f : 0.0f;
 }
 
-void step(State& s, const LivelinessOptions& o, const Context& c, float dt) noexcept {
+namespace {
+
+// The filters of one step, over one agent (V = float) or one SIMD lane per agent
+// (lanes.hpp): the same operations in the same order either way. f[k] is field k.
+//   head drift: two first-order stages toward kDriftDegrees x dial x target
+//   gaze G   = clamp(look + dial x (glance + microsaccade), +-(E + H))
+//   head     : critically damped toward head_share(G), the eyes' counter-rotation
+//              (vestibulo-ocular reflex), then the eyes first order toward G - head
+//   breathing: phase advances, the dial eases; the wind-down test (turns, active)
+template <class V>
+V clamp_abs(V x, V limit) noexcept {
+  using namespace lanes;
+  return vmin(vmax(x, vneg(limit)), limit);
+}
+
+template <class V>
+V head_share(V gaze, V comfort, V head_range) noexcept {
+  using namespace lanes;
+  const V zero = splat(0.0f, gaze);
+  const V a = vmin(vmax(vabs(gaze) - comfort, zero), head_range);
+  return sel(lt(gaze, zero), vneg(a), a);
+}
+
+template <class V>
+void run_filters(V* f) noexcept {
+  using namespace lanes;
+  const V zero = splat(0.0f, f[0]);
+  // The head's angle before this step: the eyes counter-rotate by what it moves.
+  const V head_y0 = f[kHeadYaw] + f[kDriftYaw], head_p0 = f[kHeadPitch];
+  // Head drift (always filtered, so it fades out when the dial or layer goes off).
+  const V kd = f[kKDrift];
+  f[kDriftMid] = f[kDriftMid] + (kDriftDegrees * f[kDialHead] * f[kDriftTarget] - f[kDriftMid]) * kd;
+  f[kDriftYaw] = f[kDriftYaw] + (f[kDriftMid] - f[kDriftYaw]) * kd;
+  // Look-at: eyes lead, head follows.
+  const V ey = f[kEyeRangeYaw], ep = f[kEyeRangePitch];
+  const V gy = clamp_abs(f[kLookYaw] + f[kDialGaze] * (f[kAwayYaw] + f[kMicroYaw]), ey + f[kHeadRangeYaw]);
+  const V gp = clamp_abs(f[kLookPitch] + f[kDialGaze] * (f[kAwayPitch] + f[kMicroPitch]), ep + f[kHeadRangePitch]);
+  const V ha = f[kHeadA], hb = f[kHeadB], dt = f[kDt];
+  f[kHeadYawV] = (f[kHeadYawV] + ha * (head_share(gy, f[kComfortYaw], f[kHeadRangeYaw]) - f[kHeadYaw])) * hb;
+  f[kHeadYaw] = f[kHeadYaw] + f[kHeadYawV] * dt;
+  f[kHeadPitchV] = (f[kHeadPitchV] + ha * (head_share(gp, f[kComfortPitch], f[kHeadRangePitch]) - f[kHeadPitch])) * hb;
+  f[kHeadPitch] = f[kHeadPitch] + f[kHeadPitchV] * dt;
+  // Vestibulo-ocular reflex: the eyes first undo this step's head motion (so a gaze on
+  // target stays there exactly while the head moves), then move toward their target.
+  V eye_y = clamp_abs(f[kEyeYaw] - (f[kHeadYaw] + f[kDriftYaw] - head_y0), ey);
+  V eye_p = clamp_abs(f[kEyePitch] - (f[kHeadPitch] - head_p0), ep);
+  const V ke = f[kKEye];
+  const auto moving = gt(ke, zero);
+  eye_y = sel(moving, eye_y + (clamp_abs(gy - f[kHeadYaw] - f[kDriftYaw], ey) - eye_y) * ke, eye_y);
+  eye_p = sel(moving, eye_p + (clamp_abs(gp - f[kHeadPitch], ep) - eye_p) * ke, eye_p);
+  f[kEyeYaw] = eye_y;
+  f[kEyePitch] = eye_p;
+  // Breathing.
+  const V phase = f[kBreathPhase] + f[kBreathStep];
+  f[kBreathPhase] = sel(ge(phase, splat(1.0f, phase)), sel(lt(phase, splat(1e6f, phase)), frac_pos(phase), zero), phase);
+  const V gain = f[kBreathGain] + (f[kDialBreath] - f[kBreathGain]) * f[kKBreath];
+  f[kBreathGain] = sel(mand(le(f[kDialBreath], zero), lt(gain, splat(1e-3f, gain))), zero, gain);
+  // What apply() has to write: with the layer off and no look-at, the turns stop once
+  // eyes, head and drift are home (set exactly to rest).
+  const V a = vabs(f[kEyeYaw]) + vabs(f[kEyePitch]) + vabs(f[kHeadYaw]) + vabs(f[kHeadPitch]) +
+              vabs(f[kDriftYaw]) + vabs(f[kDriftMid]);
+  const V v = vabs(f[kHeadYawV]) + vabs(f[kHeadPitchV]);
+  const V eps = splat(kRestEpsilon, a);
+  const auto home = mand(mnot(gt(f[kKeepTurns], zero)), mand(lt(a, eps), lt(v, eps)));
+  for (const Field k : {kEyeYaw, kEyePitch, kHeadYaw, kHeadPitch, kHeadYawV, kHeadPitchV, kDriftYaw, kDriftMid})
+    f[k] = sel(home, zero, f[k]);
+  const auto turns = mnot(home);
+  f[kTurns] = ones_where(turns);
+  f[kActive] = ones_where(mor(turns, mor(gt(f[kBlinking], zero), gt(f[kBreathGain], zero))));
+}
+
+}  // namespace
+
+void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) noexcept {
   if (!(dt >= 0.0f) || !(dt < 1e30f)) dt = 0.0f;
   if (dt > kMaxStep) dt = kMaxStep;  // a longer step (a pause) counts as one second
   if (dt != s.coef_dt) refresh(s, o, dt);
@@ -307,77 +370,86 @@ void step(State& s, const LivelinessOptions& o, const Context& c, float dt) noex
       s.micro_wait = std::max(s.micro_wait + kMicroMinSeconds + rnd::exponential(s.rng, kMicroMeanSeconds),
                               kMicroMinSeconds);
       const float m = nonneg(g.microsaccade_degrees);
-      s.micro_yaw = m * (2.0f * rnd::uniform01(s.rng) - 1.0f);
-      s.micro_pitch = m * (2.0f * rnd::uniform01(s.rng) - 1.0f);
+      s.f[kMicroYaw] = m * (2.0f * rnd::uniform01(s.rng) - 1.0f);
+      s.f[kMicroPitch] = m * (2.0f * rnd::uniform01(s.rng) - 1.0f);
     }
   } else {  // no idle gaze: on the viewer (or the target), no jitter
     s.eye_contact = true;
-    s.away_yaw = s.away_pitch = s.micro_yaw = s.micro_pitch = 0.0f;
+    s.away_yaw = s.away_pitch = s.f[kMicroYaw] = s.f[kMicroPitch] = 0.0f;
   }
   s.look_at = c.look_at;
 
-  // The head's angle before this step: the eyes counter-rotate by what it moves.
-  const float head_y0 = s.head_yaw + s.drift_yaw, head_p0 = s.head_pitch;
-
-  // --- head drift (always filtered, so it fades out when the dial or layer goes off) --
+  // --- head drift's schedule ----------------------------------------------------------
   if (d.head > 0.0f) {
     s.drift_wait -= dt;
     if (s.drift_wait <= 0.0f) {
       s.drift_wait = std::max(s.drift_wait + kDriftMinWait + kDriftWaitSpread * rnd::uniform01(s.rng), kDriftMinWait);
-      s.drift_target = 2.0f * rnd::uniform01(s.rng) - 1.0f;
+      s.f[kDriftTarget] = 2.0f * rnd::uniform01(s.rng) - 1.0f;
     }
   }
-  const float kd = s.k_drift;
-  s.drift_mid += (kDriftDegrees * d.head * s.drift_target - s.drift_mid) * kd;
-  s.drift_yaw += (s.drift_mid - s.drift_yaw) * kd;
 
-  // --- look-at: eyes lead, head follows ----------------------------------------------
+  // --- what the filters read this step ------------------------------------------------
   const float ey = nonneg(g.eye_yaw_degrees), ep = nonneg(g.eye_pitch_degrees);
-  const float hy = nonneg(g.head_yaw_degrees), hp = nonneg(g.head_pitch_degrees);
   const float comfort = nonneg(g.eye_comfort_degrees);
-  const float look_y = c.look_at ? finite_or_zero(c.look_yaw) : 0.0f;
-  const float look_p = c.look_at ? finite_or_zero(c.look_pitch) : 0.0f;
-  const float gy = clamp_abs(look_y + d.gaze * (s.away_yaw + s.micro_yaw), ey + hy);
-  const float gp = clamp_abs(look_p + d.gaze * (s.away_pitch + s.micro_pitch), ep + hp);
-  damp2(s.head_yaw, s.head_yaw_v, head_share(gy, std::min(comfort, ey), hy), s.head_a, s.head_b, dt);
-  damp2(s.head_pitch, s.head_pitch_v, head_share(gp, std::min(comfort, ep), hp), s.head_a, s.head_b, dt);
-  // Vestibulo-ocular reflex: the eyes first undo this step's head motion (so a gaze on
-  // target stays there exactly while the head moves), then move toward their target.
-  s.eye_yaw = clamp_abs(s.eye_yaw - (s.head_yaw + s.drift_yaw - head_y0), ey);
-  s.eye_pitch = clamp_abs(s.eye_pitch - (s.head_pitch - head_p0), ep);
-  const float ke = s.k_eye;
-  if (ke > 0.0f) {
-    s.eye_yaw += (clamp_abs(gy - s.head_yaw - s.drift_yaw, ey) - s.eye_yaw) * ke;
-    s.eye_pitch += (clamp_abs(gp - s.head_pitch, ep) - s.eye_pitch) * ke;
-  }
+  s.f[kAwayYaw] = s.away_yaw;
+  s.f[kAwayPitch] = s.away_pitch;
+  s.f[kDialHead] = d.head;
+  s.f[kDialGaze] = d.gaze;
+  s.f[kDialBreath] = d.breathing;
+  s.f[kLookYaw] = c.look_at ? finite_or_zero(c.look_yaw) : 0.0f;
+  s.f[kLookPitch] = c.look_at ? finite_or_zero(c.look_pitch) : 0.0f;
+  s.f[kEyeRangeYaw] = ey;
+  s.f[kEyeRangePitch] = ep;
+  s.f[kHeadRangeYaw] = nonneg(g.head_yaw_degrees);
+  s.f[kHeadRangePitch] = nonneg(g.head_pitch_degrees);
+  s.f[kComfortYaw] = std::min(comfort, ey);
+  s.f[kComfortPitch] = std::min(comfort, ep);
+  s.f[kDt] = dt;
+  s.f[kKeepTurns] = o.enabled || c.look_at ? 1.0f : 0.0f;
+  s.f[kBlinking] = s.blink_t >= 0.0f ? 1.0f : 0.0f;
+}
 
-  // --- breathing ----------------------------------------------------------------------
-  s.breath_phase += s.breath_step;
-  if (s.breath_phase >= 1.0f)
-    s.breath_phase = s.breath_phase < 1e6f ? s.breath_phase - static_cast<float>(static_cast<int>(s.breath_phase)) : 0.0f;
-  s.breath_gain += (d.breathing - s.breath_gain) * s.k_breath;
-  if (d.breathing <= 0.0f && s.breath_gain < 1e-3f) s.breath_gain = 0.0f;
+void filters(State& s) noexcept { run_filters<float>(s.f.data()); }
 
-  // --- what apply() has to write --------------------------------------------------------
-  if (o.enabled || c.look_at) {
-    s.turns_active = true;
-  } else {
-    const float a = std::fabs(s.eye_yaw) + std::fabs(s.eye_pitch) + std::fabs(s.head_yaw) + std::fabs(s.head_pitch) +
-                    std::fabs(s.drift_yaw) + std::fabs(s.drift_mid);
-    const float v = std::fabs(s.head_yaw_v) + std::fabs(s.head_pitch_v);
-    if (a < kRestEpsilon && v < kRestEpsilon) {  // home: stop writing, exactly at rest
-      s.eye_yaw = s.eye_pitch = s.head_yaw = s.head_pitch = 0.0f;
-      s.head_yaw_v = s.head_pitch_v = s.drift_yaw = s.drift_mid = 0.0f;
-      s.turns_active = false;
-    } else {
-      s.turns_active = true;
-    }
+void filters_wide(State* const* states) noexcept {
+#if MIEN_LANES_SSE2
+  using V = lanes::Wide;
+  constexpr std::size_t W = lanes::kWidth;
+  // Transpose: field k of agent i -> lane i of f[k], four fields at a time.
+  V f[kFields];
+  for (std::size_t k = 0; k < kFields; k += 4) {
+    __m128 r[W];
+    for (std::size_t i = 0; i < W; ++i) r[i] = _mm_load_ps(states[i]->f.data() + k);
+    for (std::size_t i = 0; i < W; i += 4) _MM_TRANSPOSE4_PS(r[i], r[i + 1], r[i + 2], r[i + 3]);
+#if MIEN_LANES_AVX2
+    for (std::size_t j = 0; j < 4; ++j) f[k + j].v = _mm256_insertf128_ps(_mm256_castps128_ps256(r[j]), r[4 + j], 1);
+#else
+    for (std::size_t j = 0; j < 4; ++j) f[k + j].v = r[j];
+#endif
   }
-  s.active = s.turns_active || s.blink_t >= 0.0f || s.breath_gain > 0.0f;
+  run_filters<V>(f);
+  for (std::size_t k = 0; k < kWrittenFields; k += 4) {
+    __m128 r[W];
+#if MIEN_LANES_AVX2
+    for (std::size_t j = 0; j < 4; ++j) r[j] = _mm256_castps256_ps128(f[k + j].v), r[4 + j] = _mm256_extractf128_ps(f[k + j].v, 1);
+#else
+    for (std::size_t j = 0; j < 4; ++j) r[j] = f[k + j].v;
+#endif
+    for (std::size_t i = 0; i < W; i += 4) _MM_TRANSPOSE4_PS(r[i], r[i + 1], r[i + 2], r[i + 3]);
+    for (std::size_t i = 0; i < W; ++i) _mm_store_ps(states[i]->f.data() + k, r[i]);
+  }
+#else
+  for (std::size_t i = 0; i < lanes::kWidth; ++i) filters(*states[i]);
+#endif
+}
+
+void step(State& s, const LivelinessOptions& o, const Context& c, float dt) noexcept {
+  prepare(s, o, c, dt);
+  filters(s);
 }
 
 void apply(const State& s, const LivelinessOptions& o, const Controls& k, float* weights) noexcept {
-  if (!s.active || weights == nullptr) return;
+  if (s.f[kActive] == 0.0f || weights == nullptr) return;
   // Blink: over the Blink controls, holding the lids back for its duration only.
   const float b = blink_curve(s, o.blinks);
   if (b > 0.0f) {
@@ -387,15 +459,16 @@ void apply(const State& s, const LivelinessOptions& o, const Controls& k, float*
       for (const int i : k.index[static_cast<std::size_t>(r)])
         if (i >= 0) weights[i] *= 1.0f - b;
   }
-  if (s.turns_active) {
-    add_to_pair(weights, k, Role::EyesLeft, Role::EyesRight, s.eye_yaw * s.inv_eye_yaw);
-    add_to_pair(weights, k, Role::EyesUp, Role::EyesDown, s.eye_pitch * s.inv_eye_pitch);
-    add_to_pair(weights, k, Role::HeadLeft, Role::HeadRight, (s.head_yaw + s.drift_yaw) * s.inv_head_yaw);
-    add_to_pair(weights, k, Role::HeadUp, Role::HeadDown, s.head_pitch * s.inv_head_pitch);
+  if (s.f[kTurns] != 0.0f) {
+    add_to_pair(weights, k, Role::EyesLeft, Role::EyesRight, s.f[kEyeYaw] * s.inv_eye_yaw);
+    add_to_pair(weights, k, Role::EyesUp, Role::EyesDown, s.f[kEyePitch] * s.inv_eye_pitch);
+    add_to_pair(weights, k, Role::HeadLeft, Role::HeadRight, (s.f[kHeadYaw] + s.f[kDriftYaw]) * s.inv_head_yaw);
+    add_to_pair(weights, k, Role::HeadUp, Role::HeadDown, s.f[kHeadPitch] * s.inv_head_pitch);
   }
-  if (s.breath_gain > 0.0f) {
-    const float tri = s.breath_phase < 0.5f ? 2.0f * s.breath_phase : 2.0f - 2.0f * s.breath_phase;
-    const float add = kBreathAmplitude * s.breath_gain * ease(tri);  // 0.5 - 0.5 cos(2 pi phase)
+  if (s.f[kBreathGain] > 0.0f) {
+    const float phase = s.f[kBreathPhase];
+    const float tri = phase < 0.5f ? 2.0f * phase : 2.0f - 2.0f * phase;
+    const float add = kBreathAmplitude * s.f[kBreathGain] * ease(tri);  // 0.5 - 0.5 cos(2 pi phase)
     for (const int i : k.index[static_cast<std::size_t>(Role::Breath)])
       if (i >= 0) weights[i] = std::min(1.0f, weights[i] + add);
   }
@@ -406,10 +479,10 @@ LivelinessStatus status(const State& s) noexcept {
   st.blinks = s.blinks;
   st.blinking = s.blink_t >= 0.0f;
   st.eye_contact = s.eye_contact && !s.look_at;
-  st.eye_yaw = s.eye_yaw;
-  st.eye_pitch = s.eye_pitch;
-  st.head_yaw = s.head_yaw + s.drift_yaw;
-  st.head_pitch = s.head_pitch;
+  st.eye_yaw = s.f[kEyeYaw];
+  st.eye_pitch = s.f[kEyePitch];
+  st.head_yaw = s.f[kHeadYaw] + s.f[kDriftYaw];
+  st.head_pitch = s.f[kHeadPitch];
   return st;
 }
 

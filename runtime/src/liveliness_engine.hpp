@@ -34,44 +34,65 @@ struct Context {
   float look_pitch = 0.0f;
 };
 
+// The floats the per-frame filters (head drift, look-at with the eyes leading the head,
+// breathing, the wind-down test) read and write, one block per agent in this fixed
+// order: update_all transposes 4 (SSE2) or 8 (AVX2) agents' blocks into SIMD lanes and
+// runs the same filter code over them that step() runs over one agent (lanes.hpp).
+enum Field : std::uint8_t {
+  // written by the filters (the first kWrittenFields)
+  kDriftMid, kDriftYaw, kHeadYaw, kHeadYawV, kHeadPitch, kHeadPitchV, kEyeYaw, kEyePitch,
+  kBreathPhase, kBreathGain, kTurns, kActive,  // kTurns, kActive: 1 or 0
+  // read only, set by step() before the filters run
+  kDriftTarget, kDialHead, kKDrift, kAwayYaw, kAwayPitch, kMicroYaw, kMicroPitch, kDialGaze,
+  kLookYaw, kLookPitch, kEyeRangeYaw, kEyeRangePitch, kHeadRangeYaw, kHeadRangePitch,
+  kComfortYaw, kComfortPitch, kHeadA, kHeadB, kDt, kKEye, kBreathStep, kDialBreath, kKBreath,
+  kKeepTurns, kBlinking,
+  kFieldsUsed
+};
+inline constexpr std::size_t kWrittenFields = kActive + 1;
+inline constexpr std::size_t kFields = (kFieldsUsed + 7) / 8 * 8;  // whole groups of 4 and 8
+
 // Fixed-size per-agent state (liveliness_engine.cpp describes the processes).
 struct State {
+  // gaze, head, drift and breathing: f[kEyeYaw] etc. (degrees; head velocity in deg/s;
+  // breath phase in [0,1) and the eased dial; head drift as two first-order stages)
+  alignas(16) std::array<float, kFields> f{};
   std::uint64_t rng = 0;
   // blink
   float blink_wait = 0.0f;   // mean blink intervals (normalised) until the next event may start
   float blink_t = -1.0f;     // seconds into the current blink event, < 0: none
   float blink_rest = 0.0f;   // seconds until a blink may start again (min_interval_seconds)
   std::uint32_t blinks = 0;  // blinks started (each blink of a double counts)
-  // gaze: current eye (relative to the head) and head angles, degrees; head velocity
-  float eye_yaw = 0.0f, eye_pitch = 0.0f;
-  float head_yaw = 0.0f, head_pitch = 0.0f, head_yaw_v = 0.0f, head_pitch_v = 0.0f;
-  // idle gaze: the current glance away (0 while in eye contact), fixation timer, jitter
-  float away_yaw = 0.0f, away_pitch = 0.0f;
+  // idle gaze: the glance away, the fixation timer, the microsaccade timer, the head
+  // drift's timer (the jitter and the drift target are in f)
+  float away_yaw = 0.0f, away_pitch = 0.0f;  // the current glance away (0 while in eye contact)
   float fixation_wait = 0.0f;
-  float micro_yaw = 0.0f, micro_pitch = 0.0f, micro_wait = 0.0f;
-  // breathing (phase in [0,1), eased dial) and head drift (two first-order stages)
-  float breath_phase = 0.0f, breath_gain = 0.0f;
-  float drift_yaw = 0.0f, drift_mid = 0.0f, drift_target = 0.0f, drift_wait = 0.0f;
+  float micro_wait = 0.0f;
+  float drift_wait = 0.0f;
   // Per-step coefficients for the last dt and options (coef_dt < 0: to recompute), so a
-  // fixed-step game pays no division per frame.
+  // fixed-step game pays no division per frame (k_drift, k_eye, k_breath, head_a,
+  // head_b, breath_step live in f).
   float coef_dt = -1.0f;
-  float k_drift = 0.0f, k_eye = 0.0f, k_breath = 0.0f;  // dt / (tau + dt) per filter
-  float head_a = 0.0f, head_b = 0.0f;                   // the head's damped step (damp2)
-  float breath_step = 0.0f, blink_step = 0.0f;          // phase per step; waits per step per blink/min
+  float blink_step = 0.0f;  // waits per step per blink/min
   float inv_eye_yaw = 0.0f, inv_eye_pitch = 0.0f, inv_head_yaw = 0.0f, inv_head_pitch = 0.0f;  // weight per degree
   bool double_blink = false;    // the current event is a double blink
   bool second_counted = false;  // its second blink has been counted
   bool eye_contact = true;      // the current fixation is on the viewer (or the look-at target)
   bool look_at = false;         // a look-at target was set at the last step
-  bool turns_active = false;    // apply() writes the turn controls
-  bool active = false;          // apply() writes anything at all
 };
-static_assert(sizeof(State) <= 160, "State lives in every agent: keep it small");
+static_assert(sizeof(State) <= 256, "State lives in every living agent: keep it small");
 
 void init(State& s, std::uint64_t seed, const LivelinessOptions& o) noexcept;
 // Advances the layer by dt (>= 0, finite; the caller filters bad dt; a step longer
 // than one second is taken as one second: huge steps stay numerically safe).
 void step(State& s, const LivelinessOptions& o, const Context& c, float dt) noexcept;
+// step() in two halves, for update_all: the timers and rare events of one agent (blinks,
+// fixations, microsaccades, drift targets; libm at events only), then the filters.
+// step(s, ...) is prepare(s, ...) then filters(s); filters_wide() runs the filters of
+// lanes::kWidth agents at once, with results equal to the last bit to filters() on each.
+void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) noexcept;
+void filters(State& s) noexcept;
+void filters_wide(State* const* states) noexcept;
 // Writes the layer into `weights` (bank order, already holding the expression): a
 // blink overrides the Blink controls and holds back LidRaise/LidTighten/LidDroop for its
 // duration only; gaze and head angles add to the turn controls as signed pairs
@@ -88,6 +109,6 @@ inline void options_changed(State& s) noexcept { s.coef_dt = -1.0f; }
 // still winding down after being switched off (a blink finishing, breathing fading,
 // eyes and head going home). While this is true the caller should keep calling
 // step()/apply() even with the layer off, or the wind-down is cut short.
-inline bool active(const State& s) noexcept { return s.active; }
+inline bool active(const State& s) noexcept { return s.f[kActive] != 0.0f; }
 
 }  // namespace mien::live

@@ -1,8 +1,10 @@
 // tests/runtime/crowd_test.cpp — the batch path: update_all over a span of agents
-// equals updating each one, and several threads sharing one Bank give the same
-// result as one thread.
+// equals updating each one (to the last bit, the living face's SIMD lanes included), and
+// several threads sharing one Bank give the same result as one thread.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <thread>
 
 #include "mien/expresser.hpp"
@@ -62,6 +64,85 @@ TEST(Crowd, UpdateAllEqualsUpdatingEachAgent) {
   }
   for (std::size_t i = 0; i < a.size(); ++i)
     ASSERT_TRUE(std::equal(a[i].weights().begin(), a[i].weights().end(), b[i].weights().begin())) << i;
+}
+
+// The living face in update_all runs its filters in SIMD lanes (4 agents with SSE2, 8
+// with AVX2); update() runs them one agent at a time. Every layer changes during the run
+// (emotions, mixes, driven controls, gains, look-at on and off, speaking, the dials and
+// the layer itself switched off and on, a dt that changes and a long pause), agents
+// with and without the living face are interleaved so the lanes take non-adjacent agents,
+// and the count is not a multiple of 8 (the last agents go one at a time). Sized for the
+// sanitizer builds: 2,003 agents x 600 frames (1.2 M agent-frames per path) rather than
+// the 10,000 x 600, which takes tens of seconds under ASan.
+void every_layer_call(Expresser& x, std::size_t i, int f, std::size_t controls) {
+  const std::size_t k = static_cast<std::size_t>(f) + i;
+  if (k % 97 == 0) x.express(kBasicEmotions[(k / 97) % 6], 0.3f + 0.07f * static_cast<float>(k % 10));
+  if ((k + 2 * i) % 151 == 0) x.blend(kBasicEmotions[(k / 151 + 2) % 6], (k / 151) % 3 == 2 ? 0.0f : 0.6f);
+  if ((k + i) % 173 == 0) (void)x.drive(k % controls, (k / 173) % 2 ? 0.0f : 0.5f, 0.2f);
+  if ((k + 3 * i) % 131 == 0) x.set_region_gain(Region::Mouth, (k / 131) % 2 ? 1.0f : 0.4f);
+  if (k % 59 == 0) x.look_at(static_cast<float>(k % 90) - 45.0f, static_cast<float>(k % 30) - 15.0f);
+  if (k % 211 == 0) x.look_ahead();
+  if (k % 89 == 0) x.set_speaking((k / 89) % 2 == 0);
+  if (k % 257 == 0) {
+    LivelinessOptions o;
+    o.enabled = (k / 257) % 4 != 3;  // now and then off: the layer winds down, then on again
+    o.blink = static_cast<float>(k % 5) / 4.0f;
+    o.gaze = static_cast<float>((k / 5) % 5) / 4.0f;
+    o.breathing = static_cast<float>((k / 25) % 3) / 2.0f;
+    o.head_motion = static_cast<float>(k % 3) / 2.0f;
+    o.stillness = static_cast<float>(k % 4) / 8.0f;
+    o.breaths_per_minute = 10.0f + static_cast<float>(k % 9);
+    o.gaze_options.head_seconds = 0.08f + 0.02f * static_cast<float>(k % 5);
+    EXPECT_TRUE(x.set_liveliness(o).ok());
+  }
+}
+
+TEST(Crowd, BatchedLivingFaceEqualsEachAgentToTheLastBit) {
+  const auto blob = test::prototype_blob(2, 5);
+  const Bank bank = blob.open().value();
+  constexpr std::size_t kAgents = 2003;
+  auto make = [&] {
+    std::vector<Expresser> agents;
+    agents.reserve(kAgents);
+    for (std::size_t i = 0; i < kAgents; ++i) {
+      ExpresserOptions o{.seed = i * 7919, .after_play = i % 2 ? AfterPlay::Loop : AfterPlay::Relax};
+      o.liveliness.enabled = i % 5 != 0;  // every fifth agent: no living face (until a call turns it on)
+      o.liveliness.blinks.double_share = 0.3f;
+      agents.push_back(Expresser::create(bank, o).value());
+    }
+    return agents;
+  };
+  auto batched = make();
+  auto each = make();
+  std::uint64_t blinks = 0;
+  std::size_t turned = 0, breathing = 0;
+  const int breath_index = bank.find_control("AU38");  // nostril dilator: the Breath role
+  const std::size_t breath = breath_index < 0 ? bank.control_count() : static_cast<std::size_t>(breath_index);
+  for (int f = 0; f < 600; ++f) {
+    for (std::size_t i = 0; i < kAgents; ++i) {
+      every_layer_call(batched[i], i, f, bank.control_count());
+      every_layer_call(each[i], i, f, bank.control_count());
+    }
+    const float dt = f == 300 ? 2.5f : f % 150 == 149 ? 0.0f : (f / 150) % 2 ? 1.0f / 30.0f : 1.0f / 60.0f;
+    update_all(batched, dt);
+    for (auto& x : each) x.update(dt);
+    for (std::size_t i = 0; i < kAgents; ++i) {
+      const auto a = batched[i].weights(), b = each[i].weights();
+      ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0) << "agent " << i << ", frame " << f;
+      const LivelinessStatus sa = batched[i].liveliness(), sb = each[i].liveliness();
+      ASSERT_EQ(std::memcmp(&sa.eye_yaw, &sb.eye_yaw, 4 * sizeof(float)), 0) << "agent " << i << ", frame " << f;
+      ASSERT_EQ(sa.blinks, sb.blinks);
+      if (f == 599) blinks += sa.blinks;
+      turned += std::fabs(sa.head_yaw) > 1.0f;
+      if (breath < bank.control_count()) breathing += a[breath] > 0.01f;
+    }
+  }
+  // The layers did move: blinks, head turns, breathing.
+  EXPECT_GT(blinks, kAgents * 2);
+  EXPECT_GT(turned, kAgents * 60);
+  if (breath < bank.control_count()) {
+    EXPECT_GT(breathing, kAgents * 60);
+  }
 }
 
 class CrowdThreads : public ::testing::TestWithParam<bool> {};

@@ -141,6 +141,10 @@ class Expresser {
   void restart_play(float attack_seconds) noexcept;
   void play_primary(float dt) noexcept;
   void compose(float dt) noexcept;
+  bool compose_layers(float dt) noexcept;  // true: the living face's filters and apply() are to run
+  void apply_living_face() noexcept;
+  static void prefetch_hot(const Expresser& a) noexcept;
+  friend void update_all(std::span<Expresser> agents, float dt) noexcept;
   void retarget_shares() noexcept;
   void remember(Emotion emotion, int idx) noexcept;
   void layer_on() noexcept;
@@ -222,7 +226,7 @@ class Expresser {
   bool speaking_ = false;
   bool look_ = false;
   float look_yaw_ = 0.0f, look_pitch_ = 0.0f;
-  alignas(8) std::array<std::byte, 160> live_state_{};     // live::State
+  alignas(16) std::array<std::byte, 256> live_state_{};    // live::State
   alignas(8) std::array<std::byte, 64> live_controls_{};   // live::Controls
   // --- cold state: touched by express() --------------------------------------------
   const Bank* bank_ = nullptr;
@@ -234,8 +238,13 @@ class Expresser {
   std::array<std::array<std::uint16_t, kRecentPicks>, kEmotionCount> recent_{};
 };
 
-// Batch path for crowds: updates every agent by dt. Agents are independent and the
-// Bank is immutable, so disjoint sub-spans may be updated on different threads.
+// Batch path for crowds: updates every agent by dt, with the same results to the last
+// bit as calling update(dt) on each. The living face's per-frame filters (head drift,
+// look-at with the eyes leading the head, breathing) run for 4 agents at once with SSE2
+// (8 with AVX2 when the build enables it, -mavx2: chosen at compile time), over the
+// agents whose living face is on or winding down. Allocation-free, no shared state:
+// agents are independent and the Bank is immutable, so disjoint sub-spans may be
+// updated on different threads.
 void update_all(std::span<Expresser> agents, float dt) noexcept;
 
 // The easing every transition uses: 0.5 - 0.5 cos(pi f), f clamped to [0,1].
