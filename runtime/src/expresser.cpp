@@ -728,6 +728,12 @@ void Expresser::prefetch_hot(const Expresser& a) noexcept {
   }
   __builtin_prefetch(&a.gains_moving_, 1);  // the layers' flags
   __builtin_prefetch(&a.given_, 1);
+  for (const Mix& m : a.mix_) {  // each mix's timing and state (its sparse values only when it plays)
+    __builtin_prefetch(&m.emotion, 1);
+    __builtin_prefetch(&m.posed, 1);
+  }
+  prefetch_range(a.driven_);
+  __builtin_prefetch(&a.options_.liveliness, 0);
   prefetch_range(a.live_state_);
   prefetch_range(a.live_controls_);
 }
