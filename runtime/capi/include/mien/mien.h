@@ -277,8 +277,11 @@ MIEN_API void mien_crowd_destroy(mien_crowd* crowd);
 MIEN_API size_t mien_crowd_size(const mien_crowd* crowd);
 /* Agent `index` (owned by the crowd; NULL when out of range): every agent call works on it. */
 MIEN_API mien_expresser* mien_crowd_agent(mien_crowd* crowd, size_t index);
-/* Updates agents [first, first + count) by dt (clamped to the crowd). Disjoint ranges
- * may be updated from different threads at once. */
+/* Updates agents [first, first + count) by dt (clamped to the crowd): mien::update_all,
+ * which runs the living face's per-frame filters for 4 agents at once (SSE2; 8 with
+ * AVX2 when libmien is built with it) and gives the same weights, to the last bit, as
+ * mien_update on each agent. Disjoint ranges may be updated from different threads at
+ * once. */
 MIEN_API void mien_crowd_update(mien_crowd* crowd, size_t first, size_t count, float dt);
 
 /* ---- rig maps: bank controls -> a rig's morph targets ------------------------------ */
