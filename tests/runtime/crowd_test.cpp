@@ -72,8 +72,10 @@ TEST(Crowd, UpdateAllEqualsUpdatingEachAgent) {
 // the layer itself switched off and on, a dt that changes and a long pause), agents
 // with and without the living face are interleaved so the lanes take non-adjacent agents,
 // and the count is not a multiple of 8 (the last agents go one at a time). Sized for the
-// sanitizer builds: 2,003 agents x 600 frames (1.2 M agent-frames per path) rather than
-// the 10,000 x 600, which takes tens of seconds under ASan.
+// sanitizer builds: 1,003 agents x 600 frames (0.6 M agent-frames per path; ~0.3 s in
+// Release, ~3 s under ASan+UBSan) rather than the 10,000 x 600 (~30 s under
+// ASan). One thread: its suite is CrowdBatch, not Crowd, so the TSan workflow (which
+// runs ^Crowd\. for the threaded tests) leaves it out.
 void every_layer_call(Expresser& x, std::size_t i, int f, std::size_t controls) {
   const std::size_t k = static_cast<std::size_t>(f) + i;
   if (k % 97 == 0) x.express(kBasicEmotions[(k / 97) % 6], 0.3f + 0.07f * static_cast<float>(k % 10));
@@ -97,10 +99,10 @@ void every_layer_call(Expresser& x, std::size_t i, int f, std::size_t controls) 
   }
 }
 
-TEST(Crowd, BatchedLivingFaceEqualsEachAgentToTheLastBit) {
+TEST(CrowdBatch, LivingFaceEqualsEachAgentToTheLastBit) {
   const auto blob = test::prototype_blob(2, 5);
   const Bank bank = blob.open().value();
-  constexpr std::size_t kAgents = 2003;
+  constexpr std::size_t kAgents = 1003;
   auto make = [&] {
     std::vector<Expresser> agents;
     agents.reserve(kAgents);
