@@ -171,6 +171,15 @@ void refresh(State& s, const LivelinessOptions& o, float dt) noexcept {
   s.f[kHeadB] = 1.0f / (1.0f + wdt * (2.0f + wdt));
   s.f[kBreathStep] = dt * nonneg(o.breaths_per_minute) * (1.0f / 60.0f);
   s.blink_step = dt * (1.0f / 60.0f) / (1.0f + clamp01(o.blinks.double_share));
+  // The look-at's ranges (degrees) for the filters.
+  const float ey = nonneg(g.eye_yaw_degrees), ep = nonneg(g.eye_pitch_degrees);
+  const float comfort = nonneg(g.eye_comfort_degrees);
+  s.f[kEyeRangeYaw] = ey;
+  s.f[kEyeRangePitch] = ep;
+  s.f[kHeadRangeYaw] = nonneg(g.head_yaw_degrees);
+  s.f[kHeadRangePitch] = nonneg(g.head_pitch_degrees);
+  s.f[kComfortYaw] = std::min(comfort, ey);
+  s.f[kComfortPitch] = std::min(comfort, ep);
   s.inv_eye_yaw = per_degree(g.eye_yaw_degrees);
   s.inv_eye_pitch = per_degree(g.eye_pitch_degrees);
   s.inv_head_yaw = per_degree(g.head_yaw_degrees);
@@ -389,8 +398,6 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   }
 
   // --- what the filters read this step ------------------------------------------------
-  const float ey = nonneg(g.eye_yaw_degrees), ep = nonneg(g.eye_pitch_degrees);
-  const float comfort = nonneg(g.eye_comfort_degrees);
   s.f[kAwayYaw] = s.away_yaw;
   s.f[kAwayPitch] = s.away_pitch;
   s.f[kDialHead] = d.head;
@@ -398,12 +405,6 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   s.f[kDialBreath] = d.breathing;
   s.f[kLookYaw] = c.look_at ? finite_or_zero(c.look_yaw) : 0.0f;
   s.f[kLookPitch] = c.look_at ? finite_or_zero(c.look_pitch) : 0.0f;
-  s.f[kEyeRangeYaw] = ey;
-  s.f[kEyeRangePitch] = ep;
-  s.f[kHeadRangeYaw] = nonneg(g.head_yaw_degrees);
-  s.f[kHeadRangePitch] = nonneg(g.head_pitch_degrees);
-  s.f[kComfortYaw] = std::min(comfort, ey);
-  s.f[kComfortPitch] = std::min(comfort, ep);
   s.f[kDt] = dt;
   s.f[kKeepTurns] = o.enabled || c.look_at ? 1.0f : 0.0f;
   s.f[kBlinking] = s.blink_t >= 0.0f ? 1.0f : 0.0f;

@@ -42,7 +42,8 @@ enum Field : std::uint8_t {
   // written by the filters (the first kWrittenFields)
   kDriftMid, kDriftYaw, kHeadYaw, kHeadYawV, kHeadPitch, kHeadPitchV, kEyeYaw, kEyePitch,
   kBreathPhase, kBreathGain, kTurns, kActive,  // kTurns, kActive: 1 or 0
-  // read only, set by step() before the filters run
+  // read only, set by step() before the filters run (the ranges and the per-step
+  // coefficients when the options or dt change: options_changed())
   kDriftTarget, kDialHead, kKDrift, kAwayYaw, kAwayPitch, kMicroYaw, kMicroPitch, kDialGaze,
   kLookYaw, kLookPitch, kEyeRangeYaw, kEyeRangePitch, kHeadRangeYaw, kHeadRangePitch,
   kComfortYaw, kComfortPitch, kHeadA, kHeadB, kDt, kKEye, kBreathStep, kDialBreath, kKBreath,
