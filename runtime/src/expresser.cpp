@@ -709,31 +709,44 @@ bool Expresser::compose_layers(float dt) noexcept {
 // The cache lines an update reads and writes, a few agents ahead: a layered agent's
 // state is spread over ~1 KB of a 3 KB object (pose, composed weights, per-control
 // gains, overlay, the living face), too scattered for the hardware prefetcher to follow.
+namespace {
 constexpr std::size_t kPrefetchAhead = 3;
+inline void prefetch(const void* p, bool write = true) noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+  if (write)
+    __builtin_prefetch(p, 1);
+  else
+    __builtin_prefetch(p, 0);
+#else
+  (void)p, (void)write;  // a hint only: without it the results are the same
+#endif
+}
 template <class T>
 void prefetch_range(const T& x) noexcept {
   const char* p = reinterpret_cast<const char*>(&x);
-  for (std::size_t b = 0; b < sizeof(T); b += 64) __builtin_prefetch(p + b, 1);
+  for (std::size_t b = 0; b < sizeof(T); b += 64) prefetch(p + b);
 }
+}  // namespace
+
 void Expresser::prefetch_hot(const Expresser& a) noexcept {
-  __builtin_prefetch(&a, 1);
-  __builtin_prefetch(reinterpret_cast<const char*>(&a) + 64, 1);
+  prefetch(&a);
+  prefetch(reinterpret_cast<const char*>(&a) + 64);
   const std::size_t bytes = a.control_count_ * sizeof(float);
-  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(reinterpret_cast<const char*>(a.pose_.data()) + b, 1);
+  for (std::size_t b = 0; b < bytes; b += 64) prefetch(reinterpret_cast<const char*>(a.pose_.data()) + b);
   if (!a.layered_) return;
   for (std::size_t b = 0; b < bytes; b += 64) {
-    __builtin_prefetch(reinterpret_cast<const char*>(a.out_.data()) + b, 1);
-    __builtin_prefetch(reinterpret_cast<const char*>(a.mult_.data()) + b, 0);
-    __builtin_prefetch(reinterpret_cast<const char*>(a.overlay_.data()) + b, 0);
+    prefetch(reinterpret_cast<const char*>(a.out_.data()) + b);
+    prefetch(reinterpret_cast<const char*>(a.mult_.data()) + b, false);
+    prefetch(reinterpret_cast<const char*>(a.overlay_.data()) + b, false);
   }
-  __builtin_prefetch(&a.gains_moving_, 1);  // the layers' flags
-  __builtin_prefetch(&a.given_, 1);
+  prefetch(&a.gains_moving_);  // the layers' flags
+  prefetch(&a.given_);
   for (const Mix& m : a.mix_) {  // each mix's timing and state (its sparse values only when it plays)
-    __builtin_prefetch(&m.emotion, 1);
-    __builtin_prefetch(&m.posed, 1);
+    prefetch(&m.emotion);
+    prefetch(&m.posed);
   }
   prefetch_range(a.driven_);
-  __builtin_prefetch(&a.options_.liveliness, 0);
+  prefetch(&a.options_.liveliness, false);
   prefetch_range(a.live_state_);
   prefetch_range(a.live_controls_);
 }
