@@ -4,6 +4,12 @@
 mien_add_test(mien_eca_tests SOURCES rules_test.cpp emotional_state_test.cpp conversation_test.cpp
   bml_test.cpp speech_test.cpp
   LIBS mien_eca mien::bank_writer)
+# Two unity files (docs/reliability.md, "CI time"); rules_test and bml_test each have an error_of().
+if(MIEN_UNITY_BUILD)
+  set_target_properties(mien_eca_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(rules_test.cpp emotional_state_test.cpp conversation_test.cpp PROPERTIES UNITY_GROUP eca_a)
+  set_source_files_properties(bml_test.cpp speech_test.cpp PROPERTIES UNITY_GROUP eca_b)
+endif()
 target_include_directories(mien_eca_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/runtime")
 target_compile_definitions(mien_eca_tests PRIVATE MIEN_ECA_BANK="${MIEN_ECA_BANK}")
 add_dependencies(mien_eca_tests mien_eca_bank)

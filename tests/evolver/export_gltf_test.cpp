@@ -547,17 +547,21 @@ void expect_kept_whole(const GltfFile& in, const GltfFile& out) {
   ASSERT_GE(out.json["bufferViews"].size(), iv.size());
   for (std::size_t v = 0; v < iv.size(); ++v) {
     // (tinygltf adds a missing `target` hint from the view's use: only the file's own is compared)
-    for (const char* key : {"byteLength", "byteStride", "target", "name", "extras"})
-      if (std::string_view(key) != "target" || iv[v].contains(key))
+    for (const char* key : {"byteLength", "byteStride", "target", "name", "extras"}) {
+      if (std::string_view(key) != "target" || iv[v].contains(key)) {
         EXPECT_EQ(out.json["bufferViews"][v].value(key, nlohmann::json()), iv[v].value(key, nlohmann::json()))
             << "bufferView " << v << " " << key;
+      }
+    }
     EXPECT_TRUE(view_bytes(out, v) == view_bytes(in, v)) << "bufferView " << v << " holds the same bytes";
   }
   const auto images = in.json.value("images", nlohmann::json::array());
   ASSERT_EQ(out.json.value("images", nlohmann::json::array()).size(), images.size());
   for (std::size_t i = 0; i < images.size(); ++i) {
     EXPECT_EQ(out.json["images"][i].value("name", ""), images[i].value("name", ""));
-    if (images[i].contains("mimeType")) EXPECT_EQ(out.json["images"][i]["mimeType"], images[i]["mimeType"]);
+    if (images[i].contains("mimeType")) {
+      EXPECT_EQ(out.json["images"][i]["mimeType"], images[i]["mimeType"]);
+    }
     EXPECT_FALSE(out.json["images"][i].contains("uri")) << "image " << i << " is inside the .glb";
     const auto b = image_bytes(in, i);
     EXPECT_FALSE(b.empty());

@@ -376,12 +376,7 @@ TEST(CredibleFaces, ParseErrorsNameTheFaceAndField) {
 
 namespace {
 
-std::vector<float> face_of(const std::vector<std::pair<int, float>>& aus) {
-  const auto& controls = mien::evolver::default_controls();
-  std::vector<float> f(controls.size(), 0.0f);
-  for (const auto& [au, w] : aus) f[static_cast<std::size_t>(mien::evolver::au_index(controls, au))] = w;
-  return f;
-}
+using mien::evolver::face_of;  // a face of these AUs at these weights (above)
 
 using mien::evolver::at;  // the weight of AU `au` in a face (above)
 

@@ -5,6 +5,9 @@
 file(GLOB _studio_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/src/*.cpp")
 add_library(mien_studio STATIC ${_studio_sources})
 mien_unity(mien_studio)
+# server.cpp's Server::Impl holds its file-local HttpCore: compiled alone, as its own
+# main file (in a unity file GCC warns of the anonymous namespace, -Wsubobject-linkage).
+set_source_files_properties(src/server.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_library(mien::studio ALIAS mien_studio)
 target_include_directories(mien_studio PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include")
 target_link_libraries(mien_studio
