@@ -872,7 +872,7 @@ class Head {
     build_ellipsoid(c, r, 18, 32, true, behind_skin, bag_begin_, bag_end_, 5);
     for (std::size_t i = bag_begin_; i < bag_end_; ++i) {
       const double back = smoothstep(zf - 0.004, zf - 0.040, neutral_[i].z);
-      part_colors_.push_back(glm::mix(glm::dvec3(0.36, 0.11, 0.12), glm::dvec3(0.10, 0.025, 0.03), back));
+      part_colors_.push_back(glm::mix(glm::dvec3(0.56, 0.22, 0.22), glm::dvec3(0.32, 0.09, 0.10), back));
     }
   }
 
@@ -935,7 +935,7 @@ class Head {
 
   glm::dvec3 skin_color(const SkinVertex& v, const glm::dvec3& p) const {
     const glm::dvec3 skin(0.84, 0.63, 0.52), lip(0.66, 0.30, 0.30), brow(0.16, 0.10, 0.07),
-        hair(0.14, 0.09, 0.06), lash(0.065, 0.045, 0.04), nostril(0.30, 0.15, 0.13);
+        hair(0.14, 0.09, 0.06), lash(0.065, 0.045, 0.04), nostril(0.42, 0.22, 0.19);
     const double x = p.x, y = v.y, ax = std::abs(x);
     const double front = std::cos(v.th);
     glm::dvec3 col = skin;
@@ -978,8 +978,13 @@ class Head {
         else col = glm::mix(col, glm::dvec3(0.52, 0.38, 0.33), 0.7 * edge * smoothstep(0.0018, 0.0, -d));
       }
       // nostrils
-      col = glm::mix(col, nostril, 0.85 * gauss(ax - 0.0075, 0.0026) * gauss(y + 0.0445, 0.0020));
+      col = glm::mix(col, nostril, 0.65 * gauss(ax - 0.0075, 0.0024) * gauss(y + 0.0445, 0.0018));
     }
+    // the neck under the jaw lies in the jaw's shadow (baked occlusion, as the mouth's):
+    // darkest just under the jaw line, fading down the neck, so that the dark underside of
+    // the jaw reads as a shadow falling on the neck, not as a band above a lit neck
+    const double under_jaw = smoothstep(-0.235, -0.163, y) * (1 - smoothstep(-0.163, -0.148, y));
+    col *= 1 - 0.34 * under_jaw * std::sqrt(std::max(0.0, front));
     // hair: hairline high on the forehead, down to the nape at the back
     const double ath = std::abs(v.th);
     const double line = ath < 0.55 ? 0.071 + 0.006 * (ath / 0.55) * (ath / 0.55)

@@ -458,8 +458,8 @@ export function addFaceLights(scene) {
     place(focus, dist) {
       const put = (l, x, y, z) => { l.position.set(focus.x + x * dist, focus.y + y * dist, focus.z + z * dist); l.target.position.copy(focus); };
       put(lights.key, 0, 0.75, 1);
-      put(lights.fillL, -1, -0.3, 0.55);
-      put(lights.fillR, 1, -0.3, 0.55);
+      put(lights.fillL, -0.9, -0.6, 0.6);
+      put(lights.fillR, 0.9, -0.6, 0.6);
     },
   };
 }
