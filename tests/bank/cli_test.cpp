@@ -47,7 +47,7 @@ TEST(BankCli, InspectDescribesTheBank) {
   Files f;
   const auto r = test::run_command(kTool + " bank inspect " + f.good.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("controls (39)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("controls (43)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("anger"), std::string::npos);
   EXPECT_NE(r.out.find("24 fps"), std::string::npos);
 }

@@ -586,8 +586,8 @@ TEST(BmlPlayer, ShippedGreetingPlaysWithinUnitWeights) {
 
 // ---- the partial realizer: gaze, head, speech, blink, shifts, feedback ------------------
 
-// A bank with the head AUs and AU45 the default head lacks (AU53/AU54 up/down, AU55/AU56
-// tilts, AU45 blink), beside the default controls.
+// The default controls (with the head AUs AU53/AU54 up/down, AU55/AU56 tilts) and AU45
+// (blink), which the default head lacks.
 struct HeadRig : Rig {
   test::Blob head_blob;
   HeadRig() : head_blob(make()) {
@@ -602,9 +602,33 @@ struct HeadRig : Rig {
     bank::BankSpec spec;
     spec.name = "head";
     spec.controls = bank::default_controls();
-    for (const char* c : {"AU45", "AU53", "AU54", "AU55", "AU56"}) spec.controls.push_back(c);
+    spec.controls.push_back("AU45");
     bank::VariantSpec v;
     v.id = "h";
+    v.keyframes = {std::vector<float>(spec.controls.size(), 0.0f)};
+    spec.emotions[Emotion::Happiness] = {v};
+    return test::Blob(bank::write_bank(spec));
+  }
+};
+
+// A bank made before the default head had AU53-AU56 (the default controls without them).
+struct NodlessRig : Rig {
+  test::Blob nodless_blob;
+  NodlessRig() : nodless_blob(make()) {
+    auto b = nodless_blob.open();
+    EXPECT_TRUE(b.ok()) << b.error().what();
+    bank = b.value();
+    auto f = Expresser::create(bank);
+    EXPECT_TRUE(f.ok()) << f.error().what();
+    face = f.value();
+  }
+  static test::Blob make() {
+    bank::BankSpec spec;
+    spec.name = "nodless";
+    for (const auto& c : bank::default_controls())
+      if (c != "AU53" && c != "AU54" && c != "AU55" && c != "AU56") spec.controls.push_back(c);
+    bank::VariantSpec v;
+    v.id = "n";
     v.keyframes = {std::vector<float>(spec.controls.size(), 0.0f)};
     spec.emotions[Emotion::Happiness] = {v};
     return test::Blob(bank::write_bank(spec));
@@ -696,7 +720,7 @@ TEST(BmlPartial, HeadNodShakeAndTiltDriveTheHeadAusWithADampedTimeCourse) {
     EXPECT_NEAR(r.w("AU55"), 0.0f, 1e-3f);
   }
   {
-    Rig r;  // mien's default head has no AU54: a nod is warned, never an error
+    NodlessRig r;  // a bank without AU54: a nod is warned, never an error
     BmlPlayer p(one(R"(<head lexeme="NOD"/>)"), r.face, r.bank);
     ASSERT_EQ(p.warnings().size(), 1u);
     EXPECT_EQ(p.warnings()[0], "<head> (line 2) (head NOD): the bank has no control AU54; that part shows nothing");

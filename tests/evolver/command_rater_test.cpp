@@ -50,7 +50,7 @@ struct Fixture {
   TempDir dir;
   Store store{dir / "p.db"};
   RunSettings settings = small_settings(Emotion::Anger, 8, 20);
-  Surrogate net = Surrogate::train(Emotion::Anger, starter_samples(Emotion::Anger, default_controls()), 39,
+  Surrogate net = Surrogate::train(Emotion::Anger, starter_samples(Emotion::Anger, default_controls()), test::kControlCount,
                                    [] { TrainOptions t; t.max_epochs = 20; return t; }(), nullptr);
 };
 
@@ -267,7 +267,7 @@ TEST(CommandRater, HugeNumberInARunIsARaterErrorAndTheRunStaysSaved) {
 }
 
 TEST(CommandRater, ARaterThatNeverReadsTimesOutOnTheWrite) {
-  // A request far larger than a pipe holds (64 keys of 39 controls for 8 candidates,
+  // A request far larger than a pipe holds (64 keys of 43 controls for 8 candidates,
   // ~170 KB, as `run --genes 64` sends) to a program that never reads its stdin: the
   // write must give up at the deadline. A blocking write would hang here until the
   // program's 30 s are up (and ctest's own timeout), so returning at all is the test.

@@ -27,7 +27,7 @@ using mien::evolver::test::TempDir;
 namespace {
 
 Surrogate starter_net(Emotion e) {
-  return Surrogate::train(e, starter_samples(e, default_controls()), 39, {}, nullptr);
+  return Surrogate::train(e, starter_samples(e, default_controls()), test::kControlCount, {}, nullptr);
 }
 
 // Passes replies through from another rater, failing once `fail_at` generation comes.
@@ -217,14 +217,14 @@ TEST(BankExport, RefusesABankWithOtherTimingAndLeavesItUntouched) {
   other.timing.frames_per_key = 6;
   bank::VariantSpec v;
   v.id = "keep-me";
-  v.keyframes = {std::vector<float>(39, 0.1f)};
+  v.keyframes = {std::vector<float>(test::kControlCount, 0.1f)};
   other.emotions[Emotion::Happiness].push_back(v);
   bank::save_bank(path, other);
   const auto before = bank::read_file(path);
 
   RunOutcome out;
   out.status = RunStatus::Converged;
-  out.best = RatedCandidate{1, "c1", 8, 4.0f, std::vector<std::vector<float>>(5, std::vector<float>(39, 0.2f))};
+  out.best = RatedCandidate{1, "c1", 8, 4.0f, std::vector<std::vector<float>>(5, std::vector<float>(test::kControlCount, 0.2f))};
   out.rated = {*out.best};
   EXPECT_THROW(export_to_bank(path, small_settings(Emotion::Happiness, 1), out, "sim"), bank::BankError);
   EXPECT_EQ(bank::read_file(path), before);
@@ -253,7 +253,7 @@ class SelfTrainingRater : public Rater {
         EXPECT_EQ(max, 20);
         EXPECT_EQ(epoch, calls);
       };
-      auto net = Surrogate::train(e_, store_.samples(e_), 39, t, nullptr);
+      auto net = Surrogate::train(e_, store_.samples(e_), test::kControlCount, t, nullptr);
       EXPECT_GT(calls, 0);
       trained = store_.save_surrogate(e_, net, {{"by", "rater"}});
       reply.surrogate_id = trained;
@@ -297,7 +297,7 @@ TEST(BankExport, AlsoAddsExactlyTheChosenCandidatesAndManualAnimationsAreTaggedM
   RunOutcome out;
   out.run_id = "r9";
   out.status = RunStatus::Converged;
-  auto keys = [](float w) { return std::vector<std::vector<float>>(3, std::vector<float>(39, w)); };
+  auto keys = [](float w) { return std::vector<std::vector<float>>(3, std::vector<float>(test::kControlCount, w)); };
   out.rated = {{1, "c1", 4, 1.0f, keys(0.1f)}, {2, "c2", 9, 2.0f, keys(0.2f)}, {2, "c3", 3, 0.5f, keys(0.2f)}};
   out.best = out.rated[1];
   ExportOptions eo;

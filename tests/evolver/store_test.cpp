@@ -31,10 +31,10 @@ TEST(Store, SamplesSurrogatesAndRunsRoundTrip) {
     Store s(dir / "p.db");
     EXPECT_EQ(s.ensure_starter(Emotion::Fear, ctl), 1000);
     EXPECT_EQ(s.ensure_starter(Emotion::Fear, ctl), 0) << "the starter set is added once";
-    s.add_sample(Emotion::Fear, {std::vector<float>(39, 0.5f), true, "manual"});
+    s.add_sample(Emotion::Fear, {std::vector<float>(test::kControlCount, 0.5f), true, "manual"});
     TrainOptions t;
     t.max_epochs = 20;
-    Surrogate net = Surrogate::train(Emotion::Fear, s.samples(Emotion::Fear), 39, t, nullptr);
+    Surrogate net = Surrogate::train(Emotion::Fear, s.samples(Emotion::Fear), test::kControlCount, t, nullptr);
     const auto id = s.save_surrogate(Emotion::Fear, net, {{"tpr", 0.9}});
     const auto back = s.latest_surrogate(Emotion::Fear);
     ASSERT_TRUE(back);
@@ -47,7 +47,7 @@ TEST(Store, SamplesSurrogatesAndRunsRoundTrip) {
   const auto samples = s.samples(Emotion::Fear);
   ASSERT_EQ(samples.size(), 1001u);
   EXPECT_EQ(samples.back().source, "manual");
-  EXPECT_EQ(samples.back().w, std::vector<float>(39, 0.5f));
+  EXPECT_EQ(samples.back().w, std::vector<float>(test::kControlCount, 0.5f));
   EXPECT_EQ(samples.front().w, starter_samples(Emotion::Fear, ctl).front().w);
   EXPECT_TRUE(s.samples(Emotion::Anger).empty());
 }
@@ -104,7 +104,7 @@ TEST(Store, SigkillMidRunLosesNoAcknowledgedRatingAndResumes) {
     s.ensure_starter(e, settings.controls);
     TrainOptions t;
     t.max_epochs = 60;
-    s.save_surrogate(e, Surrogate::train(e, s.samples(e), 39, t, nullptr), {});
+    s.save_surrogate(e, Surrogate::train(e, s.samples(e), test::kControlCount, t, nullptr), {});
   }
 
   int acks[2];
@@ -220,7 +220,7 @@ TEST(Store, DraftsSettingsAndManualAnimationsRoundTripAcrossReopening) {
     ManualAnimation a;
     a.emotion = Emotion::Sadness;
     a.name = "droop";
-    a.keyframes = {std::vector<float>(39, 0.25f), std::vector<float>(39, 0.5f)};
+    a.keyframes = {std::vector<float>(test::kControlCount, 0.25f), std::vector<float>(test::kControlCount, 0.5f)};
     id = s.save_manual(a);
     EXPECT_GT(id, 0);
   }
@@ -234,7 +234,7 @@ TEST(Store, DraftsSettingsAndManualAnimationsRoundTripAcrossReopening) {
   auto a = s.manual_animation(id);
   ASSERT_TRUE(a);
   EXPECT_EQ(a->emotion, Emotion::Sadness);
-  EXPECT_EQ(a->keyframes[1], std::vector<float>(39, 0.5f));
+  EXPECT_EQ(a->keyframes[1], std::vector<float>(test::kControlCount, 0.5f));
   s.set_manual_exported(id, "sadness-manual-1");
   EXPECT_EQ(s.manual_animation(id)->exported, "sadness-manual-1");
   a->name = "deep droop";
@@ -275,7 +275,7 @@ TEST(Store, RunStatusIsStoredAsItsWordAndRunSamplesNameTheirSource) {
     Store s(dir / "p.db");
     run = s.create_run(Emotion::Anger, small_settings(Emotion::Anger, 1).to_json(), "sim", 0);
     EXPECT_EQ(s.run(run)->status, RunStatus::Running);
-    const std::vector<Candidate> shown{{"c5", {std::vector<float>(39, 0.1f), std::vector<float>(39, 0.7f)}, 0.5f}};
+    const std::vector<Candidate> shown{{"c5", {std::vector<float>(test::kControlCount, 0.1f), std::vector<float>(test::kControlCount, 0.7f)}, 0.5f}};
     RateReply reply;
     reply.ratings = {8};
     reply.add_positive = {{"c5", 1}};
@@ -287,7 +287,7 @@ TEST(Store, RunStatusIsStoredAsItsWordAndRunSamplesNameTheirSource) {
   const auto samples = s.samples(Emotion::Anger);
   ASSERT_EQ(samples.size(), 1u);
   EXPECT_EQ(samples[0].source, "run:" + run + "/g2/c5/k1");
-  EXPECT_EQ(samples[0].w, std::vector<float>(39, 0.7f));
+  EXPECT_EQ(samples[0].w, std::vector<float>(test::kControlCount, 0.7f));
 }
 
 namespace {
@@ -351,7 +351,7 @@ TEST(Store, TypedRecordsRoundTripAcrossReopening) {
   result.generations = 4;
   result.ratings = 32;
   result.satisfaction = 7;
-  result.best = RatedCandidate{4, "c3", 7, 0.5f, {std::vector<float>(39, 0.25f), std::vector<float>(39, 0.75f)}};
+  result.best = RatedCandidate{4, "c3", 7, 0.5f, {std::vector<float>(test::kControlCount, 0.25f), std::vector<float>(test::kControlCount, 0.75f)}};
   result.history = {report_of(1, true), report_of(2, false)};
   std::string run, failed;
   {

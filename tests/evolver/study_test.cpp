@@ -12,6 +12,7 @@
 
 #include "../bank/run_command.hpp"
 #include "mien/bank/writer.hpp"
+#include "mien/facs.hpp"
 #include "study_bank_spec.hpp"
 #include "mien/evolver/csv.hpp"
 #include "mien/evolver/store.hpp"
@@ -192,7 +193,7 @@ TEST(StudyCli, ATrainingStudysAnswersBecomeSamplesOnceAndOnlyWhenOptedIn) {
     for (const auto& f : store.samples(e))
       if (f.source.rfind("study:2/", 0) == 0) {
         ++from_study;
-        EXPECT_EQ(f.w.size(), 39u);
+        EXPECT_EQ(f.w.size(), mien::facs::kDefaultControlCount);
         EXPECT_EQ(f.positive, f.source == "study:2/1/a0") << f.source;
       }
   EXPECT_EQ(from_study, 2);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <vector>
 
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/samples.hpp"
@@ -48,31 +49,45 @@ TEST(StarterData, PositivesCarryThePrototype) {
   }
 }
 
+// A surrogate trained on the starter set separates held-out starter faces, whatever the
+// training seed a run happens to use: the threshold-0.5 TPR of one net swings with its
+// random initial weights (0.57-0.95 over seeds 1-10 for one emotion), so the floors hold
+// for the median of five seeds, the FPR for every one.
 TEST(Surrogate, SeparatesHeldOutStarterFacesForEveryEmotion) {
   const auto& ctl = default_controls();
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
   for (Emotion e : kBasicEmotions) {
-    SurrogateReport r;
-    TrainOptions opt;
-    opt.seed = 3;
-    Surrogate s = Surrogate::train(e, starter_samples(e, ctl), static_cast<int>(ctl.size()), opt, &r);
-    ASSERT_TRUE(s.valid());
-    EXPECT_EQ(r.train_samples + r.test_samples, 1000);
-    EXPECT_EQ(r.test_samples, 200);
-    const auto& c = r.test.confusion;
-    EXPECT_EQ(c.tp + c.fp + c.tn + c.fn, r.test_samples);
-    EXPECT_EQ(c.tp + c.fn, r.test_positives);
-    // Floors near the dissertation's weakest classifiers (TPR 0.778; FPR 0.164).
-    EXPECT_GE(c.tpr(), 0.70) << name_of(e);
-    EXPECT_LE(c.fpr(), 0.10) << name_of(e);
-    EXPECT_GE(r.test.auc, 0.90) << name_of(e);
-    // ROC runs from (0,0)-ish at threshold 1 to (1,1) at threshold 0, monotone.
-    ASSERT_EQ(r.test.roc.size(), 21u);
-    EXPECT_EQ(r.test.roc.back().tpr, 1.0);
-    EXPECT_EQ(r.test.roc.back().fpr, 1.0);
-    for (std::size_t k = 1; k < r.test.roc.size(); ++k) {
-      EXPECT_GE(r.test.roc[k].tpr, r.test.roc[k - 1].tpr);
-      EXPECT_GE(r.test.roc[k].fpr, r.test.roc[k - 1].fpr);
+    const auto data = starter_samples(e, ctl);
+    std::vector<double> tpr, auc;
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      SurrogateReport r;
+      TrainOptions opt;
+      opt.seed = seed;
+      Surrogate s = Surrogate::train(e, data, static_cast<int>(ctl.size()), opt, &r);
+      ASSERT_TRUE(s.valid());
+      EXPECT_EQ(r.train_samples + r.test_samples, 1000);
+      EXPECT_EQ(r.test_samples, 200);
+      const auto& c = r.test.confusion;
+      EXPECT_EQ(c.tp + c.fp + c.tn + c.fn, r.test_samples);
+      EXPECT_EQ(c.tp + c.fn, r.test_positives);
+      EXPECT_LE(c.fpr(), 0.10) << name_of(e) << " seed " << seed;
+      tpr.push_back(c.tpr());
+      auc.push_back(r.test.auc);
+      // ROC runs from (0,0)-ish at threshold 1 to (1,1) at threshold 0, monotone.
+      ASSERT_EQ(r.test.roc.size(), 21u);
+      EXPECT_EQ(r.test.roc.back().tpr, 1.0);
+      EXPECT_EQ(r.test.roc.back().fpr, 1.0);
+      for (std::size_t k = 1; k < r.test.roc.size(); ++k) {
+        EXPECT_GE(r.test.roc[k].tpr, r.test.roc[k - 1].tpr);
+        EXPECT_GE(r.test.roc[k].fpr, r.test.roc[k - 1].fpr);
+      }
     }
+    // Floors near the dissertation's weakest classifiers (TPR 0.778; FPR 0.164).
+    EXPECT_GE(median(tpr), 0.70) << name_of(e);
+    EXPECT_GE(median(auc), 0.90) << name_of(e);
   }
 }
 
@@ -82,11 +97,11 @@ TEST(Surrogate, TrainingIsReproducibleFromItsSeed) {
   TrainOptions opt;
   opt.max_epochs = 50;
   opt.seed = 9;
-  Surrogate a = Surrogate::train(Emotion::Sadness, data, 39, opt, nullptr);
-  Surrogate b = Surrogate::train(Emotion::Sadness, data, 39, opt, nullptr);
+  Surrogate a = Surrogate::train(Emotion::Sadness, data, static_cast<int>(ctl.size()), opt, nullptr);
+  Surrogate b = Surrogate::train(Emotion::Sadness, data, static_cast<int>(ctl.size()), opt, nullptr);
   EXPECT_EQ(a.weights(), b.weights());
   opt.seed = 10;
-  Surrogate c = Surrogate::train(Emotion::Sadness, data, 39, opt, nullptr);
+  Surrogate c = Surrogate::train(Emotion::Sadness, data, static_cast<int>(ctl.size()), opt, nullptr);
   EXPECT_NE(a.weights(), c.weights());
 }
 
@@ -95,14 +110,14 @@ TEST(Surrogate, StoredWeightsAndClonesScoreTheSame) {
   const auto data = starter_samples(Emotion::Fear, ctl);
   TrainOptions opt;
   opt.max_epochs = 40;
-  Surrogate a = Surrogate::train(Emotion::Fear, data, 39, opt, nullptr);
-  Surrogate b = Surrogate::from_weights(39, 30, a.weights());
+  Surrogate a = Surrogate::train(Emotion::Fear, data, static_cast<int>(ctl.size()), opt, nullptr);
+  Surrogate b = Surrogate::from_weights(static_cast<int>(ctl.size()), 30, a.weights());
   Surrogate c = a.clone();
   for (std::size_t i = 0; i < 50; ++i) {
     EXPECT_EQ(a.score(data[i].w), b.score(data[i].w));
     EXPECT_EQ(a.score(data[i].w), c.score(data[i].w));
   }
-  EXPECT_THROW(Surrogate::from_weights(39, 20, a.weights()), std::invalid_argument);
+  EXPECT_THROW(Surrogate::from_weights(static_cast<int>(ctl.size()), 20, a.weights()), std::invalid_argument);
 }
 
 TEST(Surrogate, RejectsUnusableTrainingSets) {
@@ -111,9 +126,9 @@ TEST(Surrogate, RejectsUnusableTrainingSets) {
   std::vector<FaceSample> negatives;
   for (const auto& s : data)
     if (!s.positive) negatives.push_back(s);
-  EXPECT_THROW(Surrogate::train(Emotion::Anger, negatives, 39, {}, nullptr), std::invalid_argument);
+  EXPECT_THROW(Surrogate::train(Emotion::Anger, negatives, static_cast<int>(ctl.size()), {}, nullptr), std::invalid_argument);
   data[3].w.pop_back();
-  EXPECT_THROW(Surrogate::train(Emotion::Anger, data, 39, {}, nullptr), std::invalid_argument);
+  EXPECT_THROW(Surrogate::train(Emotion::Anger, data, static_cast<int>(ctl.size()), {}, nullptr), std::invalid_argument);
 }
 
 // A new run's surrogate: trained on the starter set (added first) when the project has

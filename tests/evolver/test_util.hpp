@@ -10,8 +10,12 @@
 
 #include "mien/evolver/controls.hpp"
 #include "mien/evolver/session.hpp"
+#include "mien/facs.hpp"
 
 namespace mien::evolver::test {
+
+// Weights per face of the default head (one per control of default_controls()).
+inline constexpr int kControlCount = static_cast<int>(mien::facs::kDefaultControlCount);
 
 // A directory under the system temp dir, removed when the object goes away.
 class TempDir {

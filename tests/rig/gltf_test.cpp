@@ -32,7 +32,7 @@ TEST(Gltf, DefaultHeadRoundTrips) {
 TEST(Gltf, WrittenTargetsAreSparseAccessorsWithNames) {
   const auto g = test::split_glb(glb_bytes(default_rig()));
   const auto& mesh = g.json["meshes"][0];
-  ASSERT_EQ(mesh["extras"]["targetNames"].size(), 39u);
+  ASSERT_EQ(mesh["extras"]["targetNames"].size(), 43u);
   EXPECT_EQ(mesh["extras"]["targetNames"][9], "AU12");
   const auto& t0 = mesh["primitives"][0]["targets"][0];
   const auto& acc = g.json["accessors"][t0["POSITION"].get<int>()];

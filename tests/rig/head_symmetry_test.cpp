@@ -1,8 +1,8 @@
 // head_symmetry_test.cpp — symmetric action units deform the default head symmetrically.
 // The head is built mirror-symmetric about its mid-plane x = 0 (+x the subject's left);
-// every target except the ones that are one-sided by construction (head turns AU51/AU52,
-// eye turns AU61/AU62) must then equal its own mirror image (the six composites too, sums
-// of bilateral AUs): the delta of each vertex equals the
+// every target must then equal its own mirror image (the six composites too, sums of
+// bilateral AUs), and each target one-sided by construction (head turns AU51/AU52, head
+// tilts AU55/AU56, eye turns AU61/AU62) the mirror image of its partner: the delta of each vertex equals the
 // reflected (x -> -x) delta of its mirror vertex, for positions and for normals (a
 // one-sided fold shading comes from asymmetric normal deltas even where positions agree).
 #include <algorithm>
@@ -96,35 +96,44 @@ TEST(DefaultHeadSymmetry, TheNeutralMeshIsMirrorSymmetric) {
 
 TEST(DefaultHeadSymmetry, EveryBilateralTargetEqualsItsMirrorImage) {
   const auto m = mirror_map(head());
-  const std::set<std::string> one_sided = {"AU51", "AU52", "AU61", "AU62"};
+  // One-sided targets by construction come in mirror pairs (head turns, head tilts, eye
+  // turns): each equals the mirror image of its partner; every other target its own.
+  const std::map<std::string, std::string> partner = {{"AU51", "AU52"}, {"AU52", "AU51"}, {"AU55", "AU56"},
+                                                      {"AU56", "AU55"}, {"AU61", "AU62"}, {"AU62", "AU61"}};
+  auto normal_deltas = [](const MorphTarget& t) {
+    std::vector<glm::vec3> dn(head().vertex_count(), glm::vec3(0));
+    for (std::size_t i = 0; i < t.indices.size(); ++i) dn[t.indices[i]] = t.normal_deltas[i];
+    return dn;
+  };
   int checked = 0;
   for (const auto& info : facs::kDefaultControls) {
     const std::string name(info.code);
-    if (one_sided.count(name)) continue;
+    const auto p = partner.find(name);
+    const std::string mirror_name = p == partner.end() ? name : p->second;
     const MorphTarget& t = test::target(head(), name);
-    const auto d = test::dense_deltas(head(), t);
-    std::vector<glm::vec3> dn(head().vertex_count(), glm::vec3(0));
-    for (std::size_t i = 0; i < t.indices.size(); ++i) dn[t.indices[i]] = t.normal_deltas[i];
+    const MorphTarget& mt = test::target(head(), mirror_name);
+    const auto d = test::dense_deltas(head(), t), md = test::dense_deltas(head(), mt);
+    const auto dn = normal_deltas(t), mdn = normal_deltas(mt);
     float dmax = 0, nmax = 0, derr = 0, nerr = 0;
     std::size_t worst = 0;
     for (std::size_t i = 0; i < d.size(); ++i) {
       dmax = std::max(dmax, glm::length(d[i]));
       nmax = std::max(nmax, glm::length(dn[i]));
       if (m[i] < 0) continue;
-      const float e = glm::length(d[i] - reflect(d[std::size_t(m[i])]));
+      const float e = glm::length(d[i] - reflect(md[std::size_t(m[i])]));
       if (e > derr) derr = e, worst = i;
-      nerr = std::max(nerr, glm::length(dn[i] - reflect(dn[std::size_t(m[i])])));
+      nerr = std::max(nerr, glm::length(dn[i] - reflect(mdn[std::size_t(m[i])])));
     }
     ASSERT_GT(dmax, 0.0f) << name;
     // Threshold: 1 % of the target's largest displacement (float rounding is ~1e-7 m), and
     // 2 % of its largest normal change.
-    EXPECT_LT(derr, 0.01f * dmax) << name << ": worst at vertex " << worst << " ("
+    EXPECT_LT(derr, 0.01f * dmax) << name << " against the mirror of " << mirror_name << ": worst at vertex " << worst << " ("
                                   << head().positions[worst].x << ", " << head().positions[worst].y << ", "
                                   << head().positions[worst].z << "), error " << derr << " m of " << dmax;
     EXPECT_LT(nerr, 0.02f * std::max(nmax, 1e-3f)) << name << ": normal deltas, error " << nerr << " of " << nmax;
     ++checked;
   }
-  EXPECT_EQ(checked, int(facs::kDefaultControlCount) - 4);
+  EXPECT_EQ(checked, int(facs::kDefaultControlCount));
 }
 
 }  // namespace

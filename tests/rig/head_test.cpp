@@ -180,5 +180,24 @@ TEST(DefaultHead, AU51TurnsTheHeadLeft) {
   EXPECT_LT(mean_motion(head(), "AU52", {tip}).x, -0.01f);
 }
 
+// AU53/AU54 raise and lower the face (BML's NOD drives AU54), AU55/AU56 tilt the head
+// towards the subject's left (+x) and right shoulder (BML's TILT): the crown moves
+// sideways and the neck's base stays put.
+TEST(DefaultHead, AU53ToAU56NodAndTiltTheHead) {
+  const Rig& h = head();
+  std::uint32_t tip = 0, crown = 0, base = 0;
+  for (std::uint32_t i = 0; i < h.vertex_count(); ++i) {
+    if (h.positions[i].z > h.positions[tip].z) tip = i;
+    if (h.positions[i].y > h.positions[crown].y) crown = i;
+    if (h.positions[i].y < h.positions[base].y) base = i;
+  }
+  EXPECT_GT(mean_motion(h, "AU53", {tip}).y, 0.01f) << "head up: the nose tip rises";
+  EXPECT_LT(mean_motion(h, "AU54", {tip}).y, -0.01f) << "head down: the nose tip drops";
+  EXPECT_GT(mean_motion(h, "AU55", {crown}).x, 0.02f) << "tilt left: the crown moves to the subject's left";
+  EXPECT_LT(mean_motion(h, "AU56", {crown}).x, -0.02f) << "tilt right: the crown moves to the subject's right";
+  for (const char* au : {"AU53", "AU54", "AU55", "AU56"})
+    EXPECT_LT(glm::length(mean_motion(h, au, {base})), 1e-6f) << au << " moved the base of the neck";
+}
+
 }  // namespace
 }  // namespace mien::rig

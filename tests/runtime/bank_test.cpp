@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "mien/bank.hpp"
+#include "mien/facs.hpp"
 #include "mien/schema/bank_generated.h"
 #include "test_banks.hpp"
 
@@ -17,7 +18,7 @@ namespace {
 using test::Blob;
 
 bank::BankSpec small_spec() {
-  auto spec = test::make_spec({Emotion::Anger, Emotion::Happiness}, 3, 5, 39,
+  auto spec = test::make_spec({Emotion::Anger, Emotion::Happiness}, 3, 5, facs::kDefaultControlCount,
                               [](int v, int k, std::size_t c) { return std::fmod(0.137f * (v + 1) * (k + 1) + 0.031f * c, 1.0f); });
   spec.emotions[Emotion::Anger][1].rating = 7;
   spec.emotions[Emotion::Anger][1].natural_intensity = 0.6f;
@@ -37,9 +38,9 @@ TEST(Bank, RoundTripKeepsEveryField) {
   const Bank& b = r.value();
   EXPECT_EQ(b.format_version(), kBankFormatVersion);
   EXPECT_EQ(b.name(), "test");
-  ASSERT_EQ(b.control_count(), 39u);
+  ASSERT_EQ(b.control_count(), facs::kDefaultControlCount);
   EXPECT_EQ(b.control(9), "AU12");
-  EXPECT_EQ(b.control(38), "Disgust");
+  EXPECT_EQ(b.control(42), "Disgust");
   EXPECT_EQ(b.find_control("AU26"), 21);
   EXPECT_EQ(b.find_control("nope"), -1);
   EXPECT_FLOAT_EQ(b.timing().fps, 24.0f);
@@ -273,7 +274,7 @@ TEST(BankWriter, RefusesBadSpecsWithAReason) {
     bank::write_bank(bad);
     FAIL() << "accepted a short keyframe";
   } catch (const bank::BankError& e) {
-    EXPECT_NE(std::string(e.what()).find("keyframe 2 has 38 weights, expected 39"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("keyframe 2 has 42 weights, expected 43"), std::string::npos) << e.what();
   }
   auto dup = small_spec();
   dup.emotions[Emotion::Happiness][0].id = "anger-0";

@@ -72,7 +72,7 @@ TEST(Text, QuoteIntoAFixedBufferCutsWholeUnits) {
   EXPECT_STREQ(utf, "\"a") << "a UTF-8 sequence is never cut";
 }
 
-TEST(Facs, DefaultControlsAreTheThirtyNineOfTheDesign) {
+TEST(Facs, DefaultControlsAreTheFortyThreeOfTheDesign) {
   std::set<std::string_view> codes;
   int aus = 0, composites = 0;
   for (const auto& c : facs::kDefaultControls) {
@@ -85,8 +85,8 @@ TEST(Facs, DefaultControlsAreTheThirtyNineOfTheDesign) {
       EXPECT_EQ(facs::parse_composite(c.code), c.composite);
     }
   }
-  EXPECT_EQ(codes.size(), 39u);
-  EXPECT_EQ(aus, 33);
+  EXPECT_EQ(codes.size(), 43u);
+  EXPECT_EQ(aus, 37);
   EXPECT_EQ(composites, 6);
   EXPECT_EQ(facs::default_control_index("au12"), 9);
   EXPECT_EQ(facs::default_control_index("AU3"), -1);

@@ -41,7 +41,7 @@ struct Fixture {
   int at(const char* name) const { return bank.find_control(name); }
 };
 
-// The 39 default controls (prototype bank).
+// The 43 default controls (prototype bank).
 Fixture default_bank() { return Fixture(test::prototype_blob()); }
 
 // A one-variant bank over the given control names.
@@ -119,7 +119,7 @@ BlinkRun run_blinks(Sim& sim, double seconds, float dt = kFps60) {
 
 TEST(Liveliness, ResolvesTheDefaultControlsRoles) {
   const Fixture f = default_bank();
-  ASSERT_EQ(f.bank.control_count(), 39u);
+  ASSERT_EQ(f.bank.control_count(), 43u);
   EXPECT_EQ(role(f.k, Role::Blink), f.at("AU43"));  // no AU45 on the default head
   EXPECT_EQ(role(f.k, Role::Blink, 1), -1);
   EXPECT_EQ(role(f.k, Role::LidRaise), f.at("AU5"));
@@ -131,8 +131,8 @@ TEST(Liveliness, ResolvesTheDefaultControlsRoles) {
   EXPECT_EQ(role(f.k, Role::EyesDown), f.at("AU64"));
   EXPECT_EQ(role(f.k, Role::HeadLeft), f.at("AU51"));
   EXPECT_EQ(role(f.k, Role::HeadRight), f.at("AU52"));
-  EXPECT_FALSE(f.k.has(Role::HeadUp));
-  EXPECT_FALSE(f.k.has(Role::HeadDown));
+  EXPECT_EQ(role(f.k, Role::HeadUp), f.at("AU53"));
+  EXPECT_EQ(role(f.k, Role::HeadDown), f.at("AU54"));
   EXPECT_EQ(role(f.k, Role::Breath), f.at("AU38"));
 }
 

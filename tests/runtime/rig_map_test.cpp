@@ -80,10 +80,10 @@ TEST(RigMap, ArkitUnderscoreSpelling) {
   EXPECT_FLOAT_EQ(tw[index(kFaceCap, "eyeLookIn_R")], 1.0f);
   EXPECT_FLOAT_EQ(tw[index(kFaceCap, "eyeLookIn_L")], 0.0f);
   EXPECT_EQ(r->match(static_cast<std::size_t>(index(controls, "AU12"))), MatchKind::Arkit);
-  // Head turns are bones, nostril dilation and the nasolabial deepener have no shape.
+  // Head turns, nods and tilts are bones, nostril dilation and the nasolabial deepener have no shape.
   std::vector<std::string_view> unmapped;
   for (auto c : r->unmapped_controls()) unmapped.push_back(controls[c]);
-  EXPECT_EQ(unmapped, (std::vector<std::string_view>{"AU11", "AU38", "AU51", "AU52"}));
+  EXPECT_EQ(unmapped, (std::vector<std::string_view>{"AU11", "AU38", "AU51", "AU52", "AU53", "AU54", "AU55", "AU56"}));
   // ARKit shapes no FACS control drives are reported too.
   std::vector<std::string_view> undriven;
   for (auto t : r->undriven_targets()) undriven.push_back(kFaceCap[t]);
@@ -143,11 +143,12 @@ TEST(RigMap, BuiltInArkitTableIsValidData) {
     EXPECT_TRUE(facs::parse_au("AU" + std::to_string(row.au)).has_value()) << "AU" << row.au;
     aus.push_back(row.au);
   }
-  // every default-control AU with an ARKit counterpart has a row; the four without none
+  // every default-control AU with an ARKit counterpart has a row; the eight without none
+  // (AU11, AU38 and the head positions AU51-AU56, bones in ARKit rigs)
   for (const auto& c : facs::kDefaultControls) {
     if (c.au == 0) continue;
     const bool has = std::find(aus.begin(), aus.end(), c.au) != aus.end();
-    const bool none = c.au == 11 || c.au == 38 || c.au == 51 || c.au == 52;
+    const bool none = c.au == 11 || c.au == 38 || (c.au >= 51 && c.au <= 56);
     EXPECT_EQ(has, !none) << c.code;
   }
 }

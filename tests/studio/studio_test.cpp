@@ -465,7 +465,7 @@ TEST(StudioApi, ManualAnimationsAreStoredEditedAndExportedTaggedManual) {
   json keys = json::array();
   for (int k = 0; k < 2; ++k) {
     json row = json::array();
-    for (int c = 0; c < 39; ++c) row.push_back(c == 9 ? 0.4 * (k + 1) : 0.0);  // AU12
+    for (int c = 0; c < mien::evolver::test::kControlCount; ++c) row.push_back(c == 9 ? 0.4 * (k + 1) : 0.0);  // AU12
     keys.push_back(row);
   }
   auto saved = s.ok("/api/manual", {{"emotion", "happiness"}, {"name", "smile"}, {"keyframes", keys}});
@@ -510,7 +510,7 @@ TEST(StudioApi, ManualExportOfAnUnchangedAnimationAddsNoDuplicateAndExportedFoll
   json keys = json::array();
   for (int k = 0; k < 2; ++k) {
     json row = json::array();
-    for (int c = 0; c < 39; ++c) row.push_back(c == 9 ? 0.5 : 0.0);
+    for (int c = 0; c < mien::evolver::test::kControlCount; ++c) row.push_back(c == 9 ? 0.5 : 0.0);
     keys.push_back(row);
   }
   const auto id = s.ok("/api/manual", {{"emotion", "happiness"}, {"name", "smile"}, {"keyframes", keys}})["animation"]["id"];
@@ -575,7 +575,7 @@ TEST(StudioApi, FramesAreTheRuntimePreviewTimelineOnTheRig) {
   // The editor's preview is sampled the same way.
   json one = json::array();
   one.push_back(json::array());
-  for (int i = 0; i < 39; ++i) one[0].push_back(i == 2 ? 1.0 : 0.0);
+  for (int i = 0; i < mien::evolver::test::kControlCount; ++i) one[0].push_back(i == 2 ? 1.0 : 0.0);
   const auto p = s.ok("/api/preview", {{"keyframes", one}});
   EXPECT_EQ(p["frames"].size(), static_cast<std::size_t>(std::lround(mien::preview_cycle_seconds(1, timing) * timing.fps)));
   EXPECT_EQ(p["frames"][0][2], 0.0);   // starts at neutral

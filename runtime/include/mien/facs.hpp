@@ -1,5 +1,5 @@
-// mien/facs.hpp — the FACS facts the runtime and the tools share: the 39 controls of the
-// default head (33 action units + 6 emotion composites), the AUs each composite drives
+// mien/facs.hpp — the FACS facts the runtime and the tools share: the 43 controls of the
+// default head (37 action units + 6 emotion composites), the AUs each composite drives
 // (RigMap expands composites into them) and control-name parsing. The evolver's target
 // AUs per emotion live with the tools (mien/bank/facs_targets.hpp).
 // Pure constexpr data; no allocation, no I/O.
@@ -22,9 +22,12 @@ struct ControlInfo {
   Emotion composite;           // the composite's emotion, Neutral for an AU
 };
 
-inline constexpr std::size_t kDefaultControlCount = 39;
+inline constexpr std::size_t kDefaultControlCount = 43;
 
-// The default head's control order (33 AUs ascending, then the six composites).
+// Of which action units (the first ones; the composites follow).
+inline constexpr std::size_t kDefaultAuCount = 37;
+
+// The default head's control order (37 AUs ascending, then the six composites).
 // Banks store their own control list; this is only the default.
 inline constexpr std::array<ControlInfo, kDefaultControlCount> kDefaultControls = {{
     {"AU1", "inner brow raiser", 1, Emotion::Neutral},
@@ -56,6 +59,10 @@ inline constexpr std::array<ControlInfo, kDefaultControlCount> kDefaultControls 
     {"AU43", "eyes closed", 43, Emotion::Neutral},
     {"AU51", "head turn left", 51, Emotion::Neutral},
     {"AU52", "head turn right", 52, Emotion::Neutral},
+    {"AU53", "head up", 53, Emotion::Neutral},
+    {"AU54", "head down", 54, Emotion::Neutral},
+    {"AU55", "head tilt left", 55, Emotion::Neutral},
+    {"AU56", "head tilt right", 56, Emotion::Neutral},
     {"AU61", "eyes turn left", 61, Emotion::Neutral},
     {"AU62", "eyes turn right", 62, Emotion::Neutral},
     {"AU63", "eyes up", 63, Emotion::Neutral},
@@ -67,6 +74,13 @@ inline constexpr std::array<ControlInfo, kDefaultControlCount> kDefaultControls 
     {"Surprise", "surprise composite", 0, Emotion::Surprise},
     {"Disgust", "disgust composite", 0, Emotion::Disgust},
 }};
+static_assert(
+    [] {
+      for (std::size_t i = 0; i < kDefaultControlCount; ++i)
+        if ((kDefaultControls[i].au != 0) != (i < kDefaultAuCount)) return false;
+      return true;
+    }(),
+    "the default controls are kDefaultAuCount AUs, then the composites");
 
 // The AUs a composite control drives, each at the composite's weight: the EMFACS
 // prototypes (happiness 6+12; sadness 1+4+15; surprise 1+2+5+26;

@@ -7,7 +7,7 @@
 
 namespace mien {
 
-// Controls a bank may have (the default head has 39; ARKit-only banks have 52).
+// Controls a bank may have (the default head has 43; ARKit-only banks have 52).
 inline constexpr std::size_t kMaxControls = 64;
 
 // Keyframes a variant may have (the dissertation's default is 5).

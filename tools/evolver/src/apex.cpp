@@ -94,11 +94,18 @@ VisibleMeasure::VisibleMeasure(const std::vector<std::string>& controls, const r
         m[t.indices[k]] += e.weight * glm::vec2(t.position_deltas[k].x, t.position_deltas[k].y);
     }
   }
-  // Landmarks: per control, the vertex it moves most on each side of the midline.
+  // Landmarks: per control, the vertex it moves most on each side of the midline. The
+  // head positions (FACS AU51-AU58: turns, nods, tilts) move the whole head, most at the
+  // crown or the neck, which are not facial features: they choose no landmark of their
+  // own, and their motion counts at the face's landmarks.
   constexpr float kMinMotion = 1e-5f;  // 0.01 mm: a target that moves nothing has no landmark
+  auto head_position = [&](std::size_t c) {
+    const auto au = facs::parse_au(controls[c]);
+    return au && *au >= 51 && *au <= 58;
+  };
   std::vector<std::uint32_t> chosen;
   for (std::size_t c = 0; c < controls_; ++c) {
-    if (motion[c].empty()) continue;
+    if (motion[c].empty() || head_position(c)) continue;
     for (int side = 0; side < 2; ++side) {
       float best = kMinMotion;
       std::int64_t at = -1;

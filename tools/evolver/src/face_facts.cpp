@@ -54,10 +54,18 @@ std::span<const std::pair<int, int>> alternative_aus(Emotion e) {
   return {};
 }
 
+std::span<const int> random_movement_aus() {
+  static constexpr int aus[] = {1,  2,  4,  5,  6,  7,  9,  10, 11, 12, 13, 14, 15, 16, 17, 18, 20,
+                                22, 23, 24, 25, 26, 27, 28, 38, 41, 43, 51, 52, 61, 62, 63, 64};
+  return aus;
+}
+
 std::span<const std::pair<int, int>> implausible_pairs() {
   static constexpr std::pair<int, int> pairs[] = {
       {61, 62},  // eyes turn left and right
       {51, 52},  // head turns left and right
+      {53, 54},  // head up and down
+      {55, 56},  // head tilts left and right
       {63, 64},  // eyes up and down
       {5, 43},   // upper lid raised while eyes closed
       {24, 26},  // lips pressed while the jaw drops

@@ -11,7 +11,7 @@ namespace mien::evolver {
 namespace {
 
 // AU -> face region. Brows: the frontalis and corrugator AUs; eyes: the lid AUs and
-// gaze; mid-face: cheek and nose; mouth: lips and jaw; head: head turns.
+// gaze; mid-face: cheek and nose; mouth: lips and jaw; head: head turns, nods and tilts.
 struct RegionRow { int au; Region region; };
 constexpr RegionRow kRegions[] = {
     {1, Region::Brows},   {2, Region::Brows},   {4, Region::Brows},
@@ -22,7 +22,8 @@ constexpr RegionRow kRegions[] = {
     {15, Region::Mouth},  {16, Region::Mouth},  {17, Region::Mouth}, {18, Region::Mouth},
     {20, Region::Mouth},  {22, Region::Mouth},  {23, Region::Mouth}, {24, Region::Mouth},
     {25, Region::Mouth},  {26, Region::Mouth},  {27, Region::Mouth}, {28, Region::Mouth},
-    {51, Region::Head},   {52, Region::Head},
+    {51, Region::Head},   {52, Region::Head},   {53, Region::Head},  {54, Region::Head},
+    {55, Region::Head},   {56, Region::Head},
 };
 
 float smoothstep(float x) {

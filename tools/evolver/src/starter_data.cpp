@@ -64,14 +64,14 @@ struct Maker {
     // up to three other AUs that neither contradict the emotion nor pair implausibly.
     const int m = uniform_int(rng, 0, 3);
     for (int j = 0; j < m; ++j) {
-      const auto& all = facs::kDefaultControls;
-      const auto& c = all[static_cast<std::size_t>(uniform_int(rng, 0, 32))];  // AUs only
+      const auto pool = random_movement_aus();
+      const int au = pool[static_cast<std::size_t>(uniform_int(rng, 0, static_cast<int>(pool.size()) - 1))];
       const auto bad = conflicting_aus(em);
-      if (std::find(bad.begin(), bad.end(), c.au) != bad.end()) continue;
+      if (std::find(bad.begin(), bad.end(), au) != bad.end()) continue;
       bool paired = false;
       for (const auto& [a, b] : implausible_pairs())
-        if ((c.au == a && get(f, b) > 0.0f) || (c.au == b && get(f, a) > 0.0f)) paired = true;
-      if (!paired && get(f, c.au) == 0.0f) set(f, c.au, uniformf(rng, 0.0f, 0.45f));
+        if ((au == a && get(f, b) > 0.0f) || (au == b && get(f, a) > 0.0f)) paired = true;
+      if (!paired && get(f, au) == 0.0f) set(f, au, uniformf(rng, 0.0f, 0.45f));
     }
     return f;
   }
@@ -179,8 +179,9 @@ struct Maker {
     for (int i : target_indices(controls, e)) f[static_cast<std::size_t>(i)] = uniformf(rng, 0.0f, 1.0f);
     const int k = uniform_int(rng, 1, 5);
     for (int j = 0; j < k; ++j) {
-      const auto& c = facs::kDefaultControls[static_cast<std::size_t>(uniform_int(rng, 0, 32))];
-      set(f, c.au, uniformf(rng, 0.0f, uniform01(rng) < 0.5 ? 0.4f : 1.0f));
+      const auto pool = random_movement_aus();
+      const int au = pool[static_cast<std::size_t>(uniform_int(rng, 0, static_cast<int>(pool.size()) - 1))];
+      set(f, au, uniformf(rng, 0.0f, uniform01(rng) < 0.5 ? 0.4f : 1.0f));
     }
     const bool ok = plausible(f);
     return {f, ok, ok ? "starter:ga-like:plausible" : "starter:ga-like:implausible"};

@@ -266,6 +266,8 @@ class Head {
     Lids lids;
     double jaw_deg = 0;
     double head_yaw_deg = 0;
+    double head_pitch_deg = 0;  // > 0: the face turns down
+    double head_roll_deg = 0;   // > 0: the top of the head towards the subject's right
     double eye_yaw_deg = 0, eye_pitch_deg = 0;
   };
 
@@ -283,6 +285,15 @@ class Head {
       case 43: e.lids.A = -1.0; e.lids.B = -0.80; e.lids.C = -0.20; break;
       case 51: e.head_yaw_deg = 22; break;
       case 52: e.head_yaw_deg = -22; break;
+      // head up and down as far as the runtime's look-at calibration assumes
+      // (mien::GazeOptions::head_pitch_degrees, 20 deg); a tilt brings an ear towards
+      // its shoulder by 20 deg, the roll Live Link export writes for it
+      // (mien::evolver::LiveLinkAngles::head_roll) (FACS AU55 and AU56: the head tilts to
+      // the subject's left or right)
+      case 53: e.head_pitch_deg = -20; break;
+      case 54: e.head_pitch_deg = 20; break;
+      case 55: e.head_roll_deg = -20; break;
+      case 56: e.head_roll_deg = 20; break;
       case 61: e.eye_yaw_deg = 26; break;
       case 62: e.eye_yaw_deg = -26; break;
       case 63: e.eye_pitch_deg = 20; e.lids.A = 0.25; break;
@@ -504,6 +515,12 @@ class Head {
     const glm::dvec3 r = p - c;
     return c + glm::dvec3(r.x, r.y * ca - r.z * sa, r.y * sa + r.z * ca);
   }
+  // about the z axis (towards the viewer): deg > 0 turns +y towards -x
+  static glm::dvec3 rot_z(const glm::dvec3& p, const glm::dvec3& c, double deg) {
+    const double a = deg * kPi / 180, ca = std::cos(a), sa = std::sin(a);
+    const glm::dvec3 r = p - c;
+    return c + glm::dvec3(r.x * ca - r.y * sa, r.x * sa + r.y * ca, r.z);
+  }
   static glm::dvec3 rot_y(const glm::dvec3& p, const glm::dvec3& c, double deg) {
     const double a = deg * kPi / 180, ca = std::cos(a), sa = std::sin(a);
     const glm::dvec3 r = p - c;
@@ -512,6 +529,7 @@ class Head {
 
   static constexpr glm::dvec3 kJawPivot{0.0, -0.018, -0.030};
   static constexpr glm::dvec3 kNeckPivot{0.0, -0.100, -0.010};
+  static constexpr glm::dvec3 kTiltPivot{0.0, -0.165, -0.010};
 
   // All vertex positions with one AU at weight 1 (au == 0: neutral).
   std::vector<glm::dvec3> pose(int au) const {
@@ -546,10 +564,21 @@ class Head {
         out[i] = neutral_[i] + w * (rot_x(neutral_[i], kJawPivot, e.jaw_deg) - neutral_[i]);
       }
     }
-    if (e.head_yaw_deg != 0)
+    // head turns, nods and tilts: the head rotates about a pivot in the neck, the neck
+    // bending over its height and staying put at its base
+    if (e.head_yaw_deg != 0 || e.head_pitch_deg != 0 || e.head_roll_deg != 0)
       for (std::size_t i = 0; i < out.size(); ++i) {
         const double w = smoothstep(-0.20, -0.125, neutral_[i].y);
-        out[i] += w * (rot_y(out[i], kNeckPivot, e.head_yaw_deg) - out[i]);
+        glm::dvec3 q = out[i];
+        if (e.head_yaw_deg != 0) q = rot_y(q, kNeckPivot, e.head_yaw_deg);
+        if (e.head_pitch_deg != 0) q = rot_x(q, kNeckPivot, e.head_pitch_deg);
+        out[i] += w * (q - out[i]);
+        // a tilt bends the neck lower down (its pivot under the jaw, the bend over the
+        // whole neck), so the jaw and cheeks turn with the skull instead of shearing
+        if (e.head_roll_deg != 0) {
+          const double wr = smoothstep(-0.215, -0.105, neutral_[i].y);
+          out[i] += wr * (rot_z(out[i], kTiltPivot, e.head_roll_deg) - out[i]);
+        }
       }
     return out;
   }

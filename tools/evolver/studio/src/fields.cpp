@@ -34,7 +34,7 @@ std::string printable(const std::string& text) {
   return out;
 }
 
-constexpr long long kMaxGenesPerGeneration = 2'000'000;  // ~312 MB of stored population
+constexpr long long kMaxGenesPerGeneration = 2'000'000;  // ~344 MB of stored population (43 controls)
 
 // "strategy": "mien" (the studio's default) or "seed"; missing or null: mien.
 evolver::Strategy strategy_field(const json& body) {

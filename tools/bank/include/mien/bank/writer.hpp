@@ -55,7 +55,7 @@ struct BankSpec {
   std::map<Emotion, std::vector<VariantSpec>> emotions;  // no Neutral entry
 };
 
-// The 39 default controls (mien::facs::kDefaultControls; docs/design.md, "FACS facts
+// The 43 default controls (mien::facs::kDefaultControls; docs/design.md, "FACS facts
 // the code relies on"), in order.
 std::vector<std::string> default_controls();
 

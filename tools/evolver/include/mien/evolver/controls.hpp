@@ -12,7 +12,7 @@
 
 namespace mien::evolver {
 
-// The default head's 39 controls in order (mien::facs::kDefaultControls).
+// The default head's 43 controls in order (mien::facs::kDefaultControls).
 const std::vector<std::string>& default_controls();
 
 // Index of `name` in `controls` (case-insensitive), or -1.

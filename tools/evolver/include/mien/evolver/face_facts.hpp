@@ -25,4 +25,11 @@ std::span<const std::pair<int, int>> alternative_aus(Emotion e);
 // Pairs of AUs that cannot both be strong at once (eyes left and right, ...).
 std::span<const std::pair<int, int>> implausible_pairs();
 
+// The AUs synthetic faces move at random beside their emotion's own (the starter data's
+// small harmless movements and GA-like extras): the face's actions, eye turns and the
+// head turn AU51/AU52, in the default controls' order, but not the nods and tilts
+// AU53-AU56 (BML and the living face drive those; designers lock head positions, as the
+// dissertation recommends, and a random nod changes no emotion).
+std::span<const int> random_movement_aus();
+
 }  // namespace mien::evolver

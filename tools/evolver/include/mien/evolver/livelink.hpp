@@ -30,8 +30,8 @@ inline constexpr std::size_t kLiveLinkCurves = kLiveLinkBlendShapes + kLiveLinkR
 const std::array<std::string_view, kLiveLinkCurves>& livelink_curve_names();
 
 // Head angles: degrees each head turn control shows at weight 1, the runtime's look-at
-// calibration of the default head (mien::GazeOptions: AU51/52 22, AU53/54 20); the
-// default head has no tilt, and head_roll is mien's choice. No public take of the app
+// calibration of the default head (mien::GazeOptions: AU51/52 22, AU53/54 20); AU55/56
+// tilt the default head 20 deg (tools/rig/src/head.cpp). No public take of the app
 // with head tracking on was found to fit these against (docs/livelink.md).
 // Eye angles: radians per unit of the row's own EyeLook curves, fitted on six takes the
 // app recorded (15,333 rows, least squares without intercept, both eyes pooled;

@@ -1,6 +1,6 @@
 // mien/rig/head.hpp — mien's default FACS head: a procedurally generated human head
 // (skin with brows, lids, nose, lips; eyeballs that turn; teeth and a dark mouth
-// interior; a jaw) carrying the 39 default controls of mien::facs::kDefaultControls as
+// interior; a jaw) carrying the 43 default controls of mien::facs::kDefaultControls as
 // morph targets, in that order. Deterministic: same code, same bytes.
 #pragma once
 
