@@ -51,17 +51,31 @@ mien::ExpresserOptions crowd_options(std::size_t i, bool layered) {
   return o;
 }
 
-std::vector<mien::Expresser> make_crowd(std::size_t n, bool layered = false) {
+// A crowd as a game holds it: the agents in one array and, for a layered crowd, their
+// layer storage in another (sized at set-up).
+struct Crowd {
   std::vector<mien::Expresser> agents;
+  std::vector<mien::Layers> layers;
+};
+
+mien::Expresser make_agent(Crowd& c, std::size_t i, const mien::ExpresserOptions& o, bool layered) {
+  return layered ? mien::Expresser::create(setup().bank, o, c.layers[i]).value()
+                 : mien::Expresser::create(setup().bank, o).value();
+}
+
+Crowd make_crowd(std::size_t n, bool layered = false) {
+  Crowd c;
+  auto& agents = c.agents;
   agents.reserve(n);
+  if (layered) c.layers.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    agents.push_back(mien::Expresser::create(setup().bank, crowd_options(i, layered)).value());
+    agents.push_back(make_agent(c, i, crowd_options(i, layered), layered));
     agents.back().express(mien::kBasicEmotions[i % 6], 0.5f + 0.05f * static_cast<float>(i % 10));
     if (layered) all_layers_on(agents.back(), i);
     // Spread the agents over the whole animation so phases and keys differ.
     agents.back().update(0.013f * static_cast<float>(i % 97));
   }
-  return agents;
+  return c;
 }
 
 // One agent's update at a fixed point of its animation, so every iteration does the
@@ -70,7 +84,9 @@ std::vector<mien::Expresser> make_crowd(std::size_t n, bool layered = false) {
 void agent_at(benchmark::State& state, float transition, float at, bool layered = false) {
   mien::ExpresserOptions o{.seed = 1, .transition_seconds = transition};
   o.liveliness.enabled = layered;
-  auto x = mien::Expresser::create(setup().bank, o).value();
+  mien::Layers layers;  // used by the layered agent only
+  auto x = layered ? mien::Expresser::create(setup().bank, o, layers).value()
+                   : mien::Expresser::create(setup().bank, o).value();
   x.express(mien::Emotion::Happiness, 1.0f);
   x.update(1.0f);
   x.express(mien::Emotion::Anger, 0.8f);  // from a happy face into anger
@@ -105,7 +121,9 @@ BENCHMARK(BM_AgentUpdateBetweenKeys);
 void scene(benchmark::State& state, bool layered) {
   mien::ExpresserOptions o{.seed = 1};
   o.liveliness.enabled = layered;
-  auto x = mien::Expresser::create(setup().bank, o).value();
+  mien::Layers layers;  // used by the layered agent only
+  auto x = layered ? mien::Expresser::create(setup().bank, o, layers).value()
+                   : mien::Expresser::create(setup().bank, o).value();
   const auto au26 = static_cast<std::size_t>(setup().bank.find_control("AU26"));
   int frame = 0;
   for (auto _ : state) {
@@ -131,7 +149,8 @@ BENCHMARK(BM_AgentSceneAllLayers);
 constexpr std::size_t kCrowd = 10000;
 
 void BM_CrowdFrame(benchmark::State& state) {
-  auto agents = make_crowd(kCrowd);
+  auto crowd = make_crowd(kCrowd);
+  auto& agents = crowd.agents;
   for (auto _ : state) {
     mien::update_all(agents, 1.0f / 60.0f);
     benchmark::ClobberMemory();
@@ -143,7 +162,8 @@ BENCHMARK(BM_CrowdFrame)->Unit(benchmark::kMicrosecond);
 
 // The crowd with every layer on (the living face ticking at 60 fps).
 void BM_CrowdFrameAllLayers(benchmark::State& state) {
-  auto agents = make_crowd(kCrowd, true);
+  auto crowd = make_crowd(kCrowd, true);
+  auto& agents = crowd.agents;
   for (auto _ : state) {
     mien::update_all(agents, 1.0f / 60.0f);
     benchmark::ClobberMemory();
@@ -155,7 +175,8 @@ BENCHMARK(BM_CrowdFrameAllLayers)->Unit(benchmark::kMicrosecond);
 // The same crowd through the per-agent path (update() on each, in order): what the
 // batched update_all (living-face filters in SIMD lanes, prefetching ahead) saves.
 void BM_CrowdFrameAllLayersEachAgent(benchmark::State& state) {
-  auto agents = make_crowd(kCrowd, true);
+  auto crowd = make_crowd(kCrowd, true);
+  auto& agents = crowd.agents;
   for (auto _ : state) {
     for (auto& a : agents) a.update(1.0f / 60.0f);
     benchmark::ClobberMemory();
@@ -168,11 +189,13 @@ BENCHMARK(BM_CrowdFrameAllLayersEachAgent)->Unit(benchmark::kMicrosecond);
 // (blinks, gaze, breathing, drift; no mix, drive, gain or look-at), and the composition
 // alone (two mixed emotions, a driven control, the mouth's gain; no living face, no
 // look-at, so the living face never runs).
-std::vector<mien::Expresser> make_partial_crowd(bool living, bool composed) {
-  std::vector<mien::Expresser> agents;
+Crowd make_partial_crowd(bool living, bool composed) {
+  Crowd c;
+  auto& agents = c.agents;
   agents.reserve(kCrowd);
+  c.layers.resize(kCrowd);
   for (std::size_t i = 0; i < kCrowd; ++i) {
-    agents.push_back(mien::Expresser::create(setup().bank, crowd_options(i, living)).value());
+    agents.push_back(make_agent(c, i, crowd_options(i, living), true));
     mien::Expresser& x = agents.back();
     x.express(mien::kBasicEmotions[i % 6], 0.5f + 0.05f * static_cast<float>(i % 10));
     if (composed) {
@@ -183,10 +206,11 @@ std::vector<mien::Expresser> make_partial_crowd(bool living, bool composed) {
     }
     x.update(0.013f * static_cast<float>(i % 97));
   }
-  return agents;
+  return c;
 }
 void crowd_partial(benchmark::State& state, bool living, bool composed) {
-  auto agents = make_partial_crowd(living, composed);
+  auto crowd = make_partial_crowd(living, composed);
+  auto& agents = crowd.agents;
   for (auto _ : state) {
     mien::update_all(agents, 1.0f / 60.0f);
     benchmark::ClobberMemory();
@@ -201,9 +225,11 @@ BENCHMARK(BM_CrowdFrameCompositionOnly)->Unit(benchmark::kMicrosecond);
 // The floor: same agents, same memory, almost no arithmetic. Per agent it reads and
 // writes the time accumulator in the agent's hot state, reads the two keyframe rows
 // an update between keys reads from the shared bank (the agent's `keys_` pointer is
-// the first member), and reads and writes its 39 output weights.
+// the first member), and reads and writes its 39 output weights (in the agent's Layers
+// for the layered crowd).
 void memory_floor(benchmark::State& state, bool layered) {
-  auto agents = make_crowd(kCrowd, layered);
+  auto crowd = make_crowd(kCrowd, layered);
+  auto& agents = crowd.agents;
   const std::size_t controls = setup().bank.control_count();
   for (auto _ : state) {
     for (auto& a : agents) {
@@ -239,13 +265,14 @@ BENCHMARK(BM_CrowdMemoryFloorAllLayers)->Unit(benchmark::kMicrosecond);
 // A stricter floor that ignores the (cache-resident, shared) keyframe rows: per
 // agent only the time accumulator and the 39 output weights are read and written.
 void BM_CrowdAgentBytesFloor(benchmark::State& state) {
-  auto agents = make_crowd(kCrowd);
+  auto crowd = make_crowd(kCrowd);
+  auto& agents = crowd.agents;
   const std::size_t controls = setup().bank.control_count();
   for (auto _ : state) {
     for (auto& a : agents) {
       auto* bytes = reinterpret_cast<unsigned char*>(&a);
       float t;
-      std::memcpy(&t, bytes + sizeof(void*), sizeof t);
+      std::memcpy(&t, bytes + sizeof(void*), sizeof t);  // t_ follows keys_
       t += 1.0f / 60.0f;
       std::memcpy(bytes + sizeof(void*), &t, sizeof t);
       auto* w = const_cast<float*>(a.weights().data());
@@ -306,7 +333,8 @@ void BM_RigMapApply(benchmark::State& state) {
       "noseSneer_R", "jawOpen", "mouthFunnel", "mouthPucker", "mouthSmile_L", "mouthSmile_R", "mouthFrown_L",
       "mouthFrown_R", "mouthPress_L", "mouthPress_R", "mouthStretch_L", "mouthStretch_R"};
   const auto map = mien::RigMap::build(setup().bank, rig).value();
-  auto agents = make_crowd(1);
+  auto crowd = make_crowd(1);
+  auto& agents = crowd.agents;
   std::vector<float> out(rig.size());
   for (auto _ : state) {
     map.apply(agents[0].weights(), out);

@@ -117,26 +117,30 @@ Status check_liveliness(const LivelinessOptions& o) noexcept {
 
 }  // namespace
 
-float Expresser::Ease::at() const noexcept {
+float Layers::Ease::at() const noexcept {
   if (!(t < seconds)) return to;
   return from + (to - from) * kernels::ease(t * inv);
 }
 
-void Expresser::Ease::start(float now, float target, float secs) noexcept {
+void Layers::Ease::start(float now, float target, float secs) noexcept {
   from = now;
   to = target;
   t = 0.0f;
-  seconds = std::max(secs, kMinEaseSeconds);
+  seconds = std::max(secs, Expresser::kMinEaseSeconds);
   inv = 1.0f / seconds;
 }
 
 // The living-face state lives in opaque storage so the public header does not carry
 // the engine's internals.
-static_assert(sizeof(live::State) <= 256 && alignof(live::State) <= 16, "grow Expresser::live_state_");
-static_assert(sizeof(live::Controls) <= 64 && alignof(live::Controls) <= 8, "grow Expresser::live_controls_");
-#define MIEN_LIVE_STATE(x) (*std::launder(reinterpret_cast<live::State*>((x).live_state_.data())))
-#define MIEN_LIVE_STATE_C(x) (*std::launder(reinterpret_cast<const live::State*>((x).live_state_.data())))
-#define MIEN_LIVE_CONTROLS(x) (*std::launder(reinterpret_cast<live::Controls*>((x).live_controls_.data())))
+static_assert(sizeof(live::State) <= 256 && alignof(live::State) <= 16, "grow Layers::live_state_");
+static_assert(sizeof(live::Controls) <= 64 && alignof(live::Controls) <= 8, "grow Layers::live_controls_");
+#define MIEN_LIVE_STATE(l) (*std::launder(reinterpret_cast<live::State*>((l).live_state_.data())))
+#define MIEN_LIVE_STATE_C(l) (*std::launder(reinterpret_cast<const live::State*>((l).live_state_.data())))
+#define MIEN_LIVE_CONTROLS(l) (*std::launder(reinterpret_cast<live::Controls*>((l).live_controls_.data())))
+
+// Issue 26: an agent that plays one emotion at a time stays under 1 KB; the layers are
+// the caller's (Layers).
+static_assert(sizeof(Expresser) <= 1024, "a single-emotion agent must stay <= 1 KB: move state into Layers");
 
 float cosine_ease(float f) noexcept { return kernels::ease(f); }
 
@@ -153,6 +157,9 @@ Result<Expresser> Expresser::create(const Bank& bank, const ExpresserOptions& o)
   if (!std::isfinite(o.intensity_width) || o.intensity_width <= 0.0f)
     return make_error(Errc::InvalidArgument, "intensity_width must be > 0");
   if (Status live = check_liveliness(o.liveliness); !live) return live.error();
+  if (o.liveliness.enabled)
+    return make_error(Errc::InvalidArgument,
+                      "liveliness.enabled needs layer storage: create(bank, options, layers) or LayeredExpresser");
   Expresser x;
   x.bank_ = &bank;
   x.options_ = o;
@@ -166,14 +173,65 @@ Result<Expresser> Expresser::create(const Bank& bank, const ExpresserOptions& o)
   x.dirty_ = true;
   for (std::size_t c = 0; c < x.control_count_; ++c)
     x.region_[c] = static_cast<std::uint8_t>(index_of(classify_control(bank.control(c)).region));
-  x.share_.fill(1.0f);
-  x.share_to_.fill(1.0f);
-  x.gain_now_.fill(1.0f);
-  for (auto& g : x.gain_) g = Ease{1.0f, 1.0f, 0.0f, 0.0f, 0.0f};
-  new (x.live_controls_.data()) live::Controls(live::resolve(bank));
-  new (x.live_state_.data()) live::State();
-  live::init(MIEN_LIVE_STATE(x), o.seed, o.liveliness);
-  x.layered_ = o.liveliness.enabled;
+  return x;
+}
+
+Result<Expresser> Expresser::create(const Bank& bank, const ExpresserOptions& o, Layers& layers) noexcept {
+  ExpresserOptions off = o;
+  off.liveliness.enabled = false;
+  auto made = create(bank, off);
+  if (!made) return made.error();
+  Expresser& x = made.value();
+  x.options_.liveliness.enabled = o.liveliness.enabled;
+  (void)x.attach_layers(layers);  // bound: cannot fail
+  return x;
+}
+
+// A fresh layer state for this agent: what create() set before the layers moved out.
+void Expresser::init_layers(Layers& L) const noexcept {
+  L = Layers{};
+  L.share_.fill(1.0f);
+  L.share_to_.fill(1.0f);
+  L.gain_now_.fill(1.0f);
+  for (auto& g : L.gain_) g = Ease{1.0f, 1.0f, 0.0f, 0.0f, 0.0f};
+  new (L.live_controls_.data()) live::Controls(live::resolve(*bank_));
+  new (L.live_state_.data()) live::State();
+  live::init(MIEN_LIVE_STATE(L), options_.seed, options_.liveliness);
+}
+
+Status Expresser::attach_layers(Layers& layers) noexcept {
+  if (!bank_) return make_error(Errc::InvalidArgument, "attach_layers: the expresser is not bound to a bank");
+  if (layers_ == &layers) return {};
+  if (layers_) {
+    layers = *layers_;  // carry the state over: the face goes on as it was
+  } else {
+    init_layers(layers);
+  }
+  layers_ = &layers;
+  if (options_.liveliness.enabled) layered_ = true;
+  return {};
+}
+
+void Expresser::detach_layers() noexcept {
+  if (!layers_) return;
+  layers_ = nullptr;
+  layered_ = false;
+  options_.liveliness.enabled = false;
+  dirty_ = true;  // weights() reads pose_ again: recompute it at the next update()
+}
+
+Status attach_layers(std::span<Expresser> agents, std::span<Layers> layers) noexcept {
+  const std::size_t n = std::min(agents.size(), layers.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (Status s = agents[i].attach_layers(layers[i]); !s) return s;
+  return {};
+}
+
+Result<LayeredExpresser> LayeredExpresser::create(const Bank& bank, const ExpresserOptions& o) noexcept {
+  LayeredExpresser x;
+  auto made = Expresser::create(bank, o, x.own_);
+  if (!made) return made.error();
+  static_cast<Expresser&>(x) = made.value();  // points at x.own_
   return x;
 }
 
@@ -366,28 +424,30 @@ void Expresser::remember(Emotion emotion, int idx) noexcept {
 
 void Expresser::layer_on() noexcept {
   if (layered_) return;
-  // weights() switches to out_: it must show what it showed until the next update().
-  std::copy_n(pose_.begin(), control_count_, out_.begin());
-  std::fill_n(mult_.begin(), control_count_, 1.0f);
-  unit_mult_ = true;
+  Layers& L = *layers_;
+  // weights() switches to L.out_: it must show what it showed until the next update().
+  std::copy_n(pose_.begin(), control_count_, L.out_.begin());
+  std::fill_n(L.mult_.begin(), control_count_, 1.0f);
+  L.unit_mult_ = true;
   for (std::size_t r = 0; r < kRegionCount; ++r) {
-    gain_now_[r] = gain_[r].at();
-    unit_mult_ = unit_mult_ && share_[r] == 1.0f && gain_now_[r] == 1.0f;
+    L.gain_now_[r] = L.gain_[r].at();
+    L.unit_mult_ = L.unit_mult_ && L.share_[r] == 1.0f && L.gain_now_[r] == 1.0f;
   }
-  if (!unit_mult_)
-    for (std::size_t c = 0; c < control_count_; ++c) mult_[c] = share_[region_[c]] * gain_now_[region_[c]];
+  if (!L.unit_mult_)
+    for (std::size_t c = 0; c < control_count_; ++c) L.mult_[c] = L.share_[region_[c]] * L.gain_now_[region_[c]];
   layered_ = true;
 }
 
 bool Expresser::layers_idle() const noexcept {
-  if (options_.liveliness.enabled || look_) return false;
-  for (const Mix& m : mix_)
+  const Layers& L = *layers_;
+  if (options_.liveliness.enabled || L.look_) return false;
+  for (const Mix& m : L.mix_)
     if (m.active()) return false;
-  for (const Driven& d : driven_)
+  for (const Driven& d : L.driven_)
     if (d.control >= 0) return false;
   for (std::size_t r = 0; r < kRegionCount; ++r)
-    if (share_[r] != 1.0f || gain_[r].moving() || gain_[r].to != 1.0f) return false;
-  return !live::active(MIEN_LIVE_STATE_C(*this));
+    if (L.share_[r] != 1.0f || L.gain_[r].moving() || L.gain_[r].to != 1.0f) return false;
+  return !live::active(MIEN_LIVE_STATE_C(L));
 }
 
 ExpressResult Expresser::blend(Emotion emotion, float intensity, float fade_seconds) noexcept {
@@ -396,22 +456,27 @@ ExpressResult Expresser::blend(Emotion emotion, float intensity, float fade_seco
     res.status = ExpressStatus::NoVariant;
     return res;
   }
+  if (!layers_) {
+    res.status = ExpressStatus::NoLayers;
+    return res;
+  }
+  Layers& L = *layers_;
   if (!unit(intensity)) {
     intensity = std::isnan(intensity) ? 0.0f : std::clamp(intensity, 0.0f, 1.0f);
     res.status = ExpressStatus::IntensityClamped;
   }
   if (!std::isfinite(fade_seconds)) fade_seconds = 0.0f;
   res.emotion = emotion;
-  for (Mix& m : mix_) {
+  for (Mix& m : L.mix_) {
     if (m.emotion != emotion) continue;
     m.amount.start(m.amount.at(), intensity, fade_seconds);
-    claims_dirty_ = overlay_dirty_ = true;
+    claims_dirty_ = L.overlay_dirty_ = true;
     res.variant = m.variant;
     return res;
   }
   if (intensity == 0.0f) return res;  // not mixed in, nothing to fade out
   Mix* slot = nullptr;
-  for (Mix& m : mix_)
+  for (Mix& m : L.mix_)
     if (!m.active()) {
       slot = &m;
       break;
@@ -447,14 +512,16 @@ ExpressResult Expresser::blend(Emotion emotion, float intensity, float fade_seco
   m.fresh = true;
   m.posed = false;
   m.share.fill(0.0f);
-  claims_dirty_ = overlay_dirty_ = true;
+  claims_dirty_ = L.overlay_dirty_ = true;
   layer_on();
   res.variant = idx;
   return res;
 }
 
 float Expresser::blend_amount(Emotion emotion) const noexcept {
-  for (const Mix& m : mix_)
+  if (!layers_) return 0.0f;
+  const Layers& L = *layers_;
+  for (const Mix& m : L.mix_)
     if (m.active() && m.emotion == emotion) return m.amount.at();
   return 0.0f;
 }
@@ -464,41 +531,46 @@ Status Expresser::drive(std::size_t control, float amount, float seconds) noexce
   if (control >= control_count_) return make_error(Errc::InvalidArgument, "drive: no such control in the bank");
   if (!unit(amount)) return make_error(Errc::InvalidArgument, "drive: amount must be in [0,1]");
   if (!finite_nonneg(seconds)) return make_error(Errc::InvalidArgument, "drive: seconds must be >= 0");
-  for (Driven& d : driven_)
+  if (!layers_) return make_error(Errc::InvalidArgument, "drive: the agent has no layer storage (attach_layers)");
+  Layers& L = *layers_;
+  for (Driven& d : L.driven_)
     if (d.control == static_cast<std::int16_t>(control)) {
       d.value.start(d.value.at(), amount, seconds);
       d.now = d.value.from;
-      overlay_dirty_ = true;
+      L.overlay_dirty_ = true;
       return {};
     }
   if (amount == 0.0f) return {};
-  for (Driven& d : driven_)
+  for (Driven& d : L.driven_)
     if (d.control < 0) {
       d.control = static_cast<std::int16_t>(control);
       d.value = Ease{};
       d.value.start(0.0f, amount, seconds);
       d.now = 0.0f;
-      overlay_dirty_ = true;
+      L.overlay_dirty_ = true;
       layer_on();
       return {};
     }
   return make_error(Errc::CapacityExceeded, "drive: kMaxDriven controls are already driven");
 }
 
-void Expresser::set_region_gain(Region r, float gain, float seconds) noexcept {
+bool Expresser::set_region_gain(Region r, float gain, float seconds) noexcept {
   const std::size_t i = index_of(r);
-  if (i >= kRegionCount || !bank_) return;
+  if (i >= kRegionCount || !bank_ || !layers_) return false;
+  Layers& L = *layers_;
   gain = std::isnan(gain) ? 1.0f : std::clamp(gain, 0.0f, 1.0f);
   if (!std::isfinite(seconds)) seconds = 0.0f;
-  if (gain_[i].to == gain) return;
-  gain_[i].start(gain_[i].at(), gain, seconds);
-  gains_moving_ = true;
+  if (L.gain_[i].to == gain) return true;
+  L.gain_[i].start(L.gain_[i].at(), gain, seconds);
+  L.gains_moving_ = true;
   layer_on();
+  return true;
 }
 
 float Expresser::region_gain(Region r) const noexcept {
   const std::size_t i = index_of(r);
-  return i < kRegionCount ? gain_[i].at() : 0.0f;
+  if (i >= kRegionCount) return 0.0f;
+  return layers_ ? layers_->gain_[i].at() : 1.0f;
 }
 
 void Expresser::give_region(Region r) noexcept {
@@ -516,106 +588,120 @@ void Expresser::write_to(std::span<float> controls) const noexcept {
     if ((given_ & (1u << region_[c])) == 0) controls[c] = w[c];
 }
 
-void Expresser::look_at(float yaw_degrees, float pitch_degrees) noexcept {
-  if (!bank_ || !std::isfinite(yaw_degrees) || !std::isfinite(pitch_degrees)) return;
-  look_ = true;
-  look_yaw_ = yaw_degrees;
-  look_pitch_ = pitch_degrees;
+bool Expresser::look_at(float yaw_degrees, float pitch_degrees) noexcept {
+  if (!bank_ || !layers_ || !std::isfinite(yaw_degrees) || !std::isfinite(pitch_degrees)) return false;
+  Layers& L = *layers_;
+  L.look_ = true;
+  L.look_yaw_ = yaw_degrees;
+  L.look_pitch_ = pitch_degrees;
   layer_on();
+  return true;
 }
 
-void Expresser::look_ahead() noexcept { look_ = false; }
+void Expresser::look_ahead() noexcept {
+  if (layers_) layers_->look_ = false;
+}
 
 void Expresser::set_speaking(bool speaking) noexcept { speaking_ = speaking; }
 
 Status Expresser::set_liveliness(const LivelinessOptions& o) noexcept {
   if (!bank_) return make_error(Errc::InvalidArgument, "the expresser is not bound to a bank");
   if (Status ok = check_liveliness(o); !ok) return ok;
+  if (!layers_) {
+    if (o.enabled)
+      return make_error(Errc::InvalidArgument, "set_liveliness: the living face needs layer storage (attach_layers)");
+    options_.liveliness = o;  // kept for when storage is attached
+    return {};
+  }
+  Layers& L = *layers_;
   options_.liveliness = o;
-  live::options_changed(MIEN_LIVE_STATE(*this));
+  live::options_changed(MIEN_LIVE_STATE(L));
   if (o.enabled) layer_on();
   return {};
 }
 
 LivelinessStatus Expresser::liveliness() const noexcept {
-  if (!bank_) return {};
-  return live::status(MIEN_LIVE_STATE_C(*this));
+  if (!bank_ || !layers_) return {};
+  return live::status(MIEN_LIVE_STATE_C(*layers_));
 }
 
 // Claims per region (each layer's aimed amount x its priority there) and the shares
 // they give. Recomputed only when a claim changes: express(), blend(), a mixed emotion
 // freed, the expressed emotion starting to relax.
 void Expresser::retarget_shares() noexcept {
-  const float own = claim_showing_ ? intensity_ : 0.0f;
+  Layers& L = *layers_;
+  const float own = L.claim_showing_ ? intensity_ : 0.0f;
   std::array<float, kRegionCount> strongest;
   for (std::size_t r = 0; r < kRegionCount; ++r) {
     float q = own * priority(emotion_, r);
-    for (const Mix& m : mix_)
+    for (const Mix& m : L.mix_)
       if (m.active()) q = std::max(q, m.amount.to * priority(m.emotion, r));
     strongest[r] = q;
   }
-  for (std::size_t r = 0; r < kRegionCount; ++r) share_to_[r] = share_for(own * priority(emotion_, r), strongest[r]);
-  for (Mix& m : mix_)
+  for (std::size_t r = 0; r < kRegionCount; ++r) L.share_to_[r] = share_for(own * priority(emotion_, r), strongest[r]);
+  for (Mix& m : L.mix_)
     if (m.active())
       for (std::size_t r = 0; r < kRegionCount; ++r)
         m.share_to[r] = share_for(m.amount.to * priority(m.emotion, r), strongest[r]);
   claims_dirty_ = false;
-  shares_moving_ = true;
-  surprised_ = emotion_ == Emotion::Surprise || emotion_ == Emotion::Fear;
-  for (const Mix& m : mix_)
-    if ((m.emotion == Emotion::Surprise || m.emotion == Emotion::Fear) && m.amount.to >= 0.3f) surprised_ = true;
+  L.shares_moving_ = true;
+  L.surprised_ = emotion_ == Emotion::Surprise || emotion_ == Emotion::Fear;
+  for (const Mix& m : L.mix_)
+    if ((m.emotion == Emotion::Surprise || m.emotion == Emotion::Fear) && m.amount.to >= 0.3f) L.surprised_ = true;
 }
 
 void Expresser::compose(float dt) noexcept {
   if (!compose_layers(dt)) return;
-  live::filters(MIEN_LIVE_STATE(*this));
+  live::filters(MIEN_LIVE_STATE(*layers_));
   apply_living_face();
 }
 
 void Expresser::apply_living_face() noexcept {
-  live::apply(MIEN_LIVE_STATE_C(*this), options_.liveliness, MIEN_LIVE_CONTROLS(*this), out_.data());
+  Layers& L = *layers_;
+  live::apply(MIEN_LIVE_STATE_C(L), options_.liveliness, MIEN_LIVE_CONTROLS(L), L.out_.data());
 }
 
 bool Expresser::compose_layers(float dt) noexcept {
+  Layers& L = *layers_;
   const std::size_t C = control_count_;
   bool mult_dirty = false;
-  // Region gains, cached in gain_now_ while they ease.
-  if (gains_moving_) {
-    gains_moving_ = false;
+  // Region gains, cached in L.gain_now_ while they ease.
+  if (L.gains_moving_) {
+    L.gains_moving_ = false;
     for (std::size_t r = 0; r < kRegionCount; ++r) {
-      if (!gain_[r].moving()) continue;
-      gain_[r].advance(dt);
-      gain_now_[r] = gain_[r].at();
-      gains_moving_ = gains_moving_ || gain_[r].moving();
+      if (!L.gain_[r].moving()) continue;
+      L.gain_[r].advance(dt);
+      L.gain_now_[r] = L.gain_[r].at();
+      L.gains_moving_ = L.gains_moving_ || L.gain_[r].moving();
     }
-    mult_dirty = overlay_dirty_ = true;
+    mult_dirty = L.overlay_dirty_ = true;
   }
   // Shares move toward their targets at kShareRate (a layer starting from nothing
   // takes its target at once: its weights are 0, so nothing jumps).
   const bool showing = emotion_ != Emotion::Neutral && (phase_ == Phase::Play || phase_ == Phase::Hold);
-  if (showing != claim_showing_) claim_showing_ = showing, claims_dirty_ = true;
+  if (showing != L.claim_showing_) L.claim_showing_ = showing, claims_dirty_ = true;
   if (claims_dirty_) retarget_shares();
-  if (shares_moving_) {
+  if (L.shares_moving_) {
     const float step = kShareRate * dt;
-    shares_moving_ = false;
+    L.shares_moving_ = false;
     for (std::size_t r = 0; r < kRegionCount; ++r) {
-      share_[r] = snap_shares_ ? share_to_[r] : toward(share_[r], share_to_[r], step);
-      shares_moving_ = shares_moving_ || share_[r] != share_to_[r];
+      L.share_[r] = snap_shares_ ? L.share_to_[r] : toward(L.share_[r], L.share_to_[r], step);
+      L.shares_moving_ = L.shares_moving_ || L.share_[r] != L.share_to_[r];
     }
-    for (Mix& m : mix_) {
+    for (Mix& m : L.mix_) {
       if (!m.active()) continue;
       for (std::size_t r = 0; r < kRegionCount; ++r) {
         m.share[r] = m.fresh ? m.share_to[r] : toward(m.share[r], m.share_to[r], step);
-        shares_moving_ = shares_moving_ || m.share[r] != m.share_to[r];
+        L.shares_moving_ = L.shares_moving_ || m.share[r] != m.share_to[r];
       }
       m.fresh = false;
     }
-    mult_dirty = overlay_dirty_ = true;
+    mult_dirty = L.overlay_dirty_ = true;
   }
   snap_shares_ = false;
   // Mixed-in emotions: a mix's pose changes only while its keys play, its amount only
   // while it fades.
-  for (Mix& m : mix_) {
+  for (Mix& m : L.mix_) {
     if (!m.active()) continue;
     if (!m.posed) {  // the variant's pose at m.t (amount 1), sparse
       m.t += dt;
@@ -626,89 +712,92 @@ bool Expresser::compose_layers(float dt) noexcept {
       const float e = kernels::ease(u - static_cast<float>(j));
       for (std::size_t i = 0; i < m.n; ++i) m.value[i] = key_value(m.keys, m.key_count, C, m.control[i], j, e, m.scale);
       m.posed = m.t >= play;
-      overlay_dirty_ = true;
+      L.overlay_dirty_ = true;
     }
     if (m.amount.moving()) {
       m.amount.advance(dt);
-      overlay_dirty_ = true;
+      L.overlay_dirty_ = true;
       if (!m.amount.moving() && m.amount.to == 0.0f) {  // faded out: the slot is free
         m.emotion = Emotion::Neutral;
         claims_dirty_ = true;
       }
     }
   }
-  for (Driven& d : driven_) {
+  for (Driven& d : L.driven_) {
     if (d.control < 0 || !d.value.moving()) continue;
     d.value.advance(dt);
     d.now = d.value.at();
     if (!d.value.moving() && d.value.to == 0.0f) d.control = -1;
-    overlay_dirty_ = true;
+    L.overlay_dirty_ = true;
   }
   if (mult_dirty) {
-    unit_mult_ = true;
-    for (std::size_t r = 0; r < kRegionCount; ++r) unit_mult_ = unit_mult_ && share_[r] == 1.0f && gain_now_[r] == 1.0f;
-    for (std::size_t c = 0; c < C; ++c) mult_[c] = share_[region_[c]] * gain_now_[region_[c]];
+    L.unit_mult_ = true;
+    for (std::size_t r = 0; r < kRegionCount; ++r) L.unit_mult_ = L.unit_mult_ && L.share_[r] == 1.0f && L.gain_now_[r] == 1.0f;
+    for (std::size_t c = 0; c < C; ++c) L.mult_[c] = L.share_[region_[c]] * L.gain_now_[region_[c]];
   }
   // The overlay: every mixed emotion and driven control, each scaled by its share and
   // the region gain, combined by max — dense, so the per-frame pass below is one loop.
-  if (overlay_dirty_) {
-    overlay_dirty_ = false;
-    has_overlay_ = false;
-    std::fill_n(overlay_.begin(), C, 0.0f);
-    for (const Mix& m : mix_) {
+  if (L.overlay_dirty_) {
+    L.overlay_dirty_ = false;
+    L.has_overlay_ = false;
+    std::fill_n(L.overlay_.begin(), C, 0.0f);
+    for (const Mix& m : L.mix_) {
       if (!m.active()) continue;
-      has_overlay_ = true;
+      L.has_overlay_ = true;
       const float amount = m.amount.at();
       std::array<float, kRegionCount> k;
-      for (std::size_t r = 0; r < kRegionCount; ++r) k[r] = amount * m.share[r] * gain_now_[r];
+      for (std::size_t r = 0; r < kRegionCount; ++r) k[r] = amount * m.share[r] * L.gain_now_[r];
       for (std::size_t i = 0; i < m.n; ++i) {
         const std::size_t c = m.control[i];
-        overlay_[c] = std::max(overlay_[c], m.value[i] * k[region_[c]]);
+        L.overlay_[c] = std::max(L.overlay_[c], m.value[i] * k[region_[c]]);
       }
     }
-    for (const Driven& d : driven_) {
+    for (const Driven& d : L.driven_) {
       if (d.control < 0) continue;
-      has_overlay_ = true;
+      L.has_overlay_ = true;
       const std::size_t c = static_cast<std::size_t>(d.control);
-      overlay_[c] = std::max(overlay_[c], d.now * gain_now_[region_[c]]);
+      L.overlay_[c] = std::max(L.overlay_[c], d.now * L.gain_now_[region_[c]]);
     }
   }
-  float* __restrict out = out_.data();
+  float* __restrict out = L.out_.data();
   const float* __restrict pose = pose_.data();
-  const float* __restrict mult = mult_.data();
-  const float* __restrict over = overlay_.data();
-  if (has_overlay_) {
-    if (unit_mult_)
+  const float* __restrict mult = L.mult_.data();
+  const float* __restrict over = L.overlay_.data();
+  if (L.has_overlay_) {
+    if (L.unit_mult_)
       for (std::size_t c = 0; c < C; ++c) out[c] = std::max(pose[c], over[c]);
     else
       for (std::size_t c = 0; c < C; ++c) out[c] = std::max(pose[c] * mult[c], over[c]);
-  } else if (unit_mult_) {
+  } else if (L.unit_mult_) {
     std::copy_n(pose, C, out);
   } else {
     for (std::size_t c = 0; c < C; ++c) out[c] = pose[c] * mult[c];
   }
   // The living face: blinks, gaze, look-at, breathing, head drift.
-  live::State& ls = MIEN_LIVE_STATE(*this);
-  if (options_.liveliness.enabled || look_ || live::active(ls)) {
-    const live::Controls& lc = MIEN_LIVE_CONTROLS(*this);
+  live::State& ls = MIEN_LIVE_STATE(L);
+  if (options_.liveliness.enabled || L.look_ || live::active(ls)) {
+    const live::Controls& lc = MIEN_LIVE_CONTROLS(L);
     live::Context ctx;
     ctx.speaking = speaking_;
-    ctx.surprised = surprised_;
+    ctx.surprised = L.surprised_;
     for (const auto& idx : lc.index[static_cast<std::size_t>(Role::Blink)])
       if (idx >= 0) ctx.eyes_closed = std::max(ctx.eyes_closed, out[idx]);
-    ctx.look_at = look_;
-    ctx.look_yaw = look_yaw_;
-    ctx.look_pitch = look_pitch_;
+    ctx.look_at = L.look_;
+    ctx.look_yaw = L.look_yaw_;
+    ctx.look_pitch = L.look_pitch_;
     live::prepare(ls, options_.liveliness, ctx, dt);  // then the filters and apply (compose, update_all)
     return true;
   }
-  if (!has_overlay_ && !shares_moving_ && layers_idle()) layered_ = false;  // out_ equals pose_: weights() may read it again
+  if (!L.has_overlay_ && !L.shares_moving_ && layers_idle()) layered_ = false;  // out_ equals pose_: weights() may read it again
   return false;
 }
 
-// The cache lines an update reads and writes, a few agents ahead: a layered agent's
-// state is spread over ~1 KB of a 3 KB object (pose, composed weights, per-control
-// gains, overlay, the living face), too scattered for the hardware prefetcher to follow.
+// The cache lines an update reads and writes, a few agents ahead, in two stages: the
+// agent's own lines (its timing and pose) 2 x kPrefetchAhead agents ahead, then, once
+// those are in cache and its layers_ pointer can be read without a stall, the lines of
+// its Layers that a layered update touches (composed weights, per-control gains,
+// overlay, the mixes' and driven controls' state, the living face) kPrefetchAhead ahead:
+// they are spread over ~2 KB, too scattered for the hardware prefetcher to follow.
 namespace {
 constexpr std::size_t kPrefetchAhead = 3;
 inline void prefetch(const void* p, bool write = true) noexcept {
@@ -730,25 +819,28 @@ void prefetch_range(const T& x) noexcept {
 
 void Expresser::prefetch_hot(const Expresser& a) noexcept {
   prefetch(&a);
-  prefetch(reinterpret_cast<const char*>(&a) + 64);
   const std::size_t bytes = a.control_count_ * sizeof(float);
   for (std::size_t b = 0; b < bytes; b += 64) prefetch(reinterpret_cast<const char*>(a.pose_.data()) + b);
+}
+
+void Expresser::prefetch_layers(const Expresser& a) noexcept {
   if (!a.layered_) return;
+  const Layers& L = *a.layers_;
+  const std::size_t bytes = a.control_count_ * sizeof(float);
   for (std::size_t b = 0; b < bytes; b += 64) {
-    prefetch(reinterpret_cast<const char*>(a.out_.data()) + b);
-    prefetch(reinterpret_cast<const char*>(a.mult_.data()) + b, false);
-    prefetch(reinterpret_cast<const char*>(a.overlay_.data()) + b, false);
+    prefetch(reinterpret_cast<const char*>(L.out_.data()) + b);
+    prefetch(reinterpret_cast<const char*>(L.mult_.data()) + b, false);
+    prefetch(reinterpret_cast<const char*>(L.overlay_.data()) + b, false);
   }
-  prefetch(&a.gains_moving_);  // the layers' flags
-  prefetch(&a.given_);
-  for (const Mix& m : a.mix_) {  // each mix's timing and state (its sparse values only when it plays)
+  prefetch(&L.share_);  // the layers' flags
+  for (const Mix& m : L.mix_) {  // each mix's timing and state (its sparse values only when it plays)
     prefetch(&m.emotion);
     prefetch(&m.posed);
   }
-  prefetch_range(a.driven_);
+  prefetch_range(L.driven_);
   prefetch(&a.options_.liveliness, false);
-  prefetch_range(a.live_state_);
-  prefetch_range(a.live_controls_);
+  prefetch_range(L.live_state_);
+  prefetch_range(L.live_controls_);
 }
 
 // update() on every agent, except that the living face's filters of lanes::kWidth
@@ -763,13 +855,14 @@ void update_all(std::span<Expresser> agents, float dt) noexcept {
   std::size_t n = 0;
   const std::size_t count = agents.size();
   for (std::size_t i = 0; i < count; ++i) {
-    if (i + kPrefetchAhead < count) Expresser::prefetch_hot(agents[i + kPrefetchAhead]);
+    if (i + 2 * kPrefetchAhead < count) Expresser::prefetch_hot(agents[i + 2 * kPrefetchAhead]);
+    if (i + kPrefetchAhead < count) Expresser::prefetch_layers(agents[i + kPrefetchAhead]);
     Expresser& a = agents[i];
     if (a.control_count_ == 0) continue;  // unbound
     a.play_primary(dt);
     if (!a.layered_ || !a.compose_layers(dt)) continue;
     pending[n] = &a;
-    states[n] = &MIEN_LIVE_STATE(a);
+    states[n] = &MIEN_LIVE_STATE(*a.layers_);
     if (++n < W) continue;
     live::filters_wide(states);
     for (Expresser* p : pending) p->apply_living_face();

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   options.seed = 42;                      // this agent's seed: same seed, same face
   options.after_play = mien::AfterPlay::Hold;
   options.liveliness.enabled = true;      // blinks, glances, breathing
-  auto face = mien::Expresser::create(bank.value(), options);
+  auto face = mien::LayeredExpresser::create(bank.value(), options);
   if (!face) {
     std::fprintf(stderr, "mien-minimal-game: %.*s\n", static_cast<int>(face.error().what().size()),
                  face.error().what().data());

@@ -145,7 +145,7 @@ TEST(CApi, EveryLayerGivesBitEqualWeights) {
   ExpresserOptions o{.seed = 11, .after_play = AfterPlay::Loop};
   o.liveliness.enabled = true;
   o.liveliness.stillness = 0.2f;
-  Expresser cpp = Expresser::create(b.cpp, o).value();
+  LayeredExpresser cpp = LayeredExpresser::create(b.cpp, o).value();
 
   std::vector<float> cw(b.cpp.control_count(), 0.25f), pw = cw;
   for (int frame = 0; frame < 1200; ++frame) {
@@ -220,7 +220,7 @@ TEST(CApi, LivelinessCanBeSetAndBadDialsAreRefused) {
   Both b;
   mien_expresser* c = nullptr;
   ASSERT_EQ(mien_expresser_create(b.c, nullptr, &c, nullptr), MIEN_OK);
-  Expresser cpp = Expresser::create(b.cpp).value();
+  LayeredExpresser cpp = LayeredExpresser::create(b.cpp).value();
   mien_expresser_options d;
   mien_expresser_options_init(&d);
   mien_liveliness_options live = d.liveliness;
@@ -253,7 +253,7 @@ TEST(CApi, DriveRefusesABadControlWithAMessage) {
   mien_expresser* c = nullptr;
   ASSERT_EQ(mien_expresser_create(b.c, nullptr, &c, nullptr), MIEN_OK);
   mien_error err{};
-  Expresser cpp = Expresser::create(b.cpp).value();
+  LayeredExpresser cpp = LayeredExpresser::create(b.cpp).value();
   const Status want = cpp.drive(999, 0.5f, 0.2f);
   ASSERT_FALSE(want.ok());
   EXPECT_EQ(mien_drive(c, 999, 0.5f, 0.2f, &err), MIEN_ERR_INVALID_ARGUMENT);
@@ -270,7 +270,7 @@ TEST(CApi, OutOfRangeEnumsAreRefusedTheSameWayByEveryCall) {
   Both b;
   mien_expresser* c = nullptr;
   ASSERT_EQ(mien_expresser_create(b.c, nullptr, &c, nullptr), MIEN_OK);
-  Expresser cpp = Expresser::create(b.cpp).value();
+  LayeredExpresser cpp = LayeredExpresser::create(b.cpp).value();
   const mien_express_result shown = mien_express(c, MIEN_ANGER, 0.7f);
   cpp.express(Emotion::Anger, 0.7f);
   ASSERT_EQ(shown.status, MIEN_EXPRESS_OK);
@@ -342,10 +342,11 @@ TEST(CApi, ACrowdUpdatesLikeUpdateAllAndRangesSplit) {
   ASSERT_EQ(mien_crowd_size(crowd), 9u);
   EXPECT_EQ(mien_crowd_agent(crowd, 9), nullptr);
   std::vector<Expresser> want;
+  std::vector<Layers> layers(9);
   for (std::uint64_t i = 0; i < 9; ++i) {
     ExpresserOptions o{.seed = 100 + i};
     o.liveliness.enabled = true;
-    want.push_back(Expresser::create(b.cpp, o).value());
+    want.push_back(Expresser::create(b.cpp, o, layers[i]).value());
   }
   for (std::size_t i = 0; i < 9; ++i) {
     mien_express(mien_crowd_agent(crowd, i), MIEN_HAPPINESS, 0.6f);
@@ -362,6 +363,61 @@ TEST(CApi, ACrowdUpdatesLikeUpdateAllAndRangesSplit) {
   co.max_gain = 0.0f;
   EXPECT_EQ(mien_crowd_create(b.c, 3, &co, &crowd, &err), MIEN_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(crowd, nullptr);
+}
+
+// Issue 26: a crowd whose agents pay for the layers they use. The first agents have
+// layer storage, the rest play one emotion each (mien_expresser_size() bytes) and refuse
+// the layered calls; the crowd still updates like update_all over the same C++ agents.
+TEST(CApi, ACrowdWithLayersForSomeAgentsOnly) {
+  Both b;
+  EXPECT_EQ(mien_expresser_size(), sizeof(Expresser));
+  EXPECT_LE(mien_expresser_size(), 1024u);
+  EXPECT_EQ(mien_layers_size(), sizeof(Layers));
+  mien_expresser_options co;
+  mien_expresser_options_init(&co);
+  co.seed = 50;
+  mien_crowd* crowd = nullptr;
+  mien_error err{};
+  ASSERT_EQ(mien_crowd_create_layered(b.c, 10, 3, &co, &crowd, &err), MIEN_OK) << err.message;
+  std::vector<Expresser> want;
+  std::vector<Layers> layers(3);
+  for (std::uint64_t i = 0; i < 10; ++i)
+    want.push_back(i < 3 ? Expresser::create(b.cpp, {.seed = 50 + i}, layers[i]).value()
+                         : Expresser::create(b.cpp, {.seed = 50 + i}).value());
+  for (std::size_t i = 0; i < 10; ++i) {
+    mien_expresser* a = mien_crowd_agent(crowd, i);
+    EXPECT_EQ(mien_expresser_has_layers(a), i < 3 ? 1 : 0) << i;
+    mien_express(a, MIEN_SADNESS, 0.7f);
+    want[i].express(Emotion::Sadness, 0.7f);
+    const mien_express_result r = mien_blend(a, MIEN_HAPPINESS, 0.5f, 0.2f);
+    EXPECT_EQ(r.status, i < 3 ? MIEN_EXPRESS_OK : MIEN_EXPRESS_NO_LAYERS) << i;
+    EXPECT_EQ(r.status, static_cast<mien_express_status>(want[i].blend(Emotion::Happiness, 0.5f, 0.2f).status));
+    EXPECT_EQ(mien_set_region_gain(a, MIEN_REGION_MOUTH, 0.5f, 0.2f), i < 3 ? MIEN_OK : MIEN_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(want[i].set_region_gain(Region::Mouth, 0.5f, 0.2f), i < 3);
+    EXPECT_EQ(mien_drive(a, 0, 0.5f, 0.2f, nullptr), i < 3 ? MIEN_OK : MIEN_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(want[i].drive(0, 0.5f, 0.2f).ok(), i < 3);
+    mien_liveliness_options live = co.liveliness;
+    live.enabled = 1;
+    EXPECT_EQ(mien_set_liveliness(a, &live, nullptr), i < 3 ? MIEN_OK : MIEN_ERR_INVALID_ARGUMENT);
+    LivelinessOptions cpp_live;
+    cpp_live.enabled = true;
+    EXPECT_EQ(want[i].set_liveliness(cpp_live).ok(), i < 3);
+  }
+  for (int frame = 0; frame < 120; ++frame) {
+    mien_crowd_update(crowd, 0, 10, 1.0f / 60.0f);
+    update_all(want, 1.0f / 60.0f);
+  }
+  for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(c_weights(mien_crowd_agent(crowd, i)), cpp_weights(want[i])) << i;
+  mien_crowd_destroy(crowd);
+  EXPECT_EQ(mien_crowd_create_layered(b.c, 3, 4, &co, &crowd, &err), MIEN_ERR_INVALID_ARGUMENT);
+  co.liveliness.enabled = 1;  // the living face needs every agent layered
+  EXPECT_EQ(mien_crowd_create_layered(b.c, 3, 2, &co, &crowd, &err), MIEN_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(crowd, nullptr);
+  mien_expresser* one = nullptr;
+  ASSERT_EQ(mien_expresser_create(b.c, nullptr, &one, nullptr), MIEN_OK);
+  EXPECT_EQ(mien_expresser_has_layers(one), 1) << "a created expresser owns its layers";
+  EXPECT_EQ(mien_expresser_has_layers(nullptr), 0);
+  mien_expresser_destroy(one);
 }
 
 TEST(CApi, RigMapAppliesLikeTheCppRigMap) {

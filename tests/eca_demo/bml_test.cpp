@@ -348,12 +348,12 @@ TEST(Bml, ErrorsCarryTheirParts) {
 struct Rig {
   test::Blob blob = test::prototype_blob(3, 2);
   Bank bank;
-  Expresser face;
+  LayeredExpresser face;
   Rig() {
     auto b = blob.open();
     EXPECT_TRUE(b.ok()) << b.error().what();
     bank = b.value();
-    auto f = Expresser::create(bank);
+    auto f = LayeredExpresser::create(bank);
     EXPECT_TRUE(f.ok()) << f.error().what();
     face = f.value();
   }
@@ -516,9 +516,9 @@ TEST(BmlPlayer, MissingAusAndSidesAreWarningsNotErrors) {
   auto opened = blob.open();
   ASSERT_TRUE(opened.ok()) << opened.error().what();
   const Bank bank = opened.value();
-  auto made = Expresser::create(bank);
+  auto made = LayeredExpresser::create(bank);
   ASSERT_TRUE(made.ok());
-  Expresser face = made.value();
+  LayeredExpresser face = made.value();
   BmlPlayer p(one(R"(<faceLexeme id="c" lexeme="CLOSE_EYES"/>
   <faceLexeme lexeme="OPEN_MOUTH"/>
   <faceFacs au="12" side="LEFT"/>
@@ -551,9 +551,9 @@ TEST(BmlPlayer, SidedControlsAreUsedWhenTheBankHasThem) {
   auto opened = blob.open();
   ASSERT_TRUE(opened.ok()) << opened.error().what();
   const Bank bank = opened.value();
-  auto made = Expresser::create(bank);
+  auto made = LayeredExpresser::create(bank);
   ASSERT_TRUE(made.ok());
-  Expresser face = made.value();
+  LayeredExpresser face = made.value();
   BmlPlayer p(one(R"(<faceLexeme lexeme="RAISE_LEFT_MOUTH_CORNER" amount="1" start="0" attackPeak="0.1"/>
   <faceLexeme lexeme="RAISE_MOUTH_CORNERS" amount="0.3" start="0" attackPeak="0.1"/>)"),
               face, bank);
@@ -594,7 +594,7 @@ struct HeadRig : Rig {
     auto b = head_blob.open();
     EXPECT_TRUE(b.ok()) << b.error().what();
     bank = b.value();
-    auto f = Expresser::create(bank);
+    auto f = LayeredExpresser::create(bank);
     EXPECT_TRUE(f.ok()) << f.error().what();
     face = f.value();
   }

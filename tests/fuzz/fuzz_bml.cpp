@@ -76,9 +76,9 @@ void check_block(const mien::eca::BmlBlock& b) {
 }
 
 void play(const mien::eca::BmlBlock& b) {
-  auto made = mien::Expresser::create(face().bank);
+  auto made = mien::LayeredExpresser::create(face().bank);
   if (!made.ok()) mien::fuzz::broken("an Expresser binds to the prototype bank");
-  mien::Expresser expresser = made.value();
+  mien::LayeredExpresser expresser = made.value();
   mien::eca::BmlPlayer player(b, expresser, face().bank, [](const mien::eca::FaceBehaviour& s, float late) {
     expect(!s.text.empty() && late >= 0.0f, "speech is said with text, on time or late");
   });

@@ -26,11 +26,13 @@ TEST(Allocation, NoneAfterSetUp) {
   const std::vector<std::string_view> rig = {"browDown_L", "browDown_R", "browInnerUp", "mouthSmile_L",
                                              "mouthSmile_R", "jawOpen", "eyeBlink_L", "eyeBlink_R"};
   std::vector<Expresser> crowd;
+  std::vector<Layers> layers(48);  // layer storage for the first 48 agents, sized here
   for (std::uint64_t i = 0; i < 64; ++i) {
     ExpresserOptions o{.seed = i, .after_play = AfterPlay::Loop};
-    o.liveliness.enabled = i % 2 == 0;  // half the crowd with the living face
-    crowd.push_back(Expresser::create(bank, o).value());
+    o.liveliness.enabled = i % 2 == 0 && i < 48;  // half the layered agents with the living face
+    crowd.push_back(i < 48 ? Expresser::create(bank, o, layers[i]).value() : Expresser::create(bank, o).value());
   }
+  Layers face_layers;  // one agent's opt-in
   std::vector<float> targets(rig.size());
   std::vector<float> game_weights(bank.control_count());  // the game's own control buffer
   const test::Blob broken = [&] {
@@ -43,7 +45,7 @@ TEST(Allocation, NoneAfterSetUp) {
   const long before = mien::test::allocations();
   auto map = RigMap::build(bank, rig);  // RigMap building is allocation-free too
   ASSERT_TRUE(map.ok());
-  Expresser face = Expresser::create(bank, {.seed = 9}).value();
+  Expresser face = Expresser::create(bank, {.seed = 9}, face_layers).value();
   LivelinessOptions alive;
   alive.enabled = true;
   const bool alive_ok = face.set_liveliness(alive).ok();
@@ -65,6 +67,11 @@ TEST(Allocation, NoneAfterSetUp) {
     map->apply(face.weights(), targets);
     if (frame % 50 == 0)
       for (std::size_t i = 0; i < crowd.size(); ++i) crowd[i].express(kBasicEmotions[(i + frame) % 6], 0.8f);
+    if (frame % 100 == 0) {  // storage moves between agents (level of detail): no allocation either
+      crowd[1].detach_layers();
+      (void)crowd[1].attach_layers(layers[1]);
+      crowd[3].blend(Emotion::Happiness, 0.5f), ++calls;
+    }
     update_all(crowd, 1.0f / 60.0f);
     calls += 2;
   }

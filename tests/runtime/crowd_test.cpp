@@ -13,17 +13,30 @@
 namespace mien {
 namespace {
 
+// A crowd as a game holds it: the agents in one array and, when layered, their layer
+// storage in another, sized at set-up.
+struct Agents {
+  std::vector<Expresser> agents;
+  std::vector<Layers> layers;
+  Expresser& operator[](std::size_t i) { return agents[i]; }
+  std::size_t size() const { return agents.size(); }
+  operator std::span<Expresser>() { return agents; }  // NOLINT: update_all(crowd, dt)
+  auto begin() { return agents.begin(); }
+  auto end() { return agents.end(); }
+};
+
 // `layered`: every agent also mixes a second emotion in, drives a control, scales its
 // mouth, looks somewhere and runs the living face (blinks, gaze, breathing).
-std::vector<Expresser> crowd(const Bank& bank, std::size_t n, bool layered = false) {
-  std::vector<Expresser> agents;
-  agents.reserve(n);
+Agents crowd(const Bank& bank, std::size_t n, bool layered = false) {
+  Agents c;
+  c.agents.reserve(n);
+  if (layered) c.layers.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     ExpresserOptions o{.seed = i, .after_play = AfterPlay::Loop};
     o.liveliness.enabled = layered;
-    auto r = Expresser::create(bank, o);
-    agents.push_back(r.value());
-    Expresser& x = agents.back();
+    auto r = layered ? Expresser::create(bank, o, c.layers[i]) : Expresser::create(bank, o);
+    c.agents.push_back(r.value());
+    Expresser& x = c.agents.back();
     x.express(kBasicEmotions[i % 6], 0.3f + 0.7f * static_cast<float>(i % 10) / 9.0f);
     if (!layered) continue;
     x.blend(kBasicEmotions[(i + 2) % 6], 0.5f);
@@ -32,7 +45,7 @@ std::vector<Expresser> crowd(const Bank& bank, std::size_t n, bool layered = fal
     if (i % 2) x.look_at(static_cast<float>(i % 40) - 20.0f, 5.0f);
     x.set_speaking(i % 3 == 0);
   }
-  return agents;
+  return c;
 }
 
 void run(std::span<Expresser> agents, int frames, int threads) {
@@ -79,7 +92,10 @@ TEST(Crowd, UpdateAllEqualsUpdatingEachAgent) {
 void every_layer_call(Expresser& x, std::size_t i, int f, std::size_t controls) {
   const std::size_t k = static_cast<std::size_t>(f) + i;
   if (k % 97 == 0) x.express(kBasicEmotions[(k / 97) % 6], 0.3f + 0.07f * static_cast<float>(k % 10));
-  if ((k + 2 * i) % 151 == 0) x.blend(kBasicEmotions[(k / 151 + 2) % 6], (k / 151) % 3 == 2 ? 0.0f : 0.6f);
+  if ((k + 2 * i) % 151 == 0) {
+    const ExpressStatus s = x.blend(kBasicEmotions[(k / 151 + 2) % 6], (k / 151) % 3 == 2 ? 0.0f : 0.6f).status;
+    EXPECT_EQ(s == ExpressStatus::NoLayers, !x.has_layers());
+  }
   if ((k + i) % 173 == 0) (void)x.drive(k % controls, (k / 173) % 2 ? 0.0f : 0.5f, 0.2f);
   if ((k + 3 * i) % 131 == 0) x.set_region_gain(Region::Mouth, (k / 131) % 2 ? 1.0f : 0.4f);
   if (k % 59 == 0) x.look_at(static_cast<float>(k % 90) - 45.0f, static_cast<float>(k % 30) - 15.0f);
@@ -95,7 +111,7 @@ void every_layer_call(Expresser& x, std::size_t i, int f, std::size_t controls) 
     o.stillness = static_cast<float>(k % 4) / 8.0f;
     o.breaths_per_minute = 10.0f + static_cast<float>(k % 9);
     o.gaze_options.head_seconds = 0.08f + 0.02f * static_cast<float>(k % 5);
-    EXPECT_TRUE(x.set_liveliness(o).ok());
+    EXPECT_EQ(x.set_liveliness(o).ok(), x.has_layers() || !o.enabled);
   }
 }
 
@@ -103,16 +119,22 @@ TEST(CrowdBatch, LivingFaceEqualsEachAgentToTheLastBit) {
   const auto blob = test::prototype_blob(2, 5);
   const Bank bank = blob.open().value();
   constexpr std::size_t kAgents = 1003;
+  // Layer storage for the agents with i % 11 != 0; every eleventh agent plays one emotion
+  // only (its layered calls are refused), so small and layered agents are interleaved.
+  // Agents 100..119 give their storage back at frame 200 and take it again at 400.
+  auto layered = [](std::size_t i) { return i % 11 != 0; };
   auto make = [&] {
-    std::vector<Expresser> agents;
-    agents.reserve(kAgents);
+    Agents c;
+    c.agents.reserve(kAgents);
+    c.layers.resize(kAgents);
     for (std::size_t i = 0; i < kAgents; ++i) {
       ExpresserOptions o{.seed = i * 7919, .after_play = i % 2 ? AfterPlay::Loop : AfterPlay::Relax};
-      o.liveliness.enabled = i % 5 != 0;  // every fifth agent: no living face (until a call turns it on)
+      o.liveliness.enabled = layered(i) && i % 5 != 0;  // every fifth agent: no living face (until a call turns it on)
       o.liveliness.blinks.double_share = 0.3f;
-      agents.push_back(Expresser::create(bank, o).value());
+      c.agents.push_back(layered(i) ? Expresser::create(bank, o, c.layers[i]).value()
+                                    : Expresser::create(bank, o).value());
     }
-    return agents;
+    return c;
   };
   auto batched = make();
   auto each = make();
@@ -124,6 +146,18 @@ TEST(CrowdBatch, LivingFaceEqualsEachAgentToTheLastBit) {
     for (std::size_t i = 0; i < kAgents; ++i) {
       every_layer_call(batched[i], i, f, bank.control_count());
       every_layer_call(each[i], i, f, bank.control_count());
+    }
+    for (std::size_t i = 100; i < 120 && (f == 200 || f == 400); ++i) {
+      if (!layered(i)) continue;
+      for (Agents* c : {&batched, &each}) {
+        Expresser& x = (*c)[i];
+        if (f == 200) {
+          x.detach_layers();
+        } else {
+          ASSERT_TRUE(x.attach_layers(c->layers[i]).ok());
+        }
+        ASSERT_EQ(x.has_layers(), f == 400);
+      }
     }
     const float dt = f == 300 ? 2.5f : f % 150 == 149 ? 0.0f : (f / 150) % 2 ? 1.0f / 30.0f : 1.0f / 60.0f;
     update_all(batched, dt);

@@ -5,6 +5,7 @@
 // single-emotion weights exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -22,8 +23,8 @@ struct Fixture {
   int c(const char* name) const { return bank.find_control(name); }
 };
 
-Expresser make(const Bank& bank, ExpresserOptions o = {}) {
-  auto r = Expresser::create(bank, o);
+LayeredExpresser make(const Bank& bank, ExpresserOptions o = {}) {
+  auto r = LayeredExpresser::create(bank, o);
   EXPECT_TRUE(r.ok());
   return r.value();
 }
@@ -73,7 +74,7 @@ TEST(Regions, EveryDefaultControlAndArkitSpellingHasItsRegion) {
 
 TEST(Blend, SadSmileKeepsSadBrowsUnderASmile) {
   Fixture f;
-  Expresser x = make(f.bank, {.seed = 2});
+  LayeredExpresser x = make(f.bank, {.seed = 2});
   const ExpressResult sad = x.express(Emotion::Sadness, 0.8f);
   const ExpressResult hap = x.blend(Emotion::Happiness, 0.8f);
   ASSERT_EQ(hap.status, ExpressStatus::Ok);
@@ -95,7 +96,7 @@ TEST(Blend, SadSmileKeepsSadBrowsUnderASmile) {
 TEST(Blend, HappilySurprisedAndAngrilyDisgusted) {
   Fixture f;
   {
-    Expresser x = make(f.bank, {.seed = 5});
+    LayeredExpresser x = make(f.bank, {.seed = 5});
     const ExpressResult sur = x.express(Emotion::Surprise, 0.8f);
     x.blend(Emotion::Happiness, 0.8f);
     for (int i = 0; i < 240; ++i) x.update(1.0f / 60.0f);
@@ -107,7 +108,7 @@ TEST(Blend, HappilySurprisedAndAngrilyDisgusted) {
     EXPECT_LT(w[f.c("AU26")], 0.7f * jaw_alone) << "but not surprise's full jaw drop under a smile";
   }
   {
-    Expresser x = make(f.bank, {.seed = 6});
+    LayeredExpresser x = make(f.bank, {.seed = 6});
     const ExpressResult ang = x.express(Emotion::Anger, 0.8f);
     const ExpressResult dis = x.blend(Emotion::Disgust, 0.8f);
     for (int i = 0; i < 240; ++i) x.update(1.0f / 60.0f);
@@ -120,7 +121,7 @@ TEST(Blend, HappilySurprisedAndAngrilyDisgusted) {
 
 TEST(Blend, SlotsFadeOutAndFree) {
   Fixture f;
-  Expresser x = make(f.bank, {.seed = 1});
+  LayeredExpresser x = make(f.bank, {.seed = 1});
   x.express(Emotion::Anger, 0.7f);
   EXPECT_EQ(x.blend(Emotion::Neutral, 0.5f).status, ExpressStatus::NoVariant);
   EXPECT_EQ(x.blend(Emotion::Disgust, 0.6f).status, ExpressStatus::Ok);
@@ -139,8 +140,8 @@ TEST(Blend, SlotsFadeOutAndFree) {
 
 TEST(Blend, AFadedOutMixLeavesExactlyTheSingleEmotionWeights) {
   Fixture f;
-  Expresser alone = make(f.bank, {.seed = 9});
-  Expresser mixed = make(f.bank, {.seed = 9});
+  LayeredExpresser alone = make(f.bank, {.seed = 9});
+  LayeredExpresser mixed = make(f.bank, {.seed = 9});
   alone.express(Emotion::Sadness, 0.9f);
   mixed.express(Emotion::Sadness, 0.9f);  // same pick: blend picks after it
   mixed.blend(Emotion::Happiness, 0.9f, 0.3f);
@@ -164,7 +165,7 @@ float layered_bound(const Bank& bank, const ExpresserOptions& o, float dt) {
 TEST(Blend, RandomMixesStayInRangeAndNeverJump) {
   Fixture f;
   ExpresserOptions o{.seed = 4, .after_play = AfterPlay::Loop};
-  Expresser x = make(f.bank, o);
+  LayeredExpresser x = make(f.bank, o);
   const float dt = 1.0f / 60.0f;
   const float bound = layered_bound(f.bank, o, dt);
   std::uint64_t rng = 77;
@@ -199,7 +200,7 @@ TEST(Blend, RandomMixesStayInRangeAndNeverJump) {
 
 TEST(Drive, EasesToTheAmountAndReleases) {
   Fixture f;
-  Expresser x = make(f.bank, {.seed = 1});
+  LayeredExpresser x = make(f.bank, {.seed = 1});
   const auto au12 = static_cast<std::size_t>(f.c("AU12"));
   ASSERT_TRUE(x.drive(au12, 0.7f, 0.2f).ok());
   x.update(0.1f);
@@ -218,8 +219,8 @@ TEST(Drive, EasesToTheAmountAndReleases) {
 
 TEST(Regions, GainScalesOnlyItsRegion) {
   Fixture f;
-  Expresser a = make(f.bank, {.seed = 3});
-  Expresser b = make(f.bank, {.seed = 3});
+  LayeredExpresser a = make(f.bank, {.seed = 3});
+  LayeredExpresser b = make(f.bank, {.seed = 3});
   a.express(Emotion::Happiness, 0.9f);
   b.express(Emotion::Happiness, 0.9f);
   b.set_region_gain(Region::Mouth, 0.3f, 0.2f);
@@ -231,7 +232,7 @@ TEST(Regions, GainScalesOnlyItsRegion) {
 
 TEST(Regions, ARegionGivenAwayReceivesNoWrites) {
   Fixture f;
-  Expresser x = make(f.bank, {.seed = 3, .liveliness = {.enabled = true}});
+  LayeredExpresser x = make(f.bank, {.seed = 3, .liveliness = {.enabled = true}});
   x.express(Emotion::Happiness, 0.9f);
   x.blend(Emotion::Surprise, 0.5f);
   EXPECT_TRUE(x.drive(static_cast<std::size_t>(f.c("AU26")), 0.6f, 0.1f).ok());
@@ -266,7 +267,7 @@ TEST(Layers, BadLivelinessOptionsAreRefusedWithAMessage) {
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().code, Errc::InvalidArgument);
   EXPECT_NE(bad.error().what().find("dials"), std::string_view::npos);
-  Expresser x = make(f.bank, {.seed = 1});
+  LayeredExpresser x = make(f.bank, {.seed = 1});
   LivelinessOptions l;
   l.enabled = true;
   l.blinks.rest_per_minute = -3.0f;
@@ -285,7 +286,7 @@ TEST(Layers, BadLivelinessOptionsAreRefusedWithAMessage) {
 TEST(Layers, SameSeedSameWeightsWithEveryLayer) {
   Fixture f;
   auto run = [&](std::uint64_t seed) {
-    Expresser x = make(f.bank, {.seed = seed, .liveliness = {.enabled = true}});
+    LayeredExpresser x = make(f.bank, {.seed = seed, .liveliness = {.enabled = true}});
     std::vector<float> trace;
     x.express(Emotion::Sadness, 0.7f);
     x.blend(Emotion::Happiness, 0.6f);
@@ -303,6 +304,106 @@ TEST(Layers, SameSeedSameWeightsWithEveryLayer) {
   };
   EXPECT_EQ(run(5), run(5));
   EXPECT_NE(run(5), run(6));
+}
+
+// Issue 26: an agent pays for the layers it uses. Without layer storage it plays one
+// emotion at a time and every layered call says so and changes nothing.
+TEST(Layers, AnAgentWithoutStorageRefusesLayeredCallsAndChangesNothing) {
+  Fixture f;
+  static_assert(sizeof(Expresser) <= 1024, "a single-emotion agent is at most 1 KB");
+  Expresser plain = Expresser::create(f.bank, {.seed = 4}).value();
+  Expresser twin = Expresser::create(f.bank, {.seed = 4}).value();
+  EXPECT_FALSE(plain.has_layers());
+  plain.express(Emotion::Anger, 0.8f);
+  twin.express(Emotion::Anger, 0.8f);
+  EXPECT_EQ(plain.blend(Emotion::Happiness, 0.5f).status, ExpressStatus::NoLayers);
+  const Status driven = plain.drive(static_cast<std::size_t>(f.c("AU26")), 0.5f, 0.2f);
+  ASSERT_FALSE(driven.ok());
+  EXPECT_EQ(driven.error().code, Errc::InvalidArgument);
+  EXPECT_NE(driven.error().what().find("layer storage"), std::string_view::npos);
+  EXPECT_FALSE(plain.set_region_gain(Region::Mouth, 0.3f));
+  EXPECT_FALSE(plain.look_at(20.0f, 5.0f));
+  LivelinessOptions alive;
+  alive.enabled = true;
+  EXPECT_FALSE(plain.set_liveliness(alive).ok());
+  alive.enabled = false;
+  EXPECT_TRUE(plain.set_liveliness(alive).ok()) << "dials for later are kept";
+  EXPECT_EQ(plain.region_gain(Region::Mouth), 1.0f);
+  EXPECT_EQ(plain.blend_amount(Emotion::Happiness), 0.0f);
+  ExpresserOptions living;
+  living.liveliness.enabled = true;
+  const auto refused = Expresser::create(f.bank, living);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().what().find("layer storage"), std::string_view::npos);
+  for (int i = 0; i < 90; ++i) {
+    plain.update(1.0f / 60.0f);
+    twin.update(1.0f / 60.0f);
+  }
+  EXPECT_TRUE(std::equal(plain.weights().begin(), plain.weights().end(), twin.weights().begin()));
+  EXPECT_GT(*std::max_element(plain.weights().begin(), plain.weights().end()), 0.1f) << "the emotion shows";
+}
+
+// Storage attached later starts fresh and works; moved to other storage the face goes
+// on exactly as it would have; given back, the face shows the expression alone.
+TEST(Layers, StorageAttachesMovesAndDetachesWithoutAJump) {
+  Fixture f;
+  Layers first, second;
+  Expresser a = Expresser::create(f.bank, {.seed = 8}).value();
+  Expresser b = Expresser::create(f.bank, {.seed = 8}, first).value();
+  ASSERT_TRUE(a.attach_layers(second).ok());  // attached after create: the same fresh state
+  for (Expresser* x : {&a, &b}) {
+    x->express(Emotion::Sadness, 0.7f);
+    x->blend(Emotion::Surprise, 0.5f);
+    ASSERT_TRUE(x->drive(static_cast<std::size_t>(f.c("AU26")), 0.6f, 0.2f).ok());
+    EXPECT_TRUE(x->look_at(25.0f, 0.0f));
+    for (int i = 0; i < 30; ++i) x->update(1.0f / 60.0f);
+  }
+  EXPECT_TRUE(std::equal(a.weights().begin(), a.weights().end(), b.weights().begin()));
+  // A copy shares b's storage until it gets its own: attach_layers copies the state over.
+  Expresser fork = b;
+  Layers own;
+  ASSERT_TRUE(fork.attach_layers(own).ok());
+  for (int i = 0; i < 60; ++i) {
+    b.update(1.0f / 60.0f);
+    fork.update(1.0f / 60.0f);
+  }
+  EXPECT_TRUE(std::equal(b.weights().begin(), b.weights().end(), fork.weights().begin()));
+  EXPECT_GT(b.weights()[static_cast<std::size_t>(f.c("AU26"))], 0.5f) << "the driven control shows";
+  // Given back: the next update shows what an agent without layers shows.
+  Expresser plain = Expresser::create(f.bank, {.seed = 8}).value();
+  plain.express(Emotion::Sadness, 0.7f);
+  for (int i = 0; i < 90; ++i) plain.update(1.0f / 60.0f);  // the same steps as b
+  b.detach_layers();
+  EXPECT_FALSE(b.has_layers());
+  EXPECT_EQ(b.blend(Emotion::Anger, 0.5f).status, ExpressStatus::NoLayers);
+  b.update(1.0f / 60.0f);
+  plain.update(1.0f / 60.0f);
+  EXPECT_TRUE(std::equal(b.weights().begin(), b.weights().end(), plain.weights().begin()));
+  EXPECT_FALSE(Expresser{}.attach_layers(own).ok()) << "an unbound agent takes no storage";
+}
+
+// LayeredExpresser carries its own storage: copies are independent agents.
+TEST(Layers, LayeredExpresserCopiesHaveTheirOwnLayers) {
+  Fixture f;
+  LayeredExpresser x = LayeredExpresser::create(f.bank, {.seed = 2, .liveliness = {.enabled = true}}).value();
+  x.express(Emotion::Happiness, 0.8f);
+  x.blend(Emotion::Anger, 0.4f);
+  for (int i = 0; i < 20; ++i) x.update(1.0f / 60.0f);
+  LayeredExpresser y = x;
+  y.look_at(-30.0f, 0.0f);  // only y looks aside
+  for (int i = 0; i < 60; ++i) {
+    x.update(1.0f / 60.0f);
+    y.update(1.0f / 60.0f);
+  }
+  EXPECT_NE(x.liveliness().head_yaw, y.liveliness().head_yaw);
+  LayeredExpresser z;
+  z = x;  // assigned: a copy of x's state in z's own storage
+  for (int i = 0; i < 30; ++i) {
+    x.update(1.0f / 60.0f);
+    z.update(1.0f / 60.0f);
+  }
+  EXPECT_TRUE(std::equal(x.weights().begin(), x.weights().end(), z.weights().begin()));
+  EXPECT_EQ(x.liveliness().blinks, z.liveliness().blinks);
 }
 
 }  // namespace

@@ -24,13 +24,17 @@ static_assert(MIEN_REGION_TURNS == static_cast<int>(mien::Region::Turns));
 static_assert(MIEN_REGION_MOUTH == static_cast<int>(mien::Region::Mouth));
 static_assert(MIEN_AFTER_PLAY_RELAX == static_cast<int>(mien::AfterPlay::Relax));
 static_assert(MIEN_EXPRESS_NO_FREE_SLOT == static_cast<int>(mien::ExpressStatus::NoFreeSlot));
+static_assert(MIEN_EXPRESS_NO_LAYERS == static_cast<int>(mien::ExpressStatus::NoLayers));
 static_assert(MIEN_PHASE_RELAX == static_cast<int>(mien::Phase::Relax));
 static_assert(MIEN_ERROR_MESSAGE_SIZE == sizeof(mien::Error::message));
 
-// A crowd: the agents in one array, as update_all wants them.
+// A crowd: the agents in one array, as update_all wants them, and the layer storage of
+// the first `layered` of them in another (mien_crowd_create: every agent).
 struct mien_crowd {
   mien::Expresser* agents = nullptr;
+  mien::Layers* layers = nullptr;
   std::size_t count = 0;
+  std::size_t layered = 0;
 };
 
 namespace {
@@ -226,15 +230,20 @@ mien_status mien_expresser_create(const mien_bank* bank, const mien_expresser_op
   *out = nullptr;
   if (!bank) return fail(error, MIEN_ERR_INVALID_ARGUMENT, "bank is NULL");
   if (!valid_after_play(options)) return fail(error, MIEN_ERR_INVALID_ARGUMENT, "after_play is not a mien_after_play");
-  auto made = mien::Expresser::create(*cpp(bank), to_cpp(options));
+  // A C expresser owns its layer storage, allocated here: every call works on it.
+  auto made = mien::LayeredExpresser::create(*cpp(bank), to_cpp(options));
   if (!made) return fail(error, made.error());
-  auto* e = new (std::nothrow) mien::Expresser(made.value());
+  auto* e = new (std::nothrow) mien::LayeredExpresser(made.value());
   if (!e) return fail(error, MIEN_ERR_OUT_OF_MEMORY, "out of memory for the expresser");
-  *out = reinterpret_cast<mien_expresser*>(e);
+  *out = reinterpret_cast<mien_expresser*>(static_cast<mien::Expresser*>(e));
   return ok(error);
 }
 
-void mien_expresser_destroy(mien_expresser* e) { delete cpp(e); }
+void mien_expresser_destroy(mien_expresser* e) { delete static_cast<mien::LayeredExpresser*>(cpp(e)); }
+
+size_t mien_expresser_size(void) { return sizeof(mien::Expresser); }
+size_t mien_layers_size(void) { return sizeof(mien::Layers); }
+int32_t mien_expresser_has_layers(const mien_expresser* e) { return e && cpp(e)->has_layers() ? 1 : 0; }
 
 mien_express_result mien_express(mien_expresser* e, int32_t emotion, float intensity) {
   if (!e || !valid_emotion(emotion)) return refused(e);
@@ -261,8 +270,7 @@ mien_status mien_drive(mien_expresser* e, size_t control, float amount, float se
 
 mien_status mien_set_region_gain(mien_expresser* e, int32_t region, float gain, float seconds) {
   if (!e || !valid_region(region)) return MIEN_ERR_INVALID_ARGUMENT;
-  cpp(e)->set_region_gain(region_of(region), gain, seconds);
-  return MIEN_OK;
+  return cpp(e)->set_region_gain(region_of(region), gain, seconds) ? MIEN_OK : MIEN_ERR_INVALID_ARGUMENT;
 }
 
 mien_status mien_region_gain(const mien_expresser* e, int32_t region, float* gain) {
@@ -353,35 +361,51 @@ mien_phase mien_expresser_phase(const mien_expresser* e) {
 
 // --- crowds ---------------------------------------------------------------------------------
 
-mien_status mien_crowd_create(const mien_bank* bank, size_t count, const mien_expresser_options* options,
-                              mien_crowd** out, mien_error* error) {
+mien_status mien_crowd_create_layered(const mien_bank* bank, size_t count, size_t layered_count,
+                                      const mien_expresser_options* options, mien_crowd** out, mien_error* error) {
   if (!out) return fail(error, MIEN_ERR_INVALID_ARGUMENT, "out is NULL");
   *out = nullptr;
   if (!bank) return fail(error, MIEN_ERR_INVALID_ARGUMENT, "bank is NULL");
   if (!valid_after_play(options)) return fail(error, MIEN_ERR_INVALID_ARGUMENT, "after_play is not a mien_after_play");
+  if (layered_count > count) return fail(error, MIEN_ERR_INVALID_ARGUMENT, "layered_count is more than count");
   mien::ExpresserOptions o = to_cpp(options);
-  auto first = mien::Expresser::create(*cpp(bank), o);  // checks the options once
+  if (o.liveliness.enabled && layered_count < count)
+    return fail(error, MIEN_ERR_INVALID_ARGUMENT,
+                "liveliness.enabled needs layer storage for every agent (layered_count = count)");
+  mien::Layers probe;
+  auto first = mien::Expresser::create(*cpp(bank), o, probe);  // checks the options once
   if (!first) return fail(error, first.error());
   auto* crowd = new (std::nothrow) mien_crowd;
   if (!crowd) return fail(error, MIEN_ERR_OUT_OF_MEMORY, "out of memory for the crowd");
   crowd->agents = count ? new (std::nothrow) mien::Expresser[count] : nullptr;
-  if (count && !crowd->agents) {
+  crowd->layers = layered_count ? new (std::nothrow) mien::Layers[layered_count] : nullptr;
+  if ((count && !crowd->agents) || (layered_count && !crowd->layers)) {
+    delete[] crowd->agents;
+    delete[] crowd->layers;
     delete crowd;
     return fail(error, MIEN_ERR_OUT_OF_MEMORY, "out of memory for the crowd's agents");
   }
   crowd->count = count;
+  crowd->layered = layered_count;
   const std::uint64_t seed = o.seed;
-  for (std::size_t i = 0; i < count; ++i) {
+  for (std::size_t i = 0; i < count; ++i) {  // same options: cannot fail
     o.seed = seed + i;
-    crowd->agents[i] = mien::Expresser::create(*cpp(bank), o).value();  // same options: cannot fail
+    crowd->agents[i] = i < layered_count ? mien::Expresser::create(*cpp(bank), o, crowd->layers[i]).value()
+                                         : mien::Expresser::create(*cpp(bank), o).value();
   }
   *out = crowd;
   return ok(error);
 }
 
+mien_status mien_crowd_create(const mien_bank* bank, size_t count, const mien_expresser_options* options,
+                              mien_crowd** out, mien_error* error) {
+  return mien_crowd_create_layered(bank, count, count, options, out, error);
+}
+
 void mien_crowd_destroy(mien_crowd* crowd) {
   if (!crowd) return;
   delete[] crowd->agents;
+  delete[] crowd->layers;
   delete crowd;
 }
 

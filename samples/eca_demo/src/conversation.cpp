@@ -40,7 +40,7 @@ Agent::Agent(const Rules& rules, const Bank& bank, std::uint64_t seed, float fps
     : rules_(rules), bank_(bank), mood_(rules.settings), speech_(bank), fps_(fps) {
   ExpresserOptions o{.seed = seed, .transition_seconds = 0.3f, .after_play = AfterPlay::Hold, .relax_seconds = 0.8f};
   o.liveliness.enabled = true;  // blinks, gaze, breathing: the runtime's defaults
-  auto made = Expresser::create(bank, o);
+  auto made = LayeredExpresser::create(bank, o);
   if (!made) throw RulesError(std::string("cannot drive the bank: ") + made.error().message);
   face_ = made.value();
   frame_.assign(face_.weights().begin(), face_.weights().end());

@@ -105,7 +105,7 @@ class Agent {
   const Rules& rules_;
   const Bank& bank_;
   EmotionalState mood_;
-  Expresser face_;
+  LayeredExpresser face_;
   Speech speech_;
   float fps_;
   double clock_ = 0;

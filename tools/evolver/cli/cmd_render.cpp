@@ -193,9 +193,9 @@ std::vector<std::pair<Emotion, Emotion>> parse_mixes(const std::string& list) {
 // picks as the mix: the same seed and the same calls in the same order).
 std::vector<float> runtime_pose(const Bank& bank, Emotion primary, std::optional<Emotion> mixed, bool mixed_only,
                                 float intensity) {
-  auto made = Expresser::create(bank, {.seed = 1});
+  auto made = LayeredExpresser::create(bank, {.seed = 1});
   if (!made) throw Failure(std::string(made.error().what()));
-  Expresser x = made.value();
+  LayeredExpresser x = made.value();
   if (x.express(primary, intensity).status == ExpressStatus::NoVariant)
     throw Failure("the bank has no " + std::string(name_of(primary)) + " variant");
   if (mixed && x.blend(*mixed, intensity).status == ExpressStatus::NoVariant)

@@ -103,8 +103,10 @@ typedef enum mien_express_status {
   MIEN_EXPRESS_NO_VARIANT = 1,        /* the bank lacks the emotion: the face relaxes */
   MIEN_EXPRESS_INTENSITY_CLAMPED = 2, /* intensity outside [0,1] or NaN was clamped */
   MIEN_EXPRESS_NO_FREE_SLOT = 3,      /* mien_blend: two emotions already mixed in */
-  MIEN_EXPRESS_INVALID_ARGUMENT = 4   /* NULL expresser, or an emotion outside mien_emotion:
+  MIEN_EXPRESS_INVALID_ARGUMENT = 4,  /* NULL expresser, or an emotion outside mien_emotion:
                                          nothing changed (C API only) */
+  MIEN_EXPRESS_NO_LAYERS = 5          /* mien_blend on a crowd agent created without layer
+                                         storage (mien_crowd_create_layered): nothing changed */
 } mien_express_status;
 
 typedef enum mien_phase {
@@ -231,6 +233,18 @@ MIEN_API mien_status mien_expresser_create(const mien_bank* bank, const mien_exp
                                            mien_expresser** out, mien_error* error);
 MIEN_API void mien_expresser_destroy(mien_expresser* expresser);
 
+/* Memory. An expresser from mien_expresser_create, and every agent of mien_crowd_create,
+ * owns layer storage (mixed emotions, driven controls, region gains, look-at, the living
+ * face), allocated at creation: mien_expresser_size() + mien_layers_size() bytes. A
+ * crowd agent made without it (mien_crowd_create_layered) takes mien_expresser_size()
+ * bytes (<= 1 KB) and plays one emotion at a time: mien_blend answers
+ * MIEN_EXPRESS_NO_LAYERS, mien_drive, mien_set_region_gain and enabling the living face
+ * with mien_set_liveliness answer MIEN_ERR_INVALID_ARGUMENT, mien_look_at does nothing;
+ * nothing changes. docs/runtime.md, "Agents and their layers". */
+MIEN_API size_t mien_expresser_size(void); /* sizeof(mien::Expresser) */
+MIEN_API size_t mien_layers_size(void);    /* sizeof(mien::Layers): one agent's layer storage */
+MIEN_API int32_t mien_expresser_has_layers(const mien_expresser* e); /* 1 or 0 (NULL: 0) */
+
 /* Plays a variant of `emotion` at `intensity` in [0,1] (outside or NaN: clamped, and the
  * status says so). MIEN_EXPRESS_INVALID_ARGUMENT for a NULL expresser or an emotion
  * outside mien_emotion: the face goes on as it was (the result names what it shows). */
@@ -273,6 +287,14 @@ MIEN_API mien_phase mien_expresser_phase(const mien_expresser* e);
 /* `count` agents with `options` (NULL: defaults), agent i seeded options.seed + i. */
 MIEN_API mien_status mien_crowd_create(const mien_bank* bank, size_t count, const mien_expresser_options* options,
                                        mien_crowd** out, mien_error* error);
+/* The same with layer storage for agents [0, layered_count) only (layered_count <= count,
+ * else MIEN_ERR_INVALID_ARGUMENT); the others are single-emotion agents of
+ * mien_expresser_size() bytes. Options that enable the living face need
+ * layered_count == count (else MIEN_ERR_INVALID_ARGUMENT). mien_crowd_create is this with
+ * layered_count = count. Put the agents that need layers first. */
+MIEN_API mien_status mien_crowd_create_layered(const mien_bank* bank, size_t count, size_t layered_count,
+                                               const mien_expresser_options* options, mien_crowd** out,
+                                               mien_error* error);
 MIEN_API void mien_crowd_destroy(mien_crowd* crowd);
 MIEN_API size_t mien_crowd_size(const mien_crowd* crowd);
 /* Agent `index` (owned by the crowd; NULL when out of range): every agent call works on it. */
