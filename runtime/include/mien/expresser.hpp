@@ -76,7 +76,9 @@ void update_all(std::span<Expresser> agents, float dt) noexcept;
 //   - one agent: Expresser::create(bank, options, layers), or LayeredExpresser, which
 //     carries its own.
 // Fixed-size (no allocation ever), default-constructible, plain storage: the Expresser it
-// is attached to initialises it and is its only user. It must outlive that attachment.
+// is attached to initialises it and is its only user. It must outlive that attachment
+// and stay where it is meanwhile (e.g. a std::vector<Layers> sized once at set-up; the
+// agents themselves may be moved or copied freely).
 class Layers {
  public:
   Layers() = default;
