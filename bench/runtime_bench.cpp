@@ -172,6 +172,33 @@ void BM_CrowdFrameAllLayers(benchmark::State& state) {
 }
 BENCHMARK(BM_CrowdFrameAllLayers)->Unit(benchmark::kMicrosecond);
 
+// The layered crowd at other sizes, per agent (items/s): at 256 agents its state (about
+// 0.8 MB of agents and layers) stays in the caches, at 10,000 (31 MB) it streams from
+// memory every frame; the difference is what memory costs the layered update.
+void BM_CrowdFrameAllLayersSized(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  auto crowd = make_crowd(n, true);
+  auto& agents = crowd.agents;
+  for (auto _ : state) {
+    mien::update_all(agents, 1.0f / 60.0f);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(n));
+}
+BENCHMARK(BM_CrowdFrameAllLayersSized)->Arg(256)->Arg(10000)->Unit(benchmark::kMicrosecond);
+// The single-emotion crowd at the same sizes.
+void BM_CrowdFrameSized(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  auto crowd = make_crowd(n);
+  auto& agents = crowd.agents;
+  for (auto _ : state) {
+    mien::update_all(agents, 1.0f / 60.0f);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(n));
+}
+BENCHMARK(BM_CrowdFrameSized)->Arg(256)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
 // The same crowd through the per-agent path (update() on each, in order): what the
 // batched update_all (living-face filters in SIMD lanes, prefetching ahead) saves.
 void BM_CrowdFrameAllLayersEachAgent(benchmark::State& state) {
