@@ -287,7 +287,6 @@ class Expresser {
   float scale_ = 1.0f / 65535.0f;        // gain / 65535: quantised key -> weight
   std::uint16_t control_count_ = 0;
   std::uint16_t key_count_ = 0;
-  Layers* layers_ = nullptr;             // the caller's layer storage (none: one emotion only)
   Phase phase_ = Phase::Rest;
   bool loop_after_relax_ = false;
   bool dirty_ = true;                    // weights need recomputing even when static
@@ -297,6 +296,7 @@ class Expresser {
   bool snap_shares_ = false;             // the expressed emotion starts from rest
   bool speaking_ = false;
   std::uint8_t given_ = 0;               // bit per Region given away
+  Layers* layers_ = nullptr;             // the caller's layer storage (none: one emotion only)
   std::array<float, kMaxControls> pose_{};  // the expressed emotion's pose
   std::array<float, kMaxControls> from_{};  // pose a transition starts from
   std::array<std::uint8_t, kMaxControls> region_{};  // per control, from classify_control
