@@ -25,6 +25,10 @@ TEST(CApiAllocation, SetUpAllocatesTheGameLoopDoesNot) {
   ASSERT_EQ(mien_expresser_create(bank, &o, &face, nullptr), MIEN_OK);
   mien_crowd* crowd = nullptr;
   ASSERT_EQ(mien_crowd_create(bank, 32, &o, &crowd, nullptr), MIEN_OK);
+  mien_expresser_options plain;  // a crowd with layers for 8 of its 32 agents (issue 26)
+  mien_expresser_options_init(&plain);
+  mien_crowd* partly = nullptr;
+  ASSERT_EQ(mien_crowd_create_layered(bank, 32, 8, &plain, &partly, nullptr), MIEN_OK);
   const char* rig[] = {"browDown_L", "browDown_R", "mouthSmile_L", "mouthSmile_R", "jawOpen", "eyeBlink_L"};
   mien_rig_map* map = nullptr;
   ASSERT_EQ(mien_rig_map_build(bank, rig, 6, nullptr, &map, nullptr), MIEN_OK);
@@ -45,11 +49,18 @@ TEST(CApiAllocation, SetUpAllocatesTheGameLoopDoesNot) {
     if (frame % 31 == 0) mien_set_liveliness(face, &o.liveliness, nullptr), ++calls;
     if (frame % 50 == 0)
       for (size_t i = 0; i < 32; ++i) mien_express(mien_crowd_agent(crowd, i), MIEN_ANGER, 0.8f);
+    if (frame % 50 == 25)
+      for (size_t i = 0; i < 32; ++i) {  // agents 8..31 answer MIEN_EXPRESS_NO_LAYERS
+        mien_express(mien_crowd_agent(partly, i), MIEN_SADNESS, 0.7f);
+        mien_blend(mien_crowd_agent(partly, i), MIEN_SURPRISE, 0.4f, 0.2f);
+        calls += 2;
+      }
     mien_update(face, 1.0f / 60.0f);
     mien_weights(face, weights.data(), weights.size());
     mien_write_to(face, weights.data(), weights.size());
     mien_rig_map_apply(map, weights.data(), mien_bank_control_count(bank), targets.data(), targets.size());
     mien_crowd_update(crowd, 0, 32, 1.0f / 60.0f);
+    mien_crowd_update(partly, 0, 32, 1.0f / 60.0f);
     (void)mien_liveliness(face);
     calls += 5;
   }
@@ -60,6 +71,7 @@ TEST(CApiAllocation, SetUpAllocatesTheGameLoopDoesNot) {
   EXPECT_GT(calls, 15000);
   mien_rig_map_destroy(map);
   mien_crowd_destroy(crowd);
+  mien_crowd_destroy(partly);
   mien_expresser_destroy(face);
   mien_bank_close(bank);
 }
