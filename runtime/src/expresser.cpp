@@ -533,24 +533,30 @@ Status Expresser::drive(std::size_t control, float amount, float seconds) noexce
   if (!finite_nonneg(seconds)) return make_error(Errc::InvalidArgument, "drive: seconds must be >= 0");
   if (!layers_) return make_error(Errc::InvalidArgument, "drive: the agent has no layer storage (attach_layers)");
   Layers& L = *layers_;
-  for (Driven& d : L.driven_)
+  for (std::size_t i = 0; i < kMaxDriven; ++i) {
+    Driven& d = L.driven_[i];
     if (d.control == static_cast<std::int16_t>(control)) {
       d.value.start(d.value.at(), amount, seconds);
       d.now = d.value.from;
+      L.driven_easing_ = static_cast<std::uint8_t>(L.driven_easing_ | (1u << i));
       L.overlay_dirty_ = true;
       return {};
     }
+  }
   if (amount == 0.0f) return {};
-  for (Driven& d : L.driven_)
+  for (std::size_t i = 0; i < kMaxDriven; ++i) {
+    Driven& d = L.driven_[i];
     if (d.control < 0) {
       d.control = static_cast<std::int16_t>(control);
       d.value = Ease{};
       d.value.start(0.0f, amount, seconds);
       d.now = 0.0f;
+      L.driven_easing_ = static_cast<std::uint8_t>(L.driven_easing_ | (1u << i));
       L.overlay_dirty_ = true;
       layer_on();
       return {};
     }
+  }
   return make_error(Errc::CapacityExceeded, "drive: kMaxDriven controls are already driven");
 }
 
@@ -723,11 +729,17 @@ bool Expresser::compose_layers(float dt) noexcept {
       }
     }
   }
-  for (Driven& d : L.driven_) {
-    if (d.control < 0 || !d.value.moving()) continue;
+  // Driven controls: only the slots that ease (a bit each in driven_easing_), so a frame
+  // without one does not read the slots' cache lines.
+  for (std::size_t i = 0; L.driven_easing_ >> i; ++i) {
+    if (!((L.driven_easing_ >> i) & 1u)) continue;
+    Driven& d = L.driven_[i];
     d.value.advance(dt);
     d.now = d.value.at();
-    if (!d.value.moving() && d.value.to == 0.0f) d.control = -1;
+    if (!d.value.moving()) {
+      L.driven_easing_ = static_cast<std::uint8_t>(L.driven_easing_ & ~(1u << i));
+      if (d.value.to == 0.0f) d.control = -1;
+    }
     L.overlay_dirty_ = true;
   }
   if (mult_dirty) {
@@ -833,11 +845,11 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
     prefetch(reinterpret_cast<const char*>(L.overlay_.data()) + b, false);
   }
   prefetch(&L.share_);  // the layers' flags
-  for (const Mix& m : L.mix_) {  // each mix's timing and state (its sparse values only when it plays)
-    prefetch(&m.emotion);
+  for (const Mix& m : L.mix_) {  // each mix's header: timing and state (its sparse values only when it plays)
+    prefetch(&m);
     prefetch(&m.posed);
   }
-  prefetch_range(L.driven_);
+  // Not the driven slots: a frame reads them only while one eases or the overlay rebuilds.
   prefetch(&a.options_.liveliness, false);
   prefetch_range(L.live_state_);
   prefetch_range(L.live_controls_);

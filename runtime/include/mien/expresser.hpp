@@ -106,12 +106,12 @@ class Layers {
     Emotion emotion = Emotion::Neutral;
     std::int16_t variant = -1;
     std::uint8_t n = 0;                           // controls the variant moves
+    bool fresh = false;     // shares not yet set (the first compose sets them to target)
+    bool posed = false;     // past the last key: `value` is final (beside the header: read every frame)
     std::array<std::uint8_t, kMaxControls> control{};
     std::array<float, kMaxControls> value{};      // their weights at amount 1
     std::array<float, kRegionCount> share{};
     std::array<float, kRegionCount> share_to{};   // what share moves toward
-    bool fresh = false;     // shares not yet set (the first compose sets them to target)
-    bool posed = false;     // past the last key: `value` is final
     bool active() const noexcept { return emotion != Emotion::Neutral; }
   };
   struct Driven {
@@ -133,6 +133,8 @@ class Layers {
   bool surprised_ = false;                   // surprise or fear shows (blinks come faster)
   bool overlay_dirty_ = false;
   bool has_overlay_ = false;                 // some mix or driven control is active
+  std::uint8_t driven_easing_ = 0;           // bit i: driven_[i] is easing (update advances it)
+  static_assert(kMaxDriven <= 8, "driven_easing_ has a bit per driven slot");
   bool look_ = false;
   float look_yaw_ = 0.0f, look_pitch_ = 0.0f;
   alignas(16) std::array<std::byte, 256> live_state_{};    // live::State
