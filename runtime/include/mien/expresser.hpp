@@ -346,8 +346,9 @@ class LayeredExpresser : public Expresser {
 };
 
 // Batch path for crowds: updates every agent by dt, with the same results to the last
-// bit as calling update(dt) on each (layered or not, wherever their Layers live). The living face's per-frame filters (head drift,
-// look-at with the eyes leading the head, breathing) run for 4 agents at once with SSE2
+// bit as calling update(dt) on each (layered or not, wherever their Layers live). The
+// living face's per-frame filters (head drift, look-at with the eyes leading the head,
+// breathing) run for 4 agents at once with SSE2
 // (8 with AVX2 when the build enables it, -mavx2: chosen at compile time), over the
 // agents whose living face is on or winding down. Allocation-free, no shared state:
 // agents are independent and the Bank is immutable, so disjoint sub-spans may be
