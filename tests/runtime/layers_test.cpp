@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 #include "mien/expresser.hpp"
@@ -382,7 +383,11 @@ TEST(Layers, StorageAttachesMovesAndDetachesWithoutAJump) {
   EXPECT_FALSE(Expresser{}.attach_layers(own).ok()) << "an unbound agent takes no storage";
 }
 
-// LayeredExpresser carries its own storage: copies are independent agents.
+// LayeredExpresser carries its own storage: copies are independent agents, and it does
+// not slice into an Expresser (that copy would point at the original's layers).
+static_assert(!std::is_constructible_v<Expresser, const LayeredExpresser&>);
+static_assert(!std::is_assignable_v<Expresser&, const LayeredExpresser&>);
+static_assert(std::is_convertible_v<LayeredExpresser&, Expresser&>, "binds as an Expresser&");
 TEST(Layers, LayeredExpresserCopiesHaveTheirOwnLayers) {
   Fixture f;
   LayeredExpresser x = LayeredExpresser::create(f.bank, {.seed = 2, .liveliness = {.enabled = true}}).value();
