@@ -34,6 +34,14 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 add_library(mien::warnings ALIAS mien_warnings)
 
+# The WebAssembly build (the `wasm` preset, emscripten): the runtime, its C API and the
+# npm package around them (bindings/js/CMakeLists.txt), and nothing else.
+if(EMSCRIPTEN)
+  enable_testing()
+  add_subdirectory(bindings/js)
+  return()
+endif()
+
 # The runtime needs only FlatBuffers and GLM; it is usable on its own through
 # add_subdirectory(runtime) or find_package(mien).
 add_subdirectory(runtime)
@@ -61,6 +69,8 @@ if(MIEN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  # The bindings' native reference program and the C# binding's tests (bindings/).
+  add_subdirectory(bindings)
 endif()
 add_subdirectory(samples/minimal_game)
 
