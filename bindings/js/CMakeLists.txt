@@ -82,11 +82,13 @@ add_custom_command(TARGET mien_wasm POST_BUILD
 set(MIEN_REFERENCE_BUILD "${PROJECT_SOURCE_DIR}/build/release" CACHE PATH
   "The native build tree the WASM tests compare with")
 find_program(MIEN_NODE node REQUIRED NO_CMAKE_FIND_ROOT_PATH)
-file(GLOB _js_tests CONFIGURE_DEPENDS "${_js}/test/*.test.mjs")
+# The web sample's page test (samples/web_agent/test) runs here too: it needs the package
+# and the release build's default head and bank.
+file(GLOB _js_tests CONFIGURE_DEPENDS "${_js}/test/*.test.mjs" "${_src}/samples/web_agent/test/*.test.mjs")
 foreach(_file IN LISTS _js_tests)
   get_filename_component(_name "${_file}" NAME)
   string(REPLACE ".test.mjs" "" _name "${_name}")
   add_test(NAME wasm.${_name} COMMAND "${MIEN_NODE}" --test "${_file}" WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
   set_tests_properties(wasm.${_name} PROPERTIES TIMEOUT 600
-    ENVIRONMENT "MIEN_REFERENCE_BUILD=${MIEN_REFERENCE_BUILD}")
+    ENVIRONMENT "MIEN_REFERENCE_BUILD=${MIEN_REFERENCE_BUILD};MIEN_WRITE_DOCS=$ENV{MIEN_WRITE_DOCS}")
 endforeach()

@@ -6,6 +6,8 @@
  *   mien_bindings_replay BANK SCRIPT      play SCRIPT on BANK
  *   mien_bindings_replay --open FILE...   open each file as a bank: "FILE: ok" or
  *                                         "FILE: refused: <status>: <message>"
+ *   mien_bindings_replay --bench BANK N   the bindings' benchmark points, natively
+ *                                         (docs/BENCHMARKS.md, "Bindings")
  *
  * Script lines (blank lines and # comments skipped; emotions and regions by index):
  *   seed N | liveliness 0|1 | create | express E I | blend E I FADE | look YAW PITCH |
@@ -13,10 +15,12 @@
  *   rig NAME... | apply
  * express/blend print "express STATUS EMOTION VARIANT"; update prints "weights" and the
  * bits after its N-th update; apply prints "targets" and the rig map's output bits. */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "mien/mien.h"
 
@@ -73,6 +77,77 @@ static int open_each(int argc, char** argv) {
   return 0;
 }
 
+static double now_ns(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec * 1e9 + (double)t.tv_nsec;
+}
+
+static int by_value(const void* a, const void* b) {
+  const double x = *(const double*)a, y = *(const double*)b;
+  return x < y ? -1 : x > y;
+}
+
+/* The points bindings/js/bench/bench.mjs and bindings/csharp/tests/Replay.cs --bench
+ * time, here through the C API: (1) one agent's mien_update + mien_weights 0.1 s into
+ * the blend from happiness to anger (dt = 0 keeps the point fixed: bench/runtime_bench.cpp's
+ * BM_CApiUpdateCopy), ns per call pair; (2) a frame of 1,000 agents with the living face
+ * (mien_crowd_update at 1/60 s, then every agent's weights), us per frame. Medians of 9. */
+static int bench(const char* path, long n) {
+  static float w[1000 * kMaxControls];
+  static const int emotions[6] = {MIEN_HAPPINESS, MIEN_SADNESS, MIEN_ANGER, MIEN_FEAR, MIEN_SURPRISE, MIEN_DISGUST};
+  double runs[9];
+  size_t size = 0, count, i;
+  void* data = read_all(path, &size);
+  mien_bank* bank = NULL;
+  mien_expresser* face = NULL;
+  mien_crowd* crowd = NULL;
+  mien_expresser_options o;
+  mien_error error;
+  long k;
+  int r;
+  if (!data || mien_bank_open(data, size, &bank, &error) != MIEN_OK) return 1;
+  count = mien_bank_control_count(bank);
+  mien_expresser_options_init(&o);
+  o.seed = 7;
+  if (mien_expresser_create(bank, &o, &face, &error) != MIEN_OK) return 1;
+  mien_express(face, MIEN_HAPPINESS, 0.8f);
+  for (r = 0; r < 60; ++r) mien_update(face, 1.0f / 60.0f);
+  mien_express(face, MIEN_ANGER, 0.8f);
+  mien_update(face, 0.1f);
+  for (r = 0; r < 9; ++r) {
+    const double t0 = now_ns();
+    for (k = 0; k < n; ++k) {
+      mien_update(face, 0.0f);
+      mien_weights(face, w, kMaxControls);
+    }
+    runs[r] = (now_ns() - t0) / (double)n;
+  }
+  qsort(runs, 9, sizeof runs[0], by_value);
+  printf("native update+copy: %.1f ns\n", runs[4]);
+  o.seed = 100;
+  o.after_play = MIEN_AFTER_PLAY_LOOP;
+  o.liveliness.enabled = 1;
+  if (mien_crowd_create(bank, 1000, &o, &crowd, &error) != MIEN_OK) return 1;
+  for (i = 0; i < 1000; ++i) mien_express(mien_crowd_agent(crowd, i), emotions[i % 6], 0.5f + 0.5f * (float)((i * 7919) % 100) / 100.0f);
+  for (r = 0; r < 120; ++r) mien_crowd_update(crowd, 0, 1000, 1.0f / 60.0f);
+  for (r = 0; r < 9; ++r) {
+    const double t0 = now_ns();
+    for (k = 0; k < 100; ++k) {
+      mien_crowd_update(crowd, 0, 1000, 1.0f / 60.0f);
+      for (i = 0; i < 1000; ++i) mien_weights(mien_crowd_agent(crowd, i), w + i * count, count);
+    }
+    runs[r] = (now_ns() - t0) / 100.0;
+  }
+  qsort(runs, 9, sizeof runs[0], by_value);
+  printf("native crowd frame, 1000 agents: %.1f us\n", runs[4] / 1000.0);
+  mien_crowd_destroy(crowd);
+  mien_expresser_destroy(face);
+  mien_bank_close(bank);
+  free(data);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   static float weights[kMaxControls], targets[kMaxTargets];
   static char line[kLine], names_buf[kLine];
@@ -87,6 +162,7 @@ int main(int argc, char** argv) {
   mien_expresser_options options;
 
   if (argc >= 2 && strcmp(argv[1], "--open") == 0) return open_each(argc, argv);
+  if (argc == 4 && strcmp(argv[1], "--bench") == 0) return bench(argv[2], strtol(argv[3], NULL, 10));
   if (argc != 3) {
     fprintf(stderr, "usage: mien_bindings_replay BANK SCRIPT | --open FILE...\n");
     return 2;
