@@ -190,6 +190,7 @@ namespace Mien
         [DllImport(Lib)] internal static extern void mien_crowd_destroy(IntPtr crowd);
         [DllImport(Lib)] internal static extern IntPtr mien_crowd_agent(CrowdHandle crowd, UIntPtr index);
         [DllImport(Lib)] internal static extern void mien_crowd_update(CrowdHandle crowd, UIntPtr first, UIntPtr count, float dt);
+        [DllImport(Lib)] internal static extern UIntPtr mien_crowd_weights(CrowdHandle crowd, UIntPtr first, UIntPtr count, ref float output, UIntPtr stride);
 
         [DllImport(Lib)] internal static extern void mien_rig_map_options_init(out RigMapOptions options);
         [DllImport(Lib)] internal static extern Status mien_rig_map_build(BankHandle bank, IntPtr[] names, UIntPtr count, ref RigMapOptions options, out IntPtr map, out Error error);
@@ -543,6 +544,19 @@ namespace Mien
         {
             if (first < 0 || count < 0) throw new ArgumentOutOfRangeException(nameof(first));
             Native.mien_crowd_update(Handle, (UIntPtr)first, (UIntPtr)Math.Min(count, agents.Length), dt);
+        }
+
+        /// <summary>Copies agents [first, first + count)'s weights into `output`, agent
+        /// first + i at [i * ControlCount, (i + 1) * ControlCount): one call for the range
+        /// (mien_crowd_weights). Returns the number of agents copied. No allocation.</summary>
+        public int CopyWeights(Span<float> output, int first = 0, int count = int.MaxValue)
+        {
+            if (first < 0 || count < 0) throw new ArgumentOutOfRangeException(nameof(first));
+            int n = Math.Min(count, Math.Max(agents.Length - first, 0));
+            if (n == 0) return 0;
+            if (output.Length < n * ControlCount)
+                throw new MienException(Status.InvalidArgument, $"the buffer holds {output.Length} floats; {n} agents need {n * ControlCount}");
+            return (int)Native.mien_crowd_weights(Handle, (UIntPtr)first, (UIntPtr)n, ref MemoryMarshal.GetReference(output), (UIntPtr)ControlCount);
         }
 
         public void Dispose()

@@ -92,7 +92,7 @@ static int by_value(const void* a, const void* b) {
  * time, here through the C API: (1) one agent's mien_update + mien_weights 0.1 s into
  * the blend from happiness to anger (dt = 0 keeps the point fixed: bench/runtime_bench.cpp's
  * BM_CApiUpdateCopy), ns per call pair; (2) a frame of 1,000 agents with the living face
- * (mien_crowd_update at 1/60 s, then every agent's weights), us per frame. Medians of 9. */
+ * (mien_crowd_update at 1/60 s, then mien_crowd_weights), us per frame. Medians of 9. */
 static int bench(const char* path, long n) {
   static float w[1000 * kMaxControls];
   static const int emotions[6] = {MIEN_HAPPINESS, MIEN_SADNESS, MIEN_ANGER, MIEN_FEAR, MIEN_SURPRISE, MIEN_DISGUST};
@@ -135,7 +135,7 @@ static int bench(const char* path, long n) {
     const double t0 = now_ns();
     for (k = 0; k < 100; ++k) {
       mien_crowd_update(crowd, 0, 1000, 1.0f / 60.0f);
-      for (i = 0; i < 1000; ++i) mien_weights(mien_crowd_agent(crowd, i), w + i * count, count);
+      mien_crowd_weights(crowd, 0, 1000, w, count);
     }
     runs[r] = (now_ns() - t0) / 100.0;
   }

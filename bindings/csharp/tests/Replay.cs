@@ -205,8 +205,25 @@ static class Replay
             crowd.Update(1f / 60f);
             foreach (var s in singles) s.Update(1f / 60f);
         }
+        var all = new float[5 * bank.ControlCount];
+        Expect(crowd.CopyWeights(all) == 5, "five agents copied");
+        var tail = new float[2 * bank.ControlCount];
+        Expect(crowd.CopyWeights(tail, 3, 10) == 2, "the range clamped to the crowd");
         for (int i = 0; i < 5; ++i)
-            Expect(Convert.ToBase64String(Bytes(crowd[i].Weights)) == Convert.ToBase64String(Bytes(singles[i].Weights)), "crowd agent " + i);
+        {
+            var one = singles[i].Weights;
+            Expect(Convert.ToBase64String(Bytes(crowd[i].Weights)) == Convert.ToBase64String(Bytes(one)), "crowd agent " + i);
+            var slice = new float[bank.ControlCount];
+            Array.Copy(all, i * bank.ControlCount, slice, 0, slice.Length);
+            Expect(Convert.ToBase64String(Bytes(slice)) == Convert.ToBase64String(Bytes(one)), "crowd weights of agent " + i);
+            if (i >= 3)
+            {
+                Array.Copy(tail, (i - 3) * bank.ControlCount, slice, 0, slice.Length);
+                Expect(Convert.ToBase64String(Bytes(slice)) == Convert.ToBase64String(Bytes(one)), "range weights of agent " + i);
+            }
+        }
+        try { crowd.CopyWeights(new float[bank.ControlCount]); Expect(false, "a short crowd buffer refused"); }
+        catch (MienException e) { Expect(e.Status == Status.InvalidArgument, "short crowd buffer"); }
         // Disposing the bank first: its children keep it alive; they still work.
         bank.Dispose();
         face.Update(0.1f);
@@ -250,6 +267,22 @@ static class Replay
             }
             Array.Sort(runs);
             Console.Out.Write(string.Format(CultureInfo.InvariantCulture, "csharp update+copy: {0:F1} ns\n", runs[4]));
+            // A frame of 1,000 agents with the living face, as replay.c --bench.
+            var emotions = new[] { Emotion.Happiness, Emotion.Sadness, Emotion.Anger, Emotion.Fear, Emotion.Surprise, Emotion.Disgust };
+            using (var crowd = bank.CreateCrowd(1000, new ExpresserSettings { Seed = 100, AfterPlay = AfterPlay.Loop, LivelinessEnabled = true }))
+            {
+                for (int i = 0; i < 1000; ++i) crowd[i].Express(emotions[i % 6], 0.5f + 0.5f * (float)((i * 7919) % 100) / 100.0f);
+                for (int f = 0; f < 120; ++f) crowd.Update(1f / 60f);
+                var all = new float[1000 * bank.ControlCount];
+                for (int k = 0; k < runs.Length; ++k)
+                {
+                    var sw = Stopwatch.StartNew();
+                    for (int f = 0; f < 100; ++f) { crowd.Update(1f / 60f); crowd.CopyWeights(all); }
+                    runs[k] = sw.Elapsed.TotalMilliseconds * 1e3 / 100;
+                }
+                Array.Sort(runs);
+                Console.Out.Write(string.Format(CultureInfo.InvariantCulture, "csharp crowd frame, 1000 agents: {0:F1} us\n", runs[4]));
+            }
         }
         return 0;
     }

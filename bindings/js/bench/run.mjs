@@ -43,7 +43,7 @@ if (fs.existsSync(cs)) {
     encoding: 'utf8', env: { ...process.env, LD_LIBRARY_PATH: path.resolve(path.dirname(replay), '../runtime') },
   });
   rows.push(['C#, mono ' + execFileSync('mono', ['--version'], { encoding: 'utf8' }).match(/version ([\d.]+)/)[1],
-    { update: Number(/update\+copy: ([\d.]+) ns/.exec(out)[1]) }]);
+    { update: Number(/update\+copy: ([\d.]+) ns/.exec(out)[1]), crowd: Number(/1000 agents: ([\d.]+) us/.exec(out)[1]) }]);
 }
 
 console.log('| runtime | update + copy, one agent | ratio | frame of 1,000 agents | ratio |');

@@ -72,9 +72,9 @@ MIEN_JS_API size_t mienjs_update(mien_expresser* e, float dt, float* out, size_t
 }
 
 /* One call per frame for a crowd: mien_crowd_update over every agent, then agent i's
- * weights into out[i * stride ...] (stride >= the bank's control count). */
+ * weights into out[i * stride ...] (mien_crowd_weights; stride >= the control count). */
 MIEN_JS_API void mienjs_crowd_update(mien_crowd* crowd, float dt, float* out, size_t stride) {
   const size_t n = mien_crowd_size(crowd);
   mien_crowd_update(crowd, 0, n, dt);
-  for (size_t i = 0; i < n; ++i) mien_weights(mien_crowd_agent(crowd, i), out + i * stride, stride);
+  mien_crowd_weights(crowd, 0, n, out, stride);
 }

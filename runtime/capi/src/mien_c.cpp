@@ -398,6 +398,17 @@ void mien_crowd_update(mien_crowd* crowd, size_t first, size_t count, float dt) 
   mien::update_all({crowd->agents + first, n}, dt);
 }
 
+size_t mien_crowd_weights(const mien_crowd* crowd, size_t first, size_t count, float* out, size_t stride) {
+  if (!crowd || !out || first >= crowd->count) return 0;
+  const std::size_t n = std::min(count, crowd->count - first);
+  if (n && stride < crowd->agents[first].weights().size()) return 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto w = crowd->agents[first + i].weights();
+    std::copy(w.begin(), w.end(), out + i * stride);
+  }
+  return n;
+}
+
 // --- rig maps -------------------------------------------------------------------------------
 
 void mien_rig_map_options_init(mien_rig_map_options* options) {

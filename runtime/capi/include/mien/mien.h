@@ -283,6 +283,12 @@ MIEN_API mien_expresser* mien_crowd_agent(mien_crowd* crowd, size_t index);
  * mien_update on each agent. Disjoint ranges may be updated from different threads at
  * once. */
 MIEN_API void mien_crowd_update(mien_crowd* crowd, size_t first, size_t count, float dt);
+/* Copies the weights of agents [first, first + count) (clamped to the crowd) into `out`,
+ * agent first + i at out[i * stride]; `out` holds (agents copied) x stride floats. One
+ * call for a range, as mien_crowd_update: what a binding with a costly call (C#, Python)
+ * uses per frame. Returns the number of agents copied; 0, writing nothing, for a NULL
+ * crowd or out, or a stride below the bank's control count. */
+MIEN_API size_t mien_crowd_weights(const mien_crowd* crowd, size_t first, size_t count, float* out, size_t stride);
 
 /* ---- rig maps: bank controls -> a rig's morph targets ------------------------------ */
 
