@@ -91,7 +91,7 @@ static int by_value(const void* a, const void* b) {
 /* The points bindings/js/bench/bench.mjs and bindings/csharp/tests/Replay.cs --bench
  * time, here through the C API: (1) one agent's mien_update + mien_weights 0.1 s into
  * the blend from happiness to anger (dt = 0 keeps the point fixed: bench/runtime_bench.cpp's
- * BM_CApiUpdateCopy), ns per call pair; (2) a frame of 1,000 agents with the living face
+ * BM_CApiUpdateCopy), ns per call pair; (1b) one empty call (mien_abi_version), ns; (2) a frame of 1,000 agents with the living face
  * (mien_crowd_update at 1/60 s, then mien_crowd_weights), us per frame. Medians of 9. */
 static int bench(const char* path, long n) {
   static float w[1000 * kMaxControls];
@@ -125,6 +125,17 @@ static int bench(const char* path, long n) {
   }
   qsort(runs, 9, sizeof runs[0], by_value);
   printf("native update+copy: %.1f ns\n", runs[4]);
+  {
+    /* One empty call through the shared library's PLT: mien_abi_version. */
+    unsigned sum = 0;
+    for (r = 0; r < 9; ++r) {
+      const double t0 = now_ns();
+      for (k = 0; k < n; ++k) sum += mien_abi_version();
+      runs[r] = (now_ns() - t0) / (double)n;
+    }
+    qsort(runs, 9, sizeof runs[0], by_value);
+    printf("native empty call: %.1f ns (%s)\n", runs[4], sum ? "ok" : "?");
+  }
   o.seed = 100;
   o.after_play = MIEN_AFTER_PLAY_LOOP;
   o.liveliness.enabled = 1;

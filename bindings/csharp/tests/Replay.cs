@@ -267,6 +267,16 @@ static class Replay
             }
             Array.Sort(runs);
             Console.Out.Write(string.Format(CultureInfo.InvariantCulture, "csharp update+copy: {0:F1} ns\n", runs[4]));
+            // One empty call (mien_abi_version): the cost of a P/Invoke transition alone.
+            uint sum = 0;
+            for (int k = 0; k < runs.Length; ++k)
+            {
+                var sw = Stopwatch.StartNew();
+                for (int i = 0; i < n; ++i) sum += Library.AbiVersion;
+                runs[k] = sw.Elapsed.TotalMilliseconds * 1e6 / n;
+            }
+            Array.Sort(runs);
+            Console.Out.Write(string.Format(CultureInfo.InvariantCulture, "csharp empty call: {0:F1} ns ({1})\n", runs[4], sum > 0 ? "ok" : "?"));
             // A frame of 1,000 agents with the living face, as replay.c --bench.
             var emotions = new[] { Emotion.Happiness, Emotion.Sadness, Emotion.Anger, Emotion.Fear, Emotion.Surprise, Emotion.Disgust };
             using (var crowd = bank.CreateCrowd(1000, new ExpresserSettings { Seed = 100, AfterPlay = AfterPlay.Loop, LivelinessEnabled = true }))
