@@ -58,8 +58,8 @@ target_compile_definitions(mien_wasm PRIVATE MIEN_VERSION_STRING="${PROJECT_VERS
 # multiply-add contraction, so the weights round as the native build's do. -msimd128
 # -msse2: the runtime's SSE2 paths (src/lanes.hpp, the per-control loops) through
 # emscripten's SSE2-on-WebAssembly-SIMD headers, the same IEEE operations as natively
-# (3.3x faster than the scalar path here; needs WebAssembly SIMD: Chrome 91, Firefox 89,
-# Safari 16.4, Node 16.4).
+# (one agent's update about 3x faster than the scalar build: docs/BENCHMARKS.md,
+# "Bindings"; needs WebAssembly SIMD: Chrome 91, Firefox 89, Safari 16.4, Node 16.4).
 target_compile_options(mien_wasm PRIVATE -fno-exceptions -fno-rtti -ffp-contract=off -msimd128 -msse2 -Wall -Wextra)
 include("${_src}/runtime/cmake/embed_text.cmake")
 mien_embed_text(TARGET mien_wasm FILE "${_src}/runtime/data/arkit_map.tsv"
