@@ -119,3 +119,38 @@ test('a crowd: one call updates every agent, each as a single agent of its seed'
   bank.close();
   assert.throws(() => crowd.update(0.1), /the crowd is closed/);
 });
+
+test('no garbage per frame: a million frames of update + apply + crowd.update start no GC', async () => {
+  const { PerformanceObserver, performance } = await import('node:perf_hooks');
+  const bank = mien.Bank.open(bankBytes());
+  const face = bank.expresser({ seed: 1, liveliness: { enabled: true } });
+  face.express('anger', 0.8);
+  face.blend('surprise', 0.4);
+  const influences = [0, 0, 0, 0];
+  const rig = bank.rigMap({ jawOpen: 0, eyeBlinkLeft: 1, mouthSmileLeft: 2, browInnerUp: 3 });
+  const crowd = bank.crowd(10, { seed: 3, liveliness: { enabled: true } });
+  const gcs = [];
+  const observer = new PerformanceObserver((list) => gcs.push(...list.getEntries()));
+  observer.observe({ entryTypes: ['gc'] });
+  // Collections that started inside [t0, t1] (the loop is synchronous: no idle-time task runs in it).
+  const frames = (n, garbage) => {
+    const t0 = performance.now();
+    for (let i = 0; i < n; ++i) {
+      face.update(1 / 60);
+      rig.apply(face, influences);
+      crowd.update(1 / 60);
+      if (garbage) garbage.push({ i });  // the control: one small object per frame
+    }
+    return [t0, performance.now()];
+  };
+  const during = async ([t0, t1]) => {
+    await new Promise((resolve) => setTimeout(resolve, 100));
+    return gcs.filter((e) => e.startTime >= t0 && e.startTime <= t1).length;
+  };
+  frames(10_000);  // optimised before measuring
+  assert.equal(await during(frames(1_000_000)), 0, 'no collection during a million clean frames');
+  assert.ok(await during(frames(1_000_000, [])) > 0, 'the same loop making one object a frame does collect');
+  observer.disconnect();
+  assert.ok(influences.some((v) => v > 0) || face.weights.some((v) => v > 0));
+  bank.close();
+});
