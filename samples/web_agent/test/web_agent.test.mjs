@@ -53,12 +53,15 @@ async function pixels(page) {
   });
 }
 
-test('the web sample: buttons, slider, mixing, look-at, a crowd, a screenshot', { timeout: 600_000 }, async () => {
+// An ARKit-named head by others (Face Cap), when ../shared/assets has it.
+const FACECAP = path.resolve(REPO_ROOT, '../shared/assets/facecap/facecap_decoded.glb');
+
+test('the web sample: buttons, slider, mixing, look-at, a crowd, a dropped ARKit head, a screenshot', { timeout: 600_000 }, async (t) => {
   // The default head and the bank come from the release build (MIEN_REFERENCE_BUILD).
   const build = path.resolve(reference().bank, '../../..');
   const head = path.join(build, 'default_head.glb');
   assert.ok(fs.existsSync(head), `${head} is missing: build the release preset first`);
-  const server = await serve(REPO_ROOT, { '/reference/': build });
+  const server = await serve(REPO_ROOT, { '/reference/': build, '/shared/': path.dirname(FACECAP) });
   const browser = await launchBrowser();
   try {
     const page = await browser.newPage();
@@ -122,7 +125,33 @@ test('the web sample: buttons, slider, mixing, look-at, a crowd, a screenshot', 
     assert.ok(crowd.moving > 900, JSON.stringify(crowd));
     assert.match(crowd.timing, /ms per frame for 1001 agents/);
 
+    // An ARKit glb dropped on the page replaces the head; the bank drives its targets.
+    if (fs.existsSync(FACECAP)) {
+      await page.selectOption('#crowd', '1');
+      await page.evaluate(async () => {
+        const bytes = await (await fetch('/shared/facecap_decoded.glb')).arrayBuffer();
+        const drop = new DataTransfer();
+        drop.items.add(new File([bytes], 'facecap.glb', { type: 'model/gltf-binary' }));
+        document.dispatchEvent(new DragEvent('drop', { dataTransfer: drop, bubbles: true, cancelable: true }));
+      });
+      await page.waitForFunction(() => window.mienAgent.rigs.some((r) => 'mouthSmile_L' in r.mesh.morphTargetDictionary));
+      await page.click('#express button[data-emotion="happiness"]');
+      const arkit = await look(page, 2500);
+      assert.equal(arkit.emotion, 'happiness');
+      const smile = await page.evaluate(() => {
+        const r = window.mienAgent.rigs.find((x) => 'mouthSmile_L' in x.mesh.morphTargetDictionary);
+        const d = r.mesh.morphTargetDictionary, w = r.mesh.morphTargetInfluences;
+        return [w[d.mouthSmile_L], w[d.mouthSmile_R]];
+      });
+      assert.ok(smile[0] > 0.2 && smile[0] === smile[1], `Face Cap smiles: ${smile}`);
+      assert.equal(await page.evaluate(() => document.body.dataset.error ?? ''), '');
+    } else {
+      t.diagnostic(`${FACECAP} is absent: the dropped ARKit head is not tested`);
+    }
+
     if (process.env.MIEN_WRITE_DOCS === '1') {
+      await page.goto(`${server.base}/samples/web_agent/?rig=/reference/default_head.glb&bank=/reference/samples/eca_demo/eca_demo.mienbank`);
+      await page.waitForFunction(() => document.body.dataset.ready || document.body.dataset.error);
       await page.selectOption('#crowd', '1');
       await page.locator('#follow').uncheck();
       await page.locator('#intensity').fill('0.8');
