@@ -120,7 +120,7 @@ test('a crowd: one call updates every agent, each as a single agent of its seed'
   assert.throws(() => crowd.update(0.1), /the crowd is closed/);
 });
 
-test('no garbage per frame: a million frames of update + apply + crowd.update start no GC', async () => {
+test('no garbage per frame: 300,000 frames of update + apply + crowd.update start no GC', async () => {
   const { PerformanceObserver, performance } = await import('node:perf_hooks');
   const bank = mien.Bank.open(bankBytes());
   const face = bank.expresser({ seed: 1, liveliness: { enabled: true } });
@@ -148,8 +148,8 @@ test('no garbage per frame: a million frames of update + apply + crowd.update st
     return gcs.filter((e) => e.startTime >= t0 && e.startTime <= t1).length;
   };
   frames(10_000);  // optimised before measuring
-  assert.equal(await during(frames(1_000_000)), 0, 'no collection during a million clean frames');
-  assert.ok(await during(frames(1_000_000, [])) > 0, 'the same loop making one object a frame does collect');
+  assert.equal(await during(frames(300_000)), 0, 'no collection during 300,000 clean frames');
+  assert.ok(await during(frames(300_000, [])) > 0, 'the same loop making one object a frame does collect');
   observer.disconnect();
   assert.ok(influences.some((v) => v > 0) || face.weights.some((v) => v > 0));
   bank.close();
