@@ -222,6 +222,15 @@ static class Replay
                 Expect(Convert.ToBase64String(Bytes(slice)) == Convert.ToBase64String(Bytes(one)), "range weights of agent " + i);
             }
         }
+        // The C call itself (mien_crowd_weights): a stride below the control count or a
+        // first agent past the end copies nothing.
+        var untouched = new float[5 * bank.ControlCount];
+        for (int i = 0; i < untouched.Length; ++i) untouched[i] = -1;
+        Expect((int)Native.mien_crowd_weights(crowd.Handle, UIntPtr.Zero, (UIntPtr)5, ref untouched[0], (UIntPtr)(bank.ControlCount - 1)) == 0,
+               "a short stride copies no agent");
+        Expect((int)Native.mien_crowd_weights(crowd.Handle, (UIntPtr)5, (UIntPtr)1, ref untouched[0], (UIntPtr)bank.ControlCount) == 0,
+               "first past the end copies no agent");
+        Expect(Array.TrueForAll(untouched, x => x == -1), "nothing written");
         try { crowd.CopyWeights(new float[bank.ControlCount]); Expect(false, "a short crowd buffer refused"); }
         catch (MienException e) { Expect(e.Status == Status.InvalidArgument, "short crowd buffer"); }
         // Disposing the bank first: its children keep it alive; they still work.
