@@ -414,7 +414,9 @@ export class RigMap {
     const str = (s) => { const p = rt.string(s); frees.push(p); return p; };
     const namesPtr = m._malloc(Math.max(names.length, 1) * 4);
     frees.push(namesPtr);
-    names.forEach((n, i) => { rt.u32[(namesPtr >> 2) + i] = str(n); });
+    // Each string first, then the heap view: a malloc may grow the memory and detach the
+    // view an assignment's left side would have read before its right side ran.
+    names.forEach((n, i) => { const p = str(n); rt.u32[(namesPtr >> 2) + i] = p; });
     // mien_rig_map_options: {int32 arkit, int32 expand_composites, rows*, size_t count}
     // (wasm32: four 4-byte fields); mien_mapping_row: {from*, to*, float weight}.
     const rows = options.rows ?? [];
@@ -422,8 +424,10 @@ export class RigMap {
     frees.push(rowsPtr);
     rows.forEach((r, i) => {
       const p = (rowsPtr >> 2) + i * 3;
-      rt.u32[p] = str(String(r.from));
-      rt.u32[p + 1] = str(String(r.to));
+      const from = str(String(r.from));
+      const to = str(String(r.to));
+      rt.u32[p] = from;
+      rt.u32[p + 1] = to;
       rt.f32[p + 2] = r.weight ?? 1;
     });
     const opt = m._malloc(16);

@@ -99,6 +99,23 @@ test('rigMap over three.js morphTargetDictionary writes morphTargetInfluences', 
   assert.throws(() => rig.apply(face, influences), /closed/);
 });
 
+test('rigMap names survive the module memory growing while they are copied in', () => {
+  const bank = mien.Bank.open(bankBytes());
+  const heap = mien.rt.m.HEAPU8.buffer;
+  // 600 names of 48 KB: ~29 MB of strings, more than the module's first 16 MB.
+  const long = Array.from({ length: 600 }, (_, i) => `extra${i}_${'x'.repeat(48 * 1024)}`);
+  const rig = bank.rigMap(['jawOpen', ...long, 'mouthSmileLeft']);
+  assert.notEqual(mien.rt.m.HEAPU8.buffer, heap, 'the memory grew');
+  assert.equal(rig.undrivenTargets.length, 600);
+  assert.deepEqual(rig.undrivenTargets.slice(0, 2), long.slice(0, 2));
+  const face = bank.expresser({ seed: 2 });
+  face.express('happiness', 1);
+  for (let i = 0; i < 60; ++i) face.update(1 / 60);
+  rig.apply(face);
+  assert.ok(rig.weights[601] > 0.2, 'the smile target after the long names is driven');
+  bank.close();
+});
+
 test('a crowd: one call updates every agent, each as a single agent of its seed', () => {
   const bank = mien.Bank.open(bankBytes());
   const crowd = bank.crowd(5, { seed: 40, afterPlay: 'loop' });
