@@ -359,6 +359,21 @@ TEST(CApi, ACrowdUpdatesLikeUpdateAllAndRangesSplit) {
   }
   for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(c_weights(mien_crowd_agent(crowd, i)), cpp_weights(want[i])) << i;
   EXPECT_NE(c_weights(mien_crowd_agent(crowd, 0)), c_weights(mien_crowd_agent(crowd, 1)));  // own seeds
+  // mien_crowd_weights: a range in one call, one row of `stride` floats per agent, the
+  // same weights as each agent's own; clamped to the crowd; nothing for a short stride
+  const std::size_t n = b.cpp.control_count(), stride = n + 3;
+  std::vector<float> rows(9 * stride, -1.0f);
+  EXPECT_EQ(mien_crowd_weights(crowd, 2, 100, rows.data(), stride), 7u);
+  for (std::size_t i = 0; i < 7; ++i) {
+    const std::vector<float> row(rows.begin() + static_cast<std::ptrdiff_t>(i * stride),
+                                 rows.begin() + static_cast<std::ptrdiff_t>(i * stride + n));
+    EXPECT_EQ(row, c_weights(mien_crowd_agent(crowd, 2 + i))) << i;
+    EXPECT_EQ(rows[i * stride + n], -1.0f) << "the padding of a row stays untouched";
+  }
+  EXPECT_EQ(rows[7 * stride], -1.0f) << "nothing past the agents copied";
+  EXPECT_EQ(mien_crowd_weights(crowd, 0, 9, rows.data(), n - 1), 0u);
+  EXPECT_EQ(mien_crowd_weights(crowd, 9, 1, rows.data(), stride), 0u);
+  EXPECT_EQ(mien_crowd_weights(nullptr, 0, 1, rows.data(), stride), 0u);
   mien_crowd_destroy(crowd);
   co.max_gain = 0.0f;
   EXPECT_EQ(mien_crowd_create(b.c, 3, &co, &crowd, &err), MIEN_ERR_INVALID_ARGUMENT);

@@ -346,10 +346,10 @@ TEST(Bml, ErrorsCarryTheirParts) {
 // ---- the player ------------------------------------------------------------------------
 
 struct Rig {
-  test::Blob blob = test::prototype_blob(3, 2);
+  test::Blob blob;
   Bank bank;
   LayeredExpresser face;
-  Rig() {
+  explicit Rig(test::Blob from = test::prototype_blob(3, 2)) : blob(std::move(from)) {
     auto b = blob.open();
     EXPECT_TRUE(b.ok()) << b.error().what();
     bank = b.value();
@@ -589,15 +589,7 @@ TEST(BmlPlayer, ShippedGreetingPlaysWithinUnitWeights) {
 // The default controls (with the head AUs AU53/AU54 up/down, AU55/AU56 tilts) and AU45
 // (blink), which the default head lacks.
 struct HeadRig : Rig {
-  test::Blob head_blob;
-  HeadRig() : head_blob(make()) {
-    auto b = head_blob.open();
-    EXPECT_TRUE(b.ok()) << b.error().what();
-    bank = b.value();
-    auto f = LayeredExpresser::create(bank);
-    EXPECT_TRUE(f.ok()) << f.error().what();
-    face = f.value();
-  }
+  HeadRig() : Rig(make()) {}
   static test::Blob make() {
     bank::BankSpec spec;
     spec.name = "head";
@@ -613,15 +605,7 @@ struct HeadRig : Rig {
 
 // A bank made before the default head had AU53-AU56 (the default controls without them).
 struct NodlessRig : Rig {
-  test::Blob nodless_blob;
-  NodlessRig() : nodless_blob(make()) {
-    auto b = nodless_blob.open();
-    EXPECT_TRUE(b.ok()) << b.error().what();
-    bank = b.value();
-    auto f = Expresser::create(bank);
-    EXPECT_TRUE(f.ok()) << f.error().what();
-    face = f.value();
-  }
+  NodlessRig() : Rig(make()) {}
   static test::Blob make() {
     bank::BankSpec spec;
     spec.name = "nodless";

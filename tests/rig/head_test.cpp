@@ -1,4 +1,4 @@
-// head_test.cpp — the default FACS head (tools/rig/src/head.cpp): the 39 controls in
+// head_test.cpp — the default FACS head (tools/rig/src/head.cpp): the 43 controls in
 // order, enough geometry, deterministic output, composites equal to the sum of their
 // AUs, and each AU moving the right region the way FACS describes it.
 #include <cmath>
@@ -45,7 +45,7 @@ std::vector<std::uint32_t> upper_lash_line() {
   });
 }
 
-TEST(DefaultHead, HasThe39DefaultControlsInOrder) {
+TEST(DefaultHead, HasThe43DefaultControlsInOrder) {
   const auto names = head().target_names();
   ASSERT_EQ(names.size(), facs::kDefaultControlCount);
   for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(names[i], facs::kDefaultControls[i].code);

@@ -16,7 +16,7 @@ struct PrototypeOptions {
   int variants_per_emotion = 4;
   int keys = 5;                                  // keyframes per variant
   std::vector<Emotion> emotions;                 // empty: all six
-  std::vector<std::string> controls;             // empty: the 39 default controls
+  std::vector<std::string> controls;             // empty: the 43 default controls
 };
 
 // Deterministic for a given options value. Throws BankError if the controls lack the
