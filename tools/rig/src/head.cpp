@@ -1012,8 +1012,8 @@ class Head {
     // the neck under the jaw lies in the jaw's shadow (baked occlusion, as the mouth's):
     // darkest just under the jaw line, fading down the neck, so that the dark underside of
     // the jaw reads as a shadow falling on the neck, not as a band above a lit neck
-    const double under_jaw = smoothstep(-0.235, -0.163, y) * (1 - smoothstep(-0.163, -0.148, y));
-    col *= 1 - 0.34 * under_jaw * std::sqrt(std::max(0.0, front));
+    const double under_jaw = smoothstep(-0.250, -0.160, y) * (1 - smoothstep(-0.160, -0.140, y));
+    col *= 1 - 0.22 * under_jaw * std::sqrt(std::max(0.0, front));
     // hair: hairline high on the forehead, down to the nape at the back
     const double ath = std::abs(v.th);
     const double line = ath < 0.55 ? 0.071 + 0.006 * (ath / 0.55) * (ath / 0.55)
