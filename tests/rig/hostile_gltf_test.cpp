@@ -28,7 +28,7 @@ void expect_refused(const fs::path& path, const std::string& needle) {
     const std::string m = e.what();
     EXPECT_NE(m.find(path.string()), std::string::npos) << "message does not name the file: " << m;
     EXPECT_NE(m.find(needle), std::string::npos) << "'" << needle << "' not in: " << m.substr(0, 500);
-    EXPECT_EQ(m.find('\n'), std::string::npos) << "one line: " << m.substr(0, 500);
+    EXPECT_EQ(m.find_first_of("\r\n"), std::string::npos) << "one line: " << m.substr(0, 500);
     EXPECT_LT(m.size(), 600u) << "a short line: " << m.substr(0, 500);
   }
 }
@@ -199,6 +199,16 @@ TEST_F(HostileGltf, ASmallFileThatDecodesBigIsRefusedOnTheDecodedSize) {
   for (int k = 0; k < 31; ++k) g.json["meshes"][0]["primitives"][0]["targets"].push_back({{"POSITION", 0}});
   ASSERT_LT(g.bin.size(), std::size_t(13) << 20);
   expect_refused(put("decodes_big.glb", g), "past its budget of 512 MiB");
+}
+
+// fuzz_gltf's find (3.19 M executions on 1875fb2): tinygltf's error quotes the file's own
+// text, here a data URI with a carriage return in it and 4 KB after, which reached the
+// message whole. Now one printable line, cut short.
+TEST_F(HostileGltf, ATinygltfErrorQuotingTheFilesTextIsOneShortLine) {
+  const std::string js = R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 36, "uri": )"
+                         R"("data:text/plain;base64,data:application/octet-stream;base32,AA\rAA)" +
+                         std::string(4096, 'A') + R"("}]})";
+  expect_refused(put("cr_uri.gltf", std::vector<std::uint8_t>(js.begin(), js.end())), "tinygltf says");
 }
 
 // D5: the message of a sparse index used to be rebuilt per index, names and all.

@@ -733,10 +733,13 @@ tinygltf::Model detail::load_model(const std::filesystem::path& path, bool keep_
                                                  static_cast<unsigned int>(bytes.size()), base_dir);
   if (!folder.refused.empty()) fail(what, folder.refused);  // even where tinygltf only warned (images)
   if (!ok) {
+    // tinygltf's message quotes the file's own text (a URI, a name), control bytes and
+    // all: one printable line of it, cut at 200 characters (fuzz_gltf found a carriage
+    // return inside a data URI quoted back whole)
     std::string e = err.empty() ? warn : err;
     std::replace(e.begin(), e.end(), '\n', ' ');
     while (!e.empty() && e.back() == ' ') e.pop_back();
-    fail(what, "glTF load failed: " + (e.empty() ? std::string("unknown tinygltf error") : e));
+    fail(what, "glTF load failed: tinygltf says " + (e.empty() ? std::string("nothing") : mien::quoted(e, 200)));
   }
   check_node_trees(model, what);
   return model;

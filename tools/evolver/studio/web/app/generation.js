@@ -429,7 +429,12 @@ export class GenerationView {
     }
   }
 
-  next() { this.once('/api/next', {}); }
+  // The eight shown are rated: hold the drawing until the next eight arrive.
+  async next() {
+    if (this.pending) return;
+    const release = this.ctx.viewer.hold();
+    try { await this.once('/api/next', {}); } finally { release(); }
+  }
 
   retrain() { act('POST', '/api/retrain', {}); }
 

@@ -283,6 +283,7 @@ export class Viewer {
     this.error = null;
     this.lastVisible = '';
     this.perFrame = 64;   // cells drawn per animation frame, adapted in loop()
+    this.holds = 0;       // > 0: draw nothing (hold(): the page waits for new frames)
     this.slow = 0;
     this.lastTime = performance.now();
     try {
@@ -315,6 +316,16 @@ export class Viewer {
   }
 
   remove(cell) { this.cells.delete(cell); }
+
+  // Draws nothing until the returned release() is called: while the page waits for an
+  // answer that replaces every cell's frames (the next generation), drawing the old ones
+  // only delays it (under a software rasteriser a draw holds the main thread for tens of
+  // milliseconds, and the answer is applied after the frames queued before it).
+  hold() {
+    this.holds++;
+    let released = false;
+    return () => { if (!released) { released = true; this.holds--; } };
+  }
 
   // Called after every drawn frame; return nothing. Used for data-ready attributes.
   onRendered(fn) { this.hooks.add(fn); }
@@ -365,7 +376,7 @@ export class Viewer {
       if (period > 70) this.perFrame = Math.max(1, Math.floor(this.perFrame / 2));
       else if (period < 30 && this.perFrame < 64) this.perFrame++;
     }
-    if (!this.renderer) return;
+    if (!this.renderer || this.holds > 0) { this.drewLast = false; return; }
     try { this.tick(dt); } catch (e) { console.error(e); }
   }
 
