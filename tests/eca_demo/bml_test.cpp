@@ -586,20 +586,27 @@ TEST(BmlPlayer, ShippedGreetingPlaysWithinUnitWeights) {
 
 // ---- the partial realizer: gaze, head, speech, blink, shifts, feedback ------------------
 
+// A bank of `controls` with one neutral happiness variant (for rigs that differ from the
+// prototype bank only in which controls they have).
+test::Blob neutral_bank(const std::string& name, std::vector<std::string> controls) {
+  bank::BankSpec spec;
+  spec.name = name;
+  spec.controls = std::move(controls);
+  bank::VariantSpec v;
+  v.id = name;
+  v.keyframes = {std::vector<float>(spec.controls.size(), 0.0f)};
+  spec.emotions[Emotion::Happiness] = {v};
+  return test::Blob(bank::write_bank(spec));
+}
+
 // The default controls (with the head AUs AU53/AU54 up/down, AU55/AU56 tilts) and AU45
 // (blink), which the default head lacks.
 struct HeadRig : Rig {
   HeadRig() : Rig(make()) {}
   static test::Blob make() {
-    bank::BankSpec spec;
-    spec.name = "head";
-    spec.controls = bank::default_controls();
-    spec.controls.push_back("AU45");
-    bank::VariantSpec v;
-    v.id = "h";
-    v.keyframes = {std::vector<float>(spec.controls.size(), 0.0f)};
-    spec.emotions[Emotion::Happiness] = {v};
-    return test::Blob(bank::write_bank(spec));
+    auto controls = bank::default_controls();
+    controls.push_back("AU45");
+    return neutral_bank("head", std::move(controls));
   }
 };
 
@@ -607,15 +614,10 @@ struct HeadRig : Rig {
 struct NodlessRig : Rig {
   NodlessRig() : Rig(make()) {}
   static test::Blob make() {
-    bank::BankSpec spec;
-    spec.name = "nodless";
+    std::vector<std::string> controls;
     for (const auto& c : bank::default_controls())
-      if (c != "AU53" && c != "AU54" && c != "AU55" && c != "AU56") spec.controls.push_back(c);
-    bank::VariantSpec v;
-    v.id = "n";
-    v.keyframes = {std::vector<float>(spec.controls.size(), 0.0f)};
-    spec.emotions[Emotion::Happiness] = {v};
-    return test::Blob(bank::write_bank(spec));
+      if (c != "AU53" && c != "AU54" && c != "AU55" && c != "AU56") controls.push_back(c);
+    return neutral_bank("nodless", std::move(controls));
   }
 };
 
