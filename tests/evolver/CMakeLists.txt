@@ -9,7 +9,7 @@ mien_add_test(mien_test_evolver
   SOURCES
     ga_test.cpp surrogate_test.cpp session_test.cpp store_test.cpp command_rater_test.cpp
     cli_test.cpp bank_edit_test.cpp sim_rater_test.cpp discerning_rater_test.cpp
-    rater_options_test.cpp plausibility_test.cpp mien_strategy_test.cpp visible_test.cpp
+    rater_options_test.cpp plausibility_test.cpp mien_strategy_test.cpp designer_model_test.cpp visible_test.cpp
     evaluation_test.cpp evaluation_jspsych_test.cpp study_test.cpp
     export_gltf_test.cpp   # the CLI, the Khronos validator and three.js in Chromium (browser/export_gltf.test.mjs, fed by the test)
     export_livelink_test.cpp
@@ -21,7 +21,7 @@ if(MIEN_UNITY_BUILD)
   set_source_files_properties(ga_test.cpp surrogate_test.cpp session_test.cpp store_test.cpp command_rater_test.cpp
     cli_test.cpp export_livelink_test.cpp PROPERTIES UNITY_GROUP evolver_a)
   set_source_files_properties(bank_edit_test.cpp sim_rater_test.cpp discerning_rater_test.cpp rater_options_test.cpp
-    plausibility_test.cpp mien_strategy_test.cpp visible_test.cpp export_gltf_test.cpp PROPERTIES UNITY_GROUP evolver_b)
+    plausibility_test.cpp mien_strategy_test.cpp designer_model_test.cpp visible_test.cpp export_gltf_test.cpp PROPERTIES UNITY_GROUP evolver_b)
   set_source_files_properties(evaluation_test.cpp evaluation_jspsych_test.cpp study_test.cpp project_lock_test.cpp
     PROPERTIES UNITY_GROUP evolver_c)
 endif()

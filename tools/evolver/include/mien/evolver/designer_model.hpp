@@ -22,9 +22,16 @@ struct DesignerModelParams {
   // eight still gets a 4): a random offset per eight, of this s.d., shared by its
   // eight ratings and absent from predictions for a new eight.
   double eight_sd = 3.0;
-  double prior_gain = 2.0;     // prior mean = offset + prior_gain × surrogate score in [0,1]
-  double prior_offset = 3.0;   // the offset before any rating; later the fitted one
-  double offset_weight = 2.0;  // pseudo-observations behind prior_offset
+  // The prior mean is offset + gain × surrogate score in [0,1], both fitted to this
+  // designer's ratings as explicit basis functions with a Gaussian prior on their
+  // coefficients (Rasmussen & Williams 2006, section 2.7, eqs. 2.41-2.43): a designer
+  // who rates everything 3-5 is not promised 7s far from the faces already seen, and
+  // one who rates faces well that the surrogate calls unlike the emotion (the surrogate
+  // is a classifier trained on synthetic faces, not this designer) weakens its pull.
+  double prior_offset = 3.0;   // the offset's prior mean, rating points
+  double offset_sd = 1.5;      // ... and s.d.
+  double prior_gain = 2.0;     // the surrogate's gain's prior mean, rating points
+  double gain_sd = 1.0;        // ... and s.d.
   // Length scales tried (maximum marginal likelihood once >= 8 observations);
   // the first is used before that.
   std::vector<double> length_scales = {0.5, 0.35, 0.25};
@@ -54,21 +61,25 @@ class DesignerModel {
 
   std::size_t size() const { return obs_.size(); }
   double length_scale() const { return ell_; }
-  double offset() const { return offset_; }
+  double offset() const { return beta_[0]; }  // fitted offset
+  double gain() const { return beta_[1]; }    // fitted surrogate gain
   double best_rating() const { return best_; }
 
  private:
   double kernel(std::span<const float> a, std::span<const float> b) const;
   double covariance(const Observation& a, const Observation& b) const;
   double fit_with(double ell);  // returns the log marginal likelihood
+  std::vector<double> solve(std::vector<double> v) const;  // (K + noise² I)^-1 v
 
   DesignerModelParams p_;
   std::vector<Observation> obs_;
   double ell_ = 0.35;
-  double offset_ = 3.0;
+  double beta_[2] = {3.0, 2.0};  // fitted (offset, gain): the posterior mean of eq. 2.42
+  double a_inv_[4] = {};        // (B^-1 + H K^-1 H^T)^-1, 2x2 row-major: the coefficients' posterior covariance
+  std::vector<double> w_;       // K^-1 H^T, n×2 row-major (for the predictive variance, eq. 2.42)
   double best_ = 0;
   std::vector<double> chol_;   // lower Cholesky factor of K + noise² I, row-major n×n
-  std::vector<double> alpha_;  // (K + noise² I)^-1 (y - prior mean)
+  std::vector<double> alpha_;  // (K + noise² I)^-1 (y - H^T beta)
 };
 
 }  // namespace mien::evolver
