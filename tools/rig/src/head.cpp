@@ -102,7 +102,7 @@ double prof_rx(double y) {
 double prof_zf(double y) {
   if (y >= 0.02) return -0.005 + 0.098 * cap(y);
   double z = 0.093 - 0.005 * smoothstep(-0.09, -0.125, y);
-  if (y < -0.118) z = lerp(z, 0.034, smoothstep(-0.118, -0.160, y));
+  if (y < -0.120) z = lerp(z, 0.034, smoothstep(-0.120, -0.142, y));
   return z;
 }
 double prof_zb(double y) {
@@ -1010,10 +1010,11 @@ class Head {
       col = glm::mix(col, nostril, 0.65 * gauss(ax - 0.0075, 0.0024) * gauss(y + 0.0445, 0.0018));
     }
     // the neck under the jaw lies in the jaw's shadow (baked occlusion, as the mouth's):
-    // darkest just under the jaw line, fading down the neck, so that the dark underside of
-    // the jaw reads as a shadow falling on the neck, not as a band above a lit neck
-    const double under_jaw = smoothstep(-0.250, -0.160, y) * (1 - smoothstep(-0.160, -0.140, y));
-    col *= 1 - 0.22 * under_jaw * std::sqrt(std::max(0.0, front));
+    // darkest at the jaw-neck junction (y -0.142, where prof_zf's underside ends), fading
+    // down the neck, so that the dark underside of the jaw reads as a shadow falling on
+    // the neck, not as a band above a lit neck
+    const double under_jaw = smoothstep(-0.215, -0.142, y) * (1 - smoothstep(-0.142, -0.132, y));
+    col *= 1 - 0.35 * under_jaw * std::sqrt(std::max(0.0, front));
     // hair: hairline high on the forehead, down to the nape at the back
     const double ath = std::abs(v.th);
     const double line = ath < 0.55 ? 0.071 + 0.006 * (ath / 0.55) * (ath / 0.55)
