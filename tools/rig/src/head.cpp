@@ -979,8 +979,8 @@ class Head {
         const double hl = 0.0088 * std::pow(1 - t * t, 0.6);
         const double d = y - kMouthY;
         double m = 0;
-        if (d > 0 || (d == 0 && v.side > 0)) m = smoothstep(hu + 0.0008, hu - 0.0006, d);
-        else m = smoothstep(hl + 0.0008, hl - 0.0006, -d);
+        if (d > 0 || (d == 0 && v.side > 0)) m = smoothstep(hu + 0.0012, hu - 0.0010, d);
+        else m = smoothstep(hl + 0.0012, hl - 0.0010, -d);
         col = glm::mix(col, lip, m);
       }
       // brows
