@@ -34,10 +34,16 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 add_library(mien::warnings ALIAS mien_warnings)
 
-# The WebAssembly build (the `wasm` preset, emscripten): the runtime, its C API and the
-# npm package around them (bindings/js/CMakeLists.txt), and nothing else.
+# The WebAssembly build (the `wasm` preset, emscripten): the runtime and its C API (the
+# same targets as natively, runtime/CMakeLists.txt), the npm package around them
+# (bindings/js/CMakeLists.txt), and nothing else. The target machine has WebAssembly
+# SIMD: -msimd128 -msse2 compile the runtime's SSE2 paths (src/lanes.hpp, the per-control
+# loops) through emscripten's SSE2-on-wasm-SIMD headers, the same IEEE operations as
+# natively (docs/BENCHMARKS.md, "Bindings"; Chrome 91, Firefox 89, Safari 16.4, Node 16.4).
 if(EMSCRIPTEN)
   enable_testing()
+  add_compile_options(-msimd128 -msse2)
+  add_subdirectory(runtime)
   add_subdirectory(bindings/js)
   return()
 endif()

@@ -7,8 +7,30 @@ if(NOT DEFINED PROJECT_NAME)
   project(mien_runtime VERSION 0.1.0 LANGUAGES CXX)
 endif()
 
-find_package(FlatBuffers REQUIRED GLOBAL)
-find_package(glm REQUIRED GLOBAL)
+if(EMSCRIPTEN)
+  # WebAssembly (the `wasm` preset; the top CMakeLists.txt builds only this directory and
+  # bindings/js then): flatc runs on the host, and the runtime needs FlatBuffers' headers
+  # only, so flatbuffers::flatbuffers stands for the host's headers alone (its library
+  # cannot go into a wasm link). They go on the path through a directory holding only
+  # them, not /usr/include, whose glibc headers would shadow emscripten's.
+  find_program(MIEN_FLATC flatc REQUIRED)
+  find_path(MIEN_HOST_FLATBUFFERS_INCLUDE flatbuffers/flatbuffers.h PATHS /usr/include /usr/local/include
+    NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+  set(_fb "${CMAKE_CURRENT_BINARY_DIR}/flatbuffers_include")
+  file(MAKE_DIRECTORY "${_fb}")
+  file(CREATE_LINK "${MIEN_HOST_FLATBUFFERS_INCLUDE}/flatbuffers" "${_fb}/flatbuffers" SYMBOLIC)
+  add_executable(flatbuffers::flatc IMPORTED GLOBAL)
+  set_target_properties(flatbuffers::flatc PROPERTIES IMPORTED_LOCATION "${MIEN_FLATC}")
+  add_library(flatbuffers::flatbuffers INTERFACE IMPORTED GLOBAL)
+  set_target_properties(flatbuffers::flatbuffers PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_fb}")
+  # Static wasm code is not position-independent (-fPIC would reach globals through
+  # imported GOT entries).
+  set(_pic OFF)
+else()
+  find_package(FlatBuffers REQUIRED GLOBAL)
+  find_package(glm REQUIRED GLOBAL)
+  set(_pic ON)
+endif()
 
 # --- schema: flatc turns schemas/bank.fbs into a header at build time ---------------
 set(MIEN_SCHEMA_DIR "${CMAKE_CURRENT_LIST_DIR}/../schemas" CACHE PATH "Directory of bank.fbs")
@@ -38,7 +60,7 @@ file(GLOB _runtime_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/src/*.cp
 add_library(mien_runtime STATIC ${_runtime_sources})
 add_library(mien::runtime ALIAS mien_runtime)
 set_target_properties(mien_runtime PROPERTIES OUTPUT_NAME mien_runtime EXPORT_NAME runtime
-  POSITION_INDEPENDENT_CODE ON)
+  POSITION_INDEPENDENT_CODE ${_pic})
 target_compile_features(mien_runtime PUBLIC cxx_std_20)
 target_include_directories(mien_runtime PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_LIST_DIR}/include>" "$<INSTALL_INTERFACE:include>")
@@ -48,19 +70,24 @@ add_dependencies(mien_runtime mien_schema_gen)
 target_link_libraries(mien_runtime PRIVATE flatbuffers::flatbuffers)
 
 # --- the CPU deformer: its own target, so only what deforms meshes needs GLM -------------
-add_library(mien_deformer STATIC "${CMAKE_CURRENT_LIST_DIR}/deformer/src/deformer.cpp")
-add_library(mien::deformer ALIAS mien_deformer)
-set_target_properties(mien_deformer PROPERTIES OUTPUT_NAME mien_deformer EXPORT_NAME deformer
-  POSITION_INDEPENDENT_CODE ON)
-target_include_directories(mien_deformer PUBLIC
-  "$<BUILD_INTERFACE:${CMAKE_CURRENT_LIST_DIR}/deformer/include>" "$<INSTALL_INTERFACE:include>")
-target_link_libraries(mien_deformer PUBLIC mien_runtime glm::glm)
-# Like the runtime (below): no exceptions, no RTTI.
-target_compile_options(mien_deformer PRIVATE -fno-exceptions -fno-rtti)
-if(TARGET mien::warnings)
-  target_link_libraries(mien_deformer PRIVATE $<BUILD_INTERFACE:mien::warnings>)
-else()
-  target_compile_options(mien_deformer PRIVATE -Wall -Wextra -Wpedantic)
+# (not in the WebAssembly build: the npm package has no deformer; three.js deforms)
+set(_installed mien_runtime mien_schema mien_c)
+if(NOT EMSCRIPTEN)
+  list(APPEND _installed mien_deformer)
+  add_library(mien_deformer STATIC "${CMAKE_CURRENT_LIST_DIR}/deformer/src/deformer.cpp")
+  add_library(mien::deformer ALIAS mien_deformer)
+  set_target_properties(mien_deformer PROPERTIES OUTPUT_NAME mien_deformer EXPORT_NAME deformer
+    POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(mien_deformer PUBLIC
+    "$<BUILD_INTERFACE:${CMAKE_CURRENT_LIST_DIR}/deformer/include>" "$<INSTALL_INTERFACE:include>")
+  target_link_libraries(mien_deformer PUBLIC mien_runtime glm::glm)
+  # Like the runtime (below): no exceptions, no RTTI.
+  target_compile_options(mien_deformer PRIVATE -fno-exceptions -fno-rtti)
+  if(TARGET mien::warnings)
+    target_link_libraries(mien_deformer PRIVATE $<BUILD_INTERFACE:mien::warnings>)
+  else()
+    target_compile_options(mien_deformer PRIVATE -Wall -Wextra -Wpedantic)
+  endif()
 endif()
 
 # --- the C API (capi/): mien/mien.h over the runtime, for engines that reach a library
@@ -81,7 +108,7 @@ else()
 endif()
 add_library(mien::c ALIAS mien_c)
 set_property(TARGET mien_c PROPERTY MIEN_ABI_VERSION ${MIEN_ABI_VERSION})  # for tests and samples
-set_target_properties(mien_c PROPERTIES OUTPUT_NAME mien EXPORT_NAME c POSITION_INDEPENDENT_CODE ON
+set_target_properties(mien_c PROPERTIES OUTPUT_NAME mien EXPORT_NAME c POSITION_INDEPENDENT_CODE ${_pic}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(mien_c PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_LIST_DIR}/capi/include>" "$<INSTALL_INTERFACE:include>")
@@ -119,7 +146,7 @@ endif()
 # --- install + package config: find_package(mien) ---------------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS mien_runtime mien_deformer mien_schema mien_c EXPORT mienTargets
+install(TARGETS ${_installed} EXPORT mienTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
