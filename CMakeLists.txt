@@ -40,9 +40,13 @@ add_library(mien::warnings ALIAS mien_warnings)
 # SIMD: -msimd128 -msse2 compile the runtime's SSE2 paths (src/lanes.hpp, the per-control
 # loops) through emscripten's SSE2-on-wasm-SIMD headers, the same IEEE operations as
 # natively (docs/BENCHMARKS.md, "Bindings"; Chrome 91, Firefox 89, Safari 16.4, Node 16.4).
+# -mbulk-memory: memcpy/memset as wasm's memory.copy/fill (Chrome 75, Firefox 79, Safari
+# 15, Node 12.5), not a byte loop in wasm; -flto: the runtime, the C API and the shims
+# optimised as one (the weights stay bit-equal: bindings/js/test/equality.test.mjs).
 if(EMSCRIPTEN)
   enable_testing()
-  add_compile_options(-msimd128 -msse2)
+  add_compile_options(-msimd128 -msse2 -mbulk-memory -flto)
+  add_link_options(-mbulk-memory -flto)
   add_subdirectory(runtime)
   add_subdirectory(bindings/js)
   return()
