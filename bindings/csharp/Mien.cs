@@ -182,6 +182,7 @@ namespace Mien
         // interlocked reference-count changes per call (Expresser checks IsClosed first).
         [DllImport(Lib, EntryPoint = "mien_update")] internal static extern void mien_update_raw(IntPtr e, float dt);
         [DllImport(Lib, EntryPoint = "mien_weights")] internal static extern UIntPtr mien_weights_raw(IntPtr e, ref float output, UIntPtr capacity);
+        [DllImport(Lib, EntryPoint = "mien_update_weights")] internal static extern UIntPtr mien_update_weights_raw(IntPtr e, float dt, ref float output, UIntPtr capacity);
         [DllImport(Lib)] internal static extern Emotion mien_expresser_emotion(ExpresserHandle e);
         [DllImport(Lib)] internal static extern int mien_expresser_variant(ExpresserHandle e);
         [DllImport(Lib)] internal static extern Phase mien_expresser_phase(ExpresserHandle e);
@@ -499,13 +500,30 @@ namespace Mien
         /// must hold ControlCount floats. No allocation.</summary>
         public void CopyWeights(Span<float> output)
         {
-            if (output.Length < ControlCount)
-                throw new MienException(Status.InvalidArgument, $"the buffer holds {output.Length} floats; the bank has {ControlCount} controls");
+            Fits(output.Length);
             Native.mien_weights_raw(Raw(), ref MemoryMarshal.GetReference(output), (UIntPtr)output.Length);
             GC.KeepAlive(Handle);
         }
 
         public void CopyWeights(float[] output) => CopyWeights(new Span<float>(output));
+
+        /// <summary>Update(dt) then CopyWeights(output) in one native call
+        /// (mien_update_weights): the per-frame call for one agent, one P/Invoke crossing
+        /// instead of two. A short buffer is refused before time advances.</summary>
+        public void Update(float dt, Span<float> output)
+        {
+            Fits(output.Length);
+            Native.mien_update_weights_raw(Raw(), dt, ref MemoryMarshal.GetReference(output), (UIntPtr)output.Length);
+            GC.KeepAlive(Handle);
+        }
+
+        public void Update(float dt, float[] output) => Update(dt, new Span<float>(output));
+
+        void Fits(int length)
+        {
+            if (length < ControlCount)
+                throw new MienException(Status.InvalidArgument, $"the buffer holds {length} floats; the bank has {ControlCount} controls");
+        }
 
         /// <summary>A new array of the weights (allocates: for tools, not for frames).</summary>
         public float[] Weights

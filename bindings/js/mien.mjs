@@ -341,7 +341,7 @@ export class Expresser {
   // allocation, no garbage.
   update(dt) {
     if (!this.handle) alive(0, 'expresser');
-    this.m._mienjs_update(this.handle, dt, this.weightsPtr, this.count);
+    this.m._mien_update_weights(this.handle, dt, this.weightsPtr, this.count);
   }
 
   close() {

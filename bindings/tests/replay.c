@@ -89,9 +89,10 @@ static int by_value(const void* a, const void* b) {
 }
 
 /* The points bindings/js/bench/bench.mjs and bindings/csharp/tests/Replay.cs --bench
- * time, here through the C API: (1) one agent's mien_update + mien_weights 0.1 s into
- * the blend from happiness to anger (dt = 0 keeps the point fixed: bench/runtime_bench.cpp's
- * BM_CApiUpdateCopy), ns per call pair; (1b) one empty call (mien_abi_version), ns; (2) a frame of 1,000 agents with the living face
+ * time, here through the C API: (1) one agent's update + weights copy 0.1 s into the
+ * blend from happiness to anger (dt = 0 keeps the point fixed: bench/runtime_bench.cpp's
+ * BM_CApiUpdateCopy), ns per agent-frame, as one call (mien_update_weights) and as two
+ * (mien_update, mien_weights); (1b) one empty call (mien_abi_version), ns; (2) a frame of 1,000 agents with the living face
  * (mien_crowd_update at 1/60 s, then mien_crowd_weights), us per frame. Medians of 9. */
 static int bench(const char* path, long n) {
   static float w[1000 * kMaxControls];
@@ -117,6 +118,13 @@ static int bench(const char* path, long n) {
   mien_update(face, 0.1f);
   for (r = 0; r < 9; ++r) {
     const double t0 = now_ns();
+    for (k = 0; k < n; ++k) mien_update_weights(face, 0.0f, w, kMaxControls);
+    runs[r] = (now_ns() - t0) / (double)n;
+  }
+  qsort(runs, 9, sizeof runs[0], by_value);
+  printf("native update+copy: %.1f ns\n", runs[4]);
+  for (r = 0; r < 9; ++r) {
+    const double t0 = now_ns();
     for (k = 0; k < n; ++k) {
       mien_update(face, 0.0f);
       mien_weights(face, w, kMaxControls);
@@ -124,7 +132,7 @@ static int bench(const char* path, long n) {
     runs[r] = (now_ns() - t0) / (double)n;
   }
   qsort(runs, 9, sizeof runs[0], by_value);
-  printf("native update+copy: %.1f ns\n", runs[4]);
+  printf("native update, copy (two calls): %.1f ns\n", runs[4]);
   {
     /* One empty call through the shared library's PLT: mien_abi_version. */
     unsigned sum = 0;

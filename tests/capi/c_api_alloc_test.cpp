@@ -57,6 +57,7 @@ TEST(CApiAllocation, SetUpAllocatesTheGameLoopDoesNot) {
       }
     mien_update(face, 1.0f / 60.0f);
     mien_weights(face, weights.data(), weights.size());
+    mien_update_weights(face, 0.0f, weights.data(), weights.size());
     mien_write_to(face, weights.data(), weights.size());
     mien_rig_map_apply(map, weights.data(), mien_bank_control_count(bank), targets.data(), targets.size());
     mien_crowd_update(crowd, 0, 32, 1.0f / 60.0f);

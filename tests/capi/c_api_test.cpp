@@ -309,6 +309,44 @@ TEST(CApi, OutOfRangeEnumsAreRefusedTheSameWayByEveryCall) {
   mien_expresser_destroy(c);
 }
 
+// mien_update_weights is mien_update + mien_weights: the same bits frame by frame,
+// time advancing even into a buffer too small to write, and a NULL handle harmless.
+TEST(CApi, UpdateWeightsIsUpdateThenWeights) {
+  Both b;
+  mien_expresser_options o;
+  mien_expresser_options_init(&o);
+  o.seed = 5;
+  o.liveliness.enabled = 1;
+  mien_expresser* one = nullptr;
+  mien_expresser* two = nullptr;
+  ASSERT_EQ(mien_expresser_create(b.c, &o, &one, nullptr), MIEN_OK);
+  ASSERT_EQ(mien_expresser_create(b.c, &o, &two, nullptr), MIEN_OK);
+  const size_t n = b.cpp.control_count();
+  std::vector<float> fused(n + 1, -1.0f), small(n - 1, -1.0f);
+  for (int frame = 0; frame < 400; ++frame) {
+    if (frame % 60 == 0) {
+      const auto e = static_cast<mien_emotion>(kBasicEmotions[frame / 60 % 6]);
+      mien_express(one, e, 0.8f);
+      mien_express(two, e, 0.8f);
+    }
+    mien_update(one, 1.0f / 60.0f);
+    if (frame % 10 == 9) {  // too small: nothing written, yet the time goes on
+      ASSERT_EQ(mien_update_weights(two, 1.0f / 60.0f, small.data(), small.size()), n);
+      ASSERT_EQ(small, std::vector<float>(n - 1, -1.0f));
+      continue;
+    }
+    ASSERT_EQ(mien_update_weights(two, 1.0f / 60.0f, fused.data(), fused.size()), n);
+    const std::vector<float> want = c_weights(one);
+    ASSERT_EQ(std::memcmp(fused.data(), want.data(), n * sizeof(float)), 0) << "frame " << frame;
+    ASSERT_EQ(fused[n], -1.0f) << "wrote past the control count";
+  }
+  EXPECT_EQ(c_weights(one), c_weights(two));
+  EXPECT_NE(c_weights(one), std::vector<float>(n, 0.0f));
+  EXPECT_EQ(mien_update_weights(nullptr, 0.1f, fused.data(), fused.size()), 0u);
+  mien_expresser_destroy(one);
+  mien_expresser_destroy(two);
+}
+
 TEST(CApi, NullHandlesAreHarmless) {
   Both b;
   mien_expresser* c = nullptr;

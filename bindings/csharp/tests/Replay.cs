@@ -58,8 +58,11 @@ static class Replay
                     case "gain": face.SetRegionGain((Region)int.Parse(w[1]), F(w[2]), F(w[3])); break;
                     case "update":
                         float dt = F(w[1]);
-                        for (int i = int.Parse(w[2]); i > 0; --i) face.Update(dt);
-                        face.CopyWeights(weights);
+                        // The last update with the weights in the same call (mien_update_weights).
+                        int updates = int.Parse(w[2]);
+                        for (int i = updates; i > 1; --i) face.Update(dt);
+                        if (updates > 0) face.Update(dt, weights);
+                        else face.CopyWeights(weights);
                         o.Write(Bits("weights", weights, weights.Length) + "\n");
                         break;
                     case "rig":
@@ -174,6 +177,32 @@ static class Replay
         Expect(face.Phase == Phase.Hold, "phase");
         try { face.CopyWeights(new float[1]); Expect(false, "a short buffer refused"); }
         catch (MienException e) { Expect(e.Status == Status.InvalidArgument, "short buffer"); }
+        // Update(dt, weights) is Update(dt) + CopyWeights(weights), to the bit; a short buffer
+        // is refused before time advances.
+        {
+            var twin = bank.CreateExpresser(new ExpresserSettings { Seed = 3, LivelinessEnabled = true });
+            var solo = bank.CreateExpresser(new ExpresserSettings { Seed = 3, LivelinessEnabled = true });
+            twin.Express(Emotion.Fear, 0.9f);
+            solo.Express(Emotion.Fear, 0.9f);
+            var fused = new float[bank.ControlCount];
+            var apart = new float[bank.ControlCount];
+            bool same = true, moved = false;
+            for (int i = 0; i < 90; ++i)
+            {
+                twin.Update(1f / 60f, fused);
+                solo.Update(1f / 60f);
+                solo.CopyWeights(apart);
+                same &= Convert.ToBase64String(Bytes(fused)) == Convert.ToBase64String(Bytes(apart));
+                moved |= Array.Exists(fused, x => x > 0);
+            }
+            Expect(same && moved, "Update(dt, weights) gives Update + CopyWeights's bits");
+            try { twin.Update(1f / 60f, new float[1]); Expect(false, "a short fused buffer refused"); }
+            catch (MienException e) { Expect(e.Status == Status.InvalidArgument, "short fused buffer"); }
+            twin.Update(0f, fused);
+            Expect(Convert.ToBase64String(Bytes(fused)) == Convert.ToBase64String(Bytes(apart)), "the refused call did not advance time");
+            twin.Dispose();
+            solo.Dispose();
+        }
         // A Span over the middle of a larger buffer (mcs 6.8 miscompiles stackalloc to Span).
         var backing = new float[bank.ControlCount + 3];
         var span = new Span<float>(backing, 2, bank.ControlCount);
@@ -241,6 +270,8 @@ static class Replay
         face.Dispose();
         try { face.Update(0.1f); Expect(false, "a disposed expresser refused"); }
         catch (ObjectDisposedException) { }
+        try { face.Update(0.1f, new float[bank.ControlCount]); Expect(false, "a disposed expresser refused the fused call"); }
+        catch (ObjectDisposedException) { }
         foreach (var s in singles) s.Dispose();
         happy.Dispose();
         rig.Dispose();
@@ -255,8 +286,9 @@ static class Replay
         return b;
     }
 
-    // ns per agent-frame of Update + CopyWeights, mid-transition as bench/runtime_bench.cpp's
-    // BM_CApiUpdateCopy (dt = 0 keeps the point fixed), the median of 9 runs of N.
+    // ns per agent-frame of update + weights copy, mid-transition as bench/runtime_bench.cpp's
+    // BM_CApiUpdateCopy (dt = 0 keeps the point fixed), the median of 9 runs of N: as one
+    // call (Update(dt, weights): mien_update_weights) and as two (Update, CopyWeights).
     static int Bench(string bankPath, int n)
     {
         using (var bank = Bank.Open(File.ReadAllBytes(bankPath)))
@@ -271,11 +303,19 @@ static class Replay
             for (int k = 0; k < runs.Length; ++k)
             {
                 var sw = Stopwatch.StartNew();
-                for (int i = 0; i < n; ++i) { face.Update(0f); face.CopyWeights(w); }
+                for (int i = 0; i < n; ++i) face.Update(0f, w);
                 runs[k] = sw.Elapsed.TotalMilliseconds * 1e6 / n;
             }
             Array.Sort(runs);
             Console.Out.Write(string.Format(CultureInfo.InvariantCulture, "csharp update+copy: {0:F1} ns\n", runs[4]));
+            for (int k = 0; k < runs.Length; ++k)
+            {
+                var sw = Stopwatch.StartNew();
+                for (int i = 0; i < n; ++i) { face.Update(0f); face.CopyWeights(w); }
+                runs[k] = sw.Elapsed.TotalMilliseconds * 1e6 / n;
+            }
+            Array.Sort(runs);
+            Console.Out.Write(string.Format(CultureInfo.InvariantCulture, "csharp update, copy (two calls): {0:F1} ns\n", runs[4]));
             // One empty call (mien_abi_version): the cost of a P/Invoke transition alone.
             uint sum = 0;
             for (int k = 0; k < runs.Length; ++k)

@@ -1,7 +1,8 @@
 // points.mjs — the bindings' benchmark points through the npm package, in Node or a page:
 // the same points bindings/tests/replay.c --bench times through the native C API.
 //  (1) one agent's update + weights copy 0.1 s into the blend from happiness to anger
-//      (dt = 0 keeps the point fixed; expresser.update is one call doing both), ns per call;
+//      (dt = 0 keeps the point fixed; expresser.update is one call doing both:
+//      mien_update_weights), ns per call;
 //  (1b) one empty call into the module (mien_abi_version), ns;
 //  (2) a frame of 1,000 agents with the living face: crowd.update(1/60), which updates
 //      every agent and copies every agent's weights, us per frame. Medians of 9.

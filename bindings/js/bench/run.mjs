@@ -29,7 +29,10 @@ const chrome = await page.evaluate(() => navigator.userAgent.match(/Chrome\/[\d.
 const runtimes = {
   'native C API': () => {
     const out = execFileSync(replay, ['--bench', bank, String(n)], { encoding: 'utf8' });
-    return { update: grab(out, /update\+copy: ([\d.]+) ns/), call: grab(out, /empty call: ([\d.]+) ns/), crowd: grab(out, /1000 agents: ([\d.]+) us/) };
+    return {
+      update: grab(out, /update\+copy: ([\d.]+) ns/), apart: grab(out, /update, copy \(two calls\): ([\d.]+) ns/),
+      call: grab(out, /empty call: ([\d.]+) ns/), crowd: grab(out, /1000 agents: ([\d.]+) us/),
+    };
   },
   [`WASM, Node ${process.version}`]: () => points(mien, bytes, n),
   [`WASM, ${chrome}`]: () => page.evaluate(async (count) => {
@@ -45,7 +48,10 @@ if (fs.existsSync(cs)) {
     const out = execFileSync('mono', [cs, '--bench', bank, String(n)], {
       encoding: 'utf8', env: { ...process.env, LD_LIBRARY_PATH: path.resolve(path.dirname(replay), '../runtime') },
     });
-    return { update: grab(out, /update\+copy: ([\d.]+) ns/), call: grab(out, /empty call: ([\d.]+) ns/), crowd: grab(out, /1000 agents: ([\d.]+) us/) };
+    return {
+      update: grab(out, /update\+copy: ([\d.]+) ns/), apart: grab(out, /update, copy \(two calls\): ([\d.]+) ns/),
+      call: grab(out, /empty call: ([\d.]+) ns/), crowd: grab(out, /1000 agents: ([\d.]+) us/),
+    };
   };
 }
 const rounds = [];
@@ -60,13 +66,17 @@ try {
   await server.close();
 }
 const base = 'native C API';
-console.log(`| runtime | update + copy, one agent | ratio | empty call | frame of 1,000 agents | ratio |`);
-console.log('|---|---|---|---|---|---|');
+console.log(`| runtime | update + copy, one agent | ratio | as two calls | ratio | empty call | frame of 1,000 agents | ratio |`);
+console.log('|---|---|---|---|---|---|---|---|');
 for (const name of Object.keys(runtimes)) {
   const u = median(rounds.map((r) => r[name].update));
   const ur = median(rounds.map((r) => r[name].update / r[base].update));
   const c = median(rounds.map((r) => r[name].crowd));
   const cr = median(rounds.map((r) => r[name].crowd / r[base].crowd));
   const call = median(rounds.map((r) => r[name].call));
-  console.log(`| ${name} | ${u.toFixed(1)} ns | ${ur.toFixed(2)} × | ${call.toFixed(1)} ns | ${c.toFixed(1)} µs | ${cr.toFixed(2)} × |`);
+  // Update and copy as two calls (mien_update, mien_weights): natively and in C#; the npm
+  // package has the one call only. Its ratio is to the native one-call figure.
+  const apart = rounds[0][name].apart === undefined ? '—' : `${median(rounds.map((r) => r[name].apart)).toFixed(1)} ns`;
+  const ar = rounds[0][name].apart === undefined ? '—' : `${median(rounds.map((r) => r[name].apart / r[base].update)).toFixed(2)} ×`;
+  console.log(`| ${name} | ${u.toFixed(1)} ns | ${ur.toFixed(2)} × | ${apart} | ${ar} | ${call.toFixed(1)} ns | ${c.toFixed(1)} µs | ${cr.toFixed(2)} × |`);
 }

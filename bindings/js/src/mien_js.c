@@ -65,12 +65,6 @@ MIEN_JS_API void mienjs_liveliness(const mien_expresser* e, mien_liveliness_stat
 
 MIEN_JS_API void mienjs_timing(const mien_bank* bank, mien_timing* out) { *out = mien_bank_timing(bank); }
 
-/* One call per frame for one agent: mien_update, then mien_weights into `out`. */
-MIEN_JS_API size_t mienjs_update(mien_expresser* e, float dt, float* out, size_t capacity) {
-  mien_update(e, dt);
-  return mien_weights(e, out, capacity);
-}
-
 /* One call per frame for a crowd: mien_crowd_update over every agent, then agent i's
  * weights into out[i * stride ...] (mien_crowd_weights; stride >= the control count). */
 MIEN_JS_API void mienjs_crowd_update(mien_crowd* crowd, float dt, float* out, size_t stride) {

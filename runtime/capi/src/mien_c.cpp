@@ -343,6 +343,11 @@ size_t mien_weights(const mien_expresser* e, float* out, size_t capacity) {
   return w.size();
 }
 
+size_t mien_update_weights(mien_expresser* e, float dt, float* out, size_t capacity) {
+  mien_update(e, dt);
+  return mien_weights(e, out, capacity);
+}
+
 size_t mien_write_to(const mien_expresser* e, float* controls, size_t capacity) {
   if (!e) return 0;
   if (controls) cpp(e)->write_to({controls, capacity});

@@ -276,6 +276,10 @@ MIEN_API void mien_update(mien_expresser* e, float dt);
 /* Copies the current weights (one per bank control, in [0,1]) into `out` and returns
  * the control count. When `capacity` is smaller than it, nothing is written. */
 MIEN_API size_t mien_weights(const mien_expresser* e, float* out, size_t capacity);
+/* mien_update(e, dt) then mien_weights(e, out, capacity), in one call: one crossing per
+ * agent per frame where a call costs as much as the update (C# P/Invoke, JavaScript into
+ * WebAssembly). Time advances even when `capacity` is too small (nothing written then). */
+MIEN_API size_t mien_update_weights(mien_expresser* e, float dt, float* out, size_t capacity);
 /* Like mien_weights for the controls of owned regions only; the others stay untouched. */
 MIEN_API size_t mien_write_to(const mien_expresser* e, float* controls, size_t capacity);
 MIEN_API mien_emotion mien_expresser_emotion(const mien_expresser* e);
