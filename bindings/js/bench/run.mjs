@@ -44,15 +44,21 @@ const runtimes = {
 };
 if (fs.existsSync(cs)) {
   const version = execFileSync('mono', ['--version'], { encoding: 'utf8' }).match(/version ([\d.]+)/)[1];
-  runtimes[`C#, mono ${version}`] = () => {
+  // Twice: with mono's default thread suspension (hybrid: every P/Invoke enters and leaves
+  // a GC-safe region) and with MONO_THREADS_SUSPEND=preemptive (the host's choice, not the
+  // binding's: it is read when mono starts).
+  const mono = (suspend) => () => {
     const out = execFileSync('mono', [cs, '--bench', bank, String(n)], {
-      encoding: 'utf8', env: { ...process.env, LD_LIBRARY_PATH: path.resolve(path.dirname(replay), '../runtime') },
+      encoding: 'utf8',
+      env: { ...process.env, LD_LIBRARY_PATH: path.resolve(path.dirname(replay), '../runtime'), ...(suspend ? { MONO_THREADS_SUSPEND: suspend } : {}) },
     });
     return {
       update: grab(out, /update\+copy: ([\d.]+) ns/), apart: grab(out, /update, copy \(two calls\): ([\d.]+) ns/),
       call: grab(out, /empty call: ([\d.]+) ns/), crowd: grab(out, /1000 agents: ([\d.]+) us/),
     };
   };
+  runtimes[`C#, mono ${version}`] = mono(null);
+  runtimes[`C#, mono ${version}, MONO_THREADS_SUSPEND=preemptive`] = mono('preemptive');
 }
 const rounds = [];
 try {
