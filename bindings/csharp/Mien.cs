@@ -179,7 +179,7 @@ namespace Mien
         [DllImport(Lib)] internal static extern void mien_update(ExpresserHandle e, float dt);
         [DllImport(Lib)] internal static extern UIntPtr mien_weights(ExpresserHandle e, ref float output, UIntPtr capacity);
         // The per-frame calls take the raw pointer: marshalling a SafeHandle costs two
-        // interlocked reference-count changes per call (Expresser checks IsClosed first).
+        // interlocked reference-count changes per call (Expresser keeps the pointer).
         [DllImport(Lib, EntryPoint = "mien_update")] internal static extern void mien_update_raw(IntPtr e, float dt);
         [DllImport(Lib, EntryPoint = "mien_weights")] internal static extern UIntPtr mien_weights_raw(IntPtr e, ref float output, UIntPtr capacity);
         [DllImport(Lib, EntryPoint = "mien_update_weights")] internal static extern UIntPtr mien_update_weights_raw(IntPtr e, float dt, ref float output, UIntPtr capacity);
@@ -441,7 +441,15 @@ namespace Mien
         internal readonly ExpresserHandle Handle;
         public readonly int ControlCount;
 
-        internal Expresser(ExpresserHandle h, int controls) { Handle = h; ControlCount = controls; }
+        // The native pointer for the per-frame calls, read from the handle once: reading it
+        // per call (IsClosed, DangerousGetHandle, GC.KeepAlive(Handle)) and a Span over the
+        // caller's float[] made Update(dt, weights) 1.2-1.3x the bare P/Invoke's time (mono
+        // 6.8, MONO_THREADS_SUSPEND=preemptive, medians of 11 alternating rounds), this 1.06x. A handle is used from one thread at a time (mien.h), so
+        // Dispose, which clears it first, cannot race with these calls; GC.KeepAlive(this)
+        // after each keeps the handle, and so the native expresser, alive through it.
+        IntPtr raw;
+
+        internal Expresser(ExpresserHandle h, int controls) { Handle = h; ControlCount = controls; raw = h.DangerousGetHandle(); }
 
         public ExpressResult Express(Emotion emotion, float intensity = 1f) => Native.mien_express(Handle, (int)emotion, intensity);
         public ExpressResult Blend(Emotion emotion, float intensity = 1f, float fadeSeconds = 0.3f) =>
@@ -485,39 +493,52 @@ namespace Mien
         public void Update(float dt)
         {
             Native.mien_update_raw(Raw(), dt);
-            GC.KeepAlive(Handle);
+            GC.KeepAlive(this);
         }
 
-        // The native pointer for the per-frame calls (a handle is used from one thread at a
-        // time, mien.h: Dispose cannot race with them).
         IntPtr Raw()
         {
-            if (Handle.IsClosed) throw new ObjectDisposedException(nameof(Expresser));
-            return Handle.DangerousGetHandle();
+            var p = raw;
+            if (p == IntPtr.Zero) throw new ObjectDisposedException(nameof(Expresser));
+            return p;
         }
 
         /// <summary>Copies the weights (one per bank control, in [0,1]) into `output`, which
         /// must hold ControlCount floats. No allocation.</summary>
         public void CopyWeights(Span<float> output)
         {
+            var p = Raw();
             Fits(output.Length);
-            Native.mien_weights_raw(Raw(), ref MemoryMarshal.GetReference(output), (UIntPtr)output.Length);
-            GC.KeepAlive(Handle);
+            Native.mien_weights_raw(p, ref MemoryMarshal.GetReference(output), (UIntPtr)output.Length);
+            GC.KeepAlive(this);
         }
 
-        public void CopyWeights(float[] output) => CopyWeights(new Span<float>(output));
+        public void CopyWeights(float[] output)
+        {
+            var p = Raw();
+            Fits(output.Length);
+            Native.mien_weights_raw(p, ref output[0], (UIntPtr)output.Length);
+            GC.KeepAlive(this);
+        }
 
         /// <summary>Update(dt) then CopyWeights(output) in one native call
         /// (mien_update_weights): the per-frame call for one agent, one P/Invoke crossing
         /// instead of two. A short buffer is refused before time advances.</summary>
         public void Update(float dt, Span<float> output)
         {
+            var p = Raw();
             Fits(output.Length);
-            Native.mien_update_weights_raw(Raw(), dt, ref MemoryMarshal.GetReference(output), (UIntPtr)output.Length);
-            GC.KeepAlive(Handle);
+            Native.mien_update_weights_raw(p, dt, ref MemoryMarshal.GetReference(output), (UIntPtr)output.Length);
+            GC.KeepAlive(this);
         }
 
-        public void Update(float dt, float[] output) => Update(dt, new Span<float>(output));
+        public void Update(float dt, float[] output)
+        {
+            var p = Raw();
+            Fits(output.Length);  // also: ControlCount >= 1 (a bank has controls), so output[0] exists
+            Native.mien_update_weights_raw(p, dt, ref output[0], (UIntPtr)output.Length);
+            GC.KeepAlive(this);
+        }
 
         void Fits(int length)
         {
@@ -531,7 +552,11 @@ namespace Mien
             get { var w = new float[ControlCount]; CopyWeights(w); return w; }
         }
 
-        public void Dispose() => Handle.Dispose();
+        public void Dispose()
+        {
+            raw = IntPtr.Zero;
+            Handle.Dispose();
+        }
     }
 
     public sealed class Crowd : IDisposable

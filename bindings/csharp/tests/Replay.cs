@@ -272,6 +272,8 @@ static class Replay
         catch (ObjectDisposedException) { }
         try { face.Update(0.1f, new float[bank.ControlCount]); Expect(false, "a disposed expresser refused the fused call"); }
         catch (ObjectDisposedException) { }
+        try { face.CopyWeights(new float[bank.ControlCount]); Expect(false, "a disposed expresser refused the copy"); }
+        catch (ObjectDisposedException) { }
         foreach (var s in singles) s.Dispose();
         happy.Dispose();
         rig.Dispose();
