@@ -443,8 +443,9 @@ namespace Mien
 
         // The native pointer for the per-frame calls, read from the handle once: reading it
         // per call (IsClosed, DangerousGetHandle, GC.KeepAlive(Handle)) and a Span over the
-        // caller's float[] made Update(dt, weights) 1.2-1.3x the bare P/Invoke's time (mono
-        // 6.8, MONO_THREADS_SUSPEND=preemptive, medians of 11 alternating rounds), this 1.06x. A handle is used from one thread at a time (mien.h), so
+        // caller's float[] made Update(dt, weights) about 1.35x its bare P/Invoke's time,
+        // this about 1.2x (mono 6.8, MONO_THREADS_SUSPEND=preemptive; MienReplay.exe --bench
+        // prints the ratio; under the default suspension the crossing hides the difference). A handle is used from one thread at a time (mien.h), so
         // Dispose, which clears it first, cannot race with these calls; GC.KeepAlive(this)
         // after each keeps the handle, and so the native expresser, alive through it.
         IntPtr raw;

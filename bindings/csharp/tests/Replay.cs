@@ -318,6 +318,21 @@ static class Replay
             }
             Array.Sort(runs);
             Console.Out.Write(string.Format(CultureInfo.InvariantCulture, "csharp update, copy (two calls): {0:F1} ns\n", runs[4]));
+            // What the binding adds to the bare P/Invoke of the one call (no checks, the
+            // pointer at hand): the two timed in turn, the median of the 9 ratios.
+            IntPtr raw = face.Handle.DangerousGetHandle();
+            var ratios = new double[9];
+            for (int k = 0; k < ratios.Length; ++k)
+            {
+                var sw = Stopwatch.StartNew();
+                for (int i = 0; i < n; ++i) face.Update(0f, w);
+                double binding = sw.Elapsed.TotalMilliseconds;
+                sw = Stopwatch.StartNew();
+                for (int i = 0; i < n; ++i) Native.mien_update_weights_raw(raw, 0f, ref w[0], (UIntPtr)w.Length);
+                ratios[k] = binding / sw.Elapsed.TotalMilliseconds;
+            }
+            Array.Sort(ratios);
+            Console.Out.Write(string.Format(CultureInfo.InvariantCulture, "csharp Update(dt, weights) over its bare P/Invoke: {0:F2} x\n", ratios[4]));
             // One empty call (mien_abi_version): the cost of a P/Invoke transition alone.
             uint sum = 0;
             for (int k = 0; k < runs.Length; ++k)
