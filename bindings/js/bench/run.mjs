@@ -29,7 +29,10 @@ const chrome = await page.evaluate(() => navigator.userAgent.match(/Chrome\/[\d.
 const runtimes = {
   'native C API': () => {
     const out = execFileSync(replay, ['--bench', bank, String(n)], { encoding: 'utf8' });
-    return { update: grab(out, /update\+copy: ([\d.]+) ns/), call: grab(out, /empty call: ([\d.]+) ns/), crowd: grab(out, /1000 agents: ([\d.]+) us/) };
+    return {
+      update: grab(out, /update\+copy: ([\d.]+) ns/), apart: grab(out, /update, copy \(two calls\): ([\d.]+) ns/),
+      call: grab(out, /empty call: ([\d.]+) ns/), crowd: grab(out, /1000 agents: ([\d.]+) us/),
+    };
   },
   [`WASM, Node ${process.version}`]: () => points(mien, bytes, n),
   [`WASM, ${chrome}`]: () => page.evaluate(async (count) => {
@@ -41,12 +44,21 @@ const runtimes = {
 };
 if (fs.existsSync(cs)) {
   const version = execFileSync('mono', ['--version'], { encoding: 'utf8' }).match(/version ([\d.]+)/)[1];
-  runtimes[`C#, mono ${version}`] = () => {
+  // Twice: with mono's default thread suspension (hybrid: every P/Invoke enters and leaves
+  // a GC-safe region) and with MONO_THREADS_SUSPEND=preemptive (the host's choice, not the
+  // binding's: it is read when mono starts).
+  const mono = (suspend) => () => {
     const out = execFileSync('mono', [cs, '--bench', bank, String(n)], {
-      encoding: 'utf8', env: { ...process.env, LD_LIBRARY_PATH: path.resolve(path.dirname(replay), '../runtime') },
+      encoding: 'utf8',
+      env: { ...process.env, LD_LIBRARY_PATH: path.resolve(path.dirname(replay), '../runtime'), ...(suspend ? { MONO_THREADS_SUSPEND: suspend } : {}) },
     });
-    return { update: grab(out, /update\+copy: ([\d.]+) ns/), call: grab(out, /empty call: ([\d.]+) ns/), crowd: grab(out, /1000 agents: ([\d.]+) us/) };
+    return {
+      update: grab(out, /update\+copy: ([\d.]+) ns/), apart: grab(out, /update, copy \(two calls\): ([\d.]+) ns/),
+      call: grab(out, /empty call: ([\d.]+) ns/), crowd: grab(out, /1000 agents: ([\d.]+) us/),
+    };
   };
+  runtimes[`C#, mono ${version}`] = mono(null);
+  runtimes[`C#, mono ${version}, MONO_THREADS_SUSPEND=preemptive`] = mono('preemptive');
 }
 const rounds = [];
 try {
@@ -60,13 +72,17 @@ try {
   await server.close();
 }
 const base = 'native C API';
-console.log(`| runtime | update + copy, one agent | ratio | empty call | frame of 1,000 agents | ratio |`);
-console.log('|---|---|---|---|---|---|');
+console.log(`| runtime | update + copy, one agent | ratio | as two calls | ratio | empty call | frame of 1,000 agents | ratio |`);
+console.log('|---|---|---|---|---|---|---|---|');
 for (const name of Object.keys(runtimes)) {
   const u = median(rounds.map((r) => r[name].update));
   const ur = median(rounds.map((r) => r[name].update / r[base].update));
   const c = median(rounds.map((r) => r[name].crowd));
   const cr = median(rounds.map((r) => r[name].crowd / r[base].crowd));
   const call = median(rounds.map((r) => r[name].call));
-  console.log(`| ${name} | ${u.toFixed(1)} ns | ${ur.toFixed(2)} × | ${call.toFixed(1)} ns | ${c.toFixed(1)} µs | ${cr.toFixed(2)} × |`);
+  // Update and copy as two calls (mien_update, mien_weights): natively and in C#; the npm
+  // package has the one call only. Its ratio is to the native one-call figure.
+  const apart = rounds[0][name].apart === undefined ? '—' : `${median(rounds.map((r) => r[name].apart)).toFixed(1)} ns`;
+  const ar = rounds[0][name].apart === undefined ? '—' : `${median(rounds.map((r) => r[name].apart / r[base].update)).toFixed(2)} ×`;
+  console.log(`| ${name} | ${u.toFixed(1)} ns | ${ur.toFixed(2)} × | ${apart} | ${ar} | ${call.toFixed(1)} ns | ${c.toFixed(1)} µs | ${cr.toFixed(2)} × |`);
 }
