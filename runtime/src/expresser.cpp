@@ -24,12 +24,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <new>
 
 namespace mien {
 namespace {
 
 constexpr std::uint16_t kNoPick = 0xFFFF;
+// Expresser::layer_hint_: what the agent's next layered frame is likely to read beyond
+// the lines every layered frame reads (a prefetch hint only: a wrong hint costs time,
+// never a result). Bit kHintMix << i: mix i plays or fades (its header line).
+constexpr std::uint8_t kHintRebuild = 1;  // the overlay and per-control gains rebuild: every active mix's lines
+constexpr std::uint8_t kHintDriven = 2;   // a driven slot eases
+constexpr std::uint8_t kHintMix = 4;
+static_assert(kMaxBlends <= 6, "layer_hint_ has a bit per mix slot");
 constexpr float kInvQ = 1.0f / 65535.0f;
 
 bool finite_nonneg(float x) noexcept { return std::isfinite(x) && x >= 0.0f; }
@@ -423,6 +431,7 @@ void Expresser::remember(Emotion emotion, int idx) noexcept {
 // --- layers ---------------------------------------------------------------------------
 
 void Expresser::layer_on() noexcept {
+  layer_hint_ = 0xFF;  // a layered call changed something: the next frame reads it all
   if (layered_) return;
   Layers& L = *layers_;
   // weights() switches to L.out_: it must show what it showed until the next update().
@@ -436,6 +445,14 @@ void Expresser::layer_on() noexcept {
   if (!L.unit_mult_)
     for (std::size_t c = 0; c < control_count_; ++c) L.mult_[c] = L.share_[region_[c]] * L.gain_now_[region_[c]];
   layered_ = true;
+}
+
+// From the flags that decide what the next frame's compose_layers() reads.
+void Expresser::set_layer_hint() noexcept {
+  const Layers& L = *layers_;
+  const bool rebuild = L.shares_moving_ || L.gains_moving_ || L.mix_busy_ || L.driven_easing_ || claims_dirty_;
+  layer_hint_ = static_cast<std::uint8_t>((rebuild ? kHintRebuild : 0u) | (L.driven_easing_ ? kHintDriven : 0u) |
+                                          (static_cast<unsigned>(L.mix_busy_) * kHintMix));
 }
 
 bool Expresser::layers_idle() const noexcept {
@@ -467,10 +484,13 @@ ExpressResult Expresser::blend(Emotion emotion, float intensity, float fade_seco
   }
   if (!std::isfinite(fade_seconds)) fade_seconds = 0.0f;
   res.emotion = emotion;
-  for (Mix& m : L.mix_) {
+  for (std::size_t i = 0; i < kMaxBlends; ++i) {
+    Mix& m = L.mix_[i];
     if (m.emotion != emotion) continue;
     m.amount.start(m.amount.at(), intensity, fade_seconds);
+    L.mix_busy_ = static_cast<std::uint8_t>(L.mix_busy_ | (1u << i));
     claims_dirty_ = L.overlay_dirty_ = true;
+    layer_hint_ = 0xFF;
     res.variant = m.variant;
     return res;
   }
@@ -511,6 +531,7 @@ ExpressResult Expresser::blend(Emotion emotion, float intensity, float fade_seco
   }
   m.fresh = true;
   m.posed = false;
+  L.mix_busy_ = static_cast<std::uint8_t>(L.mix_busy_ | (1u << (slot - L.mix_.data())));
   m.share.fill(0.0f);
   claims_dirty_ = L.overlay_dirty_ = true;
   layer_on();
@@ -540,6 +561,7 @@ Status Expresser::drive(std::size_t control, float amount, float seconds) noexce
       d.now = d.value.from;
       L.driven_easing_ = static_cast<std::uint8_t>(L.driven_easing_ | (1u << i));
       L.overlay_dirty_ = true;
+      layer_hint_ = 0xFF;
       return {};
     }
   }
@@ -707,8 +729,11 @@ bool Expresser::compose_layers(float dt) noexcept {
   snap_shares_ = false;
   // Mixed-in emotions: a mix's pose changes only while its keys play, its amount only
   // while it fades.
-  for (Mix& m : L.mix_) {
-    if (!m.active()) continue;
+  // Only the mixes whose bit is set in mix_busy_: a frame where every mix holds its
+  // pose at a steady amount reads none of their headers.
+  for (std::size_t i = 0; L.mix_busy_ >> i; ++i) {
+    if (!((L.mix_busy_ >> i) & 1u)) continue;
+    Mix& m = L.mix_[i];
     if (!m.posed) {  // the variant's pose at m.t (amount 1), sparse
       m.t += dt;
       const float play = static_cast<float>(m.key_count - 1) * key_s_;
@@ -728,6 +753,8 @@ bool Expresser::compose_layers(float dt) noexcept {
         claims_dirty_ = true;
       }
     }
+    if (!m.active() || (m.posed && !m.amount.moving()))
+      L.mix_busy_ = static_cast<std::uint8_t>(L.mix_busy_ & ~(1u << i));
   }
   // Driven controls: only the slots that ease (a bit each in driven_easing_), so a frame
   // without one does not read the slots' cache lines.
@@ -742,6 +769,7 @@ bool Expresser::compose_layers(float dt) noexcept {
     }
     L.overlay_dirty_ = true;
   }
+  set_layer_hint();
   if (mult_dirty) {
     L.unit_mult_ = true;
     for (std::size_t r = 0; r < kRegionCount; ++r) L.unit_mult_ = L.unit_mult_ && L.share_[r] == 1.0f && L.gain_now_[r] == 1.0f;
@@ -845,11 +873,19 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
     prefetch(reinterpret_cast<const char*>(L.overlay_.data()) + b, false);
   }
   prefetch(&L.share_);  // the layers' flags
-  for (const Mix& m : L.mix_) {  // each mix's header: timing and state (its sparse values only when it plays)
-    prefetch(&m);
-    prefetch(&m.posed);
+  // The mixes and driven slots only when the agent's hint says the frame reads them:
+  // a mix's header while it plays or fades, all its lines when the overlay rebuilds.
+  const unsigned hint = a.layer_hint_;
+  for (std::size_t i = 0; i < kMaxBlends; ++i) {
+    const char* m = reinterpret_cast<const char*>(&L.mix_[i]);
+    if (hint & kHintRebuild) {
+      for (std::size_t b = 0; b < offsetof(Mix, value) + kMaxControls * sizeof(float) / 4 * 3; b += 64)
+        prefetch(m + b, false);
+    } else if ((hint >> i) & kHintMix) {
+      prefetch(m);
+    }
   }
-  // Not the driven slots: a frame reads them only while one eases or the overlay rebuilds.
+  if (hint & kHintDriven) prefetch_range(L.driven_);
   prefetch(&a.options_.liveliness, false);
   prefetch_range(L.live_state_);
   prefetch_range(L.live_controls_);

@@ -78,8 +78,9 @@ void update_all(std::span<Expresser> agents, float dt) noexcept;
 // Fixed-size (no allocation ever), default-constructible, plain storage: the Expresser it
 // is attached to initialises it and is its only user. It must outlive that attachment
 // and stay where it is meanwhile (e.g. a std::vector<Layers> sized once at set-up; the
-// agents themselves may be moved or copied freely).
-class Layers {
+// agents themselves may be moved or copied freely). Aligned to a cache line, so the
+// lines a frame touches are the same for every agent of an array.
+class alignas(64) Layers {
  public:
   Layers() = default;
 
@@ -97,21 +98,23 @@ class Layers {
   };
   // An emotion mixed in by blend(): its variant plays its keys once and holds the last;
   // only the controls the variant moves are kept (sparse).
-  struct Mix {
+  // The header and the shares fill its first cache line (what a frame reads while the
+  // mix plays, fades or its shares move); the sparse pose follows.
+  struct alignas(64) Mix {
     const std::uint16_t* keys = nullptr;
     float t = 0.0f;        // seconds into the variant
     float scale = 0.0f;    // quantised key -> weight at amount 1
     Ease amount;           // how much of the emotion is mixed in
+    std::array<float, kRegionCount> share{};
     std::uint16_t key_count = 0;
-    Emotion emotion = Emotion::Neutral;
     std::int16_t variant = -1;
+    Emotion emotion = Emotion::Neutral;
     std::uint8_t n = 0;                           // controls the variant moves
     bool fresh = false;     // shares not yet set (the first compose sets them to target)
-    bool posed = false;     // past the last key: `value` is final (beside the header: read every frame)
+    bool posed = false;     // past the last key: `value` is final
+    std::array<float, kRegionCount> share_to{};   // what share moves toward
     std::array<std::uint8_t, kMaxControls> control{};
     std::array<float, kMaxControls> value{};      // their weights at amount 1
-    std::array<float, kRegionCount> share{};
-    std::array<float, kRegionCount> share_to{};   // what share moves toward
     bool active() const noexcept { return emotion != Emotion::Neutral; }
   };
   struct Driven {
@@ -135,6 +138,8 @@ class Layers {
   bool has_overlay_ = false;                 // some mix or driven control is active
   std::uint8_t driven_easing_ = 0;           // bit i: driven_[i] is easing (update advances it)
   static_assert(kMaxDriven <= 8, "driven_easing_ has a bit per driven slot");
+  std::uint8_t mix_busy_ = 0;                // bit i: mix_[i] plays its keys or fades (update advances it)
+  static_assert(kMaxBlends <= 8, "mix_busy_ has a bit per mix slot");
   bool look_ = false;
   float look_yaw_ = 0.0f, look_pitch_ = 0.0f;
   alignas(16) std::array<std::byte, 256> live_state_{};    // live::State
@@ -145,7 +150,9 @@ class Layers {
   std::array<float, kRegionCount> share_to_{};  // what share_ moves toward
 };
 
-class Expresser {
+// Aligned to a cache line: the state an update reads every frame (the first line and
+// the pose) starts a line in every agent of an array.
+class alignas(64) Expresser {
  public:
   Expresser() = default;  // unbound: weights() is empty, update() does nothing
   Expresser(const Expresser&) = default;
@@ -275,6 +282,7 @@ class Expresser {
   void remember(Emotion emotion, int idx) noexcept;
   void layer_on() noexcept;
   bool layers_idle() const noexcept;
+  void set_layer_hint() noexcept;
 
   // --- hot state first: what update() reads and writes every frame -----------------
   const std::uint16_t* keys_ = nullptr;  // current variant's keyframes (in the blob)
@@ -298,6 +306,7 @@ class Expresser {
   bool snap_shares_ = false;             // the expressed emotion starts from rest
   bool speaking_ = false;
   std::uint8_t given_ = 0;               // bit per Region given away
+  std::uint8_t layer_hint_ = 0;          // what the next layered frame will read (update_all's prefetch)
   Layers* layers_ = nullptr;             // the caller's layer storage (none: one emotion only)
   std::array<float, kMaxControls> pose_{};  // the expressed emotion's pose
   std::array<float, kMaxControls> from_{};  // pose a transition starts from
