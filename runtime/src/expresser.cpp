@@ -864,6 +864,11 @@ void Expresser::prefetch_hot(const Expresser& a) noexcept {
 }
 
 void Expresser::prefetch_layers(const Expresser& a) noexcept {
+  // The pose a transition or a relax starts from (read while the agent eases).
+  if (a.phase_ == Phase::Relax || (a.phase_ == Phase::Play && a.t_ < a.attack_)) {
+    const std::size_t bytes = a.control_count_ * sizeof(float);
+    for (std::size_t b = 0; b < bytes; b += 64) prefetch(reinterpret_cast<const char*>(a.from_.data()) + b, false);
+  }
   if (!a.layered_) return;
   const Layers& L = *a.layers_;
   const std::size_t bytes = a.control_count_ * sizeof(float);
@@ -886,7 +891,7 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
     }
   }
   if (hint & kHintDriven) prefetch_range(L.driven_);
-  prefetch(&a.options_.liveliness, false);
+  prefetch_range(a.options_.liveliness);  // prepare() and apply() read its blink statistics and dials
   prefetch_range(L.live_state_);
   prefetch_range(L.live_controls_);
 }
