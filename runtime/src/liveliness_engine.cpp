@@ -190,7 +190,7 @@ void refresh(State& s, const LivelinessOptions& o, float dt) noexcept {
 // expression uses at most one side this is pos' = max(0, v), neg' = max(0, -v) with
 // v = pos - neg + offset, clamped to [0,1]; an offset first takes back the opposite side,
 // so offset 0 leaves both controls exactly as they were.
-void add_to_pair(float* w, const Controls& k, Role pos, Role neg, float offset) noexcept {
+[[maybe_unused]] void add_to_pair(float* w, const Controls& k, Role pos, Role neg, float offset) noexcept {
   const auto& p = k.index[static_cast<std::size_t>(pos)];
   const auto& n = k.index[static_cast<std::size_t>(neg)];
   for (std::size_t j = 0; j < kPerRole; ++j) {
@@ -209,6 +209,56 @@ void add_to_pair(float* w, const Controls& k, Role pos, Role neg, float offset) 
     if (ip >= 0) w[ip] = clamp01(a2);
     if (in >= 0) w[in] = clamp01(b2);
   }
+}
+
+// The four turn pairs (eyes and head, yaw and pitch) with their offsets, as four
+// add_to_pair() calls: no two pairs share a control (each control has one role), so
+// the pairs are independent and, with SSE2, run in the four lanes of one vector with
+// the same operations (both signs' results computed and one selected, so no branch
+// depends on the sign of a turn; minps/maxps/the mask as clamp01, std::min, std::max).
+constexpr Role kTurnPos[4] = {Role::EyesLeft, Role::EyesUp, Role::HeadLeft, Role::HeadUp};
+constexpr Role kTurnNeg[4] = {Role::EyesRight, Role::EyesDown, Role::HeadRight, Role::HeadDown};
+void add_to_turn_pairs(float* w, const Controls& k, const float* offset) noexcept {
+#if MIEN_LANES_SSE2
+  const __m128 off = _mm_loadu_ps(offset);
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  const __m128 noff = _mm_xor_ps(_mm_set1_ps(-0.0f), off);
+  const __m128 positive = _mm_cmpge_ps(off, zero);
+  for (std::size_t j = 0; j < kPerRole; ++j) {
+    int ip[4], in[4];
+    float a[4], b[4];
+    bool any = false;
+    for (std::size_t p = 0; p < 4; ++p) {
+      ip[p] = k.index[static_cast<std::size_t>(kTurnPos[p])][j];
+      in[p] = k.index[static_cast<std::size_t>(kTurnNeg[p])][j];
+      a[p] = ip[p] >= 0 ? w[ip[p]] : 0.0f;
+      b[p] = in[p] >= 0 ? w[in[p]] : 0.0f;
+      any = any || ip[p] >= 0 || in[p] >= 0;
+    }
+    if (!any) continue;
+    // Built from the four floats in registers (not loaded from the array just written:
+    // that load would wait for the stores).
+    const __m128 va = _mm_setr_ps(a[0], a[1], a[2], a[3]), vb = _mm_setr_ps(b[0], b[1], b[2], b[3]);
+    // offset >= 0: b2 = max(0, b - offset), a2 = min(1, a + max(0, offset - b))
+    const __m128 b2p = _mm_max_ps(_mm_sub_ps(vb, off), zero);
+    const __m128 a2p = _mm_min_ps(_mm_add_ps(va, _mm_max_ps(_mm_sub_ps(off, vb), zero)), one);
+    // offset < 0 (or NaN): a2 = max(0, a + offset), b2 = min(1, b + max(0, -offset - a))
+    const __m128 a2n = _mm_max_ps(_mm_add_ps(va, off), zero);
+    const __m128 b2n = _mm_min_ps(_mm_add_ps(vb, _mm_max_ps(_mm_sub_ps(noff, va), zero)), one);
+    __m128 a2 = _mm_or_ps(_mm_and_ps(positive, a2p), _mm_andnot_ps(positive, a2n));
+    __m128 b2 = _mm_or_ps(_mm_and_ps(positive, b2p), _mm_andnot_ps(positive, b2n));
+    a2 = _mm_and_ps(_mm_cmpgt_ps(a2, zero), _mm_min_ps(a2, one));  // clamp01
+    b2 = _mm_and_ps(_mm_cmpgt_ps(b2, zero), _mm_min_ps(b2, one));
+    _mm_store_ps(a, a2);
+    _mm_store_ps(b, b2);
+    for (std::size_t p = 0; p < 4; ++p) {
+      if (ip[p] >= 0) w[ip[p]] = a[p];
+      if (in[p] >= 0) w[in[p]] = b[p];
+    }
+  }
+#else
+  for (std::size_t p = 0; p < 4; ++p) add_to_pair(w, k, kTurnPos[p], kTurnNeg[p], offset[p]);
+#endif
 }
 
 bool is_au43(std::string_view name) noexcept {
@@ -461,10 +511,9 @@ void apply(const State& s, const LivelinessOptions& o, const Controls& k, float*
         if (i >= 0) weights[i] *= 1.0f - b;
   }
   if (s.f[kTurns] != 0.0f) {
-    add_to_pair(weights, k, Role::EyesLeft, Role::EyesRight, s.f[kEyeYaw] * s.inv_eye_yaw);
-    add_to_pair(weights, k, Role::EyesUp, Role::EyesDown, s.f[kEyePitch] * s.inv_eye_pitch);
-    add_to_pair(weights, k, Role::HeadLeft, Role::HeadRight, (s.f[kHeadYaw] + s.f[kDriftYaw]) * s.inv_head_yaw);
-    add_to_pair(weights, k, Role::HeadUp, Role::HeadDown, s.f[kHeadPitch] * s.inv_head_pitch);
+    const float offset[4] = {s.f[kEyeYaw] * s.inv_eye_yaw, s.f[kEyePitch] * s.inv_eye_pitch,
+                             (s.f[kHeadYaw] + s.f[kDriftYaw]) * s.inv_head_yaw, s.f[kHeadPitch] * s.inv_head_pitch};
+    add_to_turn_pairs(weights, k, offset);
   }
   if (s.f[kBreathGain] > 0.0f) {
     const float phase = s.f[kBreathPhase];
