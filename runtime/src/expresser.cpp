@@ -643,7 +643,7 @@ Status Expresser::set_liveliness(const LivelinessOptions& o) noexcept {
   }
   Layers& L = *layers_;
   options_.liveliness = o;
-  live::options_changed(MIEN_LIVE_STATE(L));
+  live::options_changed(MIEN_LIVE_STATE(L), o);
   if (o.enabled) layer_on();
   return {};
 }
@@ -815,7 +815,7 @@ bool Expresser::compose_layers(float dt) noexcept {
   }
   // The living face: blinks, gaze, look-at, breathing, head drift.
   live::State& ls = MIEN_LIVE_STATE(L);
-  if (options_.liveliness.enabled || L.look_ || live::active(ls)) {
+  if (live::enabled(ls) || L.look_ || live::active(ls)) {  // live::enabled: options_.liveliness.enabled, kept in the state
     const live::Controls& lc = MIEN_LIVE_CONTROLS(L);
     live::Context ctx;
     ctx.speaking = speaking_;
@@ -891,7 +891,8 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
     }
   }
   if (hint & kHintDriven) prefetch_range(L.driven_);
-  prefetch_range(a.options_.liveliness);  // prepare() and apply() read its blink statistics and dials
+  // Not the agent's liveliness options: prepare() and apply() read the values they need
+  // from the living face's state (the options only at events).
   prefetch_range(L.live_state_);
   prefetch_range(L.live_controls_);
 }

@@ -110,17 +110,18 @@ float single_blink(float t, float close, float closed, float open) noexcept {
 struct BlinkShape {
   float close, closed, open, gap, one, total;  // seconds; one = a single blink
 };
-BlinkShape shape_of(const BlinkStatistics& b, bool double_blink) noexcept {
-  BlinkShape s{duration(b.close_seconds), nonneg(b.closed_seconds), duration(b.open_seconds),
-               nonneg(b.double_gap_seconds), 0.0f, 0.0f};
+// From the durations refresh() keeps in the state (duration() and nonneg() of the
+// options' close, closed, open and gap seconds): no options read per frame.
+BlinkShape shape_of(const State& st, bool double_blink) noexcept {
+  BlinkShape s{st.f[kBlinkClose], st.f[kBlinkClosed], st.f[kBlinkOpen], st.blink_gap, 0.0f, 0.0f};
   s.one = s.close + s.closed + s.open;
   s.total = double_blink ? 2.0f * s.one + s.gap : s.one;
   return s;
 }
 
-float blink_curve(const State& s, const BlinkStatistics& b) noexcept {
+float blink_curve(const State& s) noexcept {
   if (s.blink_t < 0.0f) return 0.0f;
-  const BlinkShape sh = shape_of(b, s.double_blink);
+  const BlinkShape sh = shape_of(s, s.double_blink);
   const float second = sh.one + sh.gap;
   if (s.double_blink && s.blink_t >= second) return single_blink(s.blink_t - second, sh.close, sh.closed, sh.open);
   return single_blink(s.blink_t, sh.close, sh.closed, sh.open);
@@ -184,6 +185,21 @@ void refresh(State& s, const LivelinessOptions& o, float dt) noexcept {
   s.inv_eye_pitch = per_degree(g.eye_pitch_degrees);
   s.inv_head_yaw = per_degree(g.head_yaw_degrees);
   s.inv_head_pitch = per_degree(g.head_pitch_degrees);
+  // What prepare() and apply() read of the options every step, so that they read only
+  // the state (the options stay in the caller's memory, untouched, between events).
+  const Dials d = dials_of(o);
+  const BlinkStatistics& bo = o.blinks;
+  s.f[kDialHead] = d.head;
+  s.f[kDialGaze] = d.gaze;
+  s.f[kDialBreath] = d.breathing;
+  s.blink_rate_rest = nonneg(bo.rest_per_minute) * d.blink;
+  s.blink_rate_speaking = nonneg(bo.speaking_per_minute) * d.blink;
+  s.blink_surprised = nonneg(bo.surprised_factor);
+  s.f[kBlinkClose] = duration(bo.close_seconds);
+  s.f[kBlinkClosed] = nonneg(bo.closed_seconds);
+  s.f[kBlinkOpen] = duration(bo.open_seconds);
+  s.blink_gap = nonneg(bo.double_gap_seconds);
+  s.enabled = o.enabled;
 }
 
 // Adds `offset` (weight units, + toward `pos`) to a signed pair of controls. Where the
@@ -304,6 +320,7 @@ void init(State& s, std::uint64_t seed, const LivelinessOptions& o) noexcept {
   s.f[kBreathPhase] = rnd::uniform01(s.rng);
   s.f[kBreathGain] = dials_of(o).breathing;
   s.eye_contact = true;
+  s.enabled = o.enabled;
   s.f[kActive] = o.enabled ? 1.0f : 0.0f;
   s.f[kTurns] = o.enabled ? 1.0f : 0.0f;
 }
@@ -385,13 +402,15 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   if (!(dt >= 0.0f) || !(dt < 1e30f)) dt = 0.0f;
   if (dt > kMaxStep) dt = kMaxStep;  // a longer step (a pause) counts as one second
   if (dt != s.coef_dt) refresh(s, o, dt);
-  const Dials d = dials_of(o);
+  // The options themselves are read only at events (a blink starting or ending, a new
+  // fixation, a microsaccade); every step reads what refresh() kept in the state.
   const BlinkStatistics& bo = o.blinks;
   const GazeOptions& g = o.gaze_options;
+  const float gaze_dial = s.f[kDialGaze], head_dial = s.f[kDialHead];
 
   // --- blinks ---------------------------------------------------------------------
   if (s.blink_t >= 0.0f) {  // an event in progress always finishes (no jump)
-    const BlinkShape sh = shape_of(bo, s.double_blink);
+    const BlinkShape sh = shape_of(s, s.double_blink);
     s.blink_t += dt;
     if (s.double_blink && !s.second_counted && s.blink_t >= sh.one + sh.gap) {
       ++s.blinks;
@@ -404,9 +423,8 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   } else if (s.blink_rest > 0.0f) {
     s.blink_rest -= dt;
   }
-  const float share2 = clamp01(bo.double_share);
-  float rate = nonneg(c.speaking ? bo.speaking_per_minute : bo.rest_per_minute) * d.blink;  // per minute
-  if (c.surprised) rate *= nonneg(bo.surprised_factor);
+  float rate = c.speaking ? s.blink_rate_speaking : s.blink_rate_rest;  // per minute, times the dial
+  if (c.surprised) rate *= s.blink_surprised;
   s.blink_wait -= s.blink_step * rate;
   if (s.blink_wait < -1.0f) s.blink_wait = -1.0f;  // bounded even while suppressed
   if (rate > 0.0f && s.blink_t < 0.0f && s.blink_wait <= 0.0f && s.blink_rest <= 0.0f &&
@@ -414,15 +432,15 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
     s.blink_t = 0.0f;
     s.blink_rest = 0.0f;
     ++s.blinks;
-    s.double_blink = rnd::uniform01(s.rng) < share2;
+    s.double_blink = rnd::uniform01(s.rng) < clamp01(bo.double_share);
     s.second_counted = false;
     s.blink_wait = lognormal_unit(s.rng, nonneg(bo.interval_sigma));
   }
 
   // --- idle gaze schedule -----------------------------------------------------------
-  if (d.gaze > 0.0f) {
+  if (gaze_dial > 0.0f) {
     s.fixation_wait -= dt;
-    if (s.fixation_wait <= 0.0f) new_fixation(s, o, c, d.gaze);
+    if (s.fixation_wait <= 0.0f) new_fixation(s, o, c, gaze_dial);
     if (c.look_at && !s.eye_contact) s.eye_contact = true, s.away_yaw = s.away_pitch = 0.0f;
     s.micro_wait -= dt;
     if (s.micro_wait <= 0.0f) {
@@ -439,7 +457,7 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   s.look_at = c.look_at;
 
   // --- head drift's schedule ----------------------------------------------------------
-  if (d.head > 0.0f) {
+  if (head_dial > 0.0f) {
     s.drift_wait -= dt;
     if (s.drift_wait <= 0.0f) {
       s.drift_wait = std::max(s.drift_wait + kDriftMinWait + kDriftWaitSpread * rnd::uniform01(s.rng), kDriftMinWait);
@@ -450,13 +468,10 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   // --- what the filters read this step ------------------------------------------------
   s.f[kAwayYaw] = s.away_yaw;
   s.f[kAwayPitch] = s.away_pitch;
-  s.f[kDialHead] = d.head;
-  s.f[kDialGaze] = d.gaze;
-  s.f[kDialBreath] = d.breathing;
   s.f[kLookYaw] = c.look_at ? finite_or_zero(c.look_yaw) : 0.0f;
   s.f[kLookPitch] = c.look_at ? finite_or_zero(c.look_pitch) : 0.0f;
   s.f[kDt] = dt;
-  s.f[kKeepTurns] = o.enabled || c.look_at ? 1.0f : 0.0f;
+  s.f[kKeepTurns] = s.enabled || c.look_at ? 1.0f : 0.0f;
   s.f[kBlinking] = s.blink_t >= 0.0f ? 1.0f : 0.0f;
 }
 
@@ -499,10 +514,10 @@ void step(State& s, const LivelinessOptions& o, const Context& c, float dt) noex
   filters(s);
 }
 
-void apply(const State& s, const LivelinessOptions& o, const Controls& k, float* weights) noexcept {
+void apply(const State& s, const LivelinessOptions& /*o: its values are in s (refresh)*/, const Controls& k, float* weights) noexcept {
   if (s.f[kActive] == 0.0f || weights == nullptr) return;
   // Blink: over the Blink controls, holding the lids back for its duration only.
-  const float b = blink_curve(s, o.blinks);
+  const float b = blink_curve(s);
   if (b > 0.0f) {
     for (const int i : k.index[static_cast<std::size_t>(Role::Blink)])
       if (i >= 0) weights[i] = std::max(weights[i], b);

@@ -48,6 +48,7 @@ enum Field : std::uint8_t {
   kLookYaw, kLookPitch, kEyeRangeYaw, kEyeRangePitch, kHeadRangeYaw, kHeadRangePitch,
   kComfortYaw, kComfortPitch, kHeadA, kHeadB, kDt, kKEye, kBreathStep, kDialBreath, kKBreath,
   kKeepTurns, kBlinking,
+  kBlinkClose, kBlinkClosed, kBlinkOpen,  // the blink's durations (refresh(); read by prepare, apply)
   kFieldsUsed
 };
 inline constexpr std::size_t kWrittenFields = kActive + 1;
@@ -80,6 +81,12 @@ struct State {
   bool second_counted = false;  // its second blink has been counted
   bool eye_contact = true;      // the current fixation is on the viewer (or the look-at target)
   bool look_at = false;         // a look-at target was set at the last step
+  // What every step reads of the options (with the dials in f and the blink's durations
+  // in f[kBlinkClose..kBlinkOpen]), kept by refresh() whenever coef_dt is stale.
+  bool enabled = false;         // LivelinessOptions::enabled (options_changed() sets it at once)
+  float blink_rate_rest = 0.0f, blink_rate_speaking = 0.0f;  // blinks per minute x the blink dial
+  float blink_surprised = 0.0f;  // the rate's factor while surprised
+  float blink_gap = 0.0f;        // double_gap_seconds
 };
 static_assert(sizeof(State) <= 256, "State lives in every living agent: keep it small");
 
@@ -104,7 +111,14 @@ void apply(const State& s, const LivelinessOptions& o, const Controls& k, float*
 LivelinessStatus status(const State& s) noexcept;
 
 // The options changed (Expresser::set_liveliness): the per-step coefficients are stale.
-inline void options_changed(State& s) noexcept { s.coef_dt = -1.0f; }
+// prepare() reads the options' per-step values from the state, refreshed here and
+// whenever dt changes: call this after changing the options an agent steps with.
+inline void options_changed(State& s, const LivelinessOptions& o) noexcept {
+  s.coef_dt = -1.0f;
+  s.enabled = o.enabled;
+}
+// Whether the options the state was last given have the layer on.
+inline bool enabled(const State& s) noexcept { return s.enabled; }
 
 // Whether apply() would write anything: the layer is on, a look-at is set, or it is
 // still winding down after being switched off (a blink finishing, breathing fading,

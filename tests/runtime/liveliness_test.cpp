@@ -492,6 +492,7 @@ void expect_bounded_change(float dt) {
         case 6: sim.o.enabled = u() < 0.7f; break;
         default: break;
       }
+      live::options_changed(sim.s, sim.o);  // as Expresser::set_liveliness does
     }
     sim.step(dt);
     for (std::size_t c = 0; c < prev.size(); ++c) {
