@@ -63,6 +63,7 @@ inline V4 splat(float x, V4) noexcept { return {_mm_set1_ps(x)}; }
 inline V4 operator+(V4 a, V4 b) noexcept { return {_mm_add_ps(a.v, b.v)}; }
 inline V4 operator-(V4 a, V4 b) noexcept { return {_mm_sub_ps(a.v, b.v)}; }
 inline V4 operator*(V4 a, V4 b) noexcept { return {_mm_mul_ps(a.v, b.v)}; }
+inline V4 operator/(V4 a, V4 b) noexcept { return {_mm_div_ps(a.v, b.v)}; }  // correctly rounded, as float /
 inline V4 operator+(V4 a, float b) noexcept { return {_mm_add_ps(a.v, _mm_set1_ps(b))}; }
 inline V4 operator*(float a, V4 b) noexcept { return {_mm_mul_ps(_mm_set1_ps(a), b.v)}; }
 inline V4 operator*(V4 a, float b) noexcept { return {_mm_mul_ps(a.v, _mm_set1_ps(b))}; }
@@ -94,6 +95,7 @@ inline V8 splat(float x, V8) noexcept { return {_mm256_set1_ps(x)}; }
 inline V8 operator+(V8 a, V8 b) noexcept { return {_mm256_add_ps(a.v, b.v)}; }
 inline V8 operator-(V8 a, V8 b) noexcept { return {_mm256_sub_ps(a.v, b.v)}; }
 inline V8 operator*(V8 a, V8 b) noexcept { return {_mm256_mul_ps(a.v, b.v)}; }
+inline V8 operator/(V8 a, V8 b) noexcept { return {_mm256_div_ps(a.v, b.v)}; }
 inline V8 operator+(V8 a, float b) noexcept { return {_mm256_add_ps(a.v, _mm256_set1_ps(b))}; }
 inline V8 operator*(float a, V8 b) noexcept { return {_mm256_mul_ps(_mm256_set1_ps(a), b.v)}; }
 inline V8 operator*(V8 a, float b) noexcept { return {_mm256_mul_ps(a.v, _mm256_set1_ps(b))}; }

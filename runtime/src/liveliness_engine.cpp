@@ -113,7 +113,7 @@ struct BlinkShape {
 // From the durations refresh() keeps in the state (duration() and nonneg() of the
 // options' close, closed, open and gap seconds): no options read per frame.
 BlinkShape shape_of(const State& st, bool double_blink) noexcept {
-  BlinkShape s{st.f[kBlinkClose], st.f[kBlinkClosed], st.f[kBlinkOpen], st.blink_gap, 0.0f, 0.0f};
+  BlinkShape s{st.f[kBlinkClose], st.f[kBlinkClosed], st.f[kBlinkOpen], st.f[kBlinkGap], 0.0f, 0.0f};
   s.one = s.close + s.closed + s.open;
   s.total = double_blink ? 2.0f * s.one + s.gap : s.one;
   return s;
@@ -181,10 +181,10 @@ void refresh(State& s, const LivelinessOptions& o, float dt) noexcept {
   s.f[kHeadRangePitch] = nonneg(g.head_pitch_degrees);
   s.f[kComfortYaw] = std::min(comfort, ey);
   s.f[kComfortPitch] = std::min(comfort, ep);
-  s.inv_eye_yaw = per_degree(g.eye_yaw_degrees);
-  s.inv_eye_pitch = per_degree(g.eye_pitch_degrees);
-  s.inv_head_yaw = per_degree(g.head_yaw_degrees);
-  s.inv_head_pitch = per_degree(g.head_pitch_degrees);
+  s.f[kInvEyeYaw] = per_degree(g.eye_yaw_degrees);
+  s.f[kInvEyePitch] = per_degree(g.eye_pitch_degrees);
+  s.f[kInvHeadYaw] = per_degree(g.head_yaw_degrees);
+  s.f[kInvHeadPitch] = per_degree(g.head_pitch_degrees);
   // What prepare() and apply() read of the options every step, so that they read only
   // the state (the options stay in the caller's memory, untouched, between events).
   const Dials d = dials_of(o);
@@ -192,13 +192,13 @@ void refresh(State& s, const LivelinessOptions& o, float dt) noexcept {
   s.f[kDialHead] = d.head;
   s.f[kDialGaze] = d.gaze;
   s.f[kDialBreath] = d.breathing;
-  s.blink_rate_rest = nonneg(bo.rest_per_minute) * d.blink;
-  s.blink_rate_speaking = nonneg(bo.speaking_per_minute) * d.blink;
+  s.f[kBlinkRateRest] = nonneg(bo.rest_per_minute) * d.blink;
+  s.f[kBlinkRateSpeaking] = nonneg(bo.speaking_per_minute) * d.blink;
   s.blink_surprised = nonneg(bo.surprised_factor);
   s.f[kBlinkClose] = duration(bo.close_seconds);
   s.f[kBlinkClosed] = nonneg(bo.closed_seconds);
   s.f[kBlinkOpen] = duration(bo.open_seconds);
-  s.blink_gap = nonneg(bo.double_gap_seconds);
+  s.f[kBlinkGap] = nonneg(bo.double_gap_seconds);
   s.enabled = o.enabled;
 }
 
@@ -348,6 +348,21 @@ V head_share(V gaze, V comfort, V head_range) noexcept {
   return sel(lt(gaze, zero), vneg(a), a);
 }
 
+// kernels::ease (0.5 - 0.5 cos(pi f), f clamped to [0,1]) over lanes: the same
+// operations in the same order, both ends selected instead of returned early.
+template <class V>
+V ease_lanes(V x) noexcept {
+  using namespace lanes;
+  const V zero = splat(0.0f, x), one = splat(1.0f, x);
+  const V y = 3.14159265358979f * (x - splat(0.5f, x));
+  const V y2 = y * y;
+  const V s = y * (one + y2 * (splat(-1.0f / 6, x) +
+                               y2 * (splat(1.0f / 120, x) +
+                                     y2 * (splat(-1.0f / 5040, x) +
+                                           y2 * (splat(1.0f / 362880, x) - y2 / splat(39916800.0f, x))))));
+  return sel(gt(x, zero), sel(ge(x, one), one, splat(0.5f, x) + 0.5f * s), zero);
+}
+
 template <class V>
 void run_filters(V* f) noexcept {
   using namespace lanes;
@@ -382,6 +397,9 @@ void run_filters(V* f) noexcept {
   f[kBreathPhase] = sel(ge(phase, splat(1.0f, phase)), sel(lt(phase, splat(1e6f, phase)), frac_pos(phase), zero), phase);
   const V gain = f[kBreathGain] + (f[kDialBreath] - f[kBreathGain]) * f[kKBreath];
   f[kBreathGain] = sel(mand(le(f[kDialBreath], zero), lt(gain, splat(1e-3f, gain))), zero, gain);
+  // What apply() adds to Breath: amplitude x gain x (0.5 - 0.5 cos 2 pi phase).
+  const V tri = sel(lt(f[kBreathPhase], splat(0.5f, phase)), 2.0f * f[kBreathPhase], splat(2.0f, phase) - 2.0f * f[kBreathPhase]);
+  f[kBreathAdd] = kBreathAmplitude * f[kBreathGain] * ease_lanes(tri);
   // What apply() has to write: with the layer off and no look-at, the turns stop once
   // eyes, head and drift are home (set exactly to rest).
   const V a = vabs(f[kEyeYaw]) + vabs(f[kEyePitch]) + vabs(f[kHeadYaw]) + vabs(f[kHeadPitch]) +
@@ -423,7 +441,7 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   } else if (s.blink_rest > 0.0f) {
     s.blink_rest -= dt;
   }
-  float rate = c.speaking ? s.blink_rate_speaking : s.blink_rate_rest;  // per minute, times the dial
+  float rate = c.speaking ? s.f[kBlinkRateSpeaking] : s.f[kBlinkRateRest];  // per minute, times the dial
   if (c.surprised) rate *= s.blink_surprised;
   s.blink_wait -= s.blink_step * rate;
   if (s.blink_wait < -1.0f) s.blink_wait = -1.0f;  // bounded even while suppressed
@@ -526,14 +544,12 @@ void apply(const State& s, const LivelinessOptions& /*o: its values are in s (re
         if (i >= 0) weights[i] *= 1.0f - b;
   }
   if (s.f[kTurns] != 0.0f) {
-    const float offset[4] = {s.f[kEyeYaw] * s.inv_eye_yaw, s.f[kEyePitch] * s.inv_eye_pitch,
-                             (s.f[kHeadYaw] + s.f[kDriftYaw]) * s.inv_head_yaw, s.f[kHeadPitch] * s.inv_head_pitch};
+    const float offset[4] = {s.f[kEyeYaw] * s.f[kInvEyeYaw], s.f[kEyePitch] * s.f[kInvEyePitch],
+                             (s.f[kHeadYaw] + s.f[kDriftYaw]) * s.f[kInvHeadYaw], s.f[kHeadPitch] * s.f[kInvHeadPitch]};
     add_to_turn_pairs(weights, k, offset);
   }
   if (s.f[kBreathGain] > 0.0f) {
-    const float phase = s.f[kBreathPhase];
-    const float tri = phase < 0.5f ? 2.0f * phase : 2.0f - 2.0f * phase;
-    const float add = kBreathAmplitude * s.f[kBreathGain] * ease(tri);  // 0.5 - 0.5 cos(2 pi phase)
+    const float add = s.f[kBreathAdd];  // the filters' kBreathAmplitude x gain x ease(tri(phase))
     for (const int i : k.index[static_cast<std::size_t>(Role::Breath)])
       if (i >= 0) weights[i] = std::min(1.0f, weights[i] + add);
   }

@@ -41,14 +41,19 @@ struct Context {
 enum Field : std::uint8_t {
   // written by the filters (the first kWrittenFields)
   kDriftMid, kDriftYaw, kHeadYaw, kHeadYawV, kHeadPitch, kHeadPitchV, kEyeYaw, kEyePitch,
-  kBreathPhase, kBreathGain, kTurns, kActive,  // kTurns, kActive: 1 or 0
+  kBreathPhase, kBreathGain,
+  kBreathAdd,  // what apply() adds to the Breath control (from the phase and gain, in the filters' lanes)
+  kTurns, kActive,  // kTurns, kActive: 1 or 0
   // read only, set by step() before the filters run (the ranges and the per-step
   // coefficients when the options or dt change: options_changed())
   kDriftTarget, kDialHead, kKDrift, kAwayYaw, kAwayPitch, kMicroYaw, kMicroPitch, kDialGaze,
   kLookYaw, kLookPitch, kEyeRangeYaw, kEyeRangePitch, kHeadRangeYaw, kHeadRangePitch,
   kComfortYaw, kComfortPitch, kHeadA, kHeadB, kDt, kKEye, kBreathStep, kDialBreath, kKBreath,
   kKeepTurns, kBlinking,
-  kBlinkClose, kBlinkClosed, kBlinkOpen,  // the blink's durations (refresh(); read by prepare, apply)
+  // not read by the filters: what refresh() keeps of the options for prepare() and apply()
+  kBlinkClose, kBlinkClosed, kBlinkOpen, kBlinkGap,  // the blink's durations
+  kBlinkRateRest, kBlinkRateSpeaking,                // blinks per minute x the blink dial
+  kInvEyeYaw, kInvEyePitch, kInvHeadYaw, kInvHeadPitch,  // turn weight per degree
   kFieldsUsed
 };
 inline constexpr std::size_t kWrittenFields = kActive + 1;
@@ -76,17 +81,14 @@ struct State {
   // head_b, breath_step live in f).
   float coef_dt = -1.0f;
   float blink_step = 0.0f;  // waits per step per blink/min
-  float inv_eye_yaw = 0.0f, inv_eye_pitch = 0.0f, inv_head_yaw = 0.0f, inv_head_pitch = 0.0f;  // weight per degree
   bool double_blink = false;    // the current event is a double blink
   bool second_counted = false;  // its second blink has been counted
   bool eye_contact = true;      // the current fixation is on the viewer (or the look-at target)
   bool look_at = false;         // a look-at target was set at the last step
-  // What every step reads of the options (with the dials in f and the blink's durations
-  // in f[kBlinkClose..kBlinkOpen]), kept by refresh() whenever coef_dt is stale.
+  // What every step reads of the options (with the dials, the blink's durations and
+  // rates and the turns' scales in f), kept by refresh() whenever coef_dt is stale.
   bool enabled = false;         // LivelinessOptions::enabled (options_changed() sets it at once)
-  float blink_rate_rest = 0.0f, blink_rate_speaking = 0.0f;  // blinks per minute x the blink dial
-  float blink_surprised = 0.0f;  // the rate's factor while surprised
-  float blink_gap = 0.0f;        // double_gap_seconds
+  float blink_surprised = 0.0f;  // the blink rate's factor while surprised
 };
 static_assert(sizeof(State) <= 256, "State lives in every living agent: keep it small");
 
