@@ -773,7 +773,9 @@ bool Expresser::compose_layers(float dt) noexcept {
   if (mult_dirty) {
     L.unit_mult_ = true;
     for (std::size_t r = 0; r < kRegionCount; ++r) L.unit_mult_ = L.unit_mult_ && L.share_[r] == 1.0f && L.gain_now_[r] == 1.0f;
-    for (std::size_t c = 0; c < C; ++c) L.mult_[c] = L.share_[region_[c]] * L.gain_now_[region_[c]];
+    std::array<float, kRegionCount> k;
+    for (std::size_t r = 0; r < kRegionCount; ++r) k[r] = L.share_[r] * L.gain_now_[r];
+    for (std::size_t c = 0; c < C; ++c) L.mult_[c] = k[region_[c]];
   }
   // The overlay: every mixed emotion and driven control, each scaled by its share and
   // the region gain, combined by max — dense, so the per-frame pass below is one loop.

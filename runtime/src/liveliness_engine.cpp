@@ -499,9 +499,10 @@ void filters_wide(State* const* states) noexcept {
 #if MIEN_LANES_SSE2
   using V = lanes::Wide;
   constexpr std::size_t W = lanes::kWidth;
-  // Transpose: field k of agent i -> lane i of f[k], four fields at a time.
+  // Transpose: field k of agent i -> lane i of f[k], four fields at a time (the
+  // fields the filters read; those past kFilterFields are prepare's and apply's).
   V f[kFields];
-  for (std::size_t k = 0; k < kFields; k += 4) {
+  for (std::size_t k = 0; k < kFilterFields; k += 4) {
     __m128 r[W];
     for (std::size_t i = 0; i < W; ++i) r[i] = _mm_load_ps(states[i]->f.data() + k);
     for (std::size_t i = 0; i < W; i += 4) _MM_TRANSPOSE4_PS(r[i], r[i + 1], r[i + 2], r[i + 3]);

@@ -58,6 +58,9 @@ enum Field : std::uint8_t {
 };
 inline constexpr std::size_t kWrittenFields = kActive + 1;
 inline constexpr std::size_t kFields = (kFieldsUsed + 7) / 8 * 8;  // whole groups of 4 and 8
+// The fields the filters read (filters_wide transposes these only): up to kBlinking.
+inline constexpr std::size_t kFilterFields = (kBlinking + 1 + 3) / 4 * 4;
+static_assert(kFilterFields <= kFields && kWrittenFields <= kFilterFields);
 
 // Fixed-size per-agent state (liveliness_engine.cpp describes the processes).
 struct State {
