@@ -873,15 +873,16 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
   }
   if (!a.layered_) return;
   const Layers& L = *a.layers_;
+  prefetch(&L.share_);  // the layers' flags: the first line compose_layers() reads
   const std::size_t bytes = a.control_count_ * sizeof(float);
   for (std::size_t b = 0; b < bytes; b += 64) {
     prefetch(reinterpret_cast<const char*>(L.out_.data()) + b);
     prefetch(reinterpret_cast<const char*>(L.mult_.data()) + b, false);
     prefetch(reinterpret_cast<const char*>(L.overlay_.data()) + b, false);
   }
-  prefetch(&L.share_);  // the layers' flags
   // The mixes and driven slots only when the agent's hint says the frame reads them:
-  // a mix's header while it plays or fades, all its lines when the overlay rebuilds.
+  // a mix's header while it plays or fades; when the overlay and the per-control gains
+  // rebuild, every line of the mixes, the driven slots and the agent's region table.
   const unsigned hint = a.layer_hint_;
   for (std::size_t i = 0; i < kMaxBlends; ++i) {
     const char* m = reinterpret_cast<const char*>(&L.mix_[i]);
@@ -892,7 +893,8 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
       prefetch(m);
     }
   }
-  if (hint & kHintDriven) prefetch_range(L.driven_);
+  if (hint & (kHintDriven | kHintRebuild)) prefetch_range(L.driven_);
+  if (hint & kHintRebuild) prefetch(a.region_.data(), false);
   // Not the agent's liveliness options: prepare() and apply() read the values they need
   // from the living face's state (the options only at events).
   prefetch_range(L.live_state_);
