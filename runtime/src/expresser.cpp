@@ -35,7 +35,7 @@ constexpr std::uint16_t kNoPick = 0xFFFF;
 // the lines every layered frame reads (a prefetch hint only: a wrong hint costs time,
 // never a result). Bit kHintMix << i: mix i plays or fades (its header line).
 constexpr std::uint8_t kHintRebuild = 1;  // the overlay and per-control gains rebuild: every active mix's lines
-constexpr std::uint8_t kHintDriven = 2;   // a driven slot eases
+constexpr std::uint8_t kHintDriven = 2;   // the driven slots: one eases, or some are in use and the overlay rebuilds
 constexpr std::uint8_t kHintMix = 4;
 static_assert(kMaxBlends <= 6, "layer_hint_ has a bit per mix slot");
 constexpr float kInvQ = 1.0f / 65535.0f;
@@ -451,7 +451,8 @@ void Expresser::layer_on() noexcept {
 void Expresser::set_layer_hint() noexcept {
   const Layers& L = *layers_;
   const bool rebuild = L.shares_moving_ || L.gains_moving_ || L.mix_busy_ || L.driven_easing_ || claims_dirty_;
-  layer_hint_ = static_cast<std::uint8_t>((rebuild ? kHintRebuild : 0u) | (L.driven_easing_ ? kHintDriven : 0u) |
+  const bool driven = L.driven_easing_ || (rebuild && L.driven_used_);
+  layer_hint_ = static_cast<std::uint8_t>((rebuild ? kHintRebuild : 0u) | (driven ? kHintDriven : 0u) |
                                           (static_cast<unsigned>(L.mix_busy_) * kHintMix));
 }
 
@@ -570,6 +571,7 @@ Status Expresser::drive(std::size_t control, float amount, float seconds) noexce
     Driven& d = L.driven_[i];
     if (d.control < 0) {
       d.control = static_cast<std::int16_t>(control);
+      L.driven_used_ = static_cast<std::uint8_t>(L.driven_used_ | (1u << i));
       d.value = Ease{};
       d.value.start(0.0f, amount, seconds);
       d.now = 0.0f;
@@ -765,7 +767,10 @@ bool Expresser::compose_layers(float dt) noexcept {
     d.now = d.value.at();
     if (!d.value.moving()) {
       L.driven_easing_ = static_cast<std::uint8_t>(L.driven_easing_ & ~(1u << i));
-      if (d.value.to == 0.0f) d.control = -1;
+      if (d.value.to == 0.0f) {
+        d.control = -1;
+        L.driven_used_ = static_cast<std::uint8_t>(L.driven_used_ & ~(1u << i));
+      }
     }
     L.overlay_dirty_ = true;
   }
@@ -794,8 +799,9 @@ bool Expresser::compose_layers(float dt) noexcept {
         L.overlay_[c] = std::max(L.overlay_[c], m.value[i] * k[region_[c]]);
       }
     }
-    for (const Driven& d : L.driven_) {
-      if (d.control < 0) continue;
+    for (std::size_t i = 0; L.driven_used_ >> i; ++i) {  // the slots in use only
+      if (!((L.driven_used_ >> i) & 1u)) continue;
+      const Driven& d = L.driven_[i];
       L.has_overlay_ = true;
       const std::size_t c = static_cast<std::size_t>(d.control);
       L.overlay_[c] = std::max(L.overlay_[c], d.now * L.gain_now_[region_[c]]);
@@ -882,7 +888,7 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
   }
   // The mixes and driven slots only when the agent's hint says the frame reads them:
   // a mix's header while it plays or fades; when the overlay and the per-control gains
-  // rebuild, every line of the mixes, the driven slots and the agent's region table.
+  // rebuild, every line of the mixes, the driven slots in use and the agent's region table.
   const unsigned hint = a.layer_hint_;
   for (std::size_t i = 0; i < kMaxBlends; ++i) {
     const char* m = reinterpret_cast<const char*>(&L.mix_[i]);
@@ -893,7 +899,7 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
       prefetch(m);
     }
   }
-  if (hint & (kHintDriven | kHintRebuild)) prefetch_range(L.driven_);
+  if (hint & kHintDriven) prefetch_range(L.driven_);
   if (hint & kHintRebuild) prefetch(a.region_.data(), false);
   // Not the agent's liveliness options: prepare() and apply() read the values they need
   // from the living face's state (the options only at events).

@@ -139,6 +139,7 @@ class alignas(64) Layers {
   std::uint8_t driven_easing_ = 0;           // bit i: driven_[i] is easing (update advances it)
   static_assert(kMaxDriven <= 8, "driven_easing_ has a bit per driven slot");
   std::uint8_t mix_busy_ = 0;                // bit i: mix_[i] plays its keys or fades (update advances it)
+  std::uint8_t driven_used_ = 0;             // bit i: driven_[i] drives a control (the overlay reads it)
   static_assert(kMaxBlends <= 8, "mix_busy_ has a bit per mix slot");
   bool look_ = false;
   float look_yaw_ = 0.0f, look_pitch_ = 0.0f;
