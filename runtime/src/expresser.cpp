@@ -865,9 +865,13 @@ void prefetch_range(const T& x) noexcept {
 }
 }  // namespace
 
-void Expresser::prefetch_hot(const Expresser& a) noexcept {
+// `controls`: the control count of an agent already in cache (the one being updated):
+// reading the far agent's own count would wait for the very line being prefetched.
+// Agents of a crowd mostly share a bank; a wrong count only prefetches too few or too
+// many lines.
+void Expresser::prefetch_hot(const Expresser& a, std::size_t controls) noexcept {
   prefetch(&a);
-  const std::size_t bytes = a.control_count_ * sizeof(float);
+  const std::size_t bytes = controls * sizeof(float);
   for (std::size_t b = 0; b < bytes; b += 64) prefetch(reinterpret_cast<const char*>(a.pose_.data()) + b);
 }
 
@@ -919,7 +923,7 @@ void update_all(std::span<Expresser> agents, float dt) noexcept {
   std::size_t n = 0;
   const std::size_t count = agents.size();
   for (std::size_t i = 0; i < count; ++i) {
-    if (i + 2 * kPrefetchAhead < count) Expresser::prefetch_hot(agents[i + 2 * kPrefetchAhead]);
+    if (i + 2 * kPrefetchAhead < count) Expresser::prefetch_hot(agents[i + 2 * kPrefetchAhead], agents[i].control_count_);
     if (i + kPrefetchAhead < count) Expresser::prefetch_layers(agents[i + kPrefetchAhead]);
     Expresser& a = agents[i];
     if (a.control_count_ == 0) continue;  // unbound

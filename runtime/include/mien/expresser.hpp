@@ -274,7 +274,7 @@ class alignas(64) Expresser {
   void compose(float dt) noexcept;
   bool compose_layers(float dt) noexcept;  // true: the living face's filters and apply() are to run
   void apply_living_face() noexcept;
-  static void prefetch_hot(const Expresser& a) noexcept;
+  static void prefetch_hot(const Expresser& a, std::size_t controls) noexcept;
   static void prefetch_layers(const Expresser& a) noexcept;
   friend void update_all(std::span<Expresser> agents, float dt) noexcept;
   friend class LayeredExpresser;
