@@ -897,7 +897,8 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
   for (std::size_t i = 0; i < kMaxBlends; ++i) {
     const char* m = reinterpret_cast<const char*>(&L.mix_[i]);
     if (hint & kHintRebuild) {
-      for (std::size_t b = 0; b < offsetof(Mix, value) + kMaxControls * sizeof(float) / 4 * 3; b += 64)
+      // its header, shares, controls and the first 16 values (variants move few controls)
+      for (std::size_t b = 0; b < offsetof(Mix, value) + 16 * sizeof(float); b += 64)
         prefetch(m + b, false);
     } else if ((hint >> i) & kHintMix) {
       prefetch(m);

@@ -240,7 +240,7 @@ void add_to_turn_pairs(float* w, const Controls& k, const float* offset) noexcep
   const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
   const __m128 noff = _mm_xor_ps(_mm_set1_ps(-0.0f), off);
   const __m128 positive = _mm_cmpge_ps(off, zero);
-  for (std::size_t j = 0; j < kPerRole; ++j) {
+  for (std::size_t j = 0; j < k.turn_slots; ++j) {
     int ip[4], in[4];
     float a[4], b[4];
     bool any = false;
@@ -305,6 +305,10 @@ Controls resolve(const Bank& bank) noexcept {
         break;
       }
   }
+  for (std::size_t j = 0; j < kPerRole; ++j)
+    for (std::size_t p = 0; p < 4; ++p)
+      if (k.index[static_cast<std::size_t>(kTurnPos[p])][j] >= 0 || k.index[static_cast<std::size_t>(kTurnNeg[p])][j] >= 0)
+        k.turn_slots = static_cast<std::uint8_t>(j + 1);
   return k;
 }
 
