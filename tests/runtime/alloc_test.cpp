@@ -4,6 +4,9 @@
 // calls, RigMap::apply, crowd updates and even failed Bank::open calls.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <new>
+
 #include "mien/mien.hpp"
 #include "counting_new.hpp"
 #include "test_banks.hpp"
@@ -17,6 +20,13 @@ TEST(Allocation, CounterSeesAllocations) {
   void* p = ::operator new(64);
   ::operator delete(p);
   EXPECT_EQ(mien::test::allocations() - before, 1) << "the counting operator new must be in use";
+  // The over-aligned form too: agents and their Layers are alignas(64), so their arrays
+  // are allocated through it.
+  static_assert(alignof(Expresser) > __STDCPP_DEFAULT_NEW_ALIGNMENT__ && alignof(Layers) > __STDCPP_DEFAULT_NEW_ALIGNMENT__);
+  void* q = ::operator new(sizeof(Layers), std::align_val_t{alignof(Layers)});
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(q) % alignof(Layers), 0u);
+  ::operator delete(q, std::align_val_t{alignof(Layers)});
+  EXPECT_EQ(mien::test::allocations() - before, 2) << "the counting aligned operator new must be in use";
 }
 
 TEST(Allocation, NoneAfterSetUp) {
