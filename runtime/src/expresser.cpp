@@ -24,12 +24,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <new>
 
 namespace mien {
 namespace {
 
 constexpr std::uint16_t kNoPick = 0xFFFF;
+// Expresser::layer_hint_: what the agent's next layered frame is likely to read beyond
+// the lines every layered frame reads (a prefetch hint only: a wrong hint costs time,
+// never a result). Bit kHintMix << i: mix i plays or fades (its header line).
+constexpr std::uint8_t kHintRebuild = 1;  // the overlay and per-control gains rebuild: every active mix's lines
+constexpr std::uint8_t kHintDriven = 2;   // the driven slots: one eases, or some are in use and the overlay rebuilds
+constexpr std::uint8_t kHintMix = 4;
+static_assert(kMaxBlends <= 6, "layer_hint_ has a bit per mix slot");
 constexpr float kInvQ = 1.0f / 65535.0f;
 
 bool finite_nonneg(float x) noexcept { return std::isfinite(x) && x >= 0.0f; }
@@ -423,6 +431,7 @@ void Expresser::remember(Emotion emotion, int idx) noexcept {
 // --- layers ---------------------------------------------------------------------------
 
 void Expresser::layer_on() noexcept {
+  layer_hint_ = 0xFF;  // a layered call changed something: the next frame reads it all
   if (layered_) return;
   Layers& L = *layers_;
   // weights() switches to L.out_: it must show what it showed until the next update().
@@ -436,6 +445,15 @@ void Expresser::layer_on() noexcept {
   if (!L.unit_mult_)
     for (std::size_t c = 0; c < control_count_; ++c) L.mult_[c] = L.share_[region_[c]] * L.gain_now_[region_[c]];
   layered_ = true;
+}
+
+// From the flags that decide what the next frame's compose_layers() reads.
+void Expresser::set_layer_hint() noexcept {
+  const Layers& L = *layers_;
+  const bool rebuild = L.shares_moving_ || L.gains_moving_ || L.mix_busy_ || L.driven_easing_ || claims_dirty_;
+  const bool driven = L.driven_easing_ || (rebuild && L.driven_used_);
+  layer_hint_ = static_cast<std::uint8_t>((rebuild ? kHintRebuild : 0u) | (driven ? kHintDriven : 0u) |
+                                          (static_cast<unsigned>(L.mix_busy_) * kHintMix));
 }
 
 bool Expresser::layers_idle() const noexcept {
@@ -467,10 +485,13 @@ ExpressResult Expresser::blend(Emotion emotion, float intensity, float fade_seco
   }
   if (!std::isfinite(fade_seconds)) fade_seconds = 0.0f;
   res.emotion = emotion;
-  for (Mix& m : L.mix_) {
+  for (std::size_t i = 0; i < kMaxBlends; ++i) {
+    Mix& m = L.mix_[i];
     if (m.emotion != emotion) continue;
     m.amount.start(m.amount.at(), intensity, fade_seconds);
+    L.mix_busy_ = static_cast<std::uint8_t>(L.mix_busy_ | (1u << i));
     claims_dirty_ = L.overlay_dirty_ = true;
+    layer_hint_ = 0xFF;
     res.variant = m.variant;
     return res;
   }
@@ -511,6 +532,7 @@ ExpressResult Expresser::blend(Emotion emotion, float intensity, float fade_seco
   }
   m.fresh = true;
   m.posed = false;
+  L.mix_busy_ = static_cast<std::uint8_t>(L.mix_busy_ | (1u << (slot - L.mix_.data())));
   m.share.fill(0.0f);
   claims_dirty_ = L.overlay_dirty_ = true;
   layer_on();
@@ -540,6 +562,7 @@ Status Expresser::drive(std::size_t control, float amount, float seconds) noexce
       d.now = d.value.from;
       L.driven_easing_ = static_cast<std::uint8_t>(L.driven_easing_ | (1u << i));
       L.overlay_dirty_ = true;
+      layer_hint_ = 0xFF;
       return {};
     }
   }
@@ -548,6 +571,7 @@ Status Expresser::drive(std::size_t control, float amount, float seconds) noexce
     Driven& d = L.driven_[i];
     if (d.control < 0) {
       d.control = static_cast<std::int16_t>(control);
+      L.driven_used_ = static_cast<std::uint8_t>(L.driven_used_ | (1u << i));
       d.value = Ease{};
       d.value.start(0.0f, amount, seconds);
       d.now = 0.0f;
@@ -621,7 +645,7 @@ Status Expresser::set_liveliness(const LivelinessOptions& o) noexcept {
   }
   Layers& L = *layers_;
   options_.liveliness = o;
-  live::options_changed(MIEN_LIVE_STATE(L));
+  live::options_changed(MIEN_LIVE_STATE(L), o);
   if (o.enabled) layer_on();
   return {};
 }
@@ -707,8 +731,11 @@ bool Expresser::compose_layers(float dt) noexcept {
   snap_shares_ = false;
   // Mixed-in emotions: a mix's pose changes only while its keys play, its amount only
   // while it fades.
-  for (Mix& m : L.mix_) {
-    if (!m.active()) continue;
+  // Only the mixes whose bit is set in mix_busy_: a frame where every mix holds its
+  // pose at a steady amount reads none of their headers.
+  for (std::size_t i = 0; L.mix_busy_ >> i; ++i) {
+    if (!((L.mix_busy_ >> i) & 1u)) continue;
+    Mix& m = L.mix_[i];
     if (!m.posed) {  // the variant's pose at m.t (amount 1), sparse
       m.t += dt;
       const float play = static_cast<float>(m.key_count - 1) * key_s_;
@@ -728,6 +755,8 @@ bool Expresser::compose_layers(float dt) noexcept {
         claims_dirty_ = true;
       }
     }
+    if (!m.active() || (m.posed && !m.amount.moving()))
+      L.mix_busy_ = static_cast<std::uint8_t>(L.mix_busy_ & ~(1u << i));
   }
   // Driven controls: only the slots that ease (a bit each in driven_easing_), so a frame
   // without one does not read the slots' cache lines.
@@ -738,14 +767,20 @@ bool Expresser::compose_layers(float dt) noexcept {
     d.now = d.value.at();
     if (!d.value.moving()) {
       L.driven_easing_ = static_cast<std::uint8_t>(L.driven_easing_ & ~(1u << i));
-      if (d.value.to == 0.0f) d.control = -1;
+      if (d.value.to == 0.0f) {
+        d.control = -1;
+        L.driven_used_ = static_cast<std::uint8_t>(L.driven_used_ & ~(1u << i));
+      }
     }
     L.overlay_dirty_ = true;
   }
+  set_layer_hint();
   if (mult_dirty) {
     L.unit_mult_ = true;
     for (std::size_t r = 0; r < kRegionCount; ++r) L.unit_mult_ = L.unit_mult_ && L.share_[r] == 1.0f && L.gain_now_[r] == 1.0f;
-    for (std::size_t c = 0; c < C; ++c) L.mult_[c] = L.share_[region_[c]] * L.gain_now_[region_[c]];
+    std::array<float, kRegionCount> k;
+    for (std::size_t r = 0; r < kRegionCount; ++r) k[r] = L.share_[r] * L.gain_now_[r];
+    for (std::size_t c = 0; c < C; ++c) L.mult_[c] = k[region_[c]];
   }
   // The overlay: every mixed emotion and driven control, each scaled by its share and
   // the region gain, combined by max — dense, so the per-frame pass below is one loop.
@@ -764,8 +799,9 @@ bool Expresser::compose_layers(float dt) noexcept {
         L.overlay_[c] = std::max(L.overlay_[c], m.value[i] * k[region_[c]]);
       }
     }
-    for (const Driven& d : L.driven_) {
-      if (d.control < 0) continue;
+    for (std::size_t i = 0; L.driven_used_ >> i; ++i) {  // the slots in use only
+      if (!((L.driven_used_ >> i) & 1u)) continue;
+      const Driven& d = L.driven_[i];
       L.has_overlay_ = true;
       const std::size_t c = static_cast<std::size_t>(d.control);
       L.overlay_[c] = std::max(L.overlay_[c], d.now * L.gain_now_[region_[c]]);
@@ -787,7 +823,7 @@ bool Expresser::compose_layers(float dt) noexcept {
   }
   // The living face: blinks, gaze, look-at, breathing, head drift.
   live::State& ls = MIEN_LIVE_STATE(L);
-  if (options_.liveliness.enabled || L.look_ || live::active(ls)) {
+  if (live::enabled(ls) || L.look_ || live::active(ls)) {  // live::enabled: options_.liveliness.enabled, kept in the state
     const live::Controls& lc = MIEN_LIVE_CONTROLS(L);
     live::Context ctx;
     ctx.speaking = speaking_;
@@ -829,28 +865,49 @@ void prefetch_range(const T& x) noexcept {
 }
 }  // namespace
 
-void Expresser::prefetch_hot(const Expresser& a) noexcept {
+// `controls`: the control count of an agent already in cache (the one being updated):
+// reading the far agent's own count would wait for the very line being prefetched.
+// Agents of a crowd mostly share a bank; a wrong count only prefetches too few or too
+// many lines.
+void Expresser::prefetch_hot(const Expresser& a, std::size_t controls) noexcept {
   prefetch(&a);
-  const std::size_t bytes = a.control_count_ * sizeof(float);
+  const std::size_t bytes = controls * sizeof(float);
   for (std::size_t b = 0; b < bytes; b += 64) prefetch(reinterpret_cast<const char*>(a.pose_.data()) + b);
 }
 
 void Expresser::prefetch_layers(const Expresser& a) noexcept {
+  // The pose a transition or a relax starts from (read while the agent eases).
+  if (a.phase_ == Phase::Relax || (a.phase_ == Phase::Play && a.t_ < a.attack_)) {
+    const std::size_t bytes = a.control_count_ * sizeof(float);
+    for (std::size_t b = 0; b < bytes; b += 64) prefetch(reinterpret_cast<const char*>(a.from_.data()) + b, false);
+  }
   if (!a.layered_) return;
   const Layers& L = *a.layers_;
+  prefetch(&L.share_);  // the layers' flags: the first line compose_layers() reads
   const std::size_t bytes = a.control_count_ * sizeof(float);
   for (std::size_t b = 0; b < bytes; b += 64) {
     prefetch(reinterpret_cast<const char*>(L.out_.data()) + b);
     prefetch(reinterpret_cast<const char*>(L.mult_.data()) + b, false);
     prefetch(reinterpret_cast<const char*>(L.overlay_.data()) + b, false);
   }
-  prefetch(&L.share_);  // the layers' flags
-  for (const Mix& m : L.mix_) {  // each mix's header: timing and state (its sparse values only when it plays)
-    prefetch(&m);
-    prefetch(&m.posed);
+  // The mixes and driven slots only when the agent's hint says the frame reads them:
+  // a mix's header while it plays or fades; when the overlay and the per-control gains
+  // rebuild, every line of the mixes, the driven slots in use and the agent's region table.
+  const unsigned hint = a.layer_hint_;
+  for (std::size_t i = 0; i < kMaxBlends; ++i) {
+    const char* m = reinterpret_cast<const char*>(&L.mix_[i]);
+    if (hint & kHintRebuild) {
+      // its header, shares, controls and the first 16 values (variants move few controls)
+      for (std::size_t b = 0; b < offsetof(Mix, value) + 16 * sizeof(float); b += 64)
+        prefetch(m + b, false);
+    } else if ((hint >> i) & kHintMix) {
+      prefetch(m);
+    }
   }
-  // Not the driven slots: a frame reads them only while one eases or the overlay rebuilds.
-  prefetch(&a.options_.liveliness, false);
+  if (hint & kHintDriven) prefetch_range(L.driven_);
+  if (hint & kHintRebuild) prefetch(a.region_.data(), false);
+  // Not the agent's liveliness options: prepare() and apply() read the values they need
+  // from the living face's state (the options only at events).
   prefetch_range(L.live_state_);
   prefetch_range(L.live_controls_);
 }
@@ -867,7 +924,7 @@ void update_all(std::span<Expresser> agents, float dt) noexcept {
   std::size_t n = 0;
   const std::size_t count = agents.size();
   for (std::size_t i = 0; i < count; ++i) {
-    if (i + 2 * kPrefetchAhead < count) Expresser::prefetch_hot(agents[i + 2 * kPrefetchAhead]);
+    if (i + 2 * kPrefetchAhead < count) Expresser::prefetch_hot(agents[i + 2 * kPrefetchAhead], agents[i].control_count_);
     if (i + kPrefetchAhead < count) Expresser::prefetch_layers(agents[i + kPrefetchAhead]);
     Expresser& a = agents[i];
     if (a.control_count_ == 0) continue;  // unbound

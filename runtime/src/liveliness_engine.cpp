@@ -110,17 +110,18 @@ float single_blink(float t, float close, float closed, float open) noexcept {
 struct BlinkShape {
   float close, closed, open, gap, one, total;  // seconds; one = a single blink
 };
-BlinkShape shape_of(const BlinkStatistics& b, bool double_blink) noexcept {
-  BlinkShape s{duration(b.close_seconds), nonneg(b.closed_seconds), duration(b.open_seconds),
-               nonneg(b.double_gap_seconds), 0.0f, 0.0f};
+// From the durations refresh() keeps in the state (duration() and nonneg() of the
+// options' close, closed, open and gap seconds): no options read per frame.
+BlinkShape shape_of(const State& st, bool double_blink) noexcept {
+  BlinkShape s{st.f[kBlinkClose], st.f[kBlinkClosed], st.f[kBlinkOpen], st.f[kBlinkGap], 0.0f, 0.0f};
   s.one = s.close + s.closed + s.open;
   s.total = double_blink ? 2.0f * s.one + s.gap : s.one;
   return s;
 }
 
-float blink_curve(const State& s, const BlinkStatistics& b) noexcept {
+float blink_curve(const State& s) noexcept {
   if (s.blink_t < 0.0f) return 0.0f;
-  const BlinkShape sh = shape_of(b, s.double_blink);
+  const BlinkShape sh = shape_of(s, s.double_blink);
   const float second = sh.one + sh.gap;
   if (s.double_blink && s.blink_t >= second) return single_blink(s.blink_t - second, sh.close, sh.closed, sh.open);
   return single_blink(s.blink_t, sh.close, sh.closed, sh.open);
@@ -180,17 +181,32 @@ void refresh(State& s, const LivelinessOptions& o, float dt) noexcept {
   s.f[kHeadRangePitch] = nonneg(g.head_pitch_degrees);
   s.f[kComfortYaw] = std::min(comfort, ey);
   s.f[kComfortPitch] = std::min(comfort, ep);
-  s.inv_eye_yaw = per_degree(g.eye_yaw_degrees);
-  s.inv_eye_pitch = per_degree(g.eye_pitch_degrees);
-  s.inv_head_yaw = per_degree(g.head_yaw_degrees);
-  s.inv_head_pitch = per_degree(g.head_pitch_degrees);
+  s.f[kInvEyeYaw] = per_degree(g.eye_yaw_degrees);
+  s.f[kInvEyePitch] = per_degree(g.eye_pitch_degrees);
+  s.f[kInvHeadYaw] = per_degree(g.head_yaw_degrees);
+  s.f[kInvHeadPitch] = per_degree(g.head_pitch_degrees);
+  // What prepare() and apply() read of the options every step, so that they read only
+  // the state (the options stay in the caller's memory, untouched, between events).
+  const Dials d = dials_of(o);
+  const BlinkStatistics& bo = o.blinks;
+  s.f[kDialHead] = d.head;
+  s.f[kDialGaze] = d.gaze;
+  s.f[kDialBreath] = d.breathing;
+  s.f[kBlinkRateRest] = nonneg(bo.rest_per_minute) * d.blink;
+  s.f[kBlinkRateSpeaking] = nonneg(bo.speaking_per_minute) * d.blink;
+  s.blink_surprised = nonneg(bo.surprised_factor);
+  s.f[kBlinkClose] = duration(bo.close_seconds);
+  s.f[kBlinkClosed] = nonneg(bo.closed_seconds);
+  s.f[kBlinkOpen] = duration(bo.open_seconds);
+  s.f[kBlinkGap] = nonneg(bo.double_gap_seconds);
+  s.enabled = o.enabled;
 }
 
 // Adds `offset` (weight units, + toward `pos`) to a signed pair of controls. Where the
 // expression uses at most one side this is pos' = max(0, v), neg' = max(0, -v) with
 // v = pos - neg + offset, clamped to [0,1]; an offset first takes back the opposite side,
 // so offset 0 leaves both controls exactly as they were.
-void add_to_pair(float* w, const Controls& k, Role pos, Role neg, float offset) noexcept {
+[[maybe_unused]] void add_to_pair(float* w, const Controls& k, Role pos, Role neg, float offset) noexcept {
   const auto& p = k.index[static_cast<std::size_t>(pos)];
   const auto& n = k.index[static_cast<std::size_t>(neg)];
   for (std::size_t j = 0; j < kPerRole; ++j) {
@@ -209,6 +225,56 @@ void add_to_pair(float* w, const Controls& k, Role pos, Role neg, float offset) 
     if (ip >= 0) w[ip] = clamp01(a2);
     if (in >= 0) w[in] = clamp01(b2);
   }
+}
+
+// The four turn pairs (eyes and head, yaw and pitch) with their offsets, as four
+// add_to_pair() calls: no two pairs share a control (each control has one role), so
+// the pairs are independent and, with SSE2, run in the four lanes of one vector with
+// the same operations (both signs' results computed and one selected, so no branch
+// depends on the sign of a turn; minps/maxps/the mask as clamp01, std::min, std::max).
+constexpr Role kTurnPos[4] = {Role::EyesLeft, Role::EyesUp, Role::HeadLeft, Role::HeadUp};
+constexpr Role kTurnNeg[4] = {Role::EyesRight, Role::EyesDown, Role::HeadRight, Role::HeadDown};
+void add_to_turn_pairs(float* w, const Controls& k, const float* offset) noexcept {
+#if MIEN_LANES_SSE2
+  const __m128 off = _mm_loadu_ps(offset);
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  const __m128 noff = _mm_xor_ps(_mm_set1_ps(-0.0f), off);
+  const __m128 positive = _mm_cmpge_ps(off, zero);
+  for (std::size_t j = 0; j < k.turn_slots; ++j) {
+    int ip[4], in[4];
+    float a[4], b[4];
+    bool any = false;
+    for (std::size_t p = 0; p < 4; ++p) {
+      ip[p] = k.index[static_cast<std::size_t>(kTurnPos[p])][j];
+      in[p] = k.index[static_cast<std::size_t>(kTurnNeg[p])][j];
+      a[p] = ip[p] >= 0 ? w[ip[p]] : 0.0f;
+      b[p] = in[p] >= 0 ? w[in[p]] : 0.0f;
+      any = any || ip[p] >= 0 || in[p] >= 0;
+    }
+    if (!any) continue;
+    // Built from the four floats in registers (not loaded from the array just written:
+    // that load would wait for the stores).
+    const __m128 va = _mm_setr_ps(a[0], a[1], a[2], a[3]), vb = _mm_setr_ps(b[0], b[1], b[2], b[3]);
+    // offset >= 0: b2 = max(0, b - offset), a2 = min(1, a + max(0, offset - b))
+    const __m128 b2p = _mm_max_ps(_mm_sub_ps(vb, off), zero);
+    const __m128 a2p = _mm_min_ps(_mm_add_ps(va, _mm_max_ps(_mm_sub_ps(off, vb), zero)), one);
+    // offset < 0 (or NaN): a2 = max(0, a + offset), b2 = min(1, b + max(0, -offset - a))
+    const __m128 a2n = _mm_max_ps(_mm_add_ps(va, off), zero);
+    const __m128 b2n = _mm_min_ps(_mm_add_ps(vb, _mm_max_ps(_mm_sub_ps(noff, va), zero)), one);
+    __m128 a2 = _mm_or_ps(_mm_and_ps(positive, a2p), _mm_andnot_ps(positive, a2n));
+    __m128 b2 = _mm_or_ps(_mm_and_ps(positive, b2p), _mm_andnot_ps(positive, b2n));
+    a2 = _mm_and_ps(_mm_cmpgt_ps(a2, zero), _mm_min_ps(a2, one));  // clamp01
+    b2 = _mm_and_ps(_mm_cmpgt_ps(b2, zero), _mm_min_ps(b2, one));
+    _mm_store_ps(a, a2);
+    _mm_store_ps(b, b2);
+    for (std::size_t p = 0; p < 4; ++p) {
+      if (ip[p] >= 0) w[ip[p]] = a[p];
+      if (in[p] >= 0) w[in[p]] = b[p];
+    }
+  }
+#else
+  for (std::size_t p = 0; p < 4; ++p) add_to_pair(w, k, kTurnPos[p], kTurnNeg[p], offset[p]);
+#endif
 }
 
 bool is_au43(std::string_view name) noexcept {
@@ -239,6 +305,10 @@ Controls resolve(const Bank& bank) noexcept {
         break;
       }
   }
+  for (std::size_t j = 0; j < kPerRole; ++j)
+    for (std::size_t p = 0; p < 4; ++p)
+      if (k.index[static_cast<std::size_t>(kTurnPos[p])][j] >= 0 || k.index[static_cast<std::size_t>(kTurnNeg[p])][j] >= 0)
+        k.turn_slots = static_cast<std::uint8_t>(j + 1);
   return k;
 }
 
@@ -254,6 +324,7 @@ void init(State& s, std::uint64_t seed, const LivelinessOptions& o) noexcept {
   s.f[kBreathPhase] = rnd::uniform01(s.rng);
   s.f[kBreathGain] = dials_of(o).breathing;
   s.eye_contact = true;
+  s.enabled = o.enabled;
   s.f[kActive] = o.enabled ? 1.0f : 0.0f;
   s.f[kTurns] = o.enabled ? 1.0f : 0.0f;
 }
@@ -279,6 +350,21 @@ V head_share(V gaze, V comfort, V head_range) noexcept {
   const V zero = splat(0.0f, gaze);
   const V a = vmin(vmax(vabs(gaze) - comfort, zero), head_range);
   return sel(lt(gaze, zero), vneg(a), a);
+}
+
+// kernels::ease (0.5 - 0.5 cos(pi f), f clamped to [0,1]) over lanes: the same
+// operations in the same order, both ends selected instead of returned early.
+template <class V>
+V ease_lanes(V x) noexcept {
+  using namespace lanes;
+  const V zero = splat(0.0f, x), one = splat(1.0f, x);
+  const V y = 3.14159265358979f * (x - splat(0.5f, x));
+  const V y2 = y * y;
+  const V s = y * (one + y2 * (splat(-1.0f / 6, x) +
+                               y2 * (splat(1.0f / 120, x) +
+                                     y2 * (splat(-1.0f / 5040, x) +
+                                           y2 * (splat(1.0f / 362880, x) - y2 / splat(39916800.0f, x))))));
+  return sel(gt(x, zero), sel(ge(x, one), one, splat(0.5f, x) + 0.5f * s), zero);
 }
 
 template <class V>
@@ -315,6 +401,9 @@ void run_filters(V* f) noexcept {
   f[kBreathPhase] = sel(ge(phase, splat(1.0f, phase)), sel(lt(phase, splat(1e6f, phase)), frac_pos(phase), zero), phase);
   const V gain = f[kBreathGain] + (f[kDialBreath] - f[kBreathGain]) * f[kKBreath];
   f[kBreathGain] = sel(mand(le(f[kDialBreath], zero), lt(gain, splat(1e-3f, gain))), zero, gain);
+  // What apply() adds to Breath: amplitude x gain x (0.5 - 0.5 cos 2 pi phase).
+  const V tri = sel(lt(f[kBreathPhase], splat(0.5f, phase)), 2.0f * f[kBreathPhase], splat(2.0f, phase) - 2.0f * f[kBreathPhase]);
+  f[kBreathAdd] = kBreathAmplitude * f[kBreathGain] * ease_lanes(tri);
   // What apply() has to write: with the layer off and no look-at, the turns stop once
   // eyes, head and drift are home (set exactly to rest).
   const V a = vabs(f[kEyeYaw]) + vabs(f[kEyePitch]) + vabs(f[kHeadYaw]) + vabs(f[kHeadPitch]) +
@@ -335,13 +424,15 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   if (!(dt >= 0.0f) || !(dt < 1e30f)) dt = 0.0f;
   if (dt > kMaxStep) dt = kMaxStep;  // a longer step (a pause) counts as one second
   if (dt != s.coef_dt) refresh(s, o, dt);
-  const Dials d = dials_of(o);
+  // The options themselves are read only at events (a blink starting or ending, a new
+  // fixation, a microsaccade); every step reads what refresh() kept in the state.
   const BlinkStatistics& bo = o.blinks;
   const GazeOptions& g = o.gaze_options;
+  const float gaze_dial = s.f[kDialGaze], head_dial = s.f[kDialHead];
 
   // --- blinks ---------------------------------------------------------------------
   if (s.blink_t >= 0.0f) {  // an event in progress always finishes (no jump)
-    const BlinkShape sh = shape_of(bo, s.double_blink);
+    const BlinkShape sh = shape_of(s, s.double_blink);
     s.blink_t += dt;
     if (s.double_blink && !s.second_counted && s.blink_t >= sh.one + sh.gap) {
       ++s.blinks;
@@ -354,9 +445,8 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   } else if (s.blink_rest > 0.0f) {
     s.blink_rest -= dt;
   }
-  const float share2 = clamp01(bo.double_share);
-  float rate = nonneg(c.speaking ? bo.speaking_per_minute : bo.rest_per_minute) * d.blink;  // per minute
-  if (c.surprised) rate *= nonneg(bo.surprised_factor);
+  float rate = c.speaking ? s.f[kBlinkRateSpeaking] : s.f[kBlinkRateRest];  // per minute, times the dial
+  if (c.surprised) rate *= s.blink_surprised;
   s.blink_wait -= s.blink_step * rate;
   if (s.blink_wait < -1.0f) s.blink_wait = -1.0f;  // bounded even while suppressed
   if (rate > 0.0f && s.blink_t < 0.0f && s.blink_wait <= 0.0f && s.blink_rest <= 0.0f &&
@@ -364,15 +454,15 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
     s.blink_t = 0.0f;
     s.blink_rest = 0.0f;
     ++s.blinks;
-    s.double_blink = rnd::uniform01(s.rng) < share2;
+    s.double_blink = rnd::uniform01(s.rng) < clamp01(bo.double_share);
     s.second_counted = false;
     s.blink_wait = lognormal_unit(s.rng, nonneg(bo.interval_sigma));
   }
 
   // --- idle gaze schedule -----------------------------------------------------------
-  if (d.gaze > 0.0f) {
+  if (gaze_dial > 0.0f) {
     s.fixation_wait -= dt;
-    if (s.fixation_wait <= 0.0f) new_fixation(s, o, c, d.gaze);
+    if (s.fixation_wait <= 0.0f) new_fixation(s, o, c, gaze_dial);
     if (c.look_at && !s.eye_contact) s.eye_contact = true, s.away_yaw = s.away_pitch = 0.0f;
     s.micro_wait -= dt;
     if (s.micro_wait <= 0.0f) {
@@ -389,7 +479,7 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   s.look_at = c.look_at;
 
   // --- head drift's schedule ----------------------------------------------------------
-  if (d.head > 0.0f) {
+  if (head_dial > 0.0f) {
     s.drift_wait -= dt;
     if (s.drift_wait <= 0.0f) {
       s.drift_wait = std::max(s.drift_wait + kDriftMinWait + kDriftWaitSpread * rnd::uniform01(s.rng), kDriftMinWait);
@@ -400,13 +490,10 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   // --- what the filters read this step ------------------------------------------------
   s.f[kAwayYaw] = s.away_yaw;
   s.f[kAwayPitch] = s.away_pitch;
-  s.f[kDialHead] = d.head;
-  s.f[kDialGaze] = d.gaze;
-  s.f[kDialBreath] = d.breathing;
   s.f[kLookYaw] = c.look_at ? finite_or_zero(c.look_yaw) : 0.0f;
   s.f[kLookPitch] = c.look_at ? finite_or_zero(c.look_pitch) : 0.0f;
   s.f[kDt] = dt;
-  s.f[kKeepTurns] = o.enabled || c.look_at ? 1.0f : 0.0f;
+  s.f[kKeepTurns] = s.enabled || c.look_at ? 1.0f : 0.0f;
   s.f[kBlinking] = s.blink_t >= 0.0f ? 1.0f : 0.0f;
 }
 
@@ -416,9 +503,10 @@ void filters_wide(State* const* states) noexcept {
 #if MIEN_LANES_SSE2
   using V = lanes::Wide;
   constexpr std::size_t W = lanes::kWidth;
-  // Transpose: field k of agent i -> lane i of f[k], four fields at a time.
+  // Transpose: field k of agent i -> lane i of f[k], four fields at a time (the
+  // fields the filters read; those past kFilterFields are prepare's and apply's).
   V f[kFields];
-  for (std::size_t k = 0; k < kFields; k += 4) {
+  for (std::size_t k = 0; k < kFilterFields; k += 4) {
     __m128 r[W];
     for (std::size_t i = 0; i < W; ++i) r[i] = _mm_load_ps(states[i]->f.data() + k);
     for (std::size_t i = 0; i < W; i += 4) _MM_TRANSPOSE4_PS(r[i], r[i + 1], r[i + 2], r[i + 3]);
@@ -449,10 +537,10 @@ void step(State& s, const LivelinessOptions& o, const Context& c, float dt) noex
   filters(s);
 }
 
-void apply(const State& s, const LivelinessOptions& o, const Controls& k, float* weights) noexcept {
+void apply(const State& s, const LivelinessOptions& /*o: its values are in s (refresh)*/, const Controls& k, float* weights) noexcept {
   if (s.f[kActive] == 0.0f || weights == nullptr) return;
   // Blink: over the Blink controls, holding the lids back for its duration only.
-  const float b = blink_curve(s, o.blinks);
+  const float b = blink_curve(s);
   if (b > 0.0f) {
     for (const int i : k.index[static_cast<std::size_t>(Role::Blink)])
       if (i >= 0) weights[i] = std::max(weights[i], b);
@@ -461,15 +549,12 @@ void apply(const State& s, const LivelinessOptions& o, const Controls& k, float*
         if (i >= 0) weights[i] *= 1.0f - b;
   }
   if (s.f[kTurns] != 0.0f) {
-    add_to_pair(weights, k, Role::EyesLeft, Role::EyesRight, s.f[kEyeYaw] * s.inv_eye_yaw);
-    add_to_pair(weights, k, Role::EyesUp, Role::EyesDown, s.f[kEyePitch] * s.inv_eye_pitch);
-    add_to_pair(weights, k, Role::HeadLeft, Role::HeadRight, (s.f[kHeadYaw] + s.f[kDriftYaw]) * s.inv_head_yaw);
-    add_to_pair(weights, k, Role::HeadUp, Role::HeadDown, s.f[kHeadPitch] * s.inv_head_pitch);
+    const float offset[4] = {s.f[kEyeYaw] * s.f[kInvEyeYaw], s.f[kEyePitch] * s.f[kInvEyePitch],
+                             (s.f[kHeadYaw] + s.f[kDriftYaw]) * s.f[kInvHeadYaw], s.f[kHeadPitch] * s.f[kInvHeadPitch]};
+    add_to_turn_pairs(weights, k, offset);
   }
   if (s.f[kBreathGain] > 0.0f) {
-    const float phase = s.f[kBreathPhase];
-    const float tri = phase < 0.5f ? 2.0f * phase : 2.0f - 2.0f * phase;
-    const float add = kBreathAmplitude * s.f[kBreathGain] * ease(tri);  // 0.5 - 0.5 cos(2 pi phase)
+    const float add = s.f[kBreathAdd];  // the filters' kBreathAmplitude x gain x ease(tri(phase))
     for (const int i : k.index[static_cast<std::size_t>(Role::Breath)])
       if (i >= 0) weights[i] = std::min(1.0f, weights[i] + add);
   }

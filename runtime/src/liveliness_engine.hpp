@@ -20,6 +20,7 @@ inline constexpr std::size_t kPerRole = 2;  // e.g. ARKit eyeLookOutLeft + eyeLo
 // The bank's control indices for each Role (-1: none), resolved once at create().
 struct Controls {
   std::array<std::array<std::int16_t, kPerRole>, kRoleCount> index{};
+  std::uint8_t turn_slots = 0;  // slots (of kPerRole) any eye or head turn role uses: apply() looks at these only
   bool has(Role r) const noexcept { return index[static_cast<std::size_t>(r)][0] >= 0; }
 };
 Controls resolve(const Bank& bank) noexcept;
@@ -41,17 +42,26 @@ struct Context {
 enum Field : std::uint8_t {
   // written by the filters (the first kWrittenFields)
   kDriftMid, kDriftYaw, kHeadYaw, kHeadYawV, kHeadPitch, kHeadPitchV, kEyeYaw, kEyePitch,
-  kBreathPhase, kBreathGain, kTurns, kActive,  // kTurns, kActive: 1 or 0
+  kBreathPhase, kBreathGain,
+  kBreathAdd,  // what apply() adds to the Breath control (from the phase and gain, in the filters' lanes)
+  kTurns, kActive,  // kTurns, kActive: 1 or 0
   // read only, set by step() before the filters run (the ranges and the per-step
   // coefficients when the options or dt change: options_changed())
   kDriftTarget, kDialHead, kKDrift, kAwayYaw, kAwayPitch, kMicroYaw, kMicroPitch, kDialGaze,
   kLookYaw, kLookPitch, kEyeRangeYaw, kEyeRangePitch, kHeadRangeYaw, kHeadRangePitch,
   kComfortYaw, kComfortPitch, kHeadA, kHeadB, kDt, kKEye, kBreathStep, kDialBreath, kKBreath,
   kKeepTurns, kBlinking,
+  // not read by the filters: what refresh() keeps of the options for prepare() and apply()
+  kBlinkClose, kBlinkClosed, kBlinkOpen, kBlinkGap,  // the blink's durations
+  kBlinkRateRest, kBlinkRateSpeaking,                // blinks per minute x the blink dial
+  kInvEyeYaw, kInvEyePitch, kInvHeadYaw, kInvHeadPitch,  // turn weight per degree
   kFieldsUsed
 };
 inline constexpr std::size_t kWrittenFields = kActive + 1;
 inline constexpr std::size_t kFields = (kFieldsUsed + 7) / 8 * 8;  // whole groups of 4 and 8
+// The fields the filters read (filters_wide transposes these only): up to kBlinking.
+inline constexpr std::size_t kFilterFields = (kBlinking + 1 + 3) / 4 * 4;
+static_assert(kFilterFields <= kFields && kWrittenFields <= kFilterFields);
 
 // Fixed-size per-agent state (liveliness_engine.cpp describes the processes).
 struct State {
@@ -75,11 +85,14 @@ struct State {
   // head_b, breath_step live in f).
   float coef_dt = -1.0f;
   float blink_step = 0.0f;  // waits per step per blink/min
-  float inv_eye_yaw = 0.0f, inv_eye_pitch = 0.0f, inv_head_yaw = 0.0f, inv_head_pitch = 0.0f;  // weight per degree
   bool double_blink = false;    // the current event is a double blink
   bool second_counted = false;  // its second blink has been counted
   bool eye_contact = true;      // the current fixation is on the viewer (or the look-at target)
   bool look_at = false;         // a look-at target was set at the last step
+  // What every step reads of the options (with the dials, the blink's durations and
+  // rates and the turns' scales in f), kept by refresh() whenever coef_dt is stale.
+  bool enabled = false;         // LivelinessOptions::enabled (options_changed() sets it at once)
+  float blink_surprised = 0.0f;  // the blink rate's factor while surprised
 };
 static_assert(sizeof(State) <= 256, "State lives in every living agent: keep it small");
 
@@ -104,7 +117,14 @@ void apply(const State& s, const LivelinessOptions& o, const Controls& k, float*
 LivelinessStatus status(const State& s) noexcept;
 
 // The options changed (Expresser::set_liveliness): the per-step coefficients are stale.
-inline void options_changed(State& s) noexcept { s.coef_dt = -1.0f; }
+// prepare() reads the options' per-step values from the state, refreshed here and
+// whenever dt changes: call this after changing the options an agent steps with.
+inline void options_changed(State& s, const LivelinessOptions& o) noexcept {
+  s.coef_dt = -1.0f;
+  s.enabled = o.enabled;
+}
+// Whether the options the state was last given have the layer on.
+inline bool enabled(const State& s) noexcept { return s.enabled; }
 
 // Whether apply() would write anything: the layer is on, a look-at is set, or it is
 // still winding down after being switched off (a blink finishing, breathing fading,
