@@ -7,6 +7,17 @@ if(NOT DEFINED PROJECT_NAME)
   project(mien_runtime VERSION 0.1.0 LANGUAGES CXX)
 endif()
 
+# Code that games embed (the runtime, the C API, the deformer): no exceptions, no RTTI, and
+# the project's warnings (mien::warnings when built inside the project, else the basics).
+function(mien_runtime_code target)
+  target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti)
+  if(TARGET mien::warnings)
+    target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:mien::warnings>)
+  else()
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  endif()
+endfunction()
+
 if(EMSCRIPTEN)
   # WebAssembly (the `wasm` preset; the top CMakeLists.txt builds only this directory and
   # bindings/js then): flatc runs on the host, and the runtime needs FlatBuffers' headers
@@ -81,13 +92,7 @@ if(NOT EMSCRIPTEN)
   target_include_directories(mien_deformer PUBLIC
     "$<BUILD_INTERFACE:${CMAKE_CURRENT_LIST_DIR}/deformer/include>" "$<INSTALL_INTERFACE:include>")
   target_link_libraries(mien_deformer PUBLIC mien_runtime glm::glm)
-  # Like the runtime (below): no exceptions, no RTTI.
-  target_compile_options(mien_deformer PRIVATE -fno-exceptions -fno-rtti)
-  if(TARGET mien::warnings)
-    target_link_libraries(mien_deformer PRIVATE $<BUILD_INTERFACE:mien::warnings>)
-  else()
-    target_compile_options(mien_deformer PRIVATE -Wall -Wextra -Wpedantic)
-  endif()
+  mien_runtime_code(mien_deformer)  # like the runtime: no exceptions, no RTTI
 endif()
 
 # --- the C API (capi/): mien/mien.h over the runtime, for engines that reach a library
@@ -114,12 +119,7 @@ target_include_directories(mien_c PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_LIST_DIR}/capi/include>" "$<INSTALL_INTERFACE:include>")
 target_compile_definitions(mien_c PRIVATE MIEN_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(mien_c PRIVATE mien_runtime)
-target_compile_options(mien_c PRIVATE -fno-exceptions -fno-rtti)
-if(TARGET mien::warnings)
-  target_link_libraries(mien_c PRIVATE $<BUILD_INTERFACE:mien::warnings>)
-else()
-  target_compile_options(mien_c PRIVATE -Wall -Wextra -Wpedantic)
-endif()
+mien_runtime_code(mien_c)
 
 # --- data: the built-in AU -> ARKit table (runtime/data/arkit_map.tsv) ---------------------
 # Embedded as one string constant in a generated private header (mien_embed_text); rig_map.cpp
@@ -136,12 +136,8 @@ mien_embed_text(TARGET mien_runtime FILE "${CMAKE_CURRENT_LIST_DIR}/data/blend_p
   HEADER mien/data/blend_priorities_data.hpp NAMESPACE mien::data NAME kBlendPrioritiesTsv)
 # The runtime never throws and never uses RTTI. No fused multiply-add contraction: the
 # crowd update's SIMD lanes and the per-agent path must round alike (src/lanes.hpp).
-target_compile_options(mien_runtime PRIVATE -fno-exceptions -fno-rtti -ffp-contract=off)
-if(TARGET mien::warnings)
-  target_link_libraries(mien_runtime PRIVATE $<BUILD_INTERFACE:mien::warnings>)
-else()
-  target_compile_options(mien_runtime PRIVATE -Wall -Wextra -Wpedantic)
-endif()
+mien_runtime_code(mien_runtime)
+target_compile_options(mien_runtime PRIVATE -ffp-contract=off)
 
 # --- install + package config: find_package(mien) ---------------------------------------
 include(GNUInstallDirs)
