@@ -688,7 +688,7 @@ void Expresser::compose(float dt) noexcept {
 
 void Expresser::apply_living_face() noexcept {
   Layers& L = *layers_;
-  live::apply(MIEN_LIVE_STATE_C(L), options_.liveliness, MIEN_LIVE_CONTROLS(L), L.out_.data());
+  live::apply(MIEN_LIVE_STATE_C(L), MIEN_LIVE_CONTROLS(L), L.out_.data());
 }
 
 bool Expresser::compose_layers(float dt) noexcept {

@@ -537,7 +537,7 @@ void step(State& s, const LivelinessOptions& o, const Context& c, float dt) noex
   filters(s);
 }
 
-void apply(const State& s, const LivelinessOptions& /*o: its values are in s (refresh)*/, const Controls& k, float* weights) noexcept {
+void apply(const State& s, const Controls& k, float* weights) noexcept {  // the options' values: in s (refresh)
   if (s.f[kActive] == 0.0f || weights == nullptr) return;
   // Blink: over the Blink controls, holding the lids back for its duration only.
   const float b = blink_curve(s);

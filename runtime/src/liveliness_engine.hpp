@@ -112,7 +112,7 @@ void filters_wide(State* const* states) noexcept;
 // duration only; gaze and head angles add to the turn controls as signed pairs
 // (left - right, up - down) on top of the expression's own turns; breathing adds to the
 // Breath control. Every weight stays in [0,1].
-void apply(const State& s, const LivelinessOptions& o, const Controls& k, float* weights) noexcept;
+void apply(const State& s, const Controls& k, float* weights) noexcept;
 
 LivelinessStatus status(const State& s) noexcept;
 

@@ -78,7 +78,7 @@ struct Sim {
   void step(float dt) {
     live::step(s, o, c, dt);
     w = base;
-    live::apply(s, o, *k, w.data());
+    live::apply(s, *k, w.data());
   }
   LivelinessStatus st() const { return live::status(s); }
 };
@@ -577,7 +577,7 @@ TEST(Liveliness, ControlsTheBankLacksAreNeverWritten) {
     for (std::size_t c = 0; c < f.bank.control_count(); ++c) buf[c] = 0.3f;
     for (int i = 0; i < 120 * 60; ++i) {
       live::step(sim.s, sim.o, sim.c, kFps60);
-      live::apply(sim.s, sim.o, f.k, buf.data());
+      live::apply(sim.s, f.k, buf.data());
     }
     for (std::size_t c = 0; c < f.bank.control_count(); ++c) EXPECT_EQ(buf[c], 0.3f);
     for (std::size_t c = f.bank.control_count(); c < buf.size(); ++c) EXPECT_TRUE(std::isnan(buf[c]));
