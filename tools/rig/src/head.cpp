@@ -29,6 +29,9 @@ constexpr double kEyeHalfW = 0.0145;
 constexpr double kEyeR = 0.0122;   // eyeball radius
 constexpr double kLidT = 0.0011;   // lid thickness over the eyeball
 constexpr double kMouthY = -0.076; // mouth slit row
+// The jaw's underside: where the front profile turns under the chin and where it meets
+// the neck (prof_zf; the neck's baked shadow is darkest at the junction).
+constexpr double kJawUnderTop = -0.120, kJawNeck = -0.142;
 constexpr double kMouthHalfW = 0.0245;
 constexpr double kRowStep = 0.002; // row spacing over the face
 constexpr int kCols = 168;
@@ -102,7 +105,7 @@ double prof_rx(double y) {
 double prof_zf(double y) {
   if (y >= 0.02) return -0.005 + 0.098 * cap(y);
   double z = 0.093 - 0.005 * smoothstep(-0.09, -0.125, y);
-  if (y < -0.120) z = lerp(z, 0.034, smoothstep(-0.120, -0.142, y));
+  if (y < kJawUnderTop) z = lerp(z, 0.034, smoothstep(kJawUnderTop, kJawNeck, y));
   return z;
 }
 double prof_zb(double y) {
@@ -1010,10 +1013,10 @@ class Head {
       col = glm::mix(col, nostril, 0.65 * gauss(ax - 0.0075, 0.0024) * gauss(y + 0.0445, 0.0018));
     }
     // the neck under the jaw lies in the jaw's shadow (baked occlusion, as the mouth's):
-    // darkest at the jaw-neck junction (y -0.142, where prof_zf's underside ends), fading
+    // darkest at the jaw-neck junction (kJawNeck, where prof_zf's underside ends), fading
     // down the neck, so that the dark underside of the jaw reads as a shadow falling on
     // the neck, not as a band above a lit neck
-    const double under_jaw = smoothstep(-0.215, -0.142, y) * (1 - smoothstep(-0.142, -0.132, y));
+    const double under_jaw = smoothstep(kJawNeck - 0.073, kJawNeck, y) * (1 - smoothstep(kJawNeck, kJawNeck + 0.010, y));
     col *= 1 - 0.35 * under_jaw * std::sqrt(std::max(0.0, front));
     // hair: hairline high on the forehead, down to the nape at the back
     const double ath = std::abs(v.th);
