@@ -4,11 +4,13 @@
 // --prototype`, same rig (the default head), same size. Asserts that
 //  - folds read in the studio at least as strongly as in the CPU render: the mean change
 //    of brightness from neutral to anger inside the brow and nose region is at least
-//    0.8 × the CPU render's change there (measured 0.93 ×), and the region gets darker
-//    on the whole (the crease term: 1.96 grey levels net at 180 px; 0.37 without it,
+//    0.8 × the CPU render's change there (measured 1.02 ×), and the region gets darker
+//    on the whole (the crease term: 1.58 grey levels net at 180 px; −0.26 without it,
 //    where the brows only move — the test fails then);
-//  - a symmetric pose shades symmetrically: neutral and happiness are near mirror images
-//    (mean |left − mirrored right| over the face below a bound measured here);
+//  - a symmetric pose shades symmetrically: drawn again with the lights mirrored (the key
+//    from the other side, SHADING.keySide), neutral, happiness and surprise are the
+//    mirror images of their first pictures (mean |first − mirrored second| over the face
+//    below a bound measured here);
 //  - under the chin reads as a soft shadow, not a dark band: its brightness against the
 //    cheeks' is at least 0.85 × the CPU render's (0.73 against 0.83; 0.53 before the
 //    lights' bounce from below was raised);
@@ -136,12 +138,13 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
       return s / n;
     };
     // mirror error about the image's centre column (the camera looks at the head's centre)
-    // over pixels that show the face in either half
-    const mirror = (a) => {
+    // over pixels that show the face in either picture: `a` against `b` mirrored (b = a:
+    // the picture against its own mirror image)
+    const mirror = (a, b = a) => {
       const bg = a[0];
       let s = 0, n = 0;
-      for (let y = 0; y < SIZE; ++y) for (let x = 0; x < SIZE / 2; ++x) {
-        const l = a[y * SIZE + x], r = a[y * SIZE + SIZE - 1 - x];
+      for (let y = 0; y < SIZE; ++y) for (let x = 0; x < SIZE; ++x) {
+        const l = a[y * SIZE + x], r = b[y * SIZE + SIZE - 1 - x];
         if (Math.abs(l - bg) < 4 && Math.abs(r - bg) < 4) continue;
         s += Math.abs(l - r); n++;
       }
@@ -205,6 +208,26 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
       const b = cellLum(r.el), a = studio[r.p];
       for (let i = 0; i < a.length; ++i) { const d = Math.abs(a[i] - b[i]); slotDiffMax = Math.max(slotDiffMax, d); slotDiffSum += d; slotN++; }
     }
+    // the same cells with the lights mirrored (the key from the viewer's right): a pose
+    // that deforms and shades symmetrically gives the mirror image of its first picture
+    const redrawn = () => new Promise((resolve, reject) => {
+      const t0 = performance.now();
+      const check = () => {
+        if (rows.studio.every((r) => r.cell.shownKey === r.cell.pose)) resolve();
+        else if (performance.now() - t0 > 120000) reject(new Error('cells never drawn again'));
+        else requestAnimationFrame(check);
+      };
+      check();
+    });
+    shading.SHADING.keySide = -1;
+    for (const r of rows.studio) r.cell.setFraming(r.cell.framing);
+    await redrawn();
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+    ctx.drawImage(gl, 0, 0);
+    const mirrored = Object.fromEntries(rows.studio.map((r) => [r.p, cellLum(r.el)]));
+    shading.SHADING.keySide = 1;
+    for (const r of rows.studio) r.cell.setFraming(r.cell.framing);
+    await redrawn();
     return {
       slotted, slotDiffMax, slotDiffMean: slotDiffSum / slotN,
       region,
@@ -212,7 +235,8 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
       cpuAnger: change(cpuL.neutral, cpuL.anger),
       studioDarker: darkening(studio.neutral, studio.anger),
       cpuDarker: darkening(cpuL.neutral, cpuL.anger),
-      studioMirror: { neutral: mirror(studio.neutral), happiness: mirror(studio.happiness), surprise: mirror(studio.surprise) },
+      studioMirror: Object.fromEntries(['neutral', 'happiness', 'surprise'].map((p) => [p, mirror(studio[p], mirrored[p])])),
+      studioOneSided: mirror(studio.neutral),
       cpuMirror: { neutral: mirror(cpuL.neutral), happiness: mirror(cpuL.happiness) },
       coverageHead: coverage(studio.neutral),
       coverageFace: coverage(faceCell),
@@ -240,9 +264,11 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
     `anger changes the brow and nose region in the studio (${result.studioAnger.toFixed(2)}) at least 0.8 × as much as in the CPU render (${result.cpuAnger.toFixed(2)})`);
   assert.ok(result.studioDarker > 0.75,
     `anger's folds darken the brow and nose region in the studio: net ${result.studioDarker.toFixed(2)} grey levels darker than neutral ` +
-    '(measured 1.96 with the crease term, 0.37 without it)');
+    '(measured 1.58 with the crease term, −0.26 without it)');
   for (const [p, e] of Object.entries(result.studioMirror))
-    assert.ok(e < 4, `the symmetric ${p} pose shades symmetrically in the studio: mean mirror error ${e.toFixed(2)} grey levels`);
+    assert.ok(e < 1, `the symmetric ${p} pose shades symmetrically in the studio: with the lights mirrored it is its own mirror image within ${e.toFixed(2)} grey levels`);
+  // and the comparison can fail: one picture against its own mirror image differs by the key's side
+  assert.ok(result.studioOneSided > 4, `the key light is to one side: neutral against its own mirror image differs by ${result.studioOneSided.toFixed(2)} grey levels`);
   assert.ok(result.studioChin >= 0.85 * result.cpuChin,
     `under the chin reads as a soft shadow, not a dark band: ${result.studioChin.toFixed(2)} of the cheeks' brightness ` +
     `(the CPU render ${result.cpuChin.toFixed(2)}; 0.53 with the old dark ground bounce, 0.73 with the warm one)`);

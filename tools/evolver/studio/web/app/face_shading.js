@@ -22,10 +22,13 @@
 //    (Lambert), both sides drawn with back faces (the inside of the mouth and lids)
 //    dim and unlit, as the CPU renderer shades them (albedo × 0.1; here × 0.3 in linear
 //    light, which shows about as bright after sRGB encoding).
-// Lights (addFaceLights): key above the camera, two equal fills left and right from a
-// little below, a sky/ground hemisphere whose ground is a warm bounce (under the chin and
-// the nose a soft shadow, as the CPU renderer's, not a dark band): symmetric, so a
-// symmetric pose shades symmetrically. Tone mapping: Khronos PBR Neutral, sRGB output (configureRenderer).
+// Lights (addFaceLights): a portrait set-up like the CPU renderer's: the key above the
+// camera and to the viewer's left (SHADING.keySide mirrors it), a fill from the right, a
+// low fill under the key's side, a sky/ground hemisphere whose ground is a warm bounce
+// (under the chin and the nose a soft shadow, as the CPU renderer's, not a dark band).
+// With symmetric lights (before 2026-12-21) the nose had no sides; shading.test.mjs checks
+// symmetry by drawing a pose with the set-up mirrored and comparing mirror images.
+// Tone mapping: Khronos PBR Neutral, sRGB output (configureRenderer).
 import * as THREE from 'three';
 
 export const SHADING = {
@@ -36,6 +39,7 @@ export const SHADING = {
   backFace: 0.6,         // back faces: albedo × this, unlit
   vertexColoursSRGB: true, // vertex colours are display values, as the CPU renderer shows them
   morphSlots: true,       // false: three.js's own morph loops always (the same picture, slower)
+  keySide: 1,             // the key light from the viewer's left (1) or right (−1): addFaceLights
 };
 
 // IEC 61966-2-1 (sRGB) decoding
@@ -285,9 +289,15 @@ function shadeSkin(m) {
       // back faces (the inside of the mouth and lids): albedo × backFace, unlit, as the
       // CPU renderer draws them, so the mouth reads as a dim cavity, not a black hole
       .replace('#include <opaque_fragment>', '\tif ( ! gl_FrontFacing ) outgoingLight = diffuseColor.rgb * backFace;\n#include <opaque_fragment>');
-    if (!('MIEN_MORPH_SLOTS' in m.defines)) return;  // three.js's own loops
+    // The slots' uniforms go into every program's uniforms, those of three.js's own
+    // loops too: three.js keeps a material's uniform list from the program it compiled
+    // last, and a material that went to the loops (a pose with more than SLOTS_MAX
+    // targets) and back to a slot program it had compiled before would otherwise never
+    // upload its slots again, and draw with what another view last uploaded into the
+    // shared program (another face's pose: shading.test.mjs redraws after such a switch).
     shader.uniforms.mienMorphIndex = index;
     shader.uniforms.mienMorphWeight = weight;
+    if (!('MIEN_MORPH_SLOTS' in m.defines)) return;  // three.js's own loops
     shader.vertexShader = shader.vertexShader
       .replace('#include <morphtarget_pars_vertex>', `#include <morphtarget_pars_vertex>
 #ifdef USE_MORPHTARGETS
@@ -452,30 +462,36 @@ export function addFaceLights(scene) {
     return l;
   };
   const lights = {
-    key: mk(2.8),                       // above the camera, slightly warm
-    fillL: mk(0.65), fillR: mk(0.65),   // equal, from both sides
-    // sky above; below, a warm bounce as from a light floor or a reflector card, so the
-    // surfaces that face down (under the chin, the nose, the lids) read as soft shadow,
-    // not as dark bands
-    sky: new THREE.HemisphereLight(0xdfe6f0, 0xe0c8b4, 1.0),
+    // a portrait set-up, as the CPU renderer's: the key above and to one side of the
+    // camera (SHADING.keySide), so that the nose, the cheekbones and the brow ridge
+    // show their form; a fill from the other side at the eyes' height; a low fill under
+    // the key's side; and a sky/ground hemisphere whose ground is a warm bounce, as from
+    // a light floor or a reflector card, so the surfaces that face down (under the
+    // chin, the nose, the lids) read as soft shadow, not as dark bands
+    key: mk(3.3),
+    fill: mk(0.55),
+    low: mk(0.55),
+    sky: new THREE.HemisphereLight(0xdfe6f0, 0xe0c8b4, 0.65),
   };
   lights.key.color.set(0xfff4ea);
   group.add(lights.sky);
   scene.add(group);
   return {
     group,
-    // directions from the focus in the camera's frame (camera on +z)
+    // directions from the focus in the camera's frame (camera on +z, +x to the viewer's
+    // right); SHADING.keySide −1 mirrors the set-up (the symmetry test draws both)
     place(focus, dist) {
-      const put = (l, x, y, z) => { l.position.set(focus.x + x * dist, focus.y + y * dist, focus.z + z * dist); l.target.position.copy(focus); };
-      put(lights.key, 0, 0.75, 1);
-      put(lights.fillL, -0.9, -0.6, 0.6);
-      put(lights.fillR, 0.9, -0.6, 0.6);
+      const s = SHADING.keySide < 0 ? -1 : 1;
+      const put = (l, x, y, z) => { l.position.set(focus.x + s * x * dist, focus.y + y * dist, focus.z + z * dist); l.target.position.copy(focus); };
+      put(lights.key, -0.45, 0.6, 1);
+      put(lights.fill, 0.8, 0.05, 0.7);
+      put(lights.low, -0.9, -0.6, 0.6);
     },
   };
 }
 
 export function configureRenderer(renderer) {
   renderer.toneMapping = THREE.NeutralToneMapping;
-  renderer.toneMappingExposure = 1.1;
+  renderer.toneMappingExposure = 1.0;
   renderer.outputColorSpace = THREE.SRGBColorSpace;
 }
