@@ -7,10 +7,15 @@
 //  - each `mien` candidate is labelled with the designer model's predicted rating (1–10),
 //    and the state carries the surrogate's rank of each in the population;
 //  - the stats of this one-generation run draw its figures as dots on two labelled axes.
+//  - on Face Cap (../shared/assets, skipped when absent), whose mesh is modelled z-up and
+//    turned upright by its nodes, the face box is found in world space: it holds the
+//    chin and reaches well above the eyes, where the brows are (in the mesh's own axes
+//    it ended just above the eyes and the grid cut the brows off).
 // MIEN_WRITE_DOCS=1 writes docs/studio_focus.png (the focus view) and
 // docs/studio_generation_1024.png (the grid at 1024×768).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import fs from 'node:fs';
 import path from 'node:path';
 import {
   REPO_ROOT, startStudio, stopStudio, launchBrowser, startRunApi, waitGeneration, api, tmpDir, TEST_TIMEOUT_MS,
@@ -137,4 +142,37 @@ test('faces fill their cells; the focus view opens and closes by keyboard and mo
   assert.deepEqual(browser.errors, [], 'no uncaught errors in the page');
   await browser.close();
   await stopStudio(studio);
+});
+
+const FACECAP = path.join(REPO_ROOT, '..', 'shared', 'assets', 'facecap', 'facecap_decoded.glb');
+test('Face Cap (a z-up mesh turned by its nodes): the face box holds brows to chin', {
+  timeout: TEST_TIMEOUT_MS,
+  skip: fs.existsSync(FACECAP) ? false : `no ${FACECAP} (../shared absent)`,
+}, async (t) => {
+  const studio = await startStudio({ args: ['--rig', FACECAP] });
+  t.after(() => studio.stop());
+  const browser = await launchBrowser();
+  t.after(() => browser.close());
+  const page = await browser.newPage();
+  await page.goto(studio.url);
+  await page.waitForFunction(() => window.mienViewer && window.mienViewer.rigReady);
+  const r = await page.evaluate(async () => {
+    const THREE = await import('/vendor/three/three.module.js');
+    const el = document.createElement('div');
+    el.style.cssText = 'width:300px;height:300px';
+    document.body.append(el);
+    const cell = window.mienViewer.add(el);
+    await new Promise((resolve) => { const check = () => (cell.model ? resolve() : requestAnimationFrame(check)); check(); });
+    cell.model.updateMatrixWorld(true);
+    // Face Cap's eyeballs: the nodes eyeLeft and eyeRight
+    const eyeY = ['eyeLeft', 'eyeRight'].map((n) => new THREE.Box3().setFromObject(cell.model.getObjectByName(n)).getCenter(new THREE.Vector3()).y);
+    const fb = window.mienViewer.rig.faceBox;
+    return { eyeY: (eyeY[0] + eyeY[1]) / 2, min: fb.min.y, max: fb.max.y, chin: fb.userData.chinY };
+  });
+  t.diagnostic(JSON.stringify(r));
+  assert.ok(r.chin >= r.min && r.chin <= r.max, `the chin (${r.chin.toFixed(3)}) lies in the face box (${r.min.toFixed(3)}..${r.max.toFixed(3)})`);
+  assert.ok(r.eyeY > r.chin, 'the eyes are above the chin');
+  // measured 0.50; in the mesh's own axes 0.15 (the box ended at the resting brows' lower edge)
+  const above = (r.max - r.eyeY) / (r.eyeY - r.chin);
+  assert.ok(above >= 0.3, `the box reaches above the eyes by ${above.toFixed(2)} of the eyes' height over the chin (the brows and their raise)`);
 });

@@ -141,26 +141,53 @@ function expressionBox(mesh) {
   if (!morphs.length) return null;
   const n = pos.count;
   const rel = geo.morphTargetsRelative;
-  const front = (i) => !nrm || nrm.getZ(i) >= 0.35;
+  // everything in world space (+z the face's front, +y up): a rig's nodes may turn its
+  // mesh (Face Cap's is modelled z-up and turned by 90° about x), and the mesh's own
+  // axes then say nothing about front or up
+  mesh.updateWorldMatrix(true, false);
+  const world = mesh.matrixWorld;
+  const lin = new THREE.Matrix3().setFromMatrix4(world);
+  const L = lin.elements;  // column-major
+  const nm = new THREE.Matrix3().getNormalMatrix(world);
+  const v = new THREE.Vector3();
+  const wp = new Float32Array(3 * n);
+  const front = new Uint8Array(n);
+  // a rig without normals (ICT-FaceKit's) gets them from its triangles: without them
+  // every vertex counted as facing the front, and the box took in the shoulders
+  let own = null;
+  if (!nrm) {
+    const p = new Float32Array(3 * n);
+    for (let i = 0; i < n; ++i) { p[3 * i] = pos.getX(i); p[3 * i + 1] = pos.getY(i); p[3 * i + 2] = pos.getZ(i); }
+    own = vertexNormals(p, triangles(geo, n), new Float32Array(3 * n));
+  }
+  for (let i = 0; i < n; ++i) {
+    v.fromBufferAttribute(pos, i).applyMatrix4(world);
+    wp[3 * i] = v.x; wp[3 * i + 1] = v.y; wp[3 * i + 2] = v.z;
+    if (own) v.set(own[3 * i], own[3 * i + 1], own[3 * i + 2]); else v.fromBufferAttribute(nrm, i);
+    front[i] = v.applyMatrix3(nm).normalize().z >= 0.35 ? 1 : 0;
+  }
+  // a target's displacement of vertex i in world space (`c` 0, 1, 2: x, y, z)
+  const delta = (m, i, c) => {
+    const dx = m.getX(i) - (rel ? 0 : pos.getX(i)), dy = m.getY(i) - (rel ? 0 : pos.getY(i)), dz = m.getZ(i) - (rel ? 0 : pos.getZ(i));
+    return L[c] * dx + L[c + 3] * dy + L[c + 6] * dz;
+  };
   const moved = new Uint8Array(n);
   const wide = [];
   const d = new Float32Array(n);
   for (const m of morphs) {
     let big = 0, max = 0;
     for (let i = 0; i < n; ++i) {
-      const dx = m.getX(i) - (rel ? 0 : pos.getX(i)), dy = m.getY(i) - (rel ? 0 : pos.getY(i)), dz = m.getZ(i) - (rel ? 0 : pos.getZ(i));
-      d[i] = Math.hypot(dx, dy, dz);
+      d[i] = Math.hypot(delta(m, i, 0), delta(m, i, 1), delta(m, i, 2));
       if (d[i] > max) max = d[i];
     }
     if (max <= 0) continue;
     for (let i = 0; i < n; ++i) if (d[i] > 0.05 * max) big++;
     if (big > 0.4 * n) continue;
     if (big > 0.2 * n) { wide.push(m); continue; }
-    for (let i = 0; i < n; ++i) if (d[i] > 0.3 * max && front(i)) moved[i] = 1;
+    for (let i = 0; i < n; ++i) if (d[i] > 0.3 * max && front[i]) moved[i] = 1;
   }
   const box = new THREE.Box3();
-  const v = new THREE.Vector3();
-  for (let i = 0; i < n; ++i) if (moved[i]) box.expandByPoint(v.fromBufferAttribute(pos, i));
+  for (let i = 0; i < n; ++i) if (moved[i]) box.expandByPoint(v.set(wp[3 * i], wp[3 * i + 1], wp[3 * i + 2]));
   if (box.isEmpty()) return null;
   // how far the wide targets lower the chin: the largest drop of a front vertex near the
   // box's bottom (within a tenth of its height), at most 15 % of the height
@@ -168,14 +195,12 @@ function expressionBox(mesh) {
   let drop = 0;
   for (const m of wide)
     for (let i = 0; i < n; ++i) {
-      if (!front(i) || Math.abs(pos.getY(i) - box.min.y) > 0.1 * h || pos.getX(i) < box.min.x || pos.getX(i) > box.max.x) continue;
-      drop = Math.max(drop, -(m.getY(i) - (rel ? 0 : pos.getY(i))));
+      if (!front[i] || Math.abs(wp[3 * i + 1] - box.min.y) > 0.1 * h || wp[3 * i] < box.min.x || wp[3 * i] > box.max.x) continue;
+      drop = Math.max(drop, -delta(m, i, 1));
     }
   const chin = box.min.y;
   box.min.y -= Math.min(0.15 * h, drop);
-  mesh.updateWorldMatrix(true, false);
-  box.applyMatrix4(mesh.matrixWorld);
-  box.userData = { chinY: new THREE.Vector3(0, chin, 0).applyMatrix4(mesh.matrixWorld).y };
+  box.userData = { chinY: chin };
   return box;
 }
 
@@ -378,13 +403,24 @@ export function prepareFaceRig(scene) {
       base[itemSize * i + 2] = col ? lin(col.getZ(i)) : 1;
       if (itemSize === 4) base[itemSize * i + 3] = col ? col.getW(i) : 1;
     }
-    // static cavity (in the mesh's own frame: +z front, as glTF heads face)
-    const inv = mesh.matrixWorld.clone().invert();
-    // the cavity over the face from the brows to the chin at rest (under the chin, the
-    // neck lies behind the chin's envelope too, but a darker neck reads as dirt)
-    const localBox = faceBox ? new THREE.Box3(new THREE.Vector3(faceBox.min.x, faceBox.userData.chinY, faceBox.min.z), faceBox.max.clone()).applyMatrix4(inv) : null;
-    const depth = cavityDepth(p, nb, localBox);
-    const width = localBox ? localBox.max.x - localBox.min.x : 0;
+    // static cavity, in world space (+z the face's front: a rig's nodes may turn its mesh)
+    // over the face from the brows to the chin at rest (under the chin, the neck lies
+    // behind the chin's envelope too, but a darker neck reads as dirt)
+    mesh.updateWorldMatrix(true, false);
+    const pw = new Float32Array(n * 3), nw = new Float32Array(n * 3);
+    {
+      const nm = new THREE.Matrix3().getNormalMatrix(mesh.matrixWorld);
+      const v = new THREE.Vector3();
+      for (let i = 0; i < n; ++i) {
+        v.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]).applyMatrix4(mesh.matrixWorld);
+        pw[3 * i] = v.x; pw[3 * i + 1] = v.y; pw[3 * i + 2] = v.z;
+        v.set(nb[3 * i], nb[3 * i + 1], nb[3 * i + 2]).applyMatrix3(nm).normalize();
+        nw[3 * i] = v.x; nw[3 * i + 1] = v.y; nw[3 * i + 2] = v.z;
+      }
+    }
+    const cavityBox = faceBox ? new THREE.Box3(new THREE.Vector3(faceBox.min.x, faceBox.userData.chinY, faceBox.min.z), faceBox.max.clone()) : null;
+    const depth = cavityDepth(pw, nw, cavityBox);
+    const width = cavityBox ? cavityBox.max.x - cavityBox.min.x : 0;
     if (width > 0) {
       const d = smooth(depth, ring, 2);
       for (let i = 0; i < n; ++i) {
