@@ -285,6 +285,7 @@ void Expresser::start_relax(float seconds, bool then_loop) noexcept {
   phase_ = Phase::Relax;
   t_ = 0.0f;
   relax_s_ = seconds > 0.0f ? seconds : key_s_;
+  inv_relax_ = 1.0f / relax_s_;
   loop_after_relax_ = then_loop;
   dirty_ = true;
 }
@@ -342,7 +343,30 @@ void Expresser::update(float dt) noexcept {
   if (layered_) compose(dt);
 }
 
-void Expresser::play_primary(float dt) noexcept {
+// What primary_step() leaves to primary_finish().
+constexpr std::uint8_t kBlendFrom = 1, kBlendKeys = 2, kFade = 3;
+// primary_step() and primary_finish() are compiled into play_primary() and into
+// update_all(), each as one piece of code: as calls, the single-emotion crowd got
+// slower (the step went through memory).
+#if defined(__GNUC__) || defined(__clang__)
+#define MIEN_INLINE_STEP inline __attribute__((always_inline))
+#else
+#define MIEN_INLINE_STEP inline
+#endif
+
+MIEN_INLINE_STEP void Expresser::primary_finish(const PrimaryStep& s, float e) noexcept {
+  using namespace kernels;
+  const std::size_t C = control_count_;
+  float* out = pose_.data();
+  switch (s.kind) {
+    case kBlendFrom: blend_from(out, from_.data(), keys_, C, scale_, e); break;
+    case kBlendKeys: blend_keys(out, s.k0, s.k0 + C, C, scale_, e); break;
+    case kFade: fade(out, from_.data(), C, 1.0f - e); break;
+    default: break;
+  }
+}
+
+MIEN_INLINE_STEP Expresser::PrimaryStep Expresser::primary_step(float dt) noexcept {
   using namespace kernels;
   const std::size_t C = control_count_;
   t_ += dt;
@@ -352,7 +376,7 @@ void Expresser::play_primary(float dt) noexcept {
       case Phase::Rest:
         if (dirty_) std::fill_n(out, C, 0.0f);
         dirty_ = false;
-        return;
+        return {};
       case Phase::Play: {
         const float total = attack_ + static_cast<float>(key_count_ - 1) * key_s_;
         if (t_ >= total) {
@@ -362,8 +386,7 @@ void Expresser::play_primary(float dt) noexcept {
           continue;
         }
         if (t_ < attack_) {
-          blend_from(out, from_.data(), keys_, C, scale_, ease(t_ * inv_attack_));
-          return;
+          return {nullptr, t_ * inv_attack_, kBlendFrom};
         }
         if (key_count_ < 2) {  // a single key: the attack leads straight to the hold
           t_ -= attack_;
@@ -374,9 +397,7 @@ void Expresser::play_primary(float dt) noexcept {
         const float u = (t_ - attack_) * inv_key_s_;
         std::size_t j = static_cast<std::size_t>(u);
         if (j > static_cast<std::size_t>(key_count_) - 2) j = key_count_ - 2;
-        const std::uint16_t* k0 = keys_ + j * C;
-        blend_keys(out, k0, k0 + C, C, scale_, ease(u - static_cast<float>(j)));
-        return;
+        return {keys_ + j * C, u - static_cast<float>(j), kBlendKeys};
       }
       case Phase::Hold: {
         const bool leaving = after_play_ != AfterPlay::Hold && t_ >= hold_s_;
@@ -384,7 +405,7 @@ void Expresser::play_primary(float dt) noexcept {
           scale_key(out, keys_ + static_cast<std::size_t>(key_count_ - 1) * C, C, scale_);
           dirty_ = false;
         }
-        if (!leaving) return;
+        if (!leaving) return {};
         t_ -= hold_s_;
         snapshot_from();
         const float carry = t_;
@@ -414,12 +435,16 @@ void Expresser::play_primary(float dt) noexcept {
           }
           continue;
         }
-        fade(out, from_.data(), C, 1.0f - ease(t_ / relax_s_));
-        return;
+        return {nullptr, t_ * inv_relax_, kFade};
       }
     }
-    return;
+    return {};
   }
+}
+
+void Expresser::play_primary(float dt) noexcept {
+  const PrimaryStep s = primary_step(dt);
+  if (s.kind) primary_finish(s, kernels::ease(s.f));
 }
 
 void Expresser::remember(Emotion emotion, int idx) noexcept {
@@ -921,30 +946,61 @@ void Expresser::prefetch_layers(const Expresser& a) noexcept {
   prefetch_range(L.live_controls_);
 }
 
-// update() on every agent, except that the living face's filters of lanes::kWidth
-// agents at a time run in SIMD lanes (live::filters_wide) between their prepare() and
-// apply(): agents are independent, so deferring an agent's filters and apply() past the
-// next agents' updates changes nothing.
+// update() on every agent, in groups of lanes::kWidth agents: first each agent's
+// primary_step(), then the expressed emotions' eased factors of the whole group in SIMD
+// lanes (lanes::ease: the same bits as kernels::ease, and the dependent chains of
+// consecutive agents overlap), then per agent its blend and layers. The living face's
+// filters of lanes::kWidth agents at a time run in SIMD lanes (live::filters_wide)
+// between their prepare() and apply(). Agents are independent, so running an agent's
+// steps interleaved with the next agents' changes nothing.
 void update_all(std::span<Expresser> agents, float dt) noexcept {
   if (!(dt > 0.0f && std::isfinite(dt))) dt = 0.0f;  // as update() does
   constexpr std::size_t W = lanes::kWidth;
+  // The agents' first lines are read by the next group's primary_step(): prefetched a
+  // group and kPrefetchAhead agents ahead.
+  constexpr std::size_t kHotAhead = W + kPrefetchAhead;
   Expresser* pending[W];
   live::State* states[W];
   std::size_t n = 0;
   const std::size_t count = agents.size();
-  for (std::size_t i = 0; i < count; ++i) {
-    if (i + 2 * kPrefetchAhead < count) Expresser::prefetch_hot(agents[i + 2 * kPrefetchAhead], agents[i].control_count_);
-    if (i + kPrefetchAhead < count) Expresser::prefetch_layers(agents[i + kPrefetchAhead]);
-    Expresser& a = agents[i];
-    if (a.control_count_ == 0) continue;  // unbound
-    a.play_primary(dt);
-    if (!a.layered_ || !a.compose_layers(dt)) continue;
-    pending[n] = &a;
-    states[n] = &MIEN_LIVE_STATE(*a.layers_);
-    if (++n < W) continue;
-    live::filters_wide(states);
-    for (Expresser* p : pending) p->apply_living_face();
-    n = 0;
+  const std::uint16_t* k0[W];
+  std::uint8_t kind[W];
+  alignas(32) float f[W] = {};
+  alignas(32) float e[W];
+  for (std::size_t base = 0; base < count; base += W) {
+    const std::size_t m = std::min(W, count - base);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 1  // one copy of the inlined phase machine, not kWidth
+#endif
+    for (std::size_t j = 0; j < m; ++j) {
+      Expresser& a = agents[base + j];
+      kind[j] = 0;
+      if (a.control_count_ == 0) continue;  // unbound
+      const Expresser::PrimaryStep st = a.primary_step(dt);
+      kind[j] = st.kind;
+      k0[j] = st.k0;
+      f[j] = st.f;
+    }
+#if MIEN_LANES_SSE2
+    lanes::store(e, lanes::ease(lanes::load(f, lanes::Wide{})));
+#else
+    for (std::size_t j = 0; j < W; ++j) e[j] = lanes::ease(f[j]);
+#endif
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::size_t i = base + j;
+      if (i + kHotAhead < count) Expresser::prefetch_hot(agents[i + kHotAhead], agents[i].control_count_);
+      if (i + kPrefetchAhead < count) Expresser::prefetch_layers(agents[i + kPrefetchAhead]);
+      Expresser& a = agents[i];
+      if (a.control_count_ == 0) continue;  // unbound
+      if (kind[j]) a.primary_finish({k0[j], 0.0f, kind[j]}, e[j]);
+      if (!a.layered_ || !a.compose_layers(dt)) continue;
+      pending[n] = &a;
+      states[n] = &MIEN_LIVE_STATE(*a.layers_);
+      if (++n < W) continue;
+      live::filters_wide(states);
+      for (Expresser* p : pending) p->apply_living_face();
+      n = 0;
+    }
   }
   for (std::size_t i = 0; i < n; ++i) {  // the last few: one at a time, the same filters
     live::filters(*states[i]);

@@ -374,21 +374,6 @@ V head_share(V gaze, V comfort, V head_range) noexcept {
   return sel(lt(gaze, zero), vneg(a), a);
 }
 
-// kernels::ease (0.5 - 0.5 cos(pi f), f clamped to [0,1]) over lanes: the same
-// operations in the same order, both ends selected instead of returned early.
-template <class V>
-V ease_lanes(V x) noexcept {
-  using namespace lanes;
-  const V zero = splat(0.0f, x), one = splat(1.0f, x);
-  const V y = 3.14159265358979f * (x - splat(0.5f, x));
-  const V y2 = y * y;
-  const V s = y * (one + y2 * (splat(-1.0f / 6, x) +
-                               y2 * (splat(1.0f / 120, x) +
-                                     y2 * (splat(-1.0f / 5040, x) +
-                                           y2 * (splat(1.0f / 362880, x) - y2 / splat(39916800.0f, x))))));
-  return sel(gt(x, zero), sel(ge(x, one), one, splat(0.5f, x) + 0.5f * s), zero);
-}
-
 template <class V>
 void run_filters(V* f) noexcept {
   using namespace lanes;
@@ -425,7 +410,7 @@ void run_filters(V* f) noexcept {
   f[kBreathGain] = sel(mand(le(f[kDialBreath], zero), lt(gain, splat(1e-3f, gain))), zero, gain);
   // What apply() adds to Breath: amplitude x gain x (0.5 - 0.5 cos 2 pi phase).
   const V tri = sel(lt(f[kBreathPhase], splat(0.5f, phase)), 2.0f * f[kBreathPhase], splat(2.0f, phase) - 2.0f * f[kBreathPhase]);
-  f[kBreathAdd] = kBreathAmplitude * f[kBreathGain] * ease_lanes(tri);
+  f[kBreathAdd] = kBreathAmplitude * f[kBreathGain] * lanes::ease(tri);
   // What apply() has to write: with the layer off and no look-at, the turns stop once
   // eyes, head and drift are home (set exactly to rest).
   const V a = vabs(f[kEyeYaw]) + vabs(f[kEyePitch]) + vabs(f[kHeadYaw]) + vabs(f[kHeadPitch]) +

@@ -5,6 +5,8 @@
 // plain C++ elsewhere; both give the same results to the last bit.
 #pragma once
 
+#include "lanes.hpp"
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -18,16 +20,13 @@ namespace mien::kernels {
 
 inline constexpr std::size_t kBlock = 8;
 
-// 0.5 - 0.5 cos(pi f), f clamped to [0,1] (mien::cosine_ease): sin by its odd Taylor
-// series to y^11 on [-pi/2, pi/2] (error < 6e-8), no libm call on the per-frame path.
+// 0.5 - 0.5 cos(pi f), f clamped to [0,1] (mien::cosine_ease): lanes::ease_inside, a
+// Taylor series of multiplications and additions (no division, no libm call on the
+// per-frame path); lanes::ease is the same over one SIMD lane per agent.
 inline float ease(float f) noexcept {
   if (!(f > 0.0f)) return 0.0f;  // exact at both ends (and 0 for NaN)
   if (f >= 1.0f) return 1.0f;
-  const float y = 3.14159265358979f * (f - 0.5f);
-  const float y2 = y * y;
-  const float s =
-      y * (1.0f + y2 * (-1.0f / 6 + y2 * (1.0f / 120 + y2 * (-1.0f / 5040 + y2 * (1.0f / 362880 - y2 / 39916800.0f)))));
-  return 0.5f + 0.5f * s;
+  return lanes::ease_inside(f);
 }
 
 template <class Block, class One>

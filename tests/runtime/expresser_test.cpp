@@ -11,8 +11,10 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <vector>
 
 #include "mien/expresser.hpp"
+#include "lanes.hpp"
 #include "playback_kernels.hpp"
 #include "test_banks.hpp"
 
@@ -391,6 +393,34 @@ TEST(CosineEase, MatchesTheFormula) {
   }
   EXPECT_EQ(cosine_ease(-1.0f), cosine_ease(0.0f));
   EXPECT_EQ(cosine_ease(2.0f), cosine_ease(1.0f));
+}
+
+// update_all eases the expressed emotions of lanes::kWidth agents at once (lanes::ease);
+// update() eases one (kernels::ease, with branches at the ends). Both must give the same
+// bits for every argument: inside (0, 1), at and beyond both ends, signed zeros,
+// denormals, infinities and NaN.
+TEST(CosineEase, InLanesEqualsOneAgentsEaseToTheLastBit) {
+  std::vector<float> fs = {0.0f, -0.0f, 1.0f, -1.0f, 2.0f, 1e-45f, -1e-45f, 1e-38f, 0.5f,
+                           std::nextafter(1.0f, 0.0f), std::nextafter(1.0f, 2.0f),
+                           std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                           std::numeric_limits<float>::quiet_NaN()};
+  for (int i = -100; i <= 100100; ++i) fs.push_back(static_cast<float>(i) / 100000.0f);
+  while (fs.size() % 8) fs.push_back(0.25f);
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < fs.size(); i += lanes::kWidth) {
+    alignas(32) float e[8];
+#if MIEN_LANES_SSE2
+    lanes::store(e, lanes::ease(lanes::load(fs.data() + i, lanes::Wide{})));
+#else
+    for (std::size_t j = 0; j < lanes::kWidth; ++j) e[j] = lanes::ease(fs[i + j]);
+#endif
+    for (std::size_t j = 0; j < lanes::kWidth; ++j) {
+      const float one = kernels::ease(fs[i + j]);
+      if (std::memcmp(&one, &e[j], sizeof one) != 0 && ++differing < 5)
+        ADD_FAILURE() << "f = " << fs[i + j] << ": one agent " << one << ", lanes " << e[j];
+    }
+  }
+  EXPECT_EQ(differing, 0u);
 }
 
 

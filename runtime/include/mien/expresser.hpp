@@ -270,6 +270,17 @@ class alignas(64) Expresser {
   void start_relax(float seconds, bool then_loop) noexcept;
   void snapshot_from() noexcept;
   void restart_play(float attack_seconds) noexcept;
+  // play_primary() in two steps around its one eased factor, so that update_all() can
+  // ease several agents' factors at once in SIMD lanes: primary_step() advances the
+  // phase and returns what is left to do (kind 0: nothing) with the ease's argument;
+  // primary_finish() blends with the eased factor e.
+  struct PrimaryStep {
+    const std::uint16_t* k0 = nullptr;  // BlendKeys: the segment's first key
+    float f = 0.0f;                     // the ease's argument
+    std::uint8_t kind = 0;              // 0 none, then kBlendFrom, kBlendKeys, kFade (expresser.cpp)
+  };
+  PrimaryStep primary_step(float dt) noexcept;
+  void primary_finish(const PrimaryStep& s, float e) noexcept;
   void play_primary(float dt) noexcept;
   void compose(float dt) noexcept;
   bool compose_layers(float dt) noexcept;  // true: the living face's filters and apply() are to run
@@ -299,17 +310,19 @@ class alignas(64) Expresser {
   std::uint16_t control_count_ = 0;
   std::uint16_t key_count_ = 0;
   Phase phase_ = Phase::Rest;
-  bool loop_after_relax_ = false;
   bool dirty_ = true;                    // weights need recomputing even when static
   AfterPlay after_play_ = AfterPlay::Hold;
   bool layered_ = false;                 // layers_->out_ holds the weights (else pose_ does)
   bool claims_dirty_ = false;            // a layer's claim changed: retarget the shares
-  bool snap_shares_ = false;             // the expressed emotion starts from rest
   bool speaking_ = false;
-  std::uint8_t given_ = 0;               // bit per Region given away
   std::uint8_t layer_hint_ = 0;          // what the next layered frame will read (update_all's prefetch)
   Emotion emotion_ = Emotion::Neutral;   // in the first line: every layered frame reads it
+  float inv_relax_ = 1.0f / 0.6f;        // 1 / relax_s_ (no division per frame)
   Layers* layers_ = nullptr;             // the caller's layer storage (none: one emotion only)
+  // Read at phase changes and by express() only: past the first line.
+  bool loop_after_relax_ = false;
+  bool snap_shares_ = false;             // the expressed emotion starts from rest
+  std::uint8_t given_ = 0;               // bit per Region given away
   std::array<float, kMaxControls> pose_{};  // the expressed emotion's pose
   std::array<float, kMaxControls> from_{};  // pose a transition starts from
   std::array<std::uint8_t, kMaxControls> region_{};  // per control, from classify_control
