@@ -190,26 +190,7 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
     const slotsOf = (cell) => { let n; cell.model.traverse((o) => { if (o.isMesh && n === undefined && o.morphTargetInfluences) n = o.material.defines.MIEN_MORPH_SLOTS; }); return n; };
     const slotted = rows.studio.filter((r) => slotsOf(r.cell) !== undefined).map((r) => r.p);
     const shading = await import('/app/face_shading.js');
-    shading.SHADING.morphSlots = false;
-    for (const r of rows.studio) r.cell.restart();
-    await new Promise((resolve, reject) => {
-      const t0 = performance.now();
-      const check = () => {
-        if (rows.studio.every((r) => r.cell.shownKey === r.cell.pose)) resolve();
-        else if (performance.now() - t0 > 120000) reject(new Error('cells never drawn again'));
-        else requestAnimationFrame(check);
-      };
-      check();
-    });
-    shading.SHADING.morphSlots = true;
-    ctx.drawImage(gl, 0, 0);
-    let slotDiffMax = 0, slotDiffSum = 0, slotN = 0;
-    for (const r of rows.studio) {
-      const b = cellLum(r.el), a = studio[r.p];
-      for (let i = 0; i < a.length; ++i) { const d = Math.abs(a[i] - b[i]); slotDiffMax = Math.max(slotDiffMax, d); slotDiffSum += d; slotN++; }
-    }
-    // the same cells with the lights mirrored (the key from the viewer's right): a pose
-    // that deforms and shades symmetrically gives the mirror image of its first picture
+    // every cell of the first row drawn again with its pose
     const redrawn = () => new Promise((resolve, reject) => {
       const t0 = performance.now();
       const check = () => {
@@ -219,6 +200,18 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
       };
       check();
     });
+    shading.SHADING.morphSlots = false;
+    for (const r of rows.studio) r.cell.restart();
+    await redrawn();
+    shading.SHADING.morphSlots = true;
+    ctx.drawImage(gl, 0, 0);
+    let slotDiffMax = 0, slotDiffSum = 0, slotN = 0;
+    for (const r of rows.studio) {
+      const b = cellLum(r.el), a = studio[r.p];
+      for (let i = 0; i < a.length; ++i) { const d = Math.abs(a[i] - b[i]); slotDiffMax = Math.max(slotDiffMax, d); slotDiffSum += d; slotN++; }
+    }
+    // the same cells with the lights mirrored (the key from the viewer's right): a pose
+    // that deforms and shades symmetrically gives the mirror image of its first picture
     shading.SHADING.keySide = -1;
     for (const r of rows.studio) r.cell.setFraming(r.cell.framing);
     await redrawn();
