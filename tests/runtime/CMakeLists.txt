@@ -8,6 +8,9 @@ mien_add_test(mien_runtime_tests
 # liveliness_test.cpp tests the internal living-face engine (runtime/src) directly.
 target_include_directories(mien_runtime_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}"
   "${CMAKE_CURRENT_LIST_DIR}/../../runtime/src")
+# the runtime's own float rules (runtime/CMakeLists.txt): the tests that compare kernels
+# of runtime/src bit for bit compile them as the library does
+target_compile_options(mien_runtime_tests PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 find_package(Threads REQUIRED)
 target_link_libraries(mien_runtime_tests PRIVATE Threads::Threads)
 

@@ -153,7 +153,9 @@ function expressionBox(mesh) {
   const wp = new Float32Array(3 * n);
   const front = new Uint8Array(n);
   // a rig without normals (ICT-FaceKit's) gets them from its triangles: without them
-  // every vertex counted as facing the front, and the box took in the shoulders
+  // every vertex counted as facing the front (on ICT the box came out the same, its
+  // targets moving little behind the face; a rig whose targets move the back of the head
+  // would have had it in the box)
   let own = null;
   if (!nrm) {
     const p = new Float32Array(3 * n);
@@ -204,8 +206,9 @@ function expressionBox(mesh) {
   return box;
 }
 
-// Depth of each vertex behind the front envelope (+z is the face's front), in the mesh's
-// units, over the part of the mesh inside `box` (x, y); 0 elsewhere. The envelope is
+// Depth of each vertex behind the front envelope, in world units (`p`, `nrm` and `box` in
+// world space, +z the face's front), over the part of the mesh inside `box` (x, y); 0
+// elsewhere. The envelope is
 // two-sided: a vertex is as deep as the lower of the surfaces in front of it above and
 // below (the highest z over the cells within `reach` above its cell, and within `reach`
 // below it), so a cavity is what the mesh closes in on both sides (teeth behind the lips
@@ -375,6 +378,8 @@ export function prepareFaceRig(scene) {
     const b = expressionBox(mesh);
     if (b) faceBox = faceBox ? Object.assign(faceBox.union(b), { userData: { chinY: Math.min(faceBox.userData.chinY, b.userData.chinY) } }) : b;
   }
+  // a geometry shared by several meshes is prepared once, by the first of them: its cavity
+  // is that mesh's (in world space), whatever the others' transforms
   const done = new Set();
   for (const mesh of meshes) {
     const geo = mesh.geometry;
