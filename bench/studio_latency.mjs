@@ -6,7 +6,9 @@
 // the page's part: the new state applied in the page, then every cell drawn once (with
 // software GL, drawing dominates: the viewer draws a few cells per frame to stay
 // responsive, about ten cell draws a second here). The server's part is also measured
-// with no browser running (the browser competes for the cores).
+// with no browser running (the browser competes for the cores). The same wait is also
+// timed inside the page (from the Enter key's event to the GPU done drawing the eight),
+// without the test driver's round trips.
 //
 //   MIEN_EVOLVER=build/release/tools/evolver/mien-evolver node bench/studio_latency.mjs [generations]
 //
@@ -50,6 +52,25 @@ for (const population of [100, 10000]) {
     if (started.status !== 200) throw new Error(`POST /api/run: ${started.text}`);
     let g = started.json.run.generation;
     await waitGeneration(page, g);
+    // The same wait timed inside the page, where the designer is: from the Enter key's
+    // event to the moment the GPU has finished drawing the eight (the frame in which the
+    // grid says data-ready="1" issued their draws; a 1-pixel readPixels then waits for
+    // the GPU process to complete them). The end-to-end figure above also holds the
+    // test driver's own round trips (a key press sent over CDP, selector polling).
+    await page.evaluate(() => {
+      window.mienLatency = [];
+      let enter = null;
+      window.addEventListener('keydown', (e) => { if (e.key === 'Enter') enter = e.timeStamp; }, true);
+      const grid = document.querySelector('#generation');
+      new MutationObserver(() => {
+        if (enter === null || grid.dataset.ready !== '1') return;
+        const issued = performance.now();
+        const gl = window.mienViewer.renderer.getContext();
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+        window.mienLatency.push({ issued: issued - enter, drawn: performance.now() - enter });
+        enter = null;
+      }).observe(grid, { attributes: true, attributeFilter: ['data-ready'] });
+    });
     const total = [], server = [], inPage = [];
     for (let i = 0; i < generations; ++i) {
       const state = await getState(studio);
@@ -67,8 +88,11 @@ for (const population of [100, 10000]) {
       total.push(Date.now() - t0);
       server.push(answer.next_ms);
     }
+    const timed = await page.evaluate(() => window.mienLatency);
     console.log(`n_p ${population} (${generations} generations): Enter → eight new animations playing ${fmt(total)}; ` +
       `the new state in the page ${fmt(inPage)}; the server's part ${fmt(server)}`);
+    console.log(`n_p ${population}, timed in the page (${timed.length} generations): Enter → the eight's draws issued ` +
+      `${fmt(timed.map((x) => x.issued))}; → the GPU done drawing them ${fmt(timed.map((x) => x.drawn))}`);
   } finally {
     await browser.close();
     await stopStudio(studio);
