@@ -981,11 +981,7 @@ void update_all(std::span<Expresser> agents, float dt) noexcept {
       k0[j] = st.k0;
       f[j] = st.f;
     }
-#if MIEN_LANES_SSE2
     lanes::store(e, lanes::ease(lanes::load(f, lanes::Wide{})));
-#else
-    for (std::size_t j = 0; j < W; ++j) e[j] = lanes::ease(f[j]);
-#endif
     for (std::size_t j = 0; j < m; ++j) {
       const std::size_t i = base + j;
       if (i + kHotAhead < count) Expresser::prefetch_hot(agents[i + kHotAhead], agents[i].control_count_);

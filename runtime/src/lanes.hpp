@@ -157,6 +157,7 @@ inline constexpr std::size_t kWidth = 8;
 using Wide = V4;
 inline constexpr std::size_t kWidth = 4;
 #else
+using Wide = float;
 inline constexpr std::size_t kWidth = 1;
 #endif
 

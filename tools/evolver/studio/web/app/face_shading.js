@@ -133,6 +133,33 @@ function triangles(geo, n) {
 // the vertices) are left out; targets that drag a large part along (a jaw drop: > 20 %,
 // neck included) do not widen the box but lower its bottom by how far they drop the chin.
 // Null without targets.
+// x, y, z of every element of a vertex attribute (position, normal), as a flat array.
+function xyzOf(attr) {
+  const n = attr.count;
+  const out = new Float32Array(3 * n);
+  for (let i = 0; i < n; ++i) { out[3 * i] = attr.getX(i); out[3 * i + 1] = attr.getY(i); out[3 * i + 2] = attr.getZ(i); }
+  return out;
+}
+
+// Positions `p` and normals `nrm` of `mesh` (flat, in its own axes) in world space (+z the
+// face's front, +y up): a rig's nodes may turn its mesh (Face Cap's is modelled z-up and
+// turned by 90° about x), and the mesh's own axes then say nothing about front or up.
+function toWorld(mesh, p, nrm) {
+  mesh.updateWorldMatrix(true, false);
+  const world = mesh.matrixWorld;
+  const nm = new THREE.Matrix3().getNormalMatrix(world);
+  const n = p.length / 3;
+  const pw = new Float32Array(3 * n), nw = new Float32Array(3 * n);
+  const v = new THREE.Vector3();
+  for (let i = 0; i < n; ++i) {
+    v.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]).applyMatrix4(world);
+    pw[3 * i] = v.x; pw[3 * i + 1] = v.y; pw[3 * i + 2] = v.z;
+    v.set(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]).applyMatrix3(nm).normalize();
+    nw[3 * i] = v.x; nw[3 * i + 1] = v.y; nw[3 * i + 2] = v.z;
+  }
+  return { pw, nw };
+}
+
 function expressionBox(mesh) {
   const geo = mesh.geometry;
   const pos = geo.getAttribute('position');
@@ -141,33 +168,16 @@ function expressionBox(mesh) {
   if (!morphs.length) return null;
   const n = pos.count;
   const rel = geo.morphTargetsRelative;
-  // everything in world space (+z the face's front, +y up): a rig's nodes may turn its
-  // mesh (Face Cap's is modelled z-up and turned by 90° about x), and the mesh's own
-  // axes then say nothing about front or up
-  mesh.updateWorldMatrix(true, false);
-  const world = mesh.matrixWorld;
-  const lin = new THREE.Matrix3().setFromMatrix4(world);
-  const L = lin.elements;  // column-major
-  const nm = new THREE.Matrix3().getNormalMatrix(world);
-  const v = new THREE.Vector3();
-  const wp = new Float32Array(3 * n);
+  // in world space (toWorld); a rig without normals (ICT-FaceKit's) gets them from its
+  // triangles: without them every vertex counted as facing the front (on ICT the box came
+  // out the same, its targets moving little behind the face; a rig whose targets move the
+  // back of the head would have had it in the box)
+  const p = xyzOf(pos);
+  const { pw: wp, nw } = toWorld(mesh, p, nrm ? xyzOf(nrm) : vertexNormals(p, triangles(geo, n), new Float32Array(3 * n)));
   const front = new Uint8Array(n);
-  // a rig without normals (ICT-FaceKit's) gets them from its triangles: without them
-  // every vertex counted as facing the front (on ICT the box came out the same, its
-  // targets moving little behind the face; a rig whose targets move the back of the head
-  // would have had it in the box)
-  let own = null;
-  if (!nrm) {
-    const p = new Float32Array(3 * n);
-    for (let i = 0; i < n; ++i) { p[3 * i] = pos.getX(i); p[3 * i + 1] = pos.getY(i); p[3 * i + 2] = pos.getZ(i); }
-    own = vertexNormals(p, triangles(geo, n), new Float32Array(3 * n));
-  }
-  for (let i = 0; i < n; ++i) {
-    v.fromBufferAttribute(pos, i).applyMatrix4(world);
-    wp[3 * i] = v.x; wp[3 * i + 1] = v.y; wp[3 * i + 2] = v.z;
-    if (own) v.set(own[3 * i], own[3 * i + 1], own[3 * i + 2]); else v.fromBufferAttribute(nrm, i);
-    front[i] = v.applyMatrix3(nm).normalize().z >= 0.35 ? 1 : 0;
-  }
+  for (let i = 0; i < n; ++i) front[i] = nw[3 * i + 2] >= 0.35 ? 1 : 0;
+  const L = new THREE.Matrix3().setFromMatrix4(mesh.matrixWorld).elements;  // column-major
+  const v = new THREE.Vector3();
   // a target's displacement of vertex i in world space (`c` 0, 1, 2: x, y, z)
   const delta = (m, i, c) => {
     const dx = m.getX(i) - (rel ? 0 : pos.getX(i)), dy = m.getY(i) - (rel ? 0 : pos.getY(i)), dz = m.getZ(i) - (rel ? 0 : pos.getZ(i));
@@ -388,8 +398,7 @@ export function prepareFaceRig(scene) {
     const pos = geo.getAttribute('position');
     const n = pos.count;
     const tri = triangles(geo, n);
-    const p = new Float32Array(n * 3);
-    for (let i = 0; i < n; ++i) { p[3 * i] = pos.getX(i); p[3 * i + 1] = pos.getY(i); p[3 * i + 2] = pos.getZ(i); }
+    const p = xyzOf(pos);
     const ring = neighbours(n, tri);
     const nb = vertexNormals(p, tri, new Float32Array(n * 3));
     const morphs = geo.morphAttributes.position || [];
@@ -411,18 +420,7 @@ export function prepareFaceRig(scene) {
     // static cavity, in world space (+z the face's front: a rig's nodes may turn its mesh)
     // over the face from the brows to the chin at rest (under the chin, the neck lies
     // behind the chin's envelope too, but a darker neck reads as dirt)
-    mesh.updateWorldMatrix(true, false);
-    const pw = new Float32Array(n * 3), nw = new Float32Array(n * 3);
-    {
-      const nm = new THREE.Matrix3().getNormalMatrix(mesh.matrixWorld);
-      const v = new THREE.Vector3();
-      for (let i = 0; i < n; ++i) {
-        v.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]).applyMatrix4(mesh.matrixWorld);
-        pw[3 * i] = v.x; pw[3 * i + 1] = v.y; pw[3 * i + 2] = v.z;
-        v.set(nb[3 * i], nb[3 * i + 1], nb[3 * i + 2]).applyMatrix3(nm).normalize();
-        nw[3 * i] = v.x; nw[3 * i + 1] = v.y; nw[3 * i + 2] = v.z;
-      }
-    }
+    const { pw, nw } = toWorld(mesh, p, nb);
     const cavityBox = faceBox ? new THREE.Box3(new THREE.Vector3(faceBox.min.x, faceBox.userData.chinY, faceBox.min.z), faceBox.max.clone()) : null;
     const depth = cavityDepth(pw, nw, cavityBox);
     const width = cavityBox ? cavityBox.max.x - cavityBox.min.x : 0;
