@@ -171,8 +171,51 @@ test('Face Cap (a z-up mesh turned by its nodes): the face box holds brows to ch
   });
   t.diagnostic(JSON.stringify(r));
   assert.ok(r.eyeY > r.chin && r.eyeY < r.max, `the eyes (y ${r.eyeY.toFixed(3)}) lie between the chin (${r.chin.toFixed(3)}) and the box's top (${r.max.toFixed(3)})`);
-  // measured 0.50; in the mesh's own axes 0.15 (the box ended just above the eyes, and its
+  // measured 0.39 (0.50 with each target's box at a third of its peak); in the mesh's own axes 0.15 (the box ended just above the eyes, and its
   // chin, 1.85, lay outside it)
   const above = (r.max - r.eyeY) / (r.eyeY - r.chin);
   assert.ok(above >= 0.3, `the box reaches above the eyes by ${above.toFixed(2)} of the eyes' height over the chin (the brows and their raise)`);
+});
+
+// ICT-FaceKit's own 68 facial landmarks (vertex_indices.json, the iBUG 300-W scheme: 8 the
+// chin, 17–26 the brows) say where its face is, independently of the studio's face box.
+const ICT = path.join(REPO_ROOT, '..', 'shared', 'assets', 'ict-facekit');
+test('ICT-FaceKit (brow targets that drag the scalp): the face box holds brows to chin, no more', {
+  timeout: TEST_TIMEOUT_MS,
+  skip: fs.existsSync(ICT) ? false : `no ${ICT} (../shared absent)`,
+}, async (t) => {
+  const landmarks = JSON.parse(fs.readFileSync(path.join(ICT, 'vertex_indices.json'), 'utf8')).idx_to_landmark_verts;
+  const studio = await startStudio({ args: ['--rig', path.join(ICT, 'ict_facekit_expressions.glb')] });
+  t.after(() => studio.stop());
+  const browser = await launchBrowser();
+  t.after(() => browser.close());
+  const page = await browser.newPage();
+  await page.goto(studio.url);
+  await page.waitForFunction(() => window.mienViewer && window.mienViewer.rigReady);
+  const r = await page.evaluate(async ({ chin, brows }) => {
+    const THREE = await import('/vendor/three/three.module.js');
+    const el = document.createElement('div');
+    el.style.cssText = 'width:300px;height:300px';
+    document.body.append(el);
+    const cell = window.mienViewer.add(el);
+    await new Promise((resolve) => { const check = () => (cell.model ? resolve() : requestAnimationFrame(check)); check(); });
+    cell.model.updateMatrixWorld(true);
+    let mesh = null;
+    cell.model.traverse((o) => { if (o.isMesh && !mesh) mesh = o; });
+    const at = (i) => new THREE.Vector3().fromBufferAttribute(mesh.geometry.getAttribute('position'), i).applyMatrix4(mesh.matrixWorld);
+    const chinY = at(chin).y, browY = Math.max(...brows.map((i) => at(i).y));
+    const fb = window.mienViewer.rig.faceBox;
+    cell.placeCamera(1);
+    const px = (y) => ((new THREE.Vector3(0, y, fb.max.z).project(cell.camera).y + 1) / 2) * 300;
+    return { chinY, browY, min: fb.min.y, max: fb.max.y, facePx: px(browY) - px(chinY) };
+  }, { chin: landmarks[8], brows: landmarks.slice(17, 27) });
+  t.diagnostic(JSON.stringify(r));
+  const face = r.browY - r.chinY;
+  assert.ok(r.min <= r.chinY && r.max >= r.browY, `the box (${r.min.toFixed(3)}..${r.max.toFixed(3)}) holds the chin (${r.chinY.toFixed(3)}) and the brows (${r.browY.toFixed(3)})`);
+  // measured 1.31 (the brows' raise and the jaw's drop to spare; the face 203 px of a 300 px
+  // cell); with each target's box at a third of its peak, 1.87 (the scalp to the crown and
+  // the neck; 145 px)
+  const ratio = (r.max - r.min) / face;
+  assert.ok(ratio <= 1.35, `the box is ${ratio.toFixed(2)} × the brows-to-chin height (the face, not the head)`);
+  t.diagnostic(`brows to chin: ${r.facePx.toFixed(0)} px of a 300 px cell`);
 });

@@ -128,11 +128,6 @@ function triangles(geo, n) {
   return t;
 }
 
-// The face's box (brows to chin): the rest positions of the front-facing vertices the
-// expression targets move. Targets that move most of the mesh (head turns: > 40 % of
-// the vertices) are left out; targets that drag a large part along (a jaw drop: > 20 %,
-// neck included) do not widen the box but lower its bottom by how far they drop the chin.
-// Null without targets.
 // x, y, z of every element of a vertex attribute (position, normal), as a flat array.
 function xyzOf(attr) {
   const n = attr.count;
@@ -160,6 +155,15 @@ function toWorld(mesh, p, nrm) {
   return { pw, nw };
 }
 
+// The face's box (brows to chin): the rest positions of the front-facing vertices the
+// expression targets move, each target's over its full width at half maximum (the
+// vertices it moves by at least half its largest displacement: where the action shows;
+// ICT-FaceKit's brow raise drags the scalp to the crown at a third of its peak, and with
+// that tail in the box its faces were drawn head and shoulders, ~100 px wide at 1440 px).
+// Targets that move most of the mesh (head turns: > 40 % of
+// the vertices) are left out; targets that drag a large part along (a jaw drop: > 20 %,
+// neck included) do not widen the box but lower its bottom by how far they drop the chin.
+// Null without targets.
 function expressionBox(mesh) {
   const geo = mesh.geometry;
   const pos = geo.getAttribute('position');
@@ -196,7 +200,7 @@ function expressionBox(mesh) {
     for (let i = 0; i < n; ++i) if (d[i] > 0.05 * max) big++;
     if (big > 0.4 * n) continue;
     if (big > 0.2 * n) { wide.push(m); continue; }
-    for (let i = 0; i < n; ++i) if (d[i] > 0.3 * max && front[i]) moved[i] = 1;
+    for (let i = 0; i < n; ++i) if (d[i] >= 0.5 * max && front[i]) moved[i] = 1;
   }
   const box = new THREE.Box3();
   for (let i = 0; i < n; ++i) if (moved[i]) box.expandByPoint(v.set(wp[3 * i], wp[3 * i + 1], wp[3 * i + 2]));
