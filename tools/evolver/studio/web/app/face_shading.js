@@ -18,8 +18,8 @@
 //    the CPU renderer's ambient occlusion does (tools/rig/src/render.cpp). Per mesh: where
 //    teeth, tongue and eyes are meshes of their own (the default head), the lips and lids
 //    do not shade them (their own baked colours darken towards the back);
-//  - a skin material: the rig's own base colour, textures and vertex colours, diffuse
-//    (Lambert), both sides drawn with back faces (the inside of the mouth and lids)
+//  - a skin material: the rig's own base colour, textures and vertex colours, Blinn-Phong
+//    with skin's reflectance and a rim term (skinMaterial), both sides drawn with back faces (the inside of the mouth and lids)
 //    dim and unlit, as the CPU renderer shades them (albedo × 0.1; here × 0.3 in linear
 //    light, which shows about as bright after sRGB encoding).
 // Lights (addFaceLights): a portrait set-up like the CPU renderer's: the key above the
@@ -37,6 +37,9 @@ export const SHADING = {
   cavityMax: 0.3,        // most the cavity term darkens (deepest interior)
   cavityDepth: 0.08,     // depth below the front envelope (share of the face's width) at full cavity
   backFace: 0.6,         // back faces: albedo × this, unlit
+  specular: 0.028,       // skin's reflectance at normal incidence (skinMaterial)
+  shininess: 28,         // Blinn exponent, as the CPU renderer's key highlight
+  rim: 0.05,             // (1 − n·v)³ × this added (linear), the CPU renderer's rim term
   vertexColoursSRGB: true, // vertex colours are display values, as the CPU renderer shows them
   morphSlots: true,       // false: three.js's own morph loops always (the same picture, slower)
   keySide: 1,             // the key light from the viewer's left (1) or right (−1): addFaceLights
@@ -268,10 +271,15 @@ function cavityDepth(p, nrm, box, grid = 96, reach = 3) {
 
 // Skin material from the rig's own: keeps colour, maps and vertex colours; back faces dark.
 function skinMaterial(old, vertexColors) {
-  // Lambert (diffuse only): skin under soft light reads by its diffuse shading, and a
-  // software rasteriser (SwiftShader) draws it in about half the time of the standard
-  // (GGX) material
-  const m = new THREE.MeshLambertMaterial({
+  // Blinn-Phong: the diffuse shading skin reads by under soft light, and a highlight of
+  // the key, as the CPU renderer's (exponent 28; tools/rig/src/render.cpp). Skin's
+  // reflectance at normal incidence is about 0.028 (its index of refraction, ~1.4; Weyrich
+  // et al. 2006, "Analysis of human faces using a measurement-based skin reflectance
+  // model"), rising by Fresnel (Schlick) towards grazing; a software rasteriser
+  // (SwiftShader) draws Phong in about half the time of the standard (GGX) material
+  const m = new THREE.MeshPhongMaterial({
+    specular: new THREE.Color(SHADING.specular, SHADING.specular, SHADING.specular),
+    shininess: SHADING.shininess,
     color: old && old.color ? old.color.clone() : new THREE.Color(1, 1, 1),
     map: old ? old.map || null : null,
     normalMap: old ? old.normalMap || null : null,
@@ -326,8 +334,15 @@ function shadeSkin(m) {
   m.defines = { ...(m.defines || {}) };
   m.onBeforeCompile = (shader) => {
     shader.uniforms.backFace = { value: SHADING.backFace };
+    shader.uniforms.rim = { value: SHADING.rim };
     shader.fragmentShader = shader.fragmentShader
-      .replace('void main() {', 'uniform float backFace;\nvoid main() {')
+      .replace('void main() {', 'uniform float backFace;\nuniform float rim;\nvoid main() {')
+      // no highlight on hair-dark albedo (the brows and hairline are painted skin here, with
+      // no gloss map: a skin highlight on them turned them grey); skin and lips keep theirs
+      .replace('#include <lights_fragment_end>', '#include <lights_fragment_end>\n\treflectedLight.directSpecular *= smoothstep( 0.015, 0.06, dot( diffuseColor.rgb, vec3( 0.2126, 0.7152, 0.0722 ) ) );')
+      // a rim where the surface turns away from the viewer, as the CPU renderer's: the
+      // cheek's and jaw's outline reads against the background
+      .replace('#include <opaque_fragment>', '\toutgoingLight += rim * pow( 1.0 - saturate( dot( normal, normalize( vViewPosition ) ) ), 3.0 );\n#include <opaque_fragment>')
       // back faces (the inside of the mouth and lids): albedo × backFace, unlit, as the
       // CPU renderer draws them, so the mouth reads as a dim cavity, not a black hole
       .replace('#include <opaque_fragment>', '\tif ( ! gl_FrontFacing ) outgoingLight = diffuseColor.rgb * backFace;\n#include <opaque_fragment>');
