@@ -2,7 +2,8 @@
 // a bank becomes a named glTF animation whose baked frames are the runtime's preview
 // (sample_preview through RigMap::apply) at every frame time, neutral first and last;
 // the Khronos validator reports no errors and no warnings; three.js in Chromium plays
-// the file as the runtime previews it (browser/export_gltf.test.mjs, fed by this test);
+// the file as the runtime previews it (browser/export_gltf.test.mjs, fed by this test),
+// and so does Blender's own importer (blender/import_export.py);
 // bad input is refused with one line naming the file. Also the writer's own checks.
 #include <gtest/gtest.h>
 
@@ -161,6 +162,86 @@ class ExportGltf : public ::testing::Test {
   }
   CliRun export_to(const std::string& extra, const fs::path& out) const {
     return run("export gltf --bank \"" + bank_.string() + "\" " + extra + " -o \"" + out.string() + "\"");
+  }
+  // Writes out.glb (the default head) and, with ../shared, facecap_mien.glb (Face Cap kept
+  // whole), and expected.json: what the runtime shows at chosen times of two variants
+  // (key frames, the hold, the way back and, for the default head, times between frames),
+  // for a consumer to compare with what it plays (three.js in Chromium, Blender).
+  void write_exports_and_expected() const {
+    ASSERT_EQ(export_to("", dir_ / "out.glb").code, 0);
+    const RuntimeBank rb(bank_);
+    const mien::Bank& bank = rb.bank;
+    const auto names = mien::rig::default_rig().target_names();
+    const mien::RigMap map = rig_map(bank, names);
+    const mien::Timing& timing = bank.timing();
+    // Between two baked frames glTF interpolates linearly where the runtime eases by a
+    // cosine: a weight moving from a to b over one key (frames_per_key frames) along
+    // (1 - cos(pi x)) / 2 differs from the chord of one frame by at most
+    // |b - a| h^2 / 8 * max|e''| = |b - a| pi^2 / (16 frames_per_key^2), h = 1 / frames_per_key.
+    const double between = std::numbers::pi * std::numbers::pi / (16.0 * timing.frames_per_key * timing.frames_per_key);
+    nlohmann::json checks = nlohmann::json::array(), durations = nlohmann::json::object();
+    const std::vector<std::pair<mien::Emotion, std::size_t>> picks = {{mien::Emotion::Happiness, 0},
+                                                                      {mien::Emotion::Anger, 1}};
+    for (const auto& [e, i] : picks) {
+      const mien::VariantView v = bank.variant(e, i);
+      const std::string name = std::string(mien::name_of(e)) + "/" + std::to_string(i) + " " + std::string(v.id);
+      durations[name] = mien::preview_cycle_seconds(v.key_count, timing);
+      const double last = static_cast<double>(cycle_frames(v.key_count, timing) - 1);
+      // key frames (key i at (i+1) * frames_per_key), the hold, the way back, and between frames
+      for (double frame : {0.0, 1.0, 4.0, 8.0, 13.0, 20.0, 26.0, 30.0, 1.5, 5.5, 14.25, 22.5, 29.5, last - 0.5}) {
+        if (frame > last) continue;
+        const float t = static_cast<float>(frame / timing.fps);
+        const float t0 = static_cast<float>(std::floor(frame) / timing.fps);
+        const float t1 = static_cast<float>(std::ceil(frame) / timing.fps);
+        const auto w = runtime_weights(bank, map, e, i, t);
+        const auto w0 = runtime_weights(bank, map, e, i, t0);
+        const auto w1 = runtime_weights(bank, map, e, i, t1);
+        const double x = frame - std::floor(frame);
+        std::vector<double> lerp(w.size());
+        for (std::size_t k = 0; k < w.size(); ++k) lerp[k] = w0[k] + (w1[k] - w0[k]) * x;
+        const bool on_frame = x == 0.0;
+        checks.push_back({{"animation", name},
+                          {"time", t},
+                          {"runtime", w},
+                          {"lerp", lerp},
+                          {"tolerance_runtime", on_frame ? 1e-5 : between + 1e-5},
+                          {"tolerance_lerp", 1e-5}});
+      }
+    }
+    nlohmann::json expected = {{"glb", "out.glb"},
+                               {"targets", names},
+                               {"animations", bank.total_variants()},
+                               {"durations", durations},
+                               {"checks", checks}};
+    // A real rig too, when ../shared has it: Face Cap's 4 meshes and its own 4 clips kept,
+    // its head playing a variant at its key frames, the hold and the way back (on frames:
+    // the baked values themselves).
+    const fs::path facecap = kShared / "assets/facecap/facecap_decoded.glb";
+    if (fs::exists(facecap)) {
+      ASSERT_EQ(export_to("--rig \"" + facecap.string() + "\"", dir_ / "facecap_mien.glb").code, 0);
+      const auto fc_names = mien::rig::load_gltf(facecap).target_names();
+      const mien::RigMap fc_map = rig_map(bank, fc_names);
+      const nlohmann::json in = split_glb(read_bytes(facecap)).json;
+      std::vector<std::string> own;
+      for (const auto& a : in["animations"]) own.push_back(a["name"]);
+      nlohmann::json fc_checks = nlohmann::json::array();
+      const mien::VariantView v = bank.variant(mien::Emotion::Happiness, 0);
+      const std::string name = "happiness/0 " + std::string(v.id);
+      for (double frame : {0.0, 4.0, 8.0, 13.0, 20.0, 26.0}) {
+        const float t = static_cast<float>(frame / timing.fps);
+        const auto w = runtime_weights(bank, fc_map, mien::Emotion::Happiness, 0, t);
+        fc_checks.push_back({{"animation", name}, {"time", t}, {"runtime", w}, {"lerp", w},
+                             {"tolerance_runtime", 1e-5}, {"tolerance_lerp", 1e-5}});
+      }
+      expected["rig"] = {{"glb", "facecap_mien.glb"},
+                         {"targets", fc_names},
+                         {"animations", own.size() + bank.total_variants()},
+                         {"own_animations", own},
+                         {"meshes", in["meshes"].size()},
+                         {"durations", {{name, mien::preview_cycle_seconds(v.key_count, timing)}}},
+                         {"checks", fc_checks}};
+    }
+    std::ofstream(dir_ / "expected.json") << expected.dump(1);
   }
   fs::path dir_, bank_;
 };
@@ -338,80 +419,7 @@ TEST_F(ExportGltf, BadInputIsRefusedWithOneLineNamingTheFile) {
 TEST_F(ExportGltf, ChromiumPlaysTheExportInThreeJsAsTheRuntimePreviews) {
   for (const char* m : {"three", "playwright-core"})
     if (!fs::exists(kSource / "node_modules" / m)) FAIL() << m << " is not installed: run `npm ci` in " << kSource;
-  ASSERT_EQ(export_to("", dir_ / "out.glb").code, 0);
-  const RuntimeBank rb(bank_);
-  const mien::Bank& bank = rb.bank;
-  const auto names = mien::rig::default_rig().target_names();
-  const mien::RigMap map = rig_map(bank, names);
-  const mien::Timing& timing = bank.timing();
-  // Between two baked frames glTF interpolates linearly where the runtime eases by a
-  // cosine: a weight moving from a to b over one key (frames_per_key frames) along
-  // (1 - cos(pi x)) / 2 differs from the chord of one frame by at most
-  // |b - a| h^2 / 8 * max|e''| = |b - a| pi^2 / (16 frames_per_key^2), h = 1 / frames_per_key.
-  const double between = std::numbers::pi * std::numbers::pi / (16.0 * timing.frames_per_key * timing.frames_per_key);
-  nlohmann::json checks = nlohmann::json::array(), durations = nlohmann::json::object();
-  const std::vector<std::pair<mien::Emotion, std::size_t>> picks = {{mien::Emotion::Happiness, 0},
-                                                                    {mien::Emotion::Anger, 1}};
-  for (const auto& [e, i] : picks) {
-    const mien::VariantView v = bank.variant(e, i);
-    const std::string name = std::string(mien::name_of(e)) + "/" + std::to_string(i) + " " + std::string(v.id);
-    durations[name] = mien::preview_cycle_seconds(v.key_count, timing);
-    const double last = static_cast<double>(cycle_frames(v.key_count, timing) - 1);
-    // key frames (key i at (i+1) * frames_per_key), the hold, the way back, and between frames
-    for (double frame : {0.0, 1.0, 4.0, 8.0, 13.0, 20.0, 26.0, 30.0, 1.5, 5.5, 14.25, 22.5, 29.5, last - 0.5}) {
-      if (frame > last) continue;
-      const float t = static_cast<float>(frame / timing.fps);
-      const float t0 = static_cast<float>(std::floor(frame) / timing.fps);
-      const float t1 = static_cast<float>(std::ceil(frame) / timing.fps);
-      const auto w = runtime_weights(bank, map, e, i, t);
-      const auto w0 = runtime_weights(bank, map, e, i, t0);
-      const auto w1 = runtime_weights(bank, map, e, i, t1);
-      const double x = frame - std::floor(frame);
-      std::vector<double> lerp(w.size());
-      for (std::size_t k = 0; k < w.size(); ++k) lerp[k] = w0[k] + (w1[k] - w0[k]) * x;
-      const bool on_frame = x == 0.0;
-      checks.push_back({{"animation", name},
-                        {"time", t},
-                        {"runtime", w},
-                        {"lerp", lerp},
-                        {"tolerance_runtime", on_frame ? 1e-5 : between + 1e-5},
-                        {"tolerance_lerp", 1e-5}});
-    }
-  }
-  nlohmann::json expected = {{"glb", "out.glb"},
-                             {"targets", names},
-                             {"animations", bank.total_variants()},
-                             {"durations", durations},
-                             {"checks", checks}};
-  // A real rig too, when ../shared has it: Face Cap's 4 meshes and its own 4 clips kept,
-  // its head playing a variant at its key frames, the hold and the way back (on frames:
-  // the baked values themselves).
-  const fs::path facecap = kShared / "assets/facecap/facecap_decoded.glb";
-  if (fs::exists(facecap)) {
-    ASSERT_EQ(export_to("--rig \"" + facecap.string() + "\"", dir_ / "facecap_mien.glb").code, 0);
-    const auto fc_names = mien::rig::load_gltf(facecap).target_names();
-    const mien::RigMap fc_map = rig_map(bank, fc_names);
-    const nlohmann::json in = split_glb(read_bytes(facecap)).json;
-    std::vector<std::string> own;
-    for (const auto& a : in["animations"]) own.push_back(a["name"]);
-    nlohmann::json fc_checks = nlohmann::json::array();
-    const mien::VariantView v = bank.variant(mien::Emotion::Happiness, 0);
-    const std::string name = "happiness/0 " + std::string(v.id);
-    for (double frame : {0.0, 4.0, 8.0, 13.0, 20.0, 26.0}) {
-      const float t = static_cast<float>(frame / timing.fps);
-      const auto w = runtime_weights(bank, fc_map, mien::Emotion::Happiness, 0, t);
-      fc_checks.push_back({{"animation", name}, {"time", t}, {"runtime", w}, {"lerp", w},
-                           {"tolerance_runtime", 1e-5}, {"tolerance_lerp", 1e-5}});
-    }
-    expected["rig"] = {{"glb", "facecap_mien.glb"},
-                       {"targets", fc_names},
-                       {"animations", own.size() + bank.total_variants()},
-                       {"own_animations", own},
-                       {"meshes", in["meshes"].size()},
-                       {"durations", {{name, mien::preview_cycle_seconds(v.key_count, timing)}}},
-                       {"checks", fc_checks}};
-  }
-  std::ofstream(dir_ / "expected.json") << expected.dump(1);
+  ASSERT_NO_FATAL_FAILURE(write_exports_and_expected());
 
   const std::string cmd = "cd \"" + kSource.string() + "\" && MIEN_EXPORT_GLTF_DIR=\"" + dir_.string() +
                           "\" node --test tests/evolver/browser/export_gltf.test.mjs > \"" +
@@ -421,6 +429,28 @@ TEST_F(ExportGltf, ChromiumPlaysTheExportInThreeJsAsTheRuntimePreviews) {
   EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << log;
   EXPECT_NE(log.find("# pass 1\n"), std::string::npos) << "the browser test ran and passed (not skipped):\n" << log;
   EXPECT_NE(log.find("# skipped 0\n"), std::string::npos) << log;
+}
+
+// Blender's own glTF importer (Debian's blender, `blender -b`) on the same files:
+// blender/import_export.py checks the shape keys are the targets, every variant an action
+// of LINEAR keys, each giving the runtime's weights on the baked frames; with ../shared,
+// Face Cap's meshes and own animations kept too.
+TEST_F(ExportGltf, BlenderImportsTheExportAsShapeKeyActionsThatPlayTheRuntimePreview) {
+  if (std::system("blender --version > /dev/null 2>&1") != 0)
+    FAIL() << "blender is not installed: run .ci/install-deps (Debian's blender and python3-numpy)";
+  ASSERT_NO_FATAL_FAILURE(write_exports_and_expected());
+  const fs::path log = dir_ / "blender.txt";
+  const std::string cmd = "blender -b --factory-startup --python-exit-code 1 -P \"" +
+                          (kSource / "tests/evolver/blender/import_export.py").string() + "\" -- \"" + dir_.string() +
+                          "\" > \"" + log.string() + "\" 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string out = text(log);
+  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << out;
+  EXPECT_NE(out.find("blender: out.glb: 12 actions,"), std::string::npos) << out;
+  if (fs::exists(kShared / "assets/facecap/facecap_decoded.glb")) {
+    EXPECT_NE(out.find("blender: facecap_mien.glb: 16 actions,"), std::string::npos) << out;
+  }
+  std::printf("%s", out.substr(out.rfind("blender: ")).c_str());
 }
 
 // ---- --rig: the user's file kept whole, the variants added ----
