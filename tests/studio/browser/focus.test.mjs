@@ -144,26 +144,37 @@ test('faces fill their cells; the focus view opens and closes by keyboard and mo
   await stopStudio(studio);
 });
 
-const FACECAP = path.join(REPO_ROOT, '..', 'shared', 'assets', 'facecap', 'facecap_decoded.glb');
-test('Face Cap (a z-up mesh turned by its nodes): the face box holds brows to chin', {
-  timeout: TEST_TIMEOUT_MS,
-  skip: fs.existsSync(FACECAP) ? false : `no ${FACECAP} (../shared absent)`,
-}, async (t) => {
-  const studio = await startStudio({ args: ['--rig', FACECAP] });
+// The studio on a rig of ../shared, with one 300 × 300 px cell added to the page once the
+// rig has loaded (window.rigCell, its model's world matrices up to date). Returns the page.
+async function pageWithRigCell(t, rig) {
+  const studio = await startStudio({ args: ['--rig', rig] });
   t.after(() => studio.stop());
   const browser = await launchBrowser();
   t.after(() => browser.close());
   const page = await browser.newPage();
   await page.goto(studio.url);
   await page.waitForFunction(() => window.mienViewer && window.mienViewer.rigReady);
-  const r = await page.evaluate(async () => {
-    const THREE = await import('/vendor/three/three.module.js');
+  await page.evaluate(async () => {
     const el = document.createElement('div');
     el.style.cssText = 'width:300px;height:300px';
     document.body.append(el);
     const cell = window.mienViewer.add(el);
     await new Promise((resolve) => { const check = () => (cell.model ? resolve() : requestAnimationFrame(check)); check(); });
     cell.model.updateMatrixWorld(true);
+    window.rigCell = cell;
+  });
+  return page;
+}
+
+const FACECAP = path.join(REPO_ROOT, '..', 'shared', 'assets', 'facecap', 'facecap_decoded.glb');
+test('Face Cap (a z-up mesh turned by its nodes): the face box holds brows to chin', {
+  timeout: TEST_TIMEOUT_MS,
+  skip: fs.existsSync(FACECAP) ? false : `no ${FACECAP} (../shared absent)`,
+}, async (t) => {
+  const page = await pageWithRigCell(t, FACECAP);
+  const r = await page.evaluate(async () => {
+    const THREE = await import('/vendor/three/three.module.js');
+    const cell = window.rigCell;
     // Face Cap's eyeballs: the nodes eyeLeft and eyeRight
     const eyeY = ['eyeLeft', 'eyeRight'].map((n) => new THREE.Box3().setFromObject(cell.model.getObjectByName(n)).getCenter(new THREE.Vector3()).y);
     const fb = window.mienViewer.rig.faceBox;
@@ -171,8 +182,8 @@ test('Face Cap (a z-up mesh turned by its nodes): the face box holds brows to ch
   });
   t.diagnostic(JSON.stringify(r));
   assert.ok(r.eyeY > r.chin && r.eyeY < r.max, `the eyes (y ${r.eyeY.toFixed(3)}) lie between the chin (${r.chin.toFixed(3)}) and the box's top (${r.max.toFixed(3)})`);
-  // measured 0.39 (0.50 with each target's box at a third of its peak); in the mesh's own axes 0.15 (the box ended just above the eyes, and its
-  // chin, 1.85, lay outside it)
+  // measured 0.39 (0.50 with each target's box at a third of its peak); in the mesh's own
+  // axes 0.15 (the box ended just above the eyes, and its chin, 1.85, lay outside it)
   const above = (r.max - r.eyeY) / (r.eyeY - r.chin);
   assert.ok(above >= 0.3, `the box reaches above the eyes by ${above.toFixed(2)} of the eyes' height over the chin (the brows and their raise)`);
 });
@@ -185,21 +196,10 @@ test('ICT-FaceKit (brow targets that drag the scalp): the face box holds brows t
   skip: fs.existsSync(ICT) ? false : `no ${ICT} (../shared absent)`,
 }, async (t) => {
   const landmarks = JSON.parse(fs.readFileSync(path.join(ICT, 'vertex_indices.json'), 'utf8')).idx_to_landmark_verts;
-  const studio = await startStudio({ args: ['--rig', path.join(ICT, 'ict_facekit_expressions.glb')] });
-  t.after(() => studio.stop());
-  const browser = await launchBrowser();
-  t.after(() => browser.close());
-  const page = await browser.newPage();
-  await page.goto(studio.url);
-  await page.waitForFunction(() => window.mienViewer && window.mienViewer.rigReady);
+  const page = await pageWithRigCell(t, path.join(ICT, 'ict_facekit_expressions.glb'));
   const r = await page.evaluate(async ({ chin, brows }) => {
     const THREE = await import('/vendor/three/three.module.js');
-    const el = document.createElement('div');
-    el.style.cssText = 'width:300px;height:300px';
-    document.body.append(el);
-    const cell = window.mienViewer.add(el);
-    await new Promise((resolve) => { const check = () => (cell.model ? resolve() : requestAnimationFrame(check)); check(); });
-    cell.model.updateMatrixWorld(true);
+    const cell = window.rigCell;
     let mesh = null;
     cell.model.traverse((o) => { if (o.isMesh && !mesh) mesh = o; });
     const at = (i) => new THREE.Vector3().fromBufferAttribute(mesh.geometry.getAttribute('position'), i).applyMatrix4(mesh.matrixWorld);
