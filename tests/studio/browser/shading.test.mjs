@@ -182,6 +182,10 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
     };
     const noseBand = (a) => boxMean(a, -0.012, 0.012, -0.045, -0.037) /
       (0.5 * (boxMean(a, -0.040, -0.028, -0.045, -0.037) + boxMean(a, 0.028, 0.040, -0.045, -0.037)));
+    // the nose's sides (tools/rig/src/head.cpp, `relief`: a ridge of half-width 6–10 mm
+    // from the root to the tip): its flank on the key's side (the viewer's left) against
+    // the other one, at the nose's middle (y −25 … −10 mm, |x| 5–11 mm)
+    const noseSides = (a) => boxMean(a, -0.011, -0.005, -0.025, -0.010) / boxMean(a, 0.005, 0.011, -0.025, -0.010);
     const lipBand = (a) => boxMean(a, -0.012, 0.012, -0.051, -0.046) /
       (0.5 * (boxMean(a, -0.040, -0.028, -0.051, -0.046) + boxMean(a, 0.028, 0.040, -0.051, -0.046)));
 
@@ -238,6 +242,8 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
       cpuChin: chinBand(cpuL.neutral),
       studioNose: noseBand(studio.neutral),
       cpuNose: noseBand(cpuL.neutral),
+      studioNoseSides: noseSides(studio.neutral),
+      cpuNoseSides: noseSides(cpuL.neutral),
       studioLip: lipBand(studio.neutral),
       cpuLip: lipBand(cpuL.neutral),
       rect: box.getBoundingClientRect().toJSON(),
@@ -274,6 +280,11 @@ test('studio shading beside the CPU renderer', { timeout: TEST_TIMEOUT_MS }, asy
     assert.ok(lip >= 0.95, `in the ${where}, the skin between the nose and the upper lip is lit as the cheeks beside it: ${lip.toFixed(2)} of their brightness`);
     assert.ok(nose < 0.85, `in the ${where}, the nose's underside is in shadow: ${nose.toFixed(2)} of the cheeks' brightness`);
   }
+  // the nose has sides, as in the CPU render: its flank on the key's side lit more than the
+  // other (measured 1.24 in the studio, 1.14 in the CPU render; about 1 with the symmetric
+  // lights this page had until 2026-12-21, when the nose read only by the shadow under it)
+  assert.ok(result.studioNoseSides >= 0.95 * result.cpuNoseSides && result.cpuNoseSides > 1.05,
+    `the nose's lit flank is ${result.studioNoseSides.toFixed(2)} × the other in the studio (the CPU render ${result.cpuNoseSides.toFixed(2)})`);
   assert.ok(result.coverageFace > 1.3 * result.coverageHead && result.coverageFace > 0.45,
     `the face framing fills the cell (${result.coverageFace.toFixed(2)} of it, head framing ${result.coverageHead.toFixed(2)})`);
 
