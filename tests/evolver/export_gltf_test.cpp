@@ -208,7 +208,8 @@ class ExportGltf : public ::testing::Test {
                           {"tolerance_lerp", 1e-5}});
       }
     }
-    nlohmann::json expected = {{"glb", "out.glb"},
+    nlohmann::json expected = {{"fps", timing.fps},
+                               {"glb", "out.glb"},
                                {"targets", names},
                                {"animations", bank.total_variants()},
                                {"durations", durations},
@@ -446,11 +447,22 @@ TEST_F(ExportGltf, BlenderImportsTheExportAsShapeKeyActionsThatPlayTheRuntimePre
   const int rc = std::system(cmd.c_str());
   const std::string out = text(log);
   EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << out;
-  EXPECT_NE(out.find("blender: out.glb: 12 actions,"), std::string::npos) << out;
-  if (fs::exists(kShared / "assets/facecap/facecap_decoded.glb")) {
-    EXPECT_NE(out.find("blender: facecap_mien.glb: 16 actions,"), std::string::npos) << out;
+  // every check of expected.json, every target: none skipped
+  const nlohmann::json expected = nlohmann::json::parse(text(dir_ / "expected.json"));
+  const auto weights = [](const nlohmann::json& spec) { return spec["checks"].size() * spec["targets"].size(); };
+  const std::size_t variants = RuntimeBank(bank_).bank.total_variants();
+  EXPECT_NE(out.find("blender: out.glb: " + std::to_string(variants) + " actions, " + std::to_string(weights(expected)) +
+                     " weights as the runtime shows them"),
+            std::string::npos)
+      << out;
+  if (expected.contains("rig")) {
+    EXPECT_NE(out.find("blender: facecap_mien.glb: " + std::to_string(expected["rig"]["animations"].get<std::size_t>()) +
+                       " actions, " + std::to_string(weights(expected["rig"])) + " weights"),
+              std::string::npos)
+        << out;
   }
-  std::printf("%s", out.substr(out.rfind("blender: ")).c_str());
+  if (const auto end = out.rfind(" weights checked"); end != std::string::npos)  // the totals line
+    std::printf("%s\n", out.substr(out.rfind('\n', end) + 1, end - out.rfind('\n', end) - 1 + 16).c_str());
 }
 
 // ---- --rig: the user's file kept whole, the variants added ----

@@ -6,10 +6,11 @@
 # DIR holds expected.json (the runtime's weights at chosen times, written by the test) and
 # the .glb files it names. For each file: the mesh with the targets comes in as an object
 # whose shape keys are the targets, by name and in order; every animation becomes a
-# shape-key action of LINEAR keys named "<animation>_<mesh>"; each action, evaluated at the
-# checked times on the baked frames, gives the runtime's weights. For the export onto a
-# user's rig (Face Cap): its meshes and its own animations come in too. Any mismatch
-# raises, so Blender exits 1; the last line reports what was checked.
+# shape-key action of LINEAR keys named "<animation>_<object>"; each action, evaluated at
+# the checked times, gives the runtime's weights (on a baked frame; between two, their
+# chord). For the export onto a user's rig (Face Cap): its meshes and its own animations
+# come in too. Any mismatch raises, so Blender exits 1; the last line reports what was
+# checked.
 import json
 import os
 import sys
@@ -34,8 +35,12 @@ def check(ok, what):
 
 def import_one(spec):
     bpy.ops.wm.read_factory_settings(use_empty=True)
+    # the importer puts a key at time × the scene's frame rate: the bank's, so that every
+    # baked frame lands on a whole Blender frame
+    fps = expected['fps']
+    bpy.context.scene.render.fps = round(fps)
+    bpy.context.scene.render.fps_base = round(fps) / fps
     bpy.ops.import_scene.gltf(filepath=os.path.join(DIR, spec['glb']))
-    fps = bpy.context.scene.render.fps / bpy.context.scene.render.fps_base
     targets = spec['targets']
     morph = [o for o in bpy.data.objects if o.type == 'MESH' and o.data.shape_keys]
     check(len(morph) == 1, f"{spec['glb']}: one mesh object with shape keys, got {[o.name for o in morph]}")
@@ -51,9 +56,9 @@ def import_one(spec):
         check(len(meshes) == spec['meshes'], f"{spec['glb']}: {len(meshes)} meshes, want {spec['meshes']}")
     checked = 0
     for c in spec['checks']:
+        # on a baked frame the runtime's weight; between two, Blender's LINEAR keys give
+        # the chord of the two frames' weights (`lerp`; on a frame the same value)
         frame = c['time'] * fps
-        if abs(frame - round(frame)) > 1e-4:
-            continue  # between baked frames Blender's LINEAR keys give the chord, as three.js's; checked there
         name = f"{c['animation']}_{obj.name}"
         check(name in actions, f"{spec['glb']}: an action {name!r} ({list(actions)[:4]})")
         action = actions[name]
@@ -62,9 +67,11 @@ def import_one(spec):
             check(fc is not None, f"{name}: a curve for {target}")
             check(all(p.interpolation == 'LINEAR' for p in fc.keyframe_points), f"{name}: {target}'s keys are LINEAR")
             got = fc.evaluate(frame)
-            check(abs(got - c['runtime'][k]) <= c['tolerance_runtime'],
-                  f"{name} at {c['time']:.4f} s (frame {frame:.2f}): {target} {got:.6f}, the runtime shows {c['runtime'][k]:.6f}")
+            check(abs(got - c['lerp'][k]) <= c['tolerance_lerp'],
+                  f"{name} at {c['time']:.4f} s (frame {frame:.2f}): {target} {got:.6f}, "
+                  f"the runtime's frames give {c['lerp'][k]:.6f} (the runtime itself {c['runtime'][k]:.6f})")
             checked += 1
+    check(checked == len(spec['checks']) * len(targets), f"{spec['glb']}: {checked} weights checked")
     duration = {n: d for n, d in spec['durations'].items()}
     for n, d in duration.items():
         a = actions[f"{n}_{obj.name}"]

@@ -182,7 +182,7 @@ test('Face Cap (a z-up mesh turned by its nodes): the face box holds brows to ch
   });
   t.diagnostic(JSON.stringify(r));
   assert.ok(r.eyeY > r.chin && r.eyeY < r.max, `the eyes (y ${r.eyeY.toFixed(3)}) lie between the chin (${r.chin.toFixed(3)}) and the box's top (${r.max.toFixed(3)})`);
-  // measured 0.39 (0.50 with each target's box at a third of its peak); in the mesh's own
+  // measured 0.39 (0.50 with each target's box at 0.3 of its peak); in the mesh's own
   // axes 0.15 (the box ended just above the eyes, and its chin, 1.85, lay outside it)
   const above = (r.max - r.eyeY) / (r.eyeY - r.chin);
   assert.ok(above >= 0.3, `the box reaches above the eyes by ${above.toFixed(2)} of the eyes' height over the chin (the brows and their raise)`);
@@ -200,8 +200,8 @@ test('ICT-FaceKit (brow targets that drag the scalp): the face box holds brows t
   const r = await page.evaluate(async ({ chin, brows }) => {
     const THREE = await import('/vendor/three/three.module.js');
     const cell = window.rigCell;
-    let mesh = null;
-    cell.model.traverse((o) => { if (o.isMesh && !mesh) mesh = o; });
+    let mesh = null;  // ICT's one mesh: the one with morph targets (not a drawn eyeball)
+    cell.model.traverse((o) => { if (o.isMesh && !mesh && o.geometry.morphAttributes.position) mesh = o; });
     const at = (i) => new THREE.Vector3().fromBufferAttribute(mesh.geometry.getAttribute('position'), i).applyMatrix4(mesh.matrixWorld);
     const chinY = at(chin).y, browY = Math.max(...brows.map((i) => at(i).y));
     const fb = window.mienViewer.rig.faceBox;
@@ -213,7 +213,7 @@ test('ICT-FaceKit (brow targets that drag the scalp): the face box holds brows t
   const face = r.browY - r.chinY;
   assert.ok(r.min <= r.chinY && r.max >= r.browY, `the box (${r.min.toFixed(3)}..${r.max.toFixed(3)}) holds the chin (${r.chinY.toFixed(3)}) and the brows (${r.browY.toFixed(3)})`);
   // measured 1.31 (the brows' raise and the jaw's drop to spare; the face 203 px of a 300 px
-  // cell); with each target's box at a third of its peak, 1.87 (the scalp to the crown and
+  // cell); with each target's box at 0.3 of its peak, 1.87 (the scalp to the crown and
   // the neck; 145 px)
   const ratio = (r.max - r.min) / face;
   assert.ok(ratio <= 1.35, `the box is ${ratio.toFixed(2)} × the brows-to-chin height (the face, not the head)`);

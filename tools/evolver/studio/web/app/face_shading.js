@@ -41,7 +41,7 @@ export const SHADING = {
                          // the lids' insides above the drawn eyeballs read as pale grey arcs)
   specular: 0.028,       // skin's reflectance at normal incidence (skinMaterial)
   shininess: 28,         // Blinn exponent, as the CPU renderer's key highlight
-  rim: 0.05,             // (1 − n·v)³ × this added (linear), the CPU renderer's rim term
+  rim: 0.05,             // (1 − n·v)³ × this added in linear light (the CPU renderer adds × 0.10 to display values)
   vertexColoursSRGB: true, // vertex colours are display values, as the CPU renderer shows them
   morphSlots: true,       // false: three.js's own morph loops always (the same picture, slower)
   keySide: 1,             // the key light from the viewer's left (1) or right (−1): addFaceLights
@@ -163,7 +163,7 @@ function toWorld(mesh, p, nrm) {
 // The face's box (brows to chin): the rest positions of the front-facing vertices the
 // expression targets move, each target's over its full width at half maximum (the
 // vertices it moves by at least half its largest displacement: where the action shows;
-// ICT-FaceKit's brow raise drags the scalp to the crown at a third of its peak, and with
+// ICT-FaceKit's brow raise drags the scalp to the crown at 0.3 of its peak, and with
 // that tail in the box its faces were drawn head and shoulders, ~100 px wide at 1440 px).
 // Targets that move most of the mesh (head turns: > 40 % of
 // the vertices) are left out; targets that drag a large part along (a jaw drop: > 20 %,
@@ -277,8 +277,9 @@ function skinMaterial(old, vertexColors) {
   // the key, as the CPU renderer's (exponent 28; tools/rig/src/render.cpp). Skin's
   // reflectance at normal incidence is about 0.028 (its index of refraction, ~1.4; Weyrich
   // et al. 2006, "Analysis of human faces using a measurement-based skin reflectance
-  // model"), rising by Fresnel (Schlick) towards grazing; a software rasteriser
-  // (SwiftShader) draws Phong in about half the time of the standard (GGX) material
+  // model"), rising by Fresnel (Schlick) towards grazing. Under a software rasteriser
+  // (SwiftShader) it costs about a tenth to a fifth more a draw than diffuse alone
+  // (docs/BENCHMARKS.md, "The Phong skin's cost")
   const m = new THREE.MeshPhongMaterial({
     specular: new THREE.Color(SHADING.specular, SHADING.specular, SHADING.specular),
     shininess: SHADING.shininess,
