@@ -141,23 +141,32 @@ function xyzOf(attr) {
   return out;
 }
 
-// Positions `p` and normals `nrm` of `mesh` (flat, in its own axes) in world space (+z the
-// face's front, +y up): a rig's nodes may turn its mesh (Face Cap's is modelled z-up and
-// turned by 90° about x), and the mesh's own axes then say nothing about front or up.
-function toWorld(mesh, p, nrm) {
-  mesh.updateWorldMatrix(true, false);
-  const world = mesh.matrixWorld;
-  const nm = new THREE.Matrix3().getNormalMatrix(world);
-  const n = p.length / 3;
-  const pw = new Float32Array(3 * n), nw = new Float32Array(3 * n);
+// Positions (`normals` false) or normals (true) of `mesh`, flat in its own axes, in world
+// space (+z the face's front, +y up): a rig's nodes may turn its mesh (Face Cap's is
+// modelled z-up and turned by 90° about x), and the mesh's own axes then say nothing about
+// front or up.
+function toWorld(mesh, xyz, normals) {
+  const m = normals ? new THREE.Matrix3().getNormalMatrix(mesh.matrixWorld) : mesh.matrixWorld;
+  const out = new Float32Array(xyz.length);
   const v = new THREE.Vector3();
-  for (let i = 0; i < n; ++i) {
-    v.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]).applyMatrix4(world);
-    pw[3 * i] = v.x; pw[3 * i + 1] = v.y; pw[3 * i + 2] = v.z;
-    v.set(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]).applyMatrix3(nm).normalize();
-    nw[3 * i] = v.x; nw[3 * i + 1] = v.y; nw[3 * i + 2] = v.z;
+  for (let i = 0; i < xyz.length; i += 3) {
+    v.set(xyz[i], xyz[i + 1], xyz[i + 2]);
+    if (normals) v.applyMatrix3(m).normalize(); else v.applyMatrix4(m);
+    out[i] = v.x; out[i + 1] = v.y; out[i + 2] = v.z;
   }
-  return { pw, nw };
+  return out;
+}
+
+// What the face box and the shading read of a mesh at rest, computed once per mesh:
+// positions `p` (own axes), triangles `tri`, normals from the triangles `nb`, and the
+// positions and those normals in world space (`pw`, `nw`).
+function restOf(mesh) {
+  mesh.updateWorldMatrix(true, false);
+  const pos = mesh.geometry.getAttribute('position');
+  const p = xyzOf(pos);
+  const tri = triangles(mesh.geometry, pos.count);
+  const nb = vertexNormals(p, tri, new Float32Array(3 * pos.count));
+  return { p, tri, nb, pw: toWorld(mesh, p, false), nw: toWorld(mesh, nb, true) };
 }
 
 // The face's box (brows to chin): the rest positions of the front-facing vertices the
@@ -169,7 +178,7 @@ function toWorld(mesh, p, nrm) {
 // the vertices) are left out; targets that drag a large part along (a jaw drop: > 20 %,
 // neck included) do not widen the box but lower its bottom by how far they drop the chin.
 // Null without targets.
-function expressionBox(mesh) {
+function expressionBox(mesh, rest) {
   const geo = mesh.geometry;
   const pos = geo.getAttribute('position');
   const nrm = geo.getAttribute('normal');
@@ -177,20 +186,22 @@ function expressionBox(mesh) {
   if (!morphs.length) return null;
   const n = pos.count;
   const rel = geo.morphTargetsRelative;
-  // in world space (toWorld); a rig without normals (ICT-FaceKit's) gets them from its
-  // triangles: without them every vertex counted as facing the front (on ICT the box came
-  // out the same, its targets moving little behind the face; a rig whose targets move the
-  // back of the head would have had it in the box)
-  const p = xyzOf(pos);
-  const { pw: wp, nw } = toWorld(mesh, p, nrm ? xyzOf(nrm) : vertexNormals(p, triangles(geo, n), new Float32Array(3 * n)));
+  // in world space (restOf); the rig's own normals where it has them, else those from its
+  // triangles (ICT-FaceKit has none: without them every vertex counted as facing the front;
+  // on ICT the box came out the same, its targets moving little behind the face, but a rig
+  // whose targets move the back of the head would have had it in the box)
+  const { pw: wp } = rest;
+  const nw = nrm ? toWorld(mesh, xyzOf(nrm), true) : rest.nw;
   const front = new Uint8Array(n);
   for (let i = 0; i < n; ++i) front[i] = nw[3 * i + 2] >= 0.35 ? 1 : 0;
   const L = new THREE.Matrix3().setFromMatrix4(mesh.matrixWorld).elements;  // column-major
   const v = new THREE.Vector3();
-  // a target's displacement of vertex i in world space (`c` 0, 1, 2: x, y, z)
-  const delta = (m, i, c) => {
+  // a target's displacement of vertex i in world space, into dw[0..2]
+  const dw = [0, 0, 0];
+  const delta = (m, i) => {
     const dx = m.getX(i) - (rel ? 0 : pos.getX(i)), dy = m.getY(i) - (rel ? 0 : pos.getY(i)), dz = m.getZ(i) - (rel ? 0 : pos.getZ(i));
-    return L[c] * dx + L[c + 3] * dy + L[c + 6] * dz;
+    for (let c = 0; c < 3; ++c) dw[c] = L[c] * dx + L[c + 3] * dy + L[c + 6] * dz;
+    return dw;
   };
   const moved = new Uint8Array(n);
   const wide = [];
@@ -198,7 +209,8 @@ function expressionBox(mesh) {
   for (const m of morphs) {
     let big = 0, max = 0;
     for (let i = 0; i < n; ++i) {
-      d[i] = Math.hypot(delta(m, i, 0), delta(m, i, 1), delta(m, i, 2));
+      const [x, y, z] = delta(m, i);
+      d[i] = Math.hypot(x, y, z);
       if (d[i] > max) max = d[i];
     }
     if (max <= 0) continue;
@@ -217,7 +229,7 @@ function expressionBox(mesh) {
   for (const m of wide)
     for (let i = 0; i < n; ++i) {
       if (!front[i] || Math.abs(wp[3 * i + 1] - box.min.y) > 0.1 * h || wp[3 * i] < box.min.x || wp[3 * i] > box.max.x) continue;
-      drop = Math.max(drop, -delta(m, i, 1));
+      drop = Math.max(drop, -delta(m, i)[1]);
     }
   const chin = box.min.y;
   box.min.y -= Math.min(0.15 * h, drop);
@@ -405,9 +417,10 @@ function shadeSkin(m) {
 export function prepareFaceRig(scene) {
   scene.updateMatrixWorld(true);
   const meshes = meshesOf(scene);
+  const rests = new Map(meshes.map((mesh) => [mesh, restOf(mesh)]));
   let faceBox = null;
   for (const mesh of meshes) {
-    const b = expressionBox(mesh);
+    const b = expressionBox(mesh, rests.get(mesh));
     if (b) faceBox = faceBox ? Object.assign(faceBox.union(b), { userData: { chinY: Math.min(faceBox.userData.chinY, b.userData.chinY) } }) : b;
   }
   // a geometry shared by several meshes is prepared once, by the first of them: its cavity
@@ -419,10 +432,8 @@ export function prepareFaceRig(scene) {
     done.add(geo);
     const pos = geo.getAttribute('position');
     const n = pos.count;
-    const tri = triangles(geo, n);
-    const p = xyzOf(pos);
+    const { p, tri, nb, pw, nw } = rests.get(mesh);
     const ring = neighbours(n, tri);
-    const nb = vertexNormals(p, tri, new Float32Array(n * 3));
     const morphs = geo.morphAttributes.position || [];
     const rel = geo.morphTargetsRelative;
     // base colour (RGB) of each vertex: the rig's vertex colours, else white (times the
@@ -442,7 +453,6 @@ export function prepareFaceRig(scene) {
     // static cavity, in world space (+z the face's front: a rig's nodes may turn its mesh)
     // over the face from the brows to the chin at rest (under the chin, the neck lies
     // behind the chin's envelope too, but a darker neck reads as dirt)
-    const { pw, nw } = toWorld(mesh, p, nb);
     const cavityBox = faceBox ? new THREE.Box3(new THREE.Vector3(faceBox.min.x, faceBox.userData.chinY, faceBox.min.z), faceBox.max.clone()) : null;
     const depth = cavityDepth(pw, nw, cavityBox);
     const width = cavityBox ? cavityBox.max.x - cavityBox.min.x : 0;
