@@ -62,7 +62,7 @@ test('bad input: 4xx with an error each, server still answers, page shows the er
   assert.deepEqual(after.run.samples, [], 'no sample was stored');
 
   // the page: Enter before all eight are rated shows the server's error
-  const browser = await launchBrowser();
+  const browser = await launchBrowser({ reducedMotion: 'reduce' });   // not about the animations
   t.after(() => browser.close());
   const page = await browser.newPage(studio.url);
   await waitGeneration(page, started.run.generation);

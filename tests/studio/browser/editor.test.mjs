@@ -12,7 +12,7 @@ test('manual editor: save, reload, load, export to bank', { timeout: TEST_TIMEOU
   const state = await getState(studio);
   const controls = state.controls;
   const happiness = emotionName(state, 'happiness');
-  const browser = await launchBrowser();
+  const browser = await launchBrowser({ reducedMotion: 'reduce' });   // not about the animations
   t.after(() => browser.close());
   const page = await browser.newPage(studio.url);
 
@@ -35,8 +35,18 @@ test('manual editor: save, reload, load, export to bank', { timeout: TEST_TIMEOU
   assert.equal(await page.inputValue(slider('AU12')), '0', 'another key starts at neutral');
   await page.fill(slider('AU12'), '0.5');
   await page.fill(slider('AU25'), '0.3');
-  // the preview is re-sampled by the server and plays again
+  // the preview is re-sampled by the server and shows the new frames
   await page.waitForSelector('#editor-preview[data-ready="1"]');
+  // motion reduced (the system setting): the preview holds the selected key until asked to play
+  assert.equal(await page.isChecked('#editor-hold-key'), true, 'motion reduced: the preview starts holding the selected key');
+  const previewFrame = () => page.getAttribute('#editor-preview .view', 'data-frame');
+  assert.equal(await previewFrame(), 'pose', 'the preview shows the held key');
+  await page.uncheck('#editor-hold-key');
+  await page.waitForFunction(() => /^\d+$/.test(document.querySelector('#editor-preview .view').dataset.frame || ''));
+  const first = await previewFrame();
+  await page.waitForFunction((f) => document.querySelector('#editor-preview .view').dataset.frame !== f, first);
+  await page.check('#editor-hold-key');
+  await page.waitForFunction(() => document.querySelector('#editor-preview .view').dataset.frame === 'pose');
 
   await page.click('#editor-save');
   await page.waitForSelector('#editor-list .animation[data-id]');

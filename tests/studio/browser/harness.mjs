@@ -169,11 +169,16 @@ export async function startRunApi(studio, emotion = 'anger', params = SMALL_RUN)
 }
 
 // A browser with a fresh profile. Returns {context, newPage(opts), close()}.
-export async function launchBrowser() {
+// reducedMotion: 'reduce' emulates the system setting (the studio's views start paused,
+// each face still at its apex, and draw nothing more until something changes): for the
+// tests about something else than the animations, which then leave the CPU to the
+// studio and the other tests instead of software-rendering eight faces without end.
+export async function launchBrowser({ reducedMotion = 'no-preference' } = {}) {
   const profile = tmpDir('chromium');
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: CHROMIUM,
     headless: true,
+    reducedMotion,
     viewport: { width: 1400, height: 900 },
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--use-angle=swiftshader',
       '--disable-background-networking', '--disable-dev-shm-usage', '--no-first-run'],

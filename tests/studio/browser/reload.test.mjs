@@ -1,6 +1,7 @@
 // The page keeps no authoritative state: a reload mid-run shows the same generation,
 // candidates and ratings; a second tab follows the first (long poll); and after the
-// server restarts on the same project the run is where it was.
+// server restarts on the same project the run is where it was. With the system's
+// reduced motion (emulated here), the eight start paused at their apexes.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
@@ -23,13 +24,35 @@ test('reload mid-run, second tab, server restart', { timeout: TEST_TIMEOUT_MS },
   let studio = await startStudio();
   const dir = studio.dir;
   t.after(() => studio.stop());
-  const browser = await launchBrowser();
+  const browser = await launchBrowser({ reducedMotion: 'reduce' });   // not about the animations
   t.after(() => browser.close());
   const page = await browser.newPage(studio.url);
 
   await startRunFromPage(page, 'anger');
   await waitGeneration(page, 1);
   const ids = await candidateIds(page);
+
+  // motion reduced (the system setting): the eight start paused, each at its apex (the
+  // frame whose weights sum highest), and stay there until Space plays them
+  const shownAndApex = () => page.evaluate(() => [...document.querySelectorAll('#generation .candidate')].map((el, i) => {
+    const frames = window.mienState.run.candidates[i].frames;
+    const sums = frames.map((f) => f.reduce((a, w) => a + Math.abs(w), 0));
+    return [el.querySelector('.view').dataset.frame, String(sums.indexOf(Math.max(...sums)))];
+  }));
+  assert.equal(await page.getAttribute('#generation', 'data-playing'), '0', 'motion reduced: the generation starts paused');
+  const still = await shownAndApex();
+  for (const [i, [shown, apex]] of still.entries()) {
+    assert.notEqual(apex, '0', `candidate ${i + 1}'s apex is not its neutral first frame`);
+    assert.equal(shown, apex, `candidate ${i + 1} shows its apex`);
+  }
+  await page.waitForTimeout(600);   // ~14 frames at 24 fps
+  assert.deepEqual(await shownAndApex(), still, 'paused faces stay at their apex');
+  await page.keyboard.press(' ');
+  await page.waitForSelector('#generation[data-playing="1"]');
+  await page.waitForFunction((was) => [...document.querySelectorAll('#generation .candidate .view')]
+    .some((v, i) => v.dataset.frame !== was[i][0]), still);
+  await page.keyboard.press(' ');
+  await page.waitForSelector('#generation[data-playing="0"]');
   for (const [i, r] of RATED) await rateWithKeyboard(page, i, r);
 
   // reload: everything comes back from the server

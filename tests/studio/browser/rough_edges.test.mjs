@@ -57,7 +57,7 @@ test('rough edges at 1024×700: start screen, no layout shift, editor, manual ex
     assert.equal(readPngInfo(path.join(shots, name)).width, VIEWPORT.width);
     t.diagnostic(`${name}: ${path.join(shots, name)}`);
   };
-  const browser = await launchBrowser();
+  const browser = await launchBrowser({ reducedMotion: 'reduce' });   // not about the animations
   t.after(() => browser.close());
   const page = await browser.newPage();
   await page.setViewportSize(VIEWPORT);

@@ -57,7 +57,7 @@ test('start screen: strategy select and description; FACS names; editor labels n
   t.after(() => studio.stop());
   const state = await getState(studio);
   assert.equal(state.facs_names.AU12, 'lip corner puller', 'the server sends the FACS names');
-  const browser = await launchBrowser();
+  const browser = await launchBrowser({ reducedMotion: 'reduce' });   // not about the animations
   t.after(() => browser.close());
   const page = await browser.newPage();
   await page.setViewportSize({ width: 1440, height: 900 });

@@ -44,7 +44,7 @@ test('token: 403 without or with a wrong token, nothing changes; the page says s
     assert.equal(r.status, 200, `GET ${p} without a token: ${r.status}`);
   }
 
-  const browser = await launchBrowser();
+  const browser = await launchBrowser({ reducedMotion: 'reduce' });   // not about the animations
   t.after(() => browser.close());
   for (const url of [studio.base + '/', `${studio.base}/?token=wrong`]) {
     const page = await browser.newPage(url);

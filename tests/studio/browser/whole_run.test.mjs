@@ -18,6 +18,7 @@ test('whole run: start, rate, next, sample, retrain, satisfied, bank', { timeout
   // 1. the Start screen: anger, small numbers, Start
   await startRunFromPage(page, 'anger');
   await waitGeneration(page, 1);
+  assert.equal(await page.getAttribute('#generation', 'data-playing'), '1', 'the eight play from the start');
   assert.match(await page.textContent('#gen-counter'), /^\s*1\s*\/\s*5\s*$/);
   const ids1 = await candidateIds(page);
   assert.equal(ids1.length, 8);

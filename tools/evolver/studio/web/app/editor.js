@@ -2,6 +2,7 @@
 // (labelled as FACS names it: "AU12 lip corner puller"),
 // previewed with frames the server samples (POST /api/preview, debounced), saved as
 // manual animations and exported to the bank. The draft is the only page-local data.
+import { reducedMotion } from './viewer.js';
 import { h, fillSelect, setText, setAttr, fmtDate, controlLabel, controlText } from './dom.js';
 import { get, post, act, showNotice } from './api.js';
 
@@ -48,6 +49,9 @@ export class EditorView {
     this.previewView = h('div', { class: 'view' });
     this.preview = h('div', { id: 'editor-preview', class: 'preview-cell', 'data-ready': '0' }, this.previewView);
     this.cell = this.ctx.viewer.add(this.previewView);
+    this.cell.setPlaying(true);
+    // where the system asks for reduced motion the preview starts holding the selected key
+    this.holdKey.checked = reducedMotion();
     this.list = h('ul', { id: 'editor-list' });
     this.listTitle = h('h3', { id: 'editor-list-title' }, 'Saved animations');  // with their count: the list scrolls in its own box
     this.root.append(

@@ -5,6 +5,7 @@
 // Escape closes).
 import { h, setText, setAttr, fmt, isTyping } from './dom.js';
 import { act } from './api.js';
+import { reducedMotion } from './viewer.js';
 
 const RATE_KEYS = 'qwertyuiop';
 
@@ -15,7 +16,7 @@ export class GenerationView {
     this.selected = 0;
     this.key = 0;            // keyframe shown while stepping (paused)
     this.stepping = false;   // true after , or . while paused: the selected cell shows keys[key]
-    this.playing = true;
+    this.playing = !reducedMotion();
     this.keep = new Set();   // ids ticked "keep too" (page-local, this generation only)
     this.genKey = null;      // run id + generation the cells show
     this.pending = null;     // the Next/Satisfied/Abort request in flight
@@ -138,7 +139,8 @@ export class GenerationView {
       this.selected = 0;
       this.key = 0;
       this.stepping = false;
-      this.playing = true;     // a new generation starts playing
+      this.playing = !reducedMotion();   // a new generation plays (paused at the apexes where motion is reduced)
+      for (const c of this.cells) c.cell.setPlaying(this.playing);   // before setFrames: a paused cell starts at the apex
       this.keep.clear();
       setAttr(this.root, 'data-ready', '0');
     }

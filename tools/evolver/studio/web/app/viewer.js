@@ -11,6 +11,9 @@
 // Shading, lights and tone mapping: face_shading.js (shared by every view of faces).
 // A cell frames the face (brows to chin: what the expression targets move) or, with
 // setFraming('head'), the whole head as the CPU renderer's frame_face() does.
+// A paused cell given new frames shows their apex (apexFrame). Where the system asks for
+// reduced motion (prefers-reduced-motion: reduce), cells start paused: the designer's
+// views show each face still at its apex and play on request (docs/studio.md).
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { clone as cloneSkinned } from 'three/addons/utils/SkeletonUtils.js';
@@ -25,6 +28,22 @@ const EYE = {
   pupil: [0.02, 0.02, 0.025], irisIn: [0.42, 0.28, 0.15], irisOut: [0.20, 0.12, 0.07],
   sclera: [0.90, 0.88, 0.85], scleraBack: [0.75, 0.70, 0.68],
 };
+// The operating system's "reduce motion" setting, read when a cell or a generation starts.
+export const reducedMotion = () =>
+  typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
+
+// The frame where the targets move most in total (the sum of the weights): the apex of
+// the expression, shown by a paused cell. The first such frame on ties; 0 for none.
+export function apexFrame(frames) {
+  let best = 0, most = -Infinity;
+  (frames || []).forEach((f, i) => {
+    let sum = 0;
+    for (const w of f) sum += Math.abs(w);
+    if (sum > most) { most = sum; best = i; }
+  });
+  return best;
+}
+
 const mix = (a, b, t) => a.map((v, i) => v + (b[i] - v) * t);
 
 function eyeColour(theta, irisRad, pupilRad) {
@@ -114,7 +133,7 @@ export class Cell {
     this.targets = null;      // column names of frames
     this.fps = 24;
     this.time = 0;
-    this.playing = true;
+    this.playing = !reducedMotion();
     this.pose = null;         // weights shown instead of the frames (a keyframe), or null
     this.token = null;        // caller's name for the frames now set
     this.drawnToken = null;   // token of the frames last drawn with the rig loaded
@@ -132,7 +151,7 @@ export class Cell {
     }
     this.token = token;
     this.drawnToken = null;
-    this.time = 0;
+    this.time = this.playing ? 0 : apexFrame(this.frames) / this.fps;
     this.shownKey = null;
   }
 
@@ -453,6 +472,8 @@ export class Viewer {
         if (cell.frames) cell.drawnToken = cell.token;
       }
       cell.shownKey = shown;
+      const frameAttr = typeof shown === 'number' ? String(shown) : 'pose';
+      if (cell.el.dataset.frame !== frameAttr) cell.el.dataset.frame = frameAttr;   // the frame on show, for tests
       cell.lastRect = rect;
       cell.lastDraw = performance.now();
     }
