@@ -116,6 +116,13 @@ test('whole run: start, rate, next, sample, retrain, satisfied, bank', { timeout
   for (const id of added) await page.waitForSelector(`#bank .variant[data-id="${id}"]`);
   assert.equal(await page.locator('#bank .variant').count(), added.length);
   await page.waitForFunction(() => document.querySelectorAll('#bank .variant .delete').length > 0);
+  // the bank's variants play; a click on one pauses it and another plays it again
+  const variant = `#bank .variant[data-id="${added[0]}"]`;
+  assert.equal(await page.getAttribute(variant, 'data-playing'), '1', 'a bank variant plays');
+  await page.click(`${variant} .view`);
+  await page.waitForSelector(`${variant}[data-playing="0"]`);
+  await page.click(`${variant} .view`);
+  await page.waitForSelector(`${variant}[data-playing="1"]`);
 
   // 8. the bank file, as the page links it and with the token as a query parameter
   const href = await page.getAttribute('#bank-download', 'href');

@@ -33,12 +33,15 @@ export class BankView {
         seen.add(v.id);
         let entry = this.cells.get(v.id);
         if (!entry) {
-          const view = h('div', { class: 'view' });
+          const view = h('div', { class: 'view', title: 'click to pause or play' });
           const meta = h('div', { class: 'meta' });
           const del = h('button', { type: 'button', class: 'delete', title: 'remove from the bank' }, 'Delete');
           del.addEventListener('click', () => this.remove(v.id));
           const el = h('div', { class: 'variant', dataset: { id: v.id } }, h('div', { class: 'cell-head' }, h('span', { class: 'vid' }, v.id)), view, meta, del);
           entry = { el, view, meta, cell: this.ctx.viewer.add(view), framesKey: null };
+          // a click pauses or plays this variant (where motion is reduced they start paused)
+          view.addEventListener('click', () => { entry.cell.setPlaying(!entry.cell.playing); entry.el.dataset.playing = entry.cell.playing ? '1' : '0'; });
+          el.dataset.playing = entry.cell.playing ? '1' : '0';
           this.cells.set(v.id, entry);
         }
         const framesKey = `${v.id}|${state.rig}|${JSON.stringify(v.frames ? v.frames.length : 0)}`;

@@ -472,7 +472,7 @@ export class Viewer {
         if (cell.frames) cell.drawnToken = cell.token;
       }
       cell.shownKey = shown;
-      const frameAttr = typeof shown === 'number' ? String(shown) : 'pose';
+      const frameAttr = typeof shown === 'number' ? String(shown) : shown === 'none' ? 'none' : 'pose';
       if (cell.el.dataset.frame !== frameAttr) cell.el.dataset.frame = frameAttr;   // the frame on show, for tests
       cell.lastRect = rect;
       cell.lastDraw = performance.now();
