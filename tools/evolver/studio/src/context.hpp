@@ -42,7 +42,7 @@ struct Context {
   evolver::Store store;  // the handlers' connection
   std::vector<Rig> rigs;
   std::size_t rig = 0;  // the rig on show
-  std::vector<std::uint8_t> default_glb;
+  std::vector<std::uint8_t> default_glb;  // the default head as a .glb, made at the first request (rig_glb_locked)
   std::map<std::int64_t, std::vector<std::uint8_t>> study_faces;  // each study's face.glb, baked once
 
   void changed_locked() {  // version++ and wake waiters

@@ -25,7 +25,6 @@ void load_rigs(Context& ctx) {
     Rig r{c, {}, {}, {}};
     if (c.path.empty()) {
       r.targets = rig::default_rig().target_names();
-      if (ctx.default_glb.empty()) ctx.default_glb = rig::glb_bytes(rig::default_rig());
       r.eyes = nlohmann::json::parse(rig::eyes_json(rig::find_eyes(rig::default_rig())));
     } else {
       const rig::Rig loaded = rig::load_gltf(c.path);
@@ -56,9 +55,12 @@ void select_rig_locked(Context& ctx, const std::string& name) {
   ctx.store.set_setting(kRigSetting, name);
 }
 
-std::vector<std::uint8_t> rig_glb_locked(const Context& ctx) {
+std::vector<std::uint8_t> rig_glb_locked(Context& ctx) {
   const auto& r = ctx.rig_locked();
-  if (r.choice.path.empty()) return ctx.default_glb;
+  if (r.choice.path.empty()) {
+    if (ctx.default_glb.empty()) ctx.default_glb = rig::glb_bytes(rig::default_rig());
+    return ctx.default_glb;
+  }
   if (!r.glb.empty()) return r.glb;
   return bank::read_file(r.choice.path);
 }

@@ -16,7 +16,9 @@ namespace mien::studio {
 void load_rigs(Context& ctx);
 // Puts rig `name` on show and stores the choice; ApiError 404 when there is none.
 void select_rig_locked(Context& ctx, const std::string& name);
-// The rig on show as a .glb (with the brows painted in where the rig shows none).
-std::vector<std::uint8_t> rig_glb_locked(const Context& ctx);
+// The rig on show as a .glb (with the brows painted in where the rig shows none). The
+// default head's is made at the first call (12 MB; most studio sessions ask for it once,
+// many tests never) and kept in ctx.default_glb.
+std::vector<std::uint8_t> rig_glb_locked(Context& ctx);
 
 }  // namespace mien::studio
