@@ -204,11 +204,12 @@ class Head {
   std::size_t ears_begin_ = 0, ears_end_ = 0;
   std::vector<glm::dvec3> part_colors_;  // colours of the non-skin vertices, from skin_count_ on
   std::vector<glm::dvec3> neutral_;
-  // skin_point(skin_[i], Lids{}) of every skin vertex, the pole too (neutral_ moves the
-  // pole): the surface pose() starts from for an AU that leaves the lids alone, computed
-  // once before the targets (the surface's pow, exp and sin per vertex were most of the
-  // head's making, once per AU)
+  // The skin at rest, the pole too (neutral_ moves the pole), and the rest lids' offset in
+  // it: the surface pose() starts from wherever an AU's lids leave a vertex where it was,
+  // computed once with the neutral (the surface's pow, exp and sin per vertex were most of
+  // the head's making, once per AU)
   std::vector<glm::dvec3> rest_skin_;
+  std::vector<double> rest_lid_dy_;
 
   double col_x_at(double th, double rx_row) const { return rx_row * sgnpow(std::sin(th), 0.85); }
 
@@ -239,8 +240,7 @@ class Head {
     return lerp(a, b, h) + k * h * (1 - h);
   }
 
-  glm::dvec3 skin_point(const SkinVertex& v, const Lids& L) const { return skin_point_at(v, v.y + lid_offset(v, L)); }
-  // The skin point of v drawn at height y (v.y moved by the lids' offset).
+  // The skin point of v drawn at height y (v.y moved by the lids' offset, lid_offset).
   glm::dvec3 skin_point_at(const SkinVertex& v, double y) const {
     glm::dvec3 p = surface(v.th, y);
     for (const auto& e : eyes_) {
@@ -545,20 +545,17 @@ class Head {
   std::vector<glm::dvec3> pose(int au) const {
     const AuEffect e = au_effect(au);
     // most AUs leave the lids alone: their skin starts from the rest surface (rest_skin_)
-    const bool cached = rest_skin_.size() == skin_count_;
-    const bool rest_lids = cached && e.lids.A == 0 && e.lids.B == 0 && e.lids.C == 0;
+    const bool rest_lids = e.lids.A == 0 && e.lids.B == 0 && e.lids.C == 0;
     std::vector<glm::dvec3> out(neutral_.size());
     for (std::size_t i = 0; i < skin_count_; ++i) {
       const SkinVertex& v = skin_[i];
       glm::dvec3 p;
       if (rest_lids) {
         p = rest_skin_[i];
-      } else if (!cached) {
-        p = skin_point(v, e.lids);
       } else {
         // the lids move only the skin round the eyes: elsewhere the offset is the rest one
         const double dy = lid_offset(v, e.lids);
-        p = dy == lid_offset(v, Lids{}) ? rest_skin_[i] : skin_point_at(v, v.y + dy);
+        p = dy == rest_lid_dy_[i] ? rest_skin_[i] : skin_point_at(v, v.y + dy);
       }
       if (au != 0) p += skin_field(au, v, neutral_[i]);
       if (e.jaw_deg != 0) {
@@ -722,8 +719,13 @@ class Head {
     const auto pole = static_cast<std::uint32_t>(skin_.size());
     skin_.push_back({0.0, 0.02 + 0.098, 0});
     skin_count_ = skin_.size();
-    neutral_.resize(skin_count_);
-    for (std::size_t i = 0; i < skin_count_; ++i) neutral_[i] = skin_point(skin_[i], Lids{});
+    rest_skin_.resize(skin_count_);
+    rest_lid_dy_.resize(skin_count_);
+    for (std::size_t i = 0; i < skin_count_; ++i) {
+      rest_lid_dy_[i] = lid_offset(skin_[i], Lids{});
+      rest_skin_[i] = skin_point_at(skin_[i], skin_[i].y + rest_lid_dy_[i]);
+    }
+    neutral_ = rest_skin_;
     neutral_[pole] = glm::dvec3(0, 0.118, -0.005);
     for (int r = 0; r + 1 < nr; ++r)
       for (int c = 0; c < kCols; ++c) {
@@ -1121,8 +1123,6 @@ class Head {
 
     // targets: the 33 AUs, then the composites as sums of their AUs
     std::map<int, std::pair<std::vector<glm::vec3>, std::vector<glm::vec3>>> dense;
-    rest_skin_.resize(skin_count_);
-    for (std::size_t i = 0; i < skin_count_; ++i) rest_skin_[i] = skin_point(skin_[i], Lids{});
     for (const auto& info : facs::kDefaultControls) {
       if (info.au == 0) continue;
       const std::vector<glm::dvec3> p = pose(info.au);

@@ -40,8 +40,9 @@ export class BankView {
           const el = h('div', { class: 'variant', dataset: { id: v.id } }, h('div', { class: 'cell-head' }, h('span', { class: 'vid' }, v.id)), view, meta, del);
           entry = { el, view, meta, cell: this.ctx.viewer.add(view), framesKey: null };
           // a click pauses or plays this variant (where motion is reduced they start paused)
-          view.addEventListener('click', () => { entry.cell.setPlaying(!entry.cell.playing); entry.el.dataset.playing = entry.cell.playing ? '1' : '0'; });
-          el.dataset.playing = entry.cell.playing ? '1' : '0';
+          const showPlaying = () => { el.dataset.playing = entry.cell.playing ? '1' : '0'; };
+          view.addEventListener('click', () => { entry.cell.setPlaying(!entry.cell.playing); showPlaying(); });
+          showPlaying();
           this.cells.set(v.id, entry);
         }
         const framesKey = `${v.id}|${state.rig}|${JSON.stringify(v.frames ? v.frames.length : 0)}`;
