@@ -542,11 +542,12 @@ class Head {
   static constexpr glm::dvec3 kTiltPivot{0.0, -0.165, -0.010};
 
   // All vertex positions with one AU at weight 1 (au == 0: neutral).
-  std::vector<glm::dvec3> pose(int au) const {
+  // the mesh with AU `au` at full strength, into `out` (resized to the mesh)
+  void pose(int au, std::vector<glm::dvec3>& out) const {
     const AuEffect e = au_effect(au);
     // most AUs leave the lids alone: their skin starts from the rest surface (rest_skin_)
     const bool rest_lids = e.lids.A == 0 && e.lids.B == 0 && e.lids.C == 0;
-    std::vector<glm::dvec3> out(neutral_.size());
+    out.resize(neutral_.size());
     for (std::size_t i = 0; i < skin_count_; ++i) {
       const SkinVertex& v = skin_[i];
       glm::dvec3 p;
@@ -599,7 +600,6 @@ class Head {
           out[i] += wr * (rot_z(out[i], kTiltPivot, e.head_roll_deg) - out[i]);
         }
       }
-    return out;
   }
 
   // ---- construction ---------------------------------------------------------------------
@@ -1121,44 +1121,80 @@ class Head {
       }
     }
 
-    // targets: the 33 AUs, then the composites as sums of their AUs
-    std::map<int, std::pair<std::vector<glm::vec3>, std::vector<glm::vec3>>> dense;
+    // targets: the 33 AUs, then the composites as sums of their AUs. An AU moves a
+    // region of the face, so its normals change only on the triangles round the vertices
+    // it moves: those are summed again, per vertex in the order smooth_normals() sums
+    // them, and the deltas are kept sparse (the same values as a whole-mesh recompute).
+    std::vector<std::uint32_t> first(n + 1, 0), corner_tri;
+    for (const std::uint32_t v : rig.triangles) ++first[v + 1];
+    for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
+    corner_tri.resize(rig.triangles.size());
+    {
+      std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+      for (std::size_t c = 0; c < rig.triangles.size(); ++c)
+        corner_tri[fill[rig.triangles[c]]++] = static_cast<std::uint32_t>(c / 3);
+    }
+    std::vector<glm::vec3> pf(rig.positions);
+    std::vector<std::uint8_t> near(n, 0);
+    std::vector<std::uint32_t> moved;
+    std::vector<glm::dvec3> p;
+    std::map<int, MorphTarget> sparse;
     for (const auto& info : facs::kDefaultControls) {
       if (info.au == 0) continue;
-      const std::vector<glm::dvec3> p = pose(info.au);
-      std::vector<glm::vec3> pf(n);
-      for (std::size_t i = 0; i < n; ++i) pf[i] = glm::vec3(p[i]);
-      const std::vector<glm::vec3> nrm = smooth_normals(pf, rig.triangles);
-      std::vector<glm::vec3> dp(n), dn(n);
+      pose(info.au, p);
+      moved.clear();
       for (std::size_t i = 0; i < n; ++i) {
-        dp[i] = glm::vec3(p[i] - neutral_[i]);
-        dn[i] = nrm[i] - rig.normals[i];
-        if (glm::length(dp[i]) <= 1e-7f && glm::length(dn[i]) <= 1e-5f) dp[i] = dn[i] = glm::vec3(0);
+        const glm::vec3 q(p[i]);
+        if (q == rig.positions[i]) continue;
+        pf[i] = q;
+        moved.push_back(static_cast<std::uint32_t>(i));
+        for (std::uint32_t k = first[i]; k < first[i + 1]; ++k)
+          for (int c = 0; c < 3; ++c) near[rig.triangles[3 * std::size_t{corner_tri[k]} + c]] = 1;
       }
-      dense[info.au] = {std::move(dp), std::move(dn)};
+      MorphTarget& t = sparse[info.au];
+      for (std::size_t i = 0; i < n; ++i) {
+        glm::vec3 dp(p[i] - neutral_[i]), dn(0.0f);
+        if (near[i]) {
+          near[i] = 0;
+          glm::vec3 acc(0.0f);
+          for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+            const std::size_t tri = 3 * std::size_t{corner_tri[k]};
+            const auto a = rig.triangles[tri], b = rig.triangles[tri + 1], c = rig.triangles[tri + 2];
+            acc += glm::cross(pf[b] - pf[a], pf[c] - pf[a]);
+          }
+          const float l = glm::length(acc);
+          dn = (l > 1e-20f ? acc / l : glm::vec3(0, 0, 1)) - rig.normals[i];
+        }
+        if (glm::length(dp) <= 1e-7f && glm::length(dn) <= 1e-5f) continue;
+        t.indices.push_back(static_cast<std::uint32_t>(i));
+        t.position_deltas.push_back(dp);
+        t.normal_deltas.push_back(dn);
+      }
+      for (const std::uint32_t i : moved) pf[i] = rig.positions[i];
     }
+    std::vector<glm::vec3> sum_dp(n), sum_dn(n);
     for (const auto& info : facs::kDefaultControls) {
-      std::vector<glm::vec3> dp(n, glm::vec3(0)), dn(n, glm::vec3(0));
+      MorphTarget t;
       if (info.au != 0) {
-        dp = dense[info.au].first;
-        dn = dense[info.au].second;
+        t = sparse.at(info.au);
       } else {
+        std::fill(sum_dp.begin(), sum_dp.end(), glm::vec3(0));
+        std::fill(sum_dn.begin(), sum_dn.end(), glm::vec3(0));
         for (int au : facs::composite_aus(info.composite)) {
-          const auto& d = dense.at(au);
-          for (std::size_t i = 0; i < n; ++i) {
-            dp[i] += d.first[i];
-            dn[i] += d.second[i];
+          const MorphTarget& d = sparse.at(au);
+          for (std::size_t j = 0; j < d.indices.size(); ++j) {
+            sum_dp[d.indices[j]] += d.position_deltas[j];
+            sum_dn[d.indices[j]] += d.normal_deltas[j];
           }
         }
+        for (std::size_t i = 0; i < n; ++i) {
+          if (sum_dp[i] == glm::vec3(0) && sum_dn[i] == glm::vec3(0)) continue;
+          t.indices.push_back(static_cast<std::uint32_t>(i));
+          t.position_deltas.push_back(sum_dp[i]);
+          t.normal_deltas.push_back(sum_dn[i]);
+        }
       }
-      MorphTarget t;
       t.name = std::string(info.code);
-      for (std::size_t i = 0; i < n; ++i) {
-        if (dp[i] == glm::vec3(0) && dn[i] == glm::vec3(0)) continue;
-        t.indices.push_back(static_cast<std::uint32_t>(i));
-        t.position_deltas.push_back(dp[i]);
-        t.normal_deltas.push_back(dn[i]);
-      }
       rig.targets.push_back(std::move(t));
     }
   }
