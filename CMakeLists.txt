@@ -17,6 +17,17 @@ function(mien_unity target)
   endif()
 endfunction()
 
+# The fuzz build's coverage instrumentation (-fsanitize=fuzzer-no-link, the `asan` preset)
+# is for what the fuzz targets link: the libraries. Programs no fuzzer links (the test
+# suites, the CLIs, the seed writer) are compiled without it: it makes the ASan tree's
+# heaviest files ~25 % slower to compile and gives those programs nothing
+# (docs/reliability.md, "CI time").
+function(mien_no_fuzz_coverage target)
+  if(CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
+    target_compile_options(${target} PRIVATE -fno-sanitize=fuzzer-no-link)
+  endif()
+endfunction()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

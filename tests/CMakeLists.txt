@@ -13,6 +13,7 @@ function(mien_add_test name)
   # the build's -O3, and -O1 compiles the GoogleTest-heavy test files ~35% faster
   # (docs/reliability.md, "CI time").
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  mien_no_fuzz_coverage(${name})
   target_compile_definitions(${name} PRIVATE
     MIEN_SHARED_DIR="${MIEN_SHARED_DIR}"
     MIEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

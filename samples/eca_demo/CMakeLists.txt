@@ -52,6 +52,7 @@ endif()
 add_custom_target(mien_eca_bank ALL DEPENDS "${MIEN_ECA_BANK}")
 
 add_executable(mien-eca-demo src/main.cpp)
+mien_no_fuzz_coverage(mien-eca-demo)
 target_include_directories(mien-eca-demo PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_compile_definitions(mien-eca-demo PRIVATE MIEN_ECA_DEFAULT_BANK="${MIEN_ECA_BANK}")
 target_link_libraries(mien-eca-demo PRIVATE mien_eca mien::rig mien::bank_writer mien::warnings)

@@ -18,6 +18,7 @@ set(MIEN_FUZZ_TIMEOUT 10 CACHE STRING "libFuzzer -timeout: seconds one input may
 # The seed corpora, written by the build into seeds/<target>/.
 set(_seeds "${CMAKE_CURRENT_BINARY_DIR}/seeds")
 add_executable(mien_fuzz_make_seeds make_seeds.cpp)
+mien_no_fuzz_coverage(mien_fuzz_make_seeds)
 target_link_libraries(mien_fuzz_make_seeds PRIVATE mien::bank_writer mien::rig nlohmann_json::nlohmann_json
   mien::warnings)
 set(_rules_txt "${PROJECT_SOURCE_DIR}/samples/eca_demo/data/rules.txt")

@@ -46,6 +46,7 @@ add_subdirectory(studio)
 file(GLOB _cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_LIST_DIR}/cli/*.cpp")
 add_executable(mien-evolver ${_cli_sources})
 mien_unity(mien-evolver)
+mien_no_fuzz_coverage(mien-evolver)
 target_include_directories(mien-evolver PRIVATE "${CMAKE_CURRENT_LIST_DIR}/cli")
 target_link_libraries(mien-evolver PRIVATE mien::evolver_core mien::rig mien::studio mien::runtime
   mien::bank_writer nlohmann_json::nlohmann_json mien::warnings)

@@ -16,6 +16,7 @@ target_link_libraries(mien_rig
 target_compile_features(mien_rig PUBLIC cxx_std_20)
 
 add_executable(mien-rig-gen "${CMAKE_CURRENT_LIST_DIR}/gen/main.cpp")
+mien_no_fuzz_coverage(mien-rig-gen)
 target_link_libraries(mien-rig-gen PRIVATE mien::rig mien::warnings)
 
 set(MIEN_DEFAULT_HEAD_GLB "${PROJECT_BINARY_DIR}/default_head.glb" CACHE INTERNAL "Generated default head")
