@@ -13,6 +13,15 @@ target_include_directories(mien_runtime_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}
 target_compile_options(mien_runtime_tests PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 find_package(Threads REQUIRED)
 target_link_libraries(mien_runtime_tests PRIVATE Threads::Threads)
+# Three unity files (docs/reliability.md, "CI time"); a group holds files whose
+# file-local helpers (Fixture, make(), run(), ...) do not share names.
+if(MIEN_UNITY_BUILD)
+  set_target_properties(mien_runtime_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(expresser_test.cpp bank_test.cpp rig_map_test.cpp emotion_test.cpp result_test.cpp
+    PROPERTIES UNITY_GROUP runtime_a)
+  set_source_files_properties(layers_test.cpp crowd_test.cpp PROPERTIES UNITY_GROUP runtime_b)
+  set_source_files_properties(liveliness_test.cpp preview_test.cpp PROPERTIES UNITY_GROUP runtime_c)
+endif()
 
 # Its own executable: it replaces the global operator new to count allocations
 # (tests/support/counting_new.cpp).
