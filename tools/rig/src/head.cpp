@@ -313,17 +313,36 @@ class Head {
     return e;
   }
 
-  // Displacement field of an AU on a skin vertex with neutral position p0.
-  glm::dvec3 skin_field(int au, const SkinVertex& v, const glm::dvec3& p0) const {
+  // Skin vertex i's weights that every AU's field uses and no AU changes, computed once
+  // for all AUs (set_up_fields) from its neutral position.
+  struct FieldBase {
+    double front;   // 0 at the back of the head
+    double up, lo;  // mouth_side(+1) and mouth_side(-1)
+  };
+  std::vector<FieldBase> field_base_;
+
+  void set_up_fields() {
+    field_base_.resize(skin_count_);
+    for (std::size_t i = 0; i < skin_count_; ++i) {
+      const SkinVertex& v = skin_[i];
+      const double y0 = neutral_[i].y;
+      field_base_[i] = {smoothstep(0.2, 0.5, std::cos(v.th)), mouth_side(v, +1, y0), mouth_side(v, -1, y0)};
+    }
+  }
+
+  // Displacement field of an AU on skin vertex i (neutral position p0 = neutral_[i]).
+  glm::dvec3 skin_field(int au, std::size_t i) const {
+    const SkinVertex& v = skin_[i];
+    const glm::dvec3& p0 = neutral_[i];
     // sx: the side (+1 the subject's left), ramped through 0 over the 3 mm either side of
     // the mid-plane so that sideways motions vanish there and both halves stay mirror images
     const double x0 = p0.x, y0 = p0.y, ax = std::abs(x0), sx = std::clamp(x0 / 0.003, -1.0, 1.0);
-    const double front = smoothstep(0.2, 0.5, std::cos(v.th));
+    const double front = field_base_[i].front;
     if (front <= 0) return {};
     const double brow_gate = smoothstep(kEyeY + 0.003, kEyeY + 0.013, y0);
     const double lid_gate = smoothstep(kEyeY + 0.002, kEyeY + 0.010, y0);
     const double Ym = kMouthY, mw = kMouthHalfW;
-    const double up = mouth_side(v, +1, y0), lo = mouth_side(v, -1, y0);
+    const double up = field_base_[i].up, lo = field_base_[i].lo;
     glm::dvec3 d(0);
     switch (au) {
       case 1:
@@ -558,7 +577,7 @@ class Head {
         const double dy = lid_offset(v, e.lids);
         p = dy == rest_lid_dy_[i] ? rest_skin_[i] : skin_point_at(v, v.y + dy);
       }
-      if (au != 0) p += skin_field(au, v, neutral_[i]);
+      if (au != 0) p += skin_field(au, i);
       if (e.jaw_deg != 0) {
         const double w = jaw_weight(v, neutral_[i]);
         p += w * (rot_x(neutral_[i], kJawPivot, e.jaw_deg) - neutral_[i]);
@@ -1134,6 +1153,7 @@ class Head {
       for (std::size_t c = 0; c < rig.triangles.size(); ++c)
         corner_tri[fill[rig.triangles[c]]++] = static_cast<std::uint32_t>(c / 3);
     }
+    set_up_fields();
     std::vector<glm::vec3> pf(rig.positions);
     std::vector<std::uint8_t> near(n, 0);
     std::vector<std::uint32_t> moved;
