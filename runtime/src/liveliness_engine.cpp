@@ -96,14 +96,14 @@ Dials dials_of(const LivelinessOptions& o) noexcept {
           clamp01(o.head_motion) * live};
 }
 
-// One blink's curve at t seconds into it.
-float single_blink(float t, float close, float closed, float open) noexcept {
+// One blink's curve at t seconds into it (inv_close = 1 / close, inv_open = 1 / open).
+float single_blink(float t, float close, float closed, float open, float inv_close, float inv_open) noexcept {
   if (t < 0.0f) return 0.0f;
-  if (t < close) return ease(t / close);
+  if (t < close) return ease(t * inv_close);
   t -= close;
   if (t < closed) return 1.0f;
   t -= closed;
-  if (t < open) return 1.0f - ease(t / open);
+  if (t < open) return 1.0f - ease(t * inv_open);
   return 0.0f;
 }
 
@@ -123,8 +123,8 @@ float blink_curve(const State& s) noexcept {
   if (s.blink_t < 0.0f) return 0.0f;
   const BlinkShape sh = shape_of(s, s.double_blink);
   const float second = sh.one + sh.gap;
-  if (s.double_blink && s.blink_t >= second) return single_blink(s.blink_t - second, sh.close, sh.closed, sh.open);
-  return single_blink(s.blink_t, sh.close, sh.closed, sh.open);
+  const float t = s.double_blink && s.blink_t >= second ? s.blink_t - second : s.blink_t;
+  return single_blink(t, sh.close, sh.closed, sh.open, s.inv_blink_close, s.inv_blink_open);
 }
 
 // A log-normal wait with mean 1 (in units of the mean interval): exp(sigma z - sigma^2/2).
@@ -145,13 +145,13 @@ void new_fixation(State& s, const LivelinessOptions& o, const Context& c, float 
   const float u = rnd::uniform01(s.rng);  // drawn always: the stream does not depend on the branch
   s.eye_contact = gaze_dial <= 0.0f || c.look_at || u < share;
   if (s.eye_contact) {
-    s.away_yaw = s.away_pitch = 0.0f;
+    s.f[kAwayYaw] = s.f[kAwayPitch] = 0.0f;
     return;
   }
   const float size = nonneg(g.away_degrees) * (0.5f + rnd::uniform01(s.rng));
   const double dir = kTwoPi * static_cast<double>(rnd::uniform01(s.rng));
-  s.away_yaw = size * static_cast<float>(std::cos(dir));
-  s.away_pitch = kAwayPitchShare * size * static_cast<float>(std::sin(dir));
+  s.f[kAwayYaw] = size * static_cast<float>(std::cos(dir));
+  s.f[kAwayPitch] = kAwayPitchShare * size * static_cast<float>(std::sin(dir));
 }
 
 float per_degree(float range) noexcept { return range > 0.0f && range < 1e30f ? 1.0f / range : 0.0f; }
@@ -198,6 +198,8 @@ void refresh(State& s, const LivelinessOptions& o, float dt) noexcept {
   s.f[kBlinkClose] = duration(bo.close_seconds);
   s.f[kBlinkClosed] = nonneg(bo.closed_seconds);
   s.f[kBlinkOpen] = duration(bo.open_seconds);
+  s.inv_blink_close = 1.0f / s.f[kBlinkClose];  // durations are >= kTinyTime
+  s.inv_blink_open = 1.0f / s.f[kBlinkOpen];
   s.f[kBlinkGap] = nonneg(bo.double_gap_seconds);
   s.enabled = o.enabled;
 }
@@ -470,7 +472,7 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   if (gaze_dial > 0.0f) {
     s.fixation_wait -= dt;
     if (s.fixation_wait <= 0.0f) new_fixation(s, o, c, gaze_dial);
-    if (c.look_at && !s.eye_contact) s.eye_contact = true, s.away_yaw = s.away_pitch = 0.0f;
+    if (c.look_at && !s.eye_contact) s.eye_contact = true, s.f[kAwayYaw] = s.f[kAwayPitch] = 0.0f;
     s.micro_wait -= dt;
     if (s.micro_wait <= 0.0f) {
       s.micro_wait = std::max(s.micro_wait + kMicroMinSeconds + rnd::exponential(s.rng, kMicroMeanSeconds),
@@ -481,7 +483,7 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
     }
   } else {  // no idle gaze: on the viewer (or the target), no jitter
     s.eye_contact = true;
-    s.away_yaw = s.away_pitch = s.f[kMicroYaw] = s.f[kMicroPitch] = 0.0f;
+    s.f[kAwayYaw] = s.f[kAwayPitch] = s.f[kMicroYaw] = s.f[kMicroPitch] = 0.0f;
   }
   s.look_at = c.look_at;
 
@@ -495,8 +497,6 @@ void prepare(State& s, const LivelinessOptions& o, const Context& c, float dt) n
   }
 
   // --- what the filters read this step ------------------------------------------------
-  s.f[kAwayYaw] = s.away_yaw;
-  s.f[kAwayPitch] = s.away_pitch;
   s.f[kLookYaw] = c.look_at ? finite_or_zero(c.look_yaw) : 0.0f;
   s.f[kLookPitch] = c.look_at ? finite_or_zero(c.look_pitch) : 0.0f;
   s.f[kDt] = dt;

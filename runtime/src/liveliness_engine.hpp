@@ -48,6 +48,7 @@ enum Field : std::uint8_t {
   kTurns, kActive,  // kTurns, kActive: 1 or 0
   // read only, set by step() before the filters run (the ranges and the per-step
   // coefficients when the options or dt change: options_changed())
+  // (kAwayYaw, kAwayPitch: the current glance away, 0 while in eye contact)
   kDriftTarget, kDialHead, kKDrift, kAwayYaw, kAwayPitch, kMicroYaw, kMicroPitch, kDialGaze,
   kLookYaw, kLookPitch, kEyeRangeYaw, kEyeRangePitch, kHeadRangeYaw, kHeadRangePitch,
   kComfortYaw, kComfortPitch, kHeadA, kHeadB, kDt, kKEye, kBreathStep, kDialBreath, kKBreath,
@@ -75,9 +76,10 @@ struct State {
   float blink_t = -1.0f;     // seconds into the current blink event, < 0: none
   float blink_rest = 0.0f;   // seconds until a blink may start again (min_interval_seconds)
   std::uint32_t blinks = 0;  // blinks started (each blink of a double counts)
-  // idle gaze: the glance away, the fixation timer, the microsaccade timer, the head
-  // drift's timer (the jitter and the drift target are in f)
-  float away_yaw = 0.0f, away_pitch = 0.0f;  // the current glance away (0 while in eye contact)
+  // 1 / f[kBlinkClose] and 1 / f[kBlinkOpen] (refresh()): no division inside a blink
+  float inv_blink_close = 0.0f, inv_blink_open = 0.0f;
+  // idle gaze: the fixation timer, the microsaccade timer, the head drift's timer (the
+  // glance away, the jitter and the drift target are in f)
   float fixation_wait = 0.0f;
   float micro_wait = 0.0f;
   float drift_wait = 0.0f;

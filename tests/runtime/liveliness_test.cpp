@@ -301,8 +301,8 @@ TEST(Liveliness, GlancesAwayAreAboutAwayDegreesAndMicrosaccadesSmall) {
   for (long i = 0; i < 3600L * 60; ++i) {
     live::step(sim.s, sim.o, sim.c, kFps60);
     const LivelinessStatus st = live::status(sim.s);
-    if (st.eye_contact != contact || sim.s.away_yaw != away_yaw || sim.s.away_pitch != away_pitch) {
-      contact = st.eye_contact, away_yaw = sim.s.away_yaw, away_pitch = sim.s.away_pitch, since = 0.0f;
+    if (st.eye_contact != contact || sim.s.f[live::kAwayYaw] != away_yaw || sim.s.f[live::kAwayPitch] != away_pitch) {
+      contact = st.eye_contact, away_yaw = sim.s.f[live::kAwayYaw], away_pitch = sim.s.f[live::kAwayPitch], since = 0.0f;
       if (!contact) {  // one sample per glance: its size
         away_sum += std::hypot(away_yaw, 2.0f * away_pitch);
         ++away_n;
