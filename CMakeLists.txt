@@ -18,10 +18,9 @@ function(mien_unity target)
 endfunction()
 
 # The fuzz build's coverage instrumentation (-fsanitize=fuzzer-no-link, the `asan` preset)
-# is for what the fuzz targets link: the libraries. Programs no fuzzer links (the test
-# suites, the CLIs, the seed writer) are compiled without it: it makes the ASan tree's
-# heaviest files ~25 % slower to compile and gives those programs nothing
-# (docs/reliability.md, "CI time").
+# is for what the fuzz targets link: the libraries. The big programs no fuzzer links (the
+# test suites, the CLIs, the seed writer) are compiled without it: it makes their files
+# ~10 % slower to compile and gives them nothing (docs/reliability.md, "CI time").
 function(mien_no_fuzz_coverage target)
   if(CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
     target_compile_options(${target} PRIVATE -fno-sanitize=fuzzer-no-link)

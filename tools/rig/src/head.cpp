@@ -560,8 +560,8 @@ class Head {
   static constexpr glm::dvec3 kNeckPivot{0.0, -0.100, -0.010};
   static constexpr glm::dvec3 kTiltPivot{0.0, -0.165, -0.010};
 
-  // All vertex positions with one AU at weight 1 (au == 0: neutral).
-  // the mesh with AU `au` at full strength, into `out` (resized to the mesh)
+  // All vertex positions with one AU at weight 1 (au == 0: neutral), into `out` (resized
+  // to the mesh). The AUs' fields need set_up_fields() first.
   void pose(int au, std::vector<glm::dvec3>& out) const {
     const AuEffect e = au_effect(au);
     // most AUs leave the lids alone: their skin starts from the rest surface (rest_skin_)
@@ -1140,7 +1140,7 @@ class Head {
       }
     }
 
-    // targets: the 33 AUs, then the composites as sums of their AUs. An AU moves a
+    // targets: the 37 AUs, then the composites as sums of their AUs. An AU moves a
     // region of the face, so its normals change only on the triangles round the vertices
     // it moves: those are summed again, per vertex in the order smooth_normals() sums
     // them, and the deltas are kept sparse (the same values as a whole-mesh recompute).
@@ -1182,8 +1182,7 @@ class Head {
             const auto a = rig.triangles[tri], b = rig.triangles[tri + 1], c = rig.triangles[tri + 2];
             acc += glm::cross(pf[b] - pf[a], pf[c] - pf[a]);
           }
-          const float l = glm::length(acc);
-          dn = (l > 1e-20f ? acc / l : glm::vec3(0, 0, 1)) - rig.normals[i];
+          dn = vertex_normal(acc) - rig.normals[i];
         }
         if (glm::length(dp) <= 1e-7f && glm::length(dn) <= 1e-5f) continue;
         t.indices.push_back(static_cast<std::uint32_t>(i));

@@ -74,10 +74,7 @@ std::vector<glm::vec3> smooth_normals(const std::vector<glm::vec3>& positions,
     acc[b] += fn;
     acc[c] += fn;
   }
-  for (auto& v : acc) {
-    const float l = glm::length(v);
-    v = l > 1e-20f ? v / l : glm::vec3(0, 0, 1);
-  }
+  for (auto& v : acc) v = vertex_normal(v);
   return acc;
 }
 

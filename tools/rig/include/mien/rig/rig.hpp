@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/geometric.hpp>
 
 #include "mien/deformer.hpp"
 
@@ -68,6 +69,11 @@ struct Rig {
 void check_rig(const Rig& rig, const std::string& what);
 
 // Area-weighted smooth vertex normals of a triangle mesh (unit; (0,0,1) for unused vertices).
+// vertex_normal() is one vertex's, from the sum of its faces' cross products.
+inline glm::vec3 vertex_normal(const glm::vec3& face_sum) {
+  const float l = glm::length(face_sum);
+  return l > 1e-20f ? face_sum / l : glm::vec3(0, 0, 1);
+}
 std::vector<glm::vec3> smooth_normals(const std::vector<glm::vec3>& positions,
                                       const std::vector<std::uint32_t>& triangles);
 
