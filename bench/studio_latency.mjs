@@ -8,7 +8,8 @@
 // responsive, about ten cell draws a second here). The server's part is also measured
 // with no browser running (the browser competes for the cores). The same wait is also
 // timed inside the page (from the Enter key's event to the GPU done drawing the eight),
-// without the test driver's round trips.
+// without the test driver's round trips. The driver's figures poll once per animation
+// frame, which under software GL is 100-300 ms: up to one frame more than the wait.
 //
 //   MIEN_EVOLVER=build/release/tools/evolver/mien-evolver node bench/studio_latency.mjs [generations]
 //
@@ -78,14 +79,22 @@ for (const population of [100, 10000]) {
       await page.waitForFunction(() => [...document.querySelectorAll('#generation .candidate .rating')]
         .every((e) => e.textContent.trim() === '5'));
       const next = page.waitForResponse((r) => r.url().includes('/api/next'));
+      ++g;
+      // Both waits start with the key press and poll once per animation frame: the new
+      // state in the page, and the eight drawn and shown (the grid of generation g ready
+      // and visible: waitGeneration's conditions, in one poll, so that the driver's own
+      // polls do not add frames in series to the figure).
       const t0 = Date.now();
+      const stateShown = page.waitForFunction((gen) => window.mienState?.run?.generation === gen, g)
+        .then(() => inPage.push(Date.now() - t0));
+      const eightShown = page.waitForFunction((gen) => {
+        const grid = document.querySelector('#generation');
+        return grid && grid.dataset.ready === '1' && grid.dataset.generation === String(gen) && !grid.hidden;
+      }, g).then(() => total.push(Date.now() - t0));
       await page.keyboard.press('Enter');
       const answer = await (await next).json();
-      ++g;
-      await page.waitForFunction((gen) => window.mienState && window.mienState.run && window.mienState.run.generation === gen, g);
-      inPage.push(Date.now() - t0);
-      await waitGeneration(page, g);
-      total.push(Date.now() - t0);
+      await Promise.all([stateShown, eightShown]);
+      await waitGeneration(page, g);   // the same conditions as the tests wait for
       server.push(answer.next_ms);
     }
     const timed = await page.evaluate(() => window.mienLatency);
