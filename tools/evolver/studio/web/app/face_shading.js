@@ -21,8 +21,8 @@
 //  - a skin material: the rig's own base colour, textures and vertex colours, Blinn-Phong
 //    with skin's reflectance and a rim term (skinMaterial), both sides drawn, with back
 //    faces (the inside of the mouth and lids) dim and unlit, as the CPU renderer shades
-//    them (there albedo × 0.1, here × SHADING.backFace in linear light: a cavity reads
-//    dim, not black).
+//    them (there albedo × 0.1 in display values, here × SHADING.backFace in linear light,
+//    about twice as bright: a cavity reads dim, not black).
 // Lights (addFaceLights): a portrait set-up like the CPU renderer's: the key above the
 // camera and to the viewer's left (SHADING.keySide mirrors it), a fill from the right, a
 // low fill under the key's side, a sky/ground hemisphere whose ground is a warm bounce
@@ -37,8 +37,9 @@ export const SHADING = {
   creasePercentile: 0.99, // the rig's Δκ at this percentile darkens by creaseMax·0.9
   cavityMax: 0.3,        // most the cavity term darkens (deepest interior)
   cavityDepth: 0.08,     // depth below the front envelope (share of the face's width) at full cavity
-  backFace: 0.25,        // back faces: albedo × this, unlit (0.6 until 2026-12-21: on ICT-FaceKit
-                         // the lids' insides above the drawn eyeballs read as pale grey arcs)
+  backFace: 0.03,        // back faces: albedo × this in linear light, unlit: ≈ 0.2 × in display
+                         // values, twice the CPU renderer's 0.1 (0.6, then 0.25 until 2026-12-22:
+                         // on ICT-FaceKit the lids' insides above the drawn eyeballs read as grey arcs)
   specular: 0.028,       // skin's reflectance at normal incidence (skinMaterial)
   shininess: 28,         // Blinn exponent, as the CPU renderer's key highlight
   rim: 0.05,             // (1 − n·v)³ × this added in linear light (the CPU renderer adds × 0.10 to display values)
