@@ -371,24 +371,27 @@ void expect_painted_glb(const std::filesystem::path& path, const Rig& rig) {
   ASSERT_EQ(back.vertex_count(), rig.vertex_count());
   ASSERT_EQ(back.target_names(), rig.target_names());
   for (std::size_t v = 0; v < rig.vertex_count(); v += 97) EXPECT_EQ(back.positions[v], rig.positions[v]);
+  // The painted file loads as the rig with the brows added: the colours the renderer shows
+  // (these rigs give none, so the loader's skin tone) with the brows mixed in, and a
+  // viewer of the file (the studio page) gets the same colours.
+  Rig want = rig;
+  add_brows(want, p);
   std::vector<float> w(rig.vertex_count(), 0.0f);
   for (const Brow& b : p.brows)
     for (std::size_t k = 0; k < b.vertices.size(); ++k) w[b.vertices[k]] = b.weights[k];
-  std::size_t painted_count = 0, white = 0;
+  std::size_t painted_count = 0, kept = 0;
   for (std::size_t v = 0; v < rig.vertex_count(); ++v) {
-    if (w[v] > 0) {
-      ++painted_count;
-      const glm::vec3 want = glm::vec3(1.0f) + (p.colour - glm::vec3(1.0f)) * w[v];
-      EXPECT_LT(glm::length(back.colors[v] - want), 1e-5f) << "brow vertex " << v;
-    } else if (back.colors[v] == glm::vec3(1.0f)) {
-      ++white;                                     // a primitive that got COLOR_0: 1, the material's colour as it was
-    } else if (back.colors[v] != rig.colors[v]) {  // else: a primitive without brows, untouched
-      ADD_FAILURE() << "vertex " << v << " changed colour outside the brows";
+    if (glm::length(back.colors[v] - want.colors[v]) > 1e-5f) {
+      ADD_FAILURE() << "vertex " << v << (w[v] > 0 ? " (brow)" : "") << ": colour (" << back.colors[v].x << ", "
+                    << back.colors[v].y << ", " << back.colors[v].z << "), the renderer's (" << want.colors[v].x << ", "
+                    << want.colors[v].y << ", " << want.colors[v].z << ")";
       return;
     }
+    if (w[v] > 0) ++painted_count;
+    else if (back.colors[v] == rig.colors[v] && back.colors[v] != glm::vec3(1.0f)) ++kept;
   }
   EXPECT_EQ(painted_count, p.brows[0].vertices.size() + p.brows[1].vertices.size());
-  EXPECT_GT(white, painted_count) << "the rest of the painted primitive keeps its colour";
+  EXPECT_GT(kept, painted_count) << "the rest of the painted primitive has the rig's colours, not white";
   // a file that is not the rig's (another vertex count) and a rig without brows: unchanged
   EXPECT_EQ(glb_with_brows(file, default_rig(), p), file);
   EXPECT_EQ(glb_with_brows(file, rig, BrowPlacement{}), file);

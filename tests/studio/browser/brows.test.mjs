@@ -97,8 +97,9 @@ test('ICT-FaceKit: the studio draws brows that follow the brow targets', {
     };
     const lum = Object.fromEntries(cells.map((c) => [c.name, lumOf(c.el)]));
 
-    // the brow vertices: the ones whose colour the painted COLOR_0 darkened (the base colour
-    // face_shading.js keeps per vertex; the cavity term alone darkens by at most 0.3)
+    // the brow vertices: the ones whose colour the painted COLOR_0 darkened below half the
+    // mesh's lightest (the base colour face_shading.js keeps per vertex, the skin tone;
+    // the cavity term alone darkens by at most 0.3)
     const rest = cells[0].cell;
     rest.scene.updateMatrixWorld(true);
     const meshes = [];
@@ -111,8 +112,10 @@ test('ICT-FaceKit: the studio draws brows that follow the brow targets', {
     for (const m of meshes) {
       const col = m.geometry.getAttribute('color'), pos = m.geometry.getAttribute('position'), nrm = m.geometry.getAttribute('normal');
       const v = new THREE.Vector3();
+      let lightest = 0;
+      for (let i = 0; i < col.count; ++i) lightest = Math.max(lightest, col.getX(i));
       for (let i = 0; i < col.count; ++i) {
-        if (col.getX(i) >= 0.5 || (nrm && nrm.getZ(i) < 0.3)) continue;
+        if (col.getX(i) >= 0.5 * lightest || (nrm && nrm.getZ(i) < 0.3)) continue;
         v.fromBufferAttribute(pos, i).applyMatrix4(m.matrixWorld);
         brow[v.x > midX ? 'left' : 'right'].push(toPx(v));
       }

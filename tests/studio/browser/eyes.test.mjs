@@ -15,10 +15,12 @@ const slider = (control) => `#editor input[type=range][data-control="${control}"
 
 // The editor preview's cell: its eyeballs (world position, radius, rotation, the
 // world direction of the eye's front), the head's world bounds (the model alone), and
-// on the canvas, around each eye, the centroid of the iris-coloured pixels.
+// on the canvas, around each eye, the centroid of the iris-coloured pixels the eyeballs
+// put there (the cell is drawn once more without them to tell their pixels from the
+// skin's: a skin tone is as brown as the iris).
 function inspect(page, placement) {
   const forward = Object.fromEntries(placement.eyes.map((e) => [`eyeball-${e.side}`, e.forward || [0, 0, 1]]));
-  return page.evaluate((forward) => {
+  return page.evaluate(async (forward) => {
     const viewer = window.mienViewer;
     const cell = [...viewer.cells].find((c) => c.el.closest('#editor-preview'));
     if (!cell || !cell.model) return null;
@@ -26,10 +28,24 @@ function inspect(page, placement) {
     const Box3 = viewer.rig.box.constructor;
     const head = new Box3().setFromObject(cell.model);
     const gl = document.getElementById('gl');
-    const c = document.createElement('canvas');
-    c.width = gl.width; c.height = gl.height;
-    const ctx = c.getContext('2d');
-    ctx.drawImage(gl, 0, 0);
+    const snapshot = () => {
+      const c = document.createElement('canvas');
+      c.width = gl.width; c.height = gl.height;
+      const ctx = c.getContext('2d', { willReadFrequently: true });
+      ctx.drawImage(gl, 0, 0);
+      return ctx;
+    };
+    const redrawn = () => new Promise((resolve) => {
+      cell.shownKey = null;
+      const check = () => (cell.shownKey === cell.pose ? requestAnimationFrame(() => resolve()) : requestAnimationFrame(check));
+      requestAnimationFrame(check);
+    });
+    const ctx = snapshot();
+    for (const g of cell.eyes) g.visible = false;
+    await redrawn();
+    const bare = snapshot();
+    for (const g of cell.eyes) g.visible = true;
+    await redrawn();
     const r = cell.el.getBoundingClientRect();
     const toScreen = (v) => {
       const p = v.clone().project(cell.camera);
@@ -43,16 +59,19 @@ function inspect(page, placement) {
       // the eye's front at rest: the placement's forward in the group's frame
       const fwd = g.position.clone().set(...(forward[g.name] || [0, 0, 1])).normalize();
       const front = fwd.applyQuaternion(g.getWorldQuaternion(g.quaternion.clone()));
-      // iris pixels (brown: red well above blue) in a window of twice the eye's radius
+      // iris pixels (brown: red well above blue) in a window of twice the eye's radius,
+      // where the eyeballs change the picture
       const [cx, cy] = toScreen(centre);
       const edge = toScreen(centre.clone().setX(centre.x + radius));
       const w = Math.max(3, Math.ceil(Math.abs(edge[0] - cx) * 2));
       const x0 = Math.round(cx - w), y0 = Math.round(cy - w);
       const d = ctx.getImageData(x0, y0, 2 * w + 1, 2 * w + 1).data;
+      const b = bare.getImageData(x0, y0, 2 * w + 1, 2 * w + 1).data;
       let n = 0, sx = 0, light = 0;
       for (let y = 0; y <= 2 * w; ++y) {
         for (let x = 0; x <= 2 * w; ++x) {
           const i = 4 * (y * (2 * w + 1) + x);
+          if (Math.abs(d[i] - b[i]) + Math.abs(d[i + 1] - b[i + 1]) + Math.abs(d[i + 2] - b[i + 2]) <= 30) continue;
           if (d[i] - d[i + 2] > 30 && d[i] > 40) { n++; sx += x0 + x; }
           if (d[i] > 200 && d[i + 1] > 200 && d[i + 2] > 190) light++;
         }

@@ -296,20 +296,25 @@ std::vector<std::uint8_t> paint_glb(std::span<const std::uint8_t> glb, const Rig
     // the material's base colour factor (what viewers multiply COLOR_0 by) and, as the
     // loader reads it, whether its vertex colours are the colour itself or a multiplier
     glm::vec3 factor(1.0f);
+    bool texture = false;
     const int mat = prim.value("material", -1);
     if (mat >= 0 && j.contains("materials") && std::size_t(mat) < j["materials"].size()) {
-      const auto f = j["materials"][std::size_t(mat)]
-                         .value("pbrMetallicRoughness", nlohmann::json::object())
-                         .value("baseColorFactor", std::vector<float>{1, 1, 1, 1});
+      const auto pbr = j["materials"][std::size_t(mat)].value("pbrMetallicRoughness", nlohmann::json::object());
+      const auto f = pbr.value("baseColorFactor", std::vector<float>{1, 1, 1, 1});
       if (f.size() >= 3) factor = glm::clamp(glm::vec3(f[0], f[1], f[2]), 0.0f, 1.0f);
+      texture = pbr.contains("baseColorTexture");
     }
-    const bool white =
-        glm::all(glm::greaterThanEqual(factor, glm::vec3(0.999f))) || factor == glm::vec3(0.80f, 0.64f, 0.55f);
+    const bool white_factor = glm::all(glm::greaterThanEqual(factor, glm::vec3(0.999f)));
+    const bool white = white_factor || factor == glm::vec3(0.80f, 0.64f, 0.55f);
+    // a primitive that gives no colour at all (no vertex colours, no texture, a white or
+    // no base colour) is shown in the loader's skin tone, as the renderer shows it
+    const bool no_colour = old_colour < 0 && white_factor && !texture;
     std::vector<float> colours(std::size_t(pl.count) * 3);
     for (std::uint32_t i = 0; i < pl.count; ++i) {
       const std::uint32_t v = pl.first + i;
       glm::vec3 c(1.0f);
       if (old_colour >= 0) c = white ? rig.colors[v] : rig.colors[v] / glm::max(factor, glm::vec3(1e-6f));
+      else if (no_colour) c = rig.colors[v];
       if (weight[v] > 0) c += (brows.colour / glm::max(factor, glm::vec3(1e-6f)) - c) * weight[v];
       c = glm::clamp(c, 0.0f, 1.0f);
       for (int k = 0; k < 3; ++k) colours[3 * i + std::size_t(k)] = c[k];

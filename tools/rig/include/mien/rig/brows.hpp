@@ -52,10 +52,13 @@ void add_brows(Rig& rig, const BrowPlacement& brows);
 // painted in: each primitive that holds brow vertices gets a COLOR_0 (float RGB), which
 // viewers multiply with the primitive's own material (glTF 2.0, 3.9.2: COLOR_0 "acts as an
 // additional linear multiplier to base color", i.e. to the base colour factor and texture).
-// It is 1 where the primitive had no vertex colours, its own colours where it had them,
-// and at each brow vertex that colour mixed towards brows.colour / the material's base
-// colour factor by the vertex's weight, as add_brows() mixes it into the renderer's
-// colours. Nothing else in the file changes (nodes, materials, textures, targets,
+// It is its own colours where the primitive had them; where it had none, the loader's
+// colours (load_gltf's skin tone) if its material gives no colour either (no base colour
+// texture and a white or no base colour factor: glTF's default), so the studio shows the
+// rig in the colours the renderer shows it, else 1 (the material's colour and texture as
+// they were); and at each brow vertex that colour mixed towards brows.colour / the
+// material's base colour factor by the vertex's weight, as add_brows() mixes it into the
+// renderer's colours. Nothing else in the file changes (nodes, materials, textures, targets,
 // animations; the new data is appended to the binary chunk). Returns `glb` unchanged when
 // there are no brows, when it is not a .glb whose first buffer is its binary chunk, or
 // when its triangle primitives, in the loader's order (the scene's node trees depth first,
