@@ -82,8 +82,8 @@ for (const population of [100, 10000]) {
       ++g;
       // Both waits start with the key press and poll once per animation frame: the new
       // state in the page, and the eight drawn and shown (the grid of generation g ready
-      // and visible: waitGeneration's conditions, in one poll, so that the driver's own
-      // polls do not add frames in series to the figure).
+      // and not hidden, in one poll, so that the driver's own polls do not add frames in
+      // series to the figure; waitGeneration, after, also checks Playwright's visibility).
       const t0 = Date.now();
       const stateShown = page.waitForFunction((gen) => window.mienState?.run?.generation === gen, g)
         .then(() => inPage.push(Date.now() - t0));
@@ -91,9 +91,11 @@ for (const population of [100, 10000]) {
         const grid = document.querySelector('#generation');
         return grid && grid.dataset.ready === '1' && grid.dataset.generation === String(gen) && !grid.hidden;
       }, g).then(() => total.push(Date.now() - t0));
+      const shown = Promise.all([stateShown, eightShown]);
+      shown.catch(() => {});   // awaited below; a failed press must not leave it unhandled
       await page.keyboard.press('Enter');
       const answer = await (await next).json();
-      await Promise.all([stateShown, eightShown]);
+      await shown;
       await waitGeneration(page, g);   // the same conditions as the tests wait for
       server.push(answer.next_ms);
     }

@@ -351,9 +351,9 @@ std::vector<std::uint8_t> file_bytes(const std::filesystem::path& p) {
 }
 
 // The rig file with the brows painted in as COLOR_0 (what the studio page loads), read
-// back: the same mesh (positions, targets), colour 1 (the material's own, unchanged)
-// everywhere but the placement's brow vertices, and there the brow colour mixed in by
-// each vertex's weight; on Face Cap (four meshes, the brows in the third) the vertex
+// back: the same mesh (positions, targets) and the colours of the rig with add_brows (these
+// rigs give no colour, so the loader's skin tone, and the brow colour mixed in by each
+// brow vertex's weight); on Face Cap (four meshes, the brows in the third) the vertex
 // numbering of the painted primitive lines up with the rig's.
 void expect_painted_glb(const std::filesystem::path& path, const Rig& rig) {
   const BrowPlacement p = find_brows(rig);

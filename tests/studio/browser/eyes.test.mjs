@@ -35,9 +35,15 @@ function inspect(page, placement) {
       ctx.drawImage(gl, 0, 0);
       return ctx;
     };
-    const redrawn = () => new Promise((resolve) => {
+    if (!cell.pose) throw new Error('the preview holds no pose to draw again');
+    const redrawn = () => new Promise((resolve, reject) => {
       cell.shownKey = null;
-      const check = () => (cell.shownKey === cell.pose ? requestAnimationFrame(() => resolve()) : requestAnimationFrame(check));
+      const t0 = performance.now();
+      const check = () => {
+        if (cell.shownKey === cell.pose) requestAnimationFrame(() => resolve());
+        else if (performance.now() - t0 > 60000) reject(new Error('the preview was not drawn again within 60 s'));
+        else requestAnimationFrame(check);
+      };
       requestAnimationFrame(check);
     });
     const ctx = snapshot();

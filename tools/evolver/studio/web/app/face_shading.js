@@ -22,7 +22,7 @@
 //    with skin's reflectance and a rim term (skinMaterial), both sides drawn, with back
 //    faces (the inside of the mouth and lids) dim and unlit, as the CPU renderer shades
 //    them (there albedo × 0.1 in display values, here × SHADING.backFace in linear light,
-//    about twice as bright: a cavity reads dim, not black).
+//    which the tone mapping's toe brings to about as dark).
 // Lights (addFaceLights): a portrait set-up like the CPU renderer's: the key above the
 // camera and to the viewer's left (SHADING.keySide mirrors it), a fill from the right, a
 // low fill under the key's side, a sky/ground hemisphere whose ground is a warm bounce
@@ -37,8 +37,9 @@ export const SHADING = {
   creasePercentile: 0.99, // the rig's Δκ at this percentile darkens by creaseMax·0.9
   cavityMax: 0.3,        // most the cavity term darkens (deepest interior)
   cavityDepth: 0.08,     // depth below the front envelope (share of the face's width) at full cavity
-  backFace: 0.03,        // back faces: albedo × this in linear light, unlit: ≈ 0.2 × in display
-                         // values, twice the CPU renderer's 0.1 (0.6, then 0.25 until 2026-12-22:
+  backFace: 0.03,        // back faces: albedo × this in linear light, unlit; after the tone
+                         // mapping's toe about as dark as the CPU renderer's 0.1 × (display values)
+                         // (0.6, then 0.25 until 2026-12-22, a third to a half of albedo on screen:
                          // on ICT-FaceKit the lids' insides above the drawn eyeballs read as grey arcs)
   specular: 0.028,       // skin's reflectance at normal incidence (skinMaterial)
   shininess: 28,         // Blinn exponent, as the CPU renderer's key highlight

@@ -58,7 +58,9 @@ void add_brows(Rig& rig, const BrowPlacement& brows);
 // rig in the colours the renderer shows it, else 1 (the material's colour and texture as
 // they were); and at each brow vertex that colour mixed towards brows.colour / the
 // material's base colour factor by the vertex's weight, as add_brows() mixes it into the
-// renderer's colours. Nothing else in the file changes (nodes, materials, textures, targets,
+// renderer's colours. (load_gltf reads COLOR_0 under a white base colour as the colour
+// itself, so with the skin-tone factor (0.80, 0.64, 0.55) or a white factor with a texture
+// the file loads back otherwise than viewers show it: docs/rig.md.) Nothing else in the file changes (nodes, materials, textures, targets,
 // animations; the new data is appended to the binary chunk). Returns `glb` unchanged when
 // there are no brows, when it is not a .glb whose first buffer is its binary chunk, or
 // when its triangle primitives, in the loader's order (the scene's node trees depth first,
