@@ -371,6 +371,14 @@ function shadeSkin(m) {
     // shared program (another face's pose: shading.test.mjs redraws after such a switch).
     shader.uniforms.mienMorphIndex = index;
     shader.uniforms.mienMorphWeight = weight;
+    // The folds' darkening adds up over the targets of a pose (each relative colour
+    // target takes up to creaseMax of the base colour): a snarl's AU9 + AU10 + AU12 went
+    // past the whole colour, to negative albedo, drawn as blue-black streaks on
+    // ICT-FaceKit. A vertex keeps at least (1 - creaseMax) of its base colour.
+    shader.vertexShader = shader.vertexShader.replace('#include <batching_vertex>', `#if defined( USE_MORPHCOLORS ) && defined( USE_COLOR )
+  vColor.rgb = max( vColor.rgb, color.rgb * ${(1 - SHADING.creaseMax).toFixed(4)} );
+#endif
+#include <batching_vertex>`);
     if (!('MIEN_MORPH_SLOTS' in m.defines)) return;  // three.js's own loops
     shader.vertexShader = shader.vertexShader
       .replace('#include <morphtarget_pars_vertex>', `#include <morphtarget_pars_vertex>
