@@ -304,11 +304,10 @@ std::vector<std::uint8_t> paint_glb(std::span<const std::uint8_t> glb, const Rig
       if (f.size() >= 3) factor = glm::clamp(glm::vec3(f[0], f[1], f[2]), 0.0f, 1.0f);
       texture = pbr.contains("baseColorTexture");
     }
-    const bool white_factor = glm::all(glm::greaterThanEqual(factor, glm::vec3(0.999f)));
-    const bool white = white_factor || factor == glm::vec3(0.80f, 0.64f, 0.55f);
+    const bool white = white_factor(factor) || factor == kUncolouredSkin;
     // a primitive that gives no colour at all (no vertex colours, no texture, a white or
     // no base colour) is shown in the loader's skin tone, as the renderer shows it
-    const bool no_colour = old_colour < 0 && white_factor && !texture;
+    const bool no_colour = old_colour < 0 && white_factor(factor) && !texture;
     std::vector<float> colours(std::size_t(pl.count) * 3);
     for (std::uint32_t i = 0; i < pl.count; ++i) {
       const std::uint32_t v = pl.first + i;

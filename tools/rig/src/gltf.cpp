@@ -508,12 +508,11 @@ struct Loader {
   }
 
   glm::vec3 base_color(int material) const {
-    const glm::vec3 skin(0.80f, 0.64f, 0.55f);
-    if (material < 0 || static_cast<std::size_t>(material) >= m.materials.size()) return skin;
+    if (material < 0 || static_cast<std::size_t>(material) >= m.materials.size()) return kUncolouredSkin;
     const auto& f = m.materials[static_cast<std::size_t>(material)].pbrMetallicRoughness.baseColorFactor;
-    if (f.size() < 3) return skin;
+    if (f.size() < 3) return kUncolouredSkin;
     const glm::vec3 c{float(f[0]), float(f[1]), float(f[2])};
-    return (c.x >= 0.999f && c.y >= 0.999f && c.z >= 0.999f) ? skin : glm::clamp(c, 0.0f, 1.0f);
+    return white_factor(c) ? kUncolouredSkin : glm::clamp(c, 0.0f, 1.0f);
   }
 
   void add_mesh(int mesh_index, const glm::mat4& world) {
@@ -654,7 +653,7 @@ struct Loader {
         const int nc = ca.type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
         const std::vector<float> c = rd.floats(cit->second, nc, pname + " COLOR_0");
         if (c.size() / static_cast<std::size_t>(nc) != nv) fail(what, pname + ": COLOR_0 and POSITION counts differ");
-        const bool white_material = prim.material < 0 || base_color(prim.material) == glm::vec3(0.80f, 0.64f, 0.55f);
+        const bool white_material = prim.material < 0 || base_color(prim.material) == kUncolouredSkin;
         for (std::size_t i = 0; i < nv; ++i) {
           const glm::vec3 v(c[nc * i], c[nc * i + 1], c[nc * i + 2]);
           wc[i] = glm::clamp(white_material ? v : v * col, 0.0f, 1.0f);

@@ -372,9 +372,10 @@ function shadeSkin(m) {
     shader.uniforms.mienMorphIndex = index;
     shader.uniforms.mienMorphWeight = weight;
     // The folds' darkening adds up over the targets of a pose (each relative colour
-    // target takes up to creaseMax of the base colour): a snarl's AU9 + AU10 + AU12 went
-    // past the whole colour, to negative albedo, drawn as blue-black streaks on
-    // ICT-FaceKit. A vertex keeps at least (1 - creaseMax) of its base colour.
+    // target takes up to creaseMax of the base colour): the several targets of
+    // ICT-FaceKit's anger eights went past the whole colour, to negative albedo, drawn as
+    // blue-black streaks down the nasolabial folds (folds.test.mjs). A vertex keeps at
+    // least (1 - creaseMax) of its base colour.
     shader.vertexShader = shader.vertexShader.replace('#include <batching_vertex>', `#if defined( USE_MORPHCOLORS ) && defined( USE_COLOR )
   vColor.rgb = max( vColor.rgb, color.rgb * ${(1 - SHADING.creaseMax).toFixed(4)} );
 #endif

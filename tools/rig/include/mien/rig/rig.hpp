@@ -68,6 +68,14 @@ struct Rig {
 // indices in order and each part's triangles use only its own vertices.
 void check_rig(const Rig& rig, const std::string& what);
 
+// The colour load_gltf gives a primitive whose material gives none (no material, or a
+// white base colour factor: glTF's default), and the test for such a factor; render shows
+// these rigs in it, and glb_with_brows paints it in for the studio.
+inline constexpr glm::vec3 kUncolouredSkin{0.80f, 0.64f, 0.55f};
+inline bool white_factor(const glm::vec3& factor) {
+  return factor.x >= 0.999f && factor.y >= 0.999f && factor.z >= 0.999f;
+}
+
 // Area-weighted smooth vertex normals of a triangle mesh (unit; (0,0,1) for unused vertices).
 // vertex_normal() is one vertex's, from the sum of its faces' cross products.
 inline glm::vec3 vertex_normal(const glm::vec3& face_sum) {
